@@ -1,0 +1,246 @@
+//! Builtin functions: their signatures and doc entries, and the conversion between values and engine types.
+//!
+//! Every builtin is one [`Builtin`] entry in a family file (`math.rs`, `linalg.rs`, `spatial.rs`). The checker
+//! reads the forms to check arity, keywords, static types and units before anything runs; the REPL's `:help`
+//! and the function list in `docs/language.md` are generated from the same entries.
+
+pub mod args;
+mod linalg;
+mod math;
+mod spatial;
+
+use std::collections::HashMap;
+use std::sync::OnceLock;
+
+pub use args::{match_form, ArgError, Call};
+
+use crate::diag::Diag;
+use crate::syntax::units::Dim;
+use crate::value::{Type, Value};
+
+/// What a parameter accepts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PTy {
+    /// Any value.
+    Any,
+    /// A number.
+    Num,
+    /// A whole number.
+    Int,
+    /// A string.
+    Str,
+    /// A vector of any length.
+    Vector,
+    /// A vector of three numbers.
+    Vec3,
+    /// A matrix (or a vector, as a column).
+    Matrix,
+    /// A rotation, a 3×3 rotation matrix or a unit quaternion.
+    Rotation,
+    /// A pose, a 4×4 homogeneous matrix or a unit dual quaternion.
+    Pose,
+    /// A quaternion.
+    Quat,
+    /// A number, vector or matrix (elementwise functions).
+    Numeric,
+}
+
+impl PTy {
+    /// Words for messages.
+    pub fn phrase(self) -> &'static str {
+        match self {
+            PTy::Any => "any value",
+            PTy::Num => "a number",
+            PTy::Int => "a whole number",
+            PTy::Str => "a string",
+            PTy::Vector => "a vector",
+            PTy::Vec3 => "a vector of 3 numbers",
+            PTy::Matrix => "a matrix",
+            PTy::Rotation => "a rotation (or a 3×3 rotation matrix, or a unit quaternion)",
+            PTy::Pose => "a pose (or a 4×4 homogeneous matrix)",
+            PTy::Quat => "a quaternion",
+            PTy::Numeric => "a number, vector or matrix",
+        }
+    }
+
+    /// Whether a value of static type `t` may be passed (sizes are checked when the call runs).
+    pub fn accepts(self, t: Type) -> bool {
+        match self {
+            PTy::Any => true,
+            PTy::Num | PTy::Int => t == Type::Num,
+            PTy::Str => t == Type::Str,
+            PTy::Vector | PTy::Vec3 => t == Type::Vector,
+            PTy::Matrix => matches!(t, Type::Matrix | Type::Vector | Type::Rotation | Type::Pose),
+            PTy::Rotation => matches!(t, Type::Rotation | Type::Matrix | Type::Quat),
+            PTy::Pose => matches!(t, Type::Pose | Type::Matrix | Type::DualQuat),
+            PTy::Quat => t == Type::Quat,
+            PTy::Numeric => matches!(t, Type::Num | Type::Vector | Type::Matrix),
+        }
+    }
+}
+
+/// One parameter of a form.
+#[derive(Clone, Copy, Debug)]
+pub struct Param {
+    /// Its name (also its keyword).
+    pub name: &'static str,
+    /// What it accepts.
+    pub ty: PTy,
+    /// The unit kind expected, for the checker's unit check.
+    pub dim: Option<Dim>,
+    /// May be left out.
+    pub optional: bool,
+    /// Takes all remaining positional arguments.
+    pub variadic: bool,
+    /// One line for the doc entry.
+    pub doc: &'static str,
+}
+
+/// A required parameter.
+pub const fn p(name: &'static str, ty: PTy, doc: &'static str) -> Param {
+    Param { name, ty, dim: None, optional: false, variadic: false, doc }
+}
+
+/// A required parameter with a unit kind.
+pub const fn pd(name: &'static str, ty: PTy, dim: Dim, doc: &'static str) -> Param {
+    Param { name, ty, dim: Some(dim), optional: false, variadic: false, doc }
+}
+
+/// An optional parameter.
+pub const fn opt(name: &'static str, ty: PTy, doc: &'static str) -> Param {
+    Param { name, ty, dim: None, optional: true, variadic: false, doc }
+}
+
+/// A variadic parameter (one or more).
+pub const fn var(name: &'static str, ty: PTy, doc: &'static str) -> Param {
+    Param { name, ty, dim: None, optional: false, variadic: true, doc }
+}
+
+/// The static result of a builtin.
+#[derive(Clone, Copy, Debug)]
+pub struct Returns {
+    /// Its type, when always the same.
+    pub ty: Option<Type>,
+    /// It holds angles (printed in degrees under `set angles deg`).
+    pub angle: bool,
+}
+
+/// Returns a fixed type.
+pub const fn ret(ty: Type) -> Returns {
+    Returns { ty: Some(ty), angle: false }
+}
+
+/// Returns angles of a fixed type.
+pub const fn ret_angle(ty: Type) -> Returns {
+    Returns { ty: Some(ty), angle: true }
+}
+
+/// The result type depends on the arguments.
+pub const RET_ANY: Returns = Returns { ty: None, angle: false };
+
+/// The implementation of a builtin.
+pub type BuiltinFn = fn(&mut Call) -> Result<Value, Diag>;
+
+/// A builtin function with its doc entry.
+#[derive(Debug)]
+pub struct Builtin {
+    /// Its name.
+    pub name: &'static str,
+    /// The family, for the docs (`spatial`, `linear algebra`, `math`).
+    pub family: &'static str,
+    /// The accepted argument lists, tried in order.
+    pub forms: &'static [&'static [Param]],
+    /// What it returns.
+    pub returns: Returns,
+    /// What it computes, one or two sentences.
+    pub summary: &'static str,
+    /// An example that runs (checked by the tests).
+    pub example: &'static str,
+    /// Where the method comes from.
+    pub reference: &'static str,
+    /// The implementation.
+    pub func: BuiltinFn,
+}
+
+impl Builtin {
+    /// `name(a, b)` for each form, for help and errors.
+    pub fn signatures(&self) -> Vec<String> {
+        self.forms
+            .iter()
+            .map(|form| {
+                let params: Vec<String> = form
+                    .iter()
+                    .map(|p| {
+                        let mut s = p.name.to_string();
+                        if p.variadic {
+                            s.push_str("…");
+                        }
+                        if p.optional {
+                            s = format!("{s}:?");
+                        }
+                        s
+                    })
+                    .collect();
+                format!("{}({})", self.name, params.join(", "))
+            })
+            .collect()
+    }
+
+    /// The doc entry as plain text (for `:help` and docs/language.md).
+    pub fn help_text(&self) -> String {
+        let mut out = String::new();
+        for sig in self.signatures() {
+            out.push_str(&sig);
+            out.push('\n');
+        }
+        out.push_str("  ");
+        out.push_str(self.summary);
+        out.push('\n');
+        let mut seen = Vec::new();
+        for form in self.forms {
+            for p in *form {
+                if seen.contains(&p.name) {
+                    continue;
+                }
+                seen.push(p.name);
+                let unit = p.dim.map(|d| format!(" ({d})")).unwrap_or_default();
+                let optional = if p.optional { ", optional" } else { "" };
+                out.push_str(&format!("  {}: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
+            }
+        }
+        out.push_str(&format!("  example: {}\n", self.example));
+        if !self.reference.is_empty() {
+            out.push_str(&format!("  reference: {}\n", self.reference));
+        }
+        out
+    }
+}
+
+/// All builtins, in doc order.
+pub fn all() -> &'static [&'static Builtin] {
+    static ALL: OnceLock<Vec<&'static Builtin>> = OnceLock::new();
+    ALL.get_or_init(|| {
+        let mut v: Vec<&'static Builtin> = Vec::new();
+        v.extend(spatial::BUILTINS.iter());
+        v.extend(linalg::BUILTINS.iter());
+        v.extend(math::BUILTINS.iter());
+        v
+    })
+}
+
+/// Looks a builtin up by name.
+pub fn lookup(name: &str) -> Option<&'static Builtin> {
+    static MAP: OnceLock<HashMap<&'static str, &'static Builtin>> = OnceLock::new();
+    MAP.get_or_init(|| all().iter().map(|b| (b.name, *b)).collect()).get(name).copied()
+}
+
+/// Named constants.
+pub fn constant(name: &str) -> Option<f64> {
+    match name {
+        "pi" => Some(std::f64::consts::PI),
+        _ => None,
+    }
+}
+
+/// The names of all constants.
+pub const CONSTANTS: &[&str] = &["pi"];

@@ -1,0 +1,230 @@
+//! Diagnostics: one error/warning type shared by every stage, rendered by miette.
+//!
+//! Every user-facing problem is a [`Diag`]: a stable code (`robo::…`), a lower-case message, labelled spans
+//! and optional help. Stages build them through the constructors below; the renderer turns them into
+//! miette reports with the source line and a caret under the span.
+
+use std::fmt;
+use std::sync::Arc;
+
+use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, Severity};
+
+use crate::syntax::Span;
+
+/// A labelled place in the source.
+#[derive(Clone, Debug)]
+pub struct Label {
+    /// Where.
+    pub span: Span,
+    /// What to say under the caret (may be empty).
+    pub text: String,
+}
+
+/// One diagnostic: an error or a warning with a code, spans and help.
+#[derive(Clone, Debug)]
+pub struct Diag {
+    /// Stable code such as `robo::name::unknown`.
+    pub code: &'static str,
+    /// Lower-case message without a final full stop.
+    pub message: String,
+    /// The spans to underline, the first one primary.
+    pub labels: Vec<Label>,
+    /// Advice, if there is some.
+    pub help: Option<String>,
+    /// Error or warning.
+    pub warning: bool,
+}
+
+impl Diag {
+    /// A new error with a primary label.
+    pub fn error(code: &'static str, message: impl Into<String>, span: Span, label: impl Into<String>) -> Self {
+        Diag {
+            code,
+            message: message.into(),
+            labels: vec![Label { span, text: label.into() }],
+            help: None,
+            warning: false,
+        }
+    }
+
+    /// A new warning with a primary label.
+    pub fn warning(code: &'static str, message: impl Into<String>, span: Span, label: impl Into<String>) -> Self {
+        Diag { warning: true, ..Diag::error(code, message, span, label) }
+    }
+
+    /// Adds help text.
+    pub fn with_help(mut self, help: impl Into<String>) -> Self {
+        self.help = Some(help.into());
+        self
+    }
+
+    /// Adds a secondary label.
+    pub fn with_label(mut self, span: Span, text: impl Into<String>) -> Self {
+        self.labels.push(Label { span, text: text.into() });
+        self
+    }
+
+    /// The file of the primary label.
+    pub fn file(&self) -> u32 {
+        self.labels.first().map(|l| l.span.file).unwrap_or(0)
+    }
+}
+
+impl fmt::Display for Diag {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl std::error::Error for Diag {}
+
+/// A source file known to the session: scripts, `use`d files, REPL lines.
+#[derive(Clone, Debug)]
+pub struct SourceFile {
+    /// Name shown in diagnostics.
+    pub name: String,
+    /// The full text.
+    pub text: Arc<str>,
+}
+
+/// All source files of a session, indexed by `Span::file`.
+#[derive(Default, Debug)]
+pub struct SourceMap {
+    files: Vec<SourceFile>,
+}
+
+impl SourceMap {
+    /// Registers a file and returns its id.
+    pub fn add(&mut self, name: impl Into<String>, text: impl Into<Arc<str>>) -> u32 {
+        self.files.push(SourceFile { name: name.into(), text: text.into() });
+        (self.files.len() - 1) as u32
+    }
+
+    /// The file with this id.
+    pub fn get(&self, id: u32) -> &SourceFile {
+        &self.files[id as usize]
+    }
+
+    /// The text under a span.
+    pub fn slice(&self, span: Span) -> &str {
+        let text = &self.get(span.file).text;
+        text.get(span.start as usize..span.end as usize).unwrap_or("")
+    }
+}
+
+struct Rendered<'a> {
+    diag: &'a Diag,
+    source: NamedSource<Arc<str>>,
+}
+
+impl fmt::Debug for Rendered<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.diag.fmt(f)
+    }
+}
+impl fmt::Display for Rendered<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.diag.message)
+    }
+}
+impl std::error::Error for Rendered<'_> {}
+
+impl Diagnostic for Rendered<'_> {
+    fn code<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        Some(Box::new(self.diag.code))
+    }
+    fn severity(&self) -> Option<Severity> {
+        Some(if self.diag.warning { Severity::Warning } else { Severity::Error })
+    }
+    fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
+        self.diag.help.as_ref().map(|h| Box::new(h.as_str()) as Box<dyn fmt::Display>)
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        Some(&self.source)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        let file = self.diag.file();
+        Some(Box::new(self.diag.labels.iter().filter(move |l| l.span.file == file).enumerate().map(
+            |(i, l)| {
+                let text = if l.text.is_empty() { None } else { Some(l.text.clone()) };
+                let start = l.span.start as usize;
+                let len = (l.span.end - l.span.start) as usize;
+                if i == 0 {
+                    LabeledSpan::new_primary_with_span(text, (start, len))
+                } else {
+                    LabeledSpan::new_with_span(text, (start, len))
+                }
+            },
+        )))
+    }
+}
+
+/// Renders diagnostics as text, with or without colour, at a fixed width.
+pub struct Renderer {
+    handler: GraphicalReportHandler,
+}
+
+impl Renderer {
+    /// A renderer; `color` picks the ANSI theme.
+    pub fn new(color: bool, width: usize) -> Self {
+        let theme = if color { GraphicalTheme::unicode() } else { GraphicalTheme::unicode_nocolor() };
+        Renderer { handler: GraphicalReportHandler::new_themed(theme).with_width(width) }
+    }
+
+    /// Renders one diagnostic against the session's sources.
+    pub fn render(&self, diag: &Diag, sources: &SourceMap) -> String {
+        let file = sources.get(diag.file());
+        let rendered = Rendered { diag, source: NamedSource::new(file.name.clone(), file.text.clone()) };
+        let mut out = String::new();
+        if self.handler.render_report(&mut out, &rendered).is_err() {
+            out = format!("{}: {}\n", diag.code, diag.message);
+        }
+        out
+    }
+}
+
+/// The edit distance between two names, for "did you mean" help.
+pub fn edit_distance(a: &str, b: &str) -> usize {
+    let a: Vec<char> = a.chars().collect();
+    let b: Vec<char> = b.chars().collect();
+    let mut prev: Vec<usize> = (0..=b.len()).collect();
+    let mut cur = vec![0; b.len() + 1];
+    for i in 1..=a.len() {
+        cur[0] = i;
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            cur[j] = (prev[j] + 1).min(cur[j - 1] + 1).min(prev[j - 1] + cost);
+        }
+        std::mem::swap(&mut prev, &mut cur);
+    }
+    prev[b.len()]
+}
+
+/// The closest candidate to `name`, if one is close enough to suggest.
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
+    let limit = match name.chars().count() {
+        0..=1 => 0,
+        2 => 1,
+        3..=5 => 2,
+        _ => 3,
+    };
+    candidates
+        .into_iter()
+        .map(|c| (edit_distance(&name.to_lowercase(), &c.to_lowercase()), c))
+        .filter(|(d, _)| *d <= limit)
+        .min_by_key(|(d, c)| (*d, c.len()))
+        .map(|(_, c)| c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn suggestions() {
+        assert_eq!(did_you_mean("rotzz", ["rotx", "rotz", "trans"]), Some("rotz"));
+        assert_eq!(did_you_mean("tarns", ["rotx", "rotz", "trans"]), Some("trans"));
+        assert_eq!(did_you_mean("banana", ["rotx", "rotz", "trans"]), None);
+        assert_eq!(edit_distance("kitten", "sitting"), 3);
+    }
+}

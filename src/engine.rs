@@ -1,0 +1,7 @@
+//! The engine: robotics algorithms in plain Rust on nalgebra.
+//!
+//! **Invariant:** nothing here knows the language exists: no spans, no `Value`, no IO. Only `builtins/`
+//! converts between values and engine types. A test (`tests/engine_boundary.rs`) fails if this changes.
+
+pub mod linalg;
+pub mod spatial;

@@ -1,0 +1,565 @@
+//! The evaluator: runs checked statements, binding names, calling builtins and user functions.
+
+pub mod ops;
+mod place;
+
+use std::rc::Rc;
+
+use crate::builtins::{self, args, Builtin, Call};
+use crate::diag::Diag;
+use crate::output::Output;
+use crate::syntax::*;
+use crate::value::{Type, Value};
+
+/// Why evaluation stopped early.
+#[derive(Debug)]
+pub enum Stop {
+    /// A runtime error.
+    Error(Box<Diag>),
+    /// The output was closed (`robo run x | head -1`): stop quietly.
+    Closed,
+}
+
+impl From<Diag> for Stop {
+    fn from(d: Diag) -> Self {
+        Stop::Error(Box::new(d))
+    }
+}
+
+/// Results of a run of statements.
+pub type Flow<T> = Result<T, Stop>;
+
+/// The deepest chain of user-function calls before an error.
+pub const MAX_CALL_DEPTH: usize = 2000;
+
+/// Counts of `check` statements.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct CheckCounts {
+    /// Passed.
+    pub passed: usize,
+    /// Failed.
+    pub failed: usize,
+}
+
+/// The interpreter's state: bindings and settings, kept between REPL lines.
+#[derive(Default)]
+pub struct Interp {
+    globals: Vec<(Rc<str>, Value)>,
+    locals: Vec<(Rc<str>, Value)>,
+    frame: usize,
+    depth: usize,
+    /// Checks run so far.
+    pub checks: CheckCounts,
+}
+
+/// What the evaluator needs from its surroundings: output, sources, the checker's facts, `use`d files.
+pub trait Host {
+    /// Where printed values, warnings and check failures go.
+    fn output(&mut self) -> &mut Output;
+    /// The source text under a span.
+    fn source_text(&self, span: Span) -> String;
+    /// Whether the checker found that the expression at `span` holds angles.
+    fn is_angle(&self, span: Span) -> bool;
+    /// The program a `use` statement refers to, if it has not run yet.
+    fn take_use(&mut self, span: Span) -> Option<Rc<Program>>;
+}
+
+fn same(a: &Rc<str>, b: &Rc<str>) -> bool {
+    Rc::ptr_eq(a, b) || **a == **b
+}
+
+impl Interp {
+    /// The value bound to `name`, if any.
+    pub fn lookup(&self, name: &Rc<str>) -> Option<&Value> {
+        for (n, v) in self.locals[self.frame..].iter().rev() {
+            if same(n, name) {
+                return Some(v);
+            }
+        }
+        for (n, v) in self.globals.iter().rev() {
+            if same(n, name) {
+                return Some(v);
+            }
+        }
+        None
+    }
+
+    /// The names bound at the top level (for completion).
+    pub fn global_names(&self) -> Vec<String> {
+        self.globals.iter().map(|(n, _)| n.to_string()).collect()
+    }
+
+    fn bind(&mut self, name: &Rc<str>, value: Value, top: bool) {
+        if top && self.locals.len() == self.frame && self.frame == 0 {
+            if let Some(slot) = self.globals.iter_mut().rev().find(|(n, _)| same(n, name)) {
+                slot.1 = value;
+            } else {
+                self.globals.push((name.clone(), value));
+            }
+        } else {
+            self.locals.push((name.clone(), value));
+        }
+    }
+
+    fn assign(&mut self, name: &Ident, value: Value) -> Flow<()> {
+        for (n, v) in self.locals[self.frame..].iter_mut().rev() {
+            if same(n, &name.name) {
+                *v = value;
+                return Ok(());
+            }
+        }
+        for (n, v) in self.globals.iter_mut().rev() {
+            if same(n, &name.name) {
+                *v = value;
+                return Ok(());
+            }
+        }
+        Err(Diag::error("robo::name::unbound", format!("`{}` is not bound", name.name), name.span, "assigned here")
+            .with_help(format!("bind it first with `let {} = …`", name.name))
+            .into())
+    }
+
+    /// Runs the statements of a program at the top level.
+    pub fn run(&mut self, program: &Program, host: &mut dyn Host) -> Flow<()> {
+        for stmt in &program.stmts {
+            self.exec(stmt, host, true)?;
+            if host.output().closed() {
+                return Err(Stop::Closed);
+            }
+        }
+        Ok(())
+    }
+
+    fn block(&mut self, block: &Block, host: &mut dyn Host) -> Flow<()> {
+        let mark = self.locals.len();
+        let result = block.stmts.iter().try_for_each(|s| self.exec(s, host, false));
+        self.locals.truncate(mark);
+        result
+    }
+
+    fn exec(&mut self, stmt: &Stmt, host: &mut dyn Host, top: bool) -> Flow<()> {
+        match stmt {
+            Stmt::Let { name, value, .. } => {
+                let v = self.eval(value, host)?;
+                self.bind(&name.name, v, top);
+            }
+            Stmt::Assign { name, value, .. } => {
+                let v = self.eval(value, host)?;
+                self.assign(name, v)?;
+            }
+            Stmt::Fn(def) => self.bind(&def.name.name, Value::Func(def.clone()), top),
+            Stmt::For { var, iter, body, .. } => self.for_loop(var, iter, body, host)?,
+            Stmt::If { cond, then, otherwise, .. } => {
+                if self.condition(cond, host)? {
+                    self.block(then, host)?;
+                } else if let Some(other) = otherwise {
+                    self.exec(other, host, false)?;
+                }
+            }
+            Stmt::Block(b) => self.block(b, host)?,
+            Stmt::Print { args, .. } => {
+                let mut items = Vec::with_capacity(args.len());
+                for a in args {
+                    let v = self.eval(a, host)?;
+                    items.push((host.source_text(a.span), v, host.is_angle(a.span)));
+                }
+                host.output().print(&items);
+            }
+            Stmt::Check { expr, span } => self.check(expr, *span, host)?,
+            Stmt::Use { span, .. } => {
+                if let Some(program) = host.take_use(*span) {
+                    let saved = (std::mem::take(&mut self.locals), self.frame);
+                    self.frame = 0;
+                    let result = self.run(&program, host);
+                    self.locals = saved.0;
+                    self.frame = saved.1;
+                    result?;
+                }
+            }
+            Stmt::Set { key, value, .. } => {
+                if &*key.name == "angles" {
+                    host.output().printer.degrees = &*value.name == "deg";
+                }
+            }
+            Stmt::Expr(e) => {
+                let v = self.eval(e, host)?;
+                let source = host.source_text(e.span);
+                let angle = host.is_angle(e.span);
+                host.output().value(&source, &v, angle);
+            }
+        }
+        Ok(())
+    }
+
+    fn for_loop(&mut self, var: &Ident, iter: &Expr, body: &Block, host: &mut dyn Host) -> Flow<()> {
+        let it = self.eval(iter, host)?;
+        let mark = self.locals.len();
+        self.locals.push((var.name.clone(), Value::Num(0.0)));
+        let slot = self.locals.len() - 1;
+        let mut run = |this: &mut Self, v: Value| -> Flow<()> {
+            this.locals[slot].1 = v;
+            let inner = this.locals.len();
+            let r = body.stmts.iter().try_for_each(|s| this.exec(s, host, false));
+            this.locals.truncate(inner);
+            r
+        };
+        let result = match it {
+            Value::Range(lo, hi) => {
+                let mut x = lo;
+                let mut r = Ok(());
+                while x <= hi + 1e-9 {
+                    r = run(self, Value::Num(x));
+                    if r.is_err() {
+                        break;
+                    }
+                    x += 1.0;
+                }
+                r
+            }
+            Value::Vector(v) => v.iter().try_for_each(|x| run(self, Value::Num(*x))),
+            Value::List(items) => items.iter().try_for_each(|x| run(self, x.clone())),
+            Value::Matrix(m) => {
+                (0..m.nrows()).try_for_each(|i| run(self, Value::vector(m.row(i).transpose().into_owned())))
+            }
+            other => Err(Diag::error(
+                "robo::type::loop",
+                format!("cannot loop over {}", other.ty().phrase()),
+                iter.span,
+                format!("this is {}", other.ty().phrase()),
+            )
+            .with_help("loop over a range `1..n`, a vector, a list or the rows of a matrix")
+            .into()),
+        };
+        self.locals.truncate(mark);
+        result
+    }
+
+    fn condition(&mut self, cond: &Expr, host: &mut dyn Host) -> Flow<bool> {
+        match self.eval(cond, host)? {
+            Value::Bool(b) => Ok(b),
+            other => Err(Diag::error(
+                "robo::type::condition",
+                format!("a condition must be true or false, found {}", other.ty().phrase()),
+                cond.span,
+                "not a bool",
+            )
+            .with_help("compare explicitly, e.g. `x != 0` or `norm(v) > 1e-9`")
+            .into()),
+        }
+    }
+
+    fn check(&mut self, expr: &Expr, span: Span, host: &mut dyn Host) -> Flow<()> {
+        let failure = match &expr.kind {
+            ExprKind::Approx { lhs, rhs, tol } => {
+                let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
+                let tol_value = self.tolerance(tol.as_deref(), host)?;
+                let r = ops::approx(&a, &b, tol_value).map_err(|e| op_diag(e, expr.span))?;
+                (!r.equal).then(|| {
+                    let printer = host.output().printer;
+                    let diff = crate::value::format_number(r.difference);
+                    Diag::error(
+                        "robo::check::failed",
+                        format!("check failed: the sides differ by {diff}{} (tol {})", if r.place.is_empty() { String::new() } else { format!(" {}", r.place) }, crate::value::format_number(tol_value)),
+                        lhs.span,
+                        format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")),
+                    )
+                    .with_label(rhs.span, format!("expected {}", printer.format(&b, false, 0).replace('\n', "; ")))
+                })
+            }
+            ExprKind::Binary { op, lhs, rhs, .. } if matches!(op, BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge) => {
+                let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
+                let ok = ops::binary(*op, &a, &b).map_err(|e| op_diag(e, expr.span))?;
+                (!matches!(ok, Value::Bool(true))).then(|| {
+                    let printer = host.output().printer;
+                    Diag::error("robo::check::failed", format!("check failed: `{}` does not hold", op.symbol()), lhs.span, format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")))
+                        .with_label(rhs.span, format!("this is {}", printer.format(&b, false, 0).replace('\n', "; ")))
+                })
+            }
+            _ => match self.eval(expr, host)? {
+                Value::Bool(true) => None,
+                Value::Bool(false) => Some(Diag::error("robo::check::failed", "check failed", expr.span, "this is false")),
+                other => {
+                    return Err(Diag::error(
+                        "robo::type::condition",
+                        format!("`check` needs a condition, found {}", other.ty().phrase()),
+                        expr.span,
+                        "not a bool",
+                    )
+                    .with_help("write `check a ≈ b tol 1e-9` or `check cond`")
+                    .into())
+                }
+            },
+        };
+        match failure {
+            None => self.checks.passed += 1,
+            Some(d) => {
+                self.checks.failed += 1;
+                let _ = span;
+                host.output().check_failed(&d);
+            }
+        }
+        Ok(())
+    }
+
+    fn tolerance(&mut self, tol: Option<&Expr>, host: &mut dyn Host) -> Flow<f64> {
+        let Some(t) = tol else { return Ok(DEFAULT_TOLERANCE) };
+        match self.eval(t, host)? {
+            Value::Num(x) if x >= 0.0 => Ok(x),
+            other => Err(Diag::error(
+                "robo::value::tolerance",
+                "a tolerance is a number ≥ 0",
+                t.span,
+                format!("this is {}", crate::value::Printer::default().format(&other, false, 0)),
+            )
+            .into()),
+        }
+    }
+
+    /// Evaluates an expression.
+    pub fn eval(&mut self, expr: &Expr, host: &mut dyn Host) -> Flow<Value> {
+        match &expr.kind {
+            ExprKind::Num { value, .. } => Ok(Value::Num(*value)),
+            ExprKind::Bool(b) => Ok(Value::Bool(*b)),
+            ExprKind::Str(s) => Ok(Value::Str(s.clone())),
+            ExprKind::Name(name) => self.name(name, expr.span),
+            ExprKind::List(items) => {
+                let mut values = Vec::with_capacity(items.len());
+                for item in items {
+                    values.push(self.eval(item, host)?);
+                }
+                place::list_value(values, items).map_err(Stop::from)
+            }
+            ExprKind::Unary { op, expr: inner } => {
+                let v = self.eval(inner, host)?;
+                ops::unary(*op, &v).map_err(|e| op_diag(e, expr.span).into())
+            }
+            ExprKind::Binary { op, op_span, lhs, rhs } => {
+                // `and` / `or` short-circuit
+                if matches!(op, BinOp::And | BinOp::Or) {
+                    let a = self.eval(lhs, host)?;
+                    if let Value::Bool(x) = a {
+                        if (*op == BinOp::And && !x) || (*op == BinOp::Or && x) {
+                            return Ok(Value::Bool(x));
+                        }
+                    }
+                    let b = self.eval(rhs, host)?;
+                    return ops::binary(*op, &a, &b).map_err(|e| op_diag(e, *op_span).into());
+                }
+                let a = self.eval(lhs, host)?;
+                let b = self.eval(rhs, host)?;
+                let v = ops::binary(*op, &a, &b).map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
+                finite(v, expr.span)
+            }
+            ExprKind::Approx { lhs, rhs, tol } => {
+                let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
+                let t = self.tolerance(tol.as_deref(), host)?;
+                let r = ops::approx(&a, &b, t).map_err(|e| op_diag(e, expr.span))?;
+                Ok(Value::Bool(r.equal))
+            }
+            ExprKind::Range { lo, hi } => {
+                let (a, b) = (self.eval(lo, host)?, self.eval(hi, host)?);
+                match (a, b) {
+                    (Value::Num(x), Value::Num(y)) => Ok(Value::Range(x, y)),
+                    (a, b) => Err(Diag::error(
+                        "robo::type::range",
+                        format!("a range `lo..hi` needs numbers, found {} and {}", a.ty().phrase(), b.ty().phrase()),
+                        expr.span,
+                        "",
+                    )
+                    .into()),
+                }
+            }
+            ExprKind::Call { callee, args, .. } => self.call(callee, args, expr.span, host),
+            ExprKind::Index { target, indices } => {
+                let t = self.eval(target, host)?;
+                let mut idx = Vec::with_capacity(indices.len());
+                for i in indices {
+                    idx.push(match i {
+                        IndexArg::All(s) => place::Index::All(*s),
+                        IndexArg::At(e) => place::Index::At(self.eval(e, host)?, e.span),
+                        IndexArg::Slice(a, b) => {
+                            place::Index::Slice(self.eval(a, host)?, self.eval(b, host)?, a.span.to(b.span))
+                        }
+                    });
+                }
+                place::index(&t, &idx, target.span, expr.span).map_err(Stop::from)
+            }
+            ExprKind::Field { target, name } => {
+                let t = self.eval(target, host)?;
+                place::field(&t, name, target.span).map_err(Stop::from)
+            }
+            ExprKind::Transpose(inner) => {
+                let v = self.eval(inner, host)?;
+                ops::transpose(&v).map_err(|e| op_diag(e, expr.span).into())
+            }
+            ExprKind::If { cond, then, otherwise } => {
+                if self.condition(cond, host)? {
+                    self.value_block(then, host)
+                } else {
+                    self.eval(otherwise, host)
+                }
+            }
+            ExprKind::Block(b) => self.value_block(b, host),
+        }
+    }
+
+    fn value_block(&mut self, b: &ValueBlock, host: &mut dyn Host) -> Flow<Value> {
+        let mark = self.locals.len();
+        let r = (|| {
+            for s in &b.stmts {
+                self.exec(s, host, false)?;
+            }
+            self.eval(&b.value, host)
+        })();
+        self.locals.truncate(mark);
+        r
+    }
+
+    fn name(&self, name: &Rc<str>, span: Span) -> Flow<Value> {
+        if let Some(v) = self.lookup(name) {
+            return Ok(v.clone());
+        }
+        if let Some(c) = builtins::constant(name) {
+            return Ok(Value::Num(c));
+        }
+        if let Some(b) = builtins::lookup(name) {
+            return Ok(Value::Builtin(b));
+        }
+        Err(Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined").into())
+    }
+
+    fn call(&mut self, callee: &Expr, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
+        let f = match &callee.kind {
+            ExprKind::Name(n) if self.lookup(n).is_none() => match builtins::lookup(n) {
+                Some(b) => return self.call_builtin(b, args, span, host),
+                None => self.name(n, callee.span)?,
+            },
+            _ => self.eval(callee, host)?,
+        };
+        match f {
+            Value::Builtin(b) => self.call_builtin(b, args, span, host),
+            Value::Func(def) => self.call_user(&def, args, span, host),
+            other => Err(Diag::error(
+                "robo::type::not_callable",
+                format!("{} cannot be called", other.ty().phrase()),
+                callee.span,
+                format!("this is {}", other.ty().phrase()),
+            )
+            .with_help(if other.ty() == Type::Num { "multiplication is written with `*`: 2 * (a + b)" } else { "only functions take arguments" })
+            .into()),
+        }
+    }
+
+    fn call_user(&mut self, def: &Rc<FnDef>, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
+        if let Some(kw) = args.iter().find_map(|a| a.name.as_ref()) {
+            return Err(Diag::error("robo::call::keyword", format!("`{}` takes positional arguments only", def.name.name), kw.span, "keyword")
+                .into());
+        }
+        if args.len() != def.params.len() {
+            return Err(Diag::error(
+                "robo::call::arity",
+                format!("`{}` takes {} argument{}, got {}", def.name.name, def.params.len(), if def.params.len() == 1 { "" } else { "s" }, args.len()),
+                span,
+                "",
+            )
+            .into());
+        }
+        if self.depth >= MAX_CALL_DEPTH {
+            return Err(Diag::error(
+                "robo::call::depth",
+                format!("calls nest deeper than {MAX_CALL_DEPTH} levels"),
+                span,
+                "while calling this",
+            )
+            .with_help("a recursive function needs a case that returns without calling itself")
+            .into());
+        }
+        let mut values = Vec::with_capacity(args.len());
+        for a in args {
+            values.push(self.eval(&a.value, host)?);
+        }
+        let saved_frame = self.frame;
+        let mark = self.locals.len();
+        self.frame = mark;
+        for (p, v) in def.params.iter().zip(values) {
+            self.locals.push((p.name.clone(), v));
+        }
+        self.depth += 1;
+        let r = self.eval(&def.body, host);
+        self.depth -= 1;
+        self.locals.truncate(mark);
+        self.frame = saved_frame;
+        r
+    }
+
+    fn call_builtin(&mut self, b: &'static Builtin, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
+        let mut values = Vec::with_capacity(args.len());
+        for a in args {
+            values.push(self.eval(&a.value, host)?);
+        }
+        let kws: Vec<Option<&str>> = args.iter().map(|a| a.name.as_ref().map(|n| &*n.name)).collect();
+        let types: Vec<Option<Type>> = values.iter().map(|v| Some(v.ty())).collect();
+        let spans: Vec<Span> = args.iter().map(|a| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span)).collect();
+        let (form, slots) = match args::select_typed(b, &kws, &types) {
+            args::Selection::Form(f, s) => (f, s),
+            args::Selection::Type { form, arg, param } => {
+                return Err(args::type_error_diag(b, form, param, values[arg].ty(), spans[arg]).into())
+            }
+            args::Selection::Args(e) => return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into()),
+        };
+        let n_params = b.forms[form].len();
+        let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
+        let mut rest = Vec::new();
+        for ((v, s), slot) in values.into_iter().zip(spans).zip(slots) {
+            if b.forms[form][slot].variadic {
+                rest.push((v, s));
+            } else {
+                call_args[slot] = Some((v, s));
+            }
+        }
+        let mut warnings = Vec::new();
+        let mut call = Call { builtin: b, span, form, args: call_args, rest, warnings: &mut warnings };
+        let result = (b.func)(&mut call);
+        for w in warnings {
+            host.output().warning(&w);
+        }
+        finite(result?, span)
+    }
+}
+
+/// The tolerance of `a ≈ b` without `tol`.
+pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+
+fn finite(v: Value, span: Span) -> Flow<Value> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(Diag::error("robo::math::not_finite", "the result is not a finite number", span, "gives NaN or infinity")
+            .with_help("look for a division by a tiny number or an overflow")
+            .into())
+    }
+}
+
+fn op_diag(e: ops::OpError, span: Span) -> Diag {
+    let d = Diag::error(e.code, e.message, span, "");
+    match e.help {
+        Some(h) => d.with_help(h),
+        None => d,
+    }
+}
+
+fn op_diag_sides(e: ops::OpError, op_span: Span, lhs: &Expr, a: &Value, rhs: &Expr, b: &Value) -> Stop {
+    let mut d = Diag::error(e.code, e.message, op_span, "")
+        .with_label(lhs.span, describe(a))
+        .with_label(rhs.span, describe(b));
+    d.help = e.help;
+    d.into()
+}
+
+fn describe(v: &Value) -> String {
+    match v {
+        Value::Vector(x) => format!("a vector of {}", x.len()),
+        Value::Matrix(m) => format!("a {}×{} matrix", m.nrows(), m.ncols()),
+        other => other.ty().phrase(),
+    }
+}

@@ -1,0 +1,378 @@
+//! Operators on values: arithmetic, products of rotations/poses/quaternions, comparison, `≈`.
+
+use std::rc::Rc;
+
+use nalgebra::{DMatrix, DVector, Vector3};
+
+use crate::engine::spatial::{dual_quaternion, quaternion};
+use crate::syntax::{BinOp, UnOp};
+use crate::value::{format_number, Value};
+
+/// Why an operation failed: a message and optional help, placed by the caller.
+#[derive(Debug)]
+pub struct OpError {
+    /// Stable code.
+    pub code: &'static str,
+    /// The message.
+    pub message: String,
+    /// Advice.
+    pub help: Option<String>,
+}
+
+fn err(code: &'static str, message: impl Into<String>) -> OpError {
+    OpError { code, message: message.into(), help: None }
+}
+
+fn err_help(code: &'static str, message: impl Into<String>, help: impl Into<String>) -> OpError {
+    OpError { code, message: message.into(), help: Some(help.into()) }
+}
+
+fn vec3(v: &DVector<f64>) -> Option<Vector3<f64>> {
+    (v.len() == 3).then(|| Vector3::new(v[0], v[1], v[2]))
+}
+
+fn mismatch(op: BinOp, a: &Value, b: &Value) -> OpError {
+    let help = match (op, a, b) {
+        (BinOp::Add | BinOp::Sub, Value::Pose(_), _) | (BinOp::Add | BinOp::Sub, _, Value::Pose(_)) => {
+            Some("poses compose with `*`; T.p is the translation vector".to_string())
+        }
+        (BinOp::Add | BinOp::Sub, Value::Rotation(_), _) | (BinOp::Add | BinOp::Sub, _, Value::Rotation(_)) => {
+            Some("rotations compose with `*`".to_string())
+        }
+        (BinOp::Mul, Value::Vector(_), Value::Vector(_)) => Some("dot(a, b) or cross(a, b); elementwise is not an operator".to_string()),
+        (_, Value::Str(_), _) | (_, _, Value::Str(_)) => Some("strings do not take part in arithmetic".to_string()),
+        (BinOp::Mul, Value::Vector(_), _) => Some("a matrix multiplies a vector from the left: M * v".to_string()),
+        _ => None,
+    };
+    OpError {
+        code: "robo::type::operator",
+        message: format!("cannot apply `{}` to {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+        help,
+    }
+}
+
+fn size_error(op: BinOp, a: (usize, usize), b: (usize, usize)) -> OpError {
+    err(
+        "robo::value::size",
+        format!("sizes do not fit for `{}`: {}×{} and {}×{}", op.symbol(), a.0, a.1, b.0, b.1),
+    )
+}
+
+/// A matrix result, collapsed to a number when 1×1 (so v' * v is a number).
+fn matrix_result(m: DMatrix<f64>) -> Value {
+    if m.shape() == (1, 1) {
+        Value::Num(m[(0, 0)])
+    } else {
+        Value::matrix(m)
+    }
+}
+
+fn col(v: &DVector<f64>) -> DMatrix<f64> {
+    DMatrix::from_column_slice(v.len(), 1, v.as_slice())
+}
+
+/// A binary arithmetic, comparison or logical operator.
+pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
+    use Value::*;
+    match op {
+        BinOp::And | BinOp::Or => match (a, b) {
+            (Bool(x), Bool(y)) => Ok(Bool(if op == BinOp::And { *x && *y } else { *x || *y })),
+            _ => Err(err(
+                "robo::type::operator",
+                format!("`{}` needs true or false on both sides, found {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+            )),
+        },
+        BinOp::Eq | BinOp::Ne => {
+            let eq = equal(a, b);
+            Ok(Bool(if op == BinOp::Eq { eq } else { !eq }))
+        }
+        BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge => match (a, b) {
+            (Num(x), Num(y)) => Ok(Bool(match op {
+                BinOp::Lt => x < y,
+                BinOp::Le => x <= y,
+                BinOp::Gt => x > y,
+                _ => x >= y,
+            })),
+            _ => Err(err_help(
+                "robo::type::operator",
+                format!("`{}` compares numbers, found {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+                "compare sizes with norm(…) or single entries with v[i]",
+            )),
+        },
+        BinOp::Add | BinOp::Sub => {
+            let s = if op == BinOp::Add { 1.0 } else { -1.0 };
+            match (a, b) {
+                (Num(x), Num(y)) => Ok(Num(x + s * y)),
+                (Vector(x), Vector(y)) if x.len() == y.len() => Ok(Value::vector(&**x + &**y * s)),
+                (Vector(x), Vector(y)) => Err(size_error(op, (x.len(), 1), (y.len(), 1))),
+                (Matrix(x), Matrix(y)) if x.shape() == y.shape() => Ok(Value::matrix(&**x + &**y * s)),
+                (Matrix(x), Matrix(y)) => Err(size_error(op, x.shape(), y.shape())),
+                (Quat(x), Quat(y)) => Ok(Quat(Rc::new(**x + **y * s))),
+                _ => Err(mismatch(op, a, b)),
+            }
+        }
+        BinOp::Mul => multiply(a, b),
+        BinOp::Div => match (a, b) {
+            (_, Num(y)) if *y == 0.0 => Err(err("robo::math::division_by_zero", "division by zero")),
+            (Num(x), Num(y)) => Ok(Num(x / y)),
+            (Vector(x), Num(y)) => Ok(Value::vector(&**x / *y)),
+            (Matrix(x), Num(y)) => Ok(Value::matrix(&**x / *y)),
+            (Quat(x), Num(y)) => Ok(Quat(Rc::new(**x / *y))),
+            _ => Err(OpError {
+                help: Some("to divide by a matrix, multiply by inv(M) or use solve(A, b)".into()),
+                ..mismatch(op, a, b)
+            }),
+        },
+        BinOp::Pow => match (a, b) {
+            (Num(x), Num(y)) => {
+                if *x < 0.0 && y.fract() != 0.0 {
+                    return Err(err("robo::math::domain", format!("a negative number to a fractional power ({} ^ {}) is not real", format_number(*x), format_number(*y))));
+                }
+                if *x == 0.0 && *y < 0.0 {
+                    return Err(err("robo::math::division_by_zero", "0 to a negative power is a division by zero"));
+                }
+                Ok(Num(x.powf(*y)))
+            }
+            (Matrix(m), Num(k)) if m.is_square() && k.fract() == 0.0 && *k >= 0.0 => {
+                Ok(Value::matrix((0..*k as usize).fold(DMatrix::identity(m.nrows(), m.ncols()), |acc, _| acc * &**m)))
+            }
+            (Rotation(r), Num(k)) if k.fract() == 0.0 => {
+                let base = if *k < 0.0 { r.inverse() } else { **r };
+                Ok(Rotation(Rc::new((0..k.abs() as usize).fold(nalgebra::Rotation3::identity(), |acc, _| acc * base))))
+            }
+            _ => Err(OpError {
+                help: Some("`^` takes numbers, or a square matrix or rotation to a whole power".into()),
+                ..mismatch(op, a, b)
+            }),
+        },
+    }
+}
+
+fn multiply(a: &Value, b: &Value) -> Result<Value, OpError> {
+    use Value::*;
+    let op = BinOp::Mul;
+    Ok(match (a, b) {
+        (Num(x), Num(y)) => Num(x * y),
+        (Num(s), Vector(v)) | (Vector(v), Num(s)) => Value::vector(&**v * *s),
+        (Num(s), Matrix(m)) | (Matrix(m), Num(s)) => Value::matrix(&**m * *s),
+        (Num(s), Quat(q)) | (Quat(q), Num(s)) => Quat(Rc::new(**q * *s)),
+        (Matrix(m), Vector(v)) => {
+            if m.ncols() != v.len() {
+                return Err(size_error(op, m.shape(), (v.len(), 1)));
+            }
+            let r = &**m * &**v;
+            if r.len() == 1 {
+                Num(r[0])
+            } else {
+                Value::vector(r)
+            }
+        }
+        (Vector(v), Matrix(m)) => {
+            // a column times a row: the outer product
+            if m.nrows() != 1 {
+                return Err(OpError {
+                    help: Some("a vector is a column; v' is its row".into()),
+                    ..size_error(op, (v.len(), 1), m.shape())
+                });
+            }
+            matrix_result(col(v) * &**m)
+        }
+        (Matrix(x), Matrix(y)) => {
+            if x.ncols() != y.nrows() {
+                return Err(size_error(op, x.shape(), y.shape()));
+            }
+            matrix_result(&**x * &**y)
+        }
+        (Rotation(x), Rotation(y)) => Rotation(Rc::new(**x * **y)),
+        (Rotation(r), Vector(v)) => match vec3(v) {
+            Some(p) => Value::vec3(**r * p),
+            None => return Err(size_error(op, (3, 3), (v.len(), 1))),
+        },
+        (Pose(t), Pose(u)) => Pose(Rc::new(**t * **u)),
+        (Pose(t), Rotation(r)) => Pose(Rc::new(**t * nalgebra::IsometryMatrix3::from_parts(nalgebra::Translation3::identity(), **r))),
+        (Rotation(r), Pose(t)) => Pose(Rc::new(nalgebra::IsometryMatrix3::from_parts(nalgebra::Translation3::identity(), **r) * **t)),
+        (Pose(t), Vector(v)) => match vec3(v) {
+            Some(p) => Value::vec3(t.transform_point(&p.into()).coords),
+            None => {
+                return Err(OpError {
+                    help: Some("a pose transforms a point [x, y, z]".into()),
+                    ..size_error(op, (4, 4), (v.len(), 1))
+                })
+            }
+        },
+        (Quat(x), Quat(y)) => Quat(Rc::new(**x * **y)),
+        (Quat(q), Vector(v)) => {
+            let Some(p) = vec3(v) else {
+                return Err(err("robo::value::size", format!("a quaternion rotates a vector of 3, found one of {}", v.len())));
+            };
+            let n = q.norm();
+            if (n - 1.0).abs() > 1e-6 {
+                return Err(err_help(
+                    "robo::value::not_unit",
+                    format!("only a unit quaternion rotates a vector; this one has norm {}", format_number(n)),
+                    "normalize(q) divides by the norm",
+                ));
+            }
+            Value::vec3(quaternion::rotate(q, &p))
+        }
+        (DualQuat(x), DualQuat(y)) => DualQuat(Rc::new(**x * **y)),
+        (DualQuat(d), Vector(v)) => {
+            let Some(p) = vec3(v) else {
+                return Err(err("robo::value::size", format!("a dual quaternion transforms a point of 3, found one of {}", v.len())));
+            };
+            if !dual_quaternion::is_unit(d, 1e-6) {
+                return Err(err("robo::value::not_unit", "only a unit dual quaternion is a rigid transform"));
+            }
+            Value::vec3(dual_quaternion::transform_point(d, &p))
+        }
+        // matrix-like mixed with a plain matrix: as matrices
+        (Matrix(_), Rotation(_) | Pose(_)) | (Rotation(_) | Pose(_), Matrix(_)) => {
+            let (x, y) = (a.as_dmatrix().unwrap_or_default(), b.as_dmatrix().unwrap_or_default());
+            if x.ncols() != y.nrows() {
+                return Err(size_error(op, x.shape(), y.shape()));
+            }
+            matrix_result(x * y)
+        }
+        _ => return Err(mismatch(op, a, b)),
+    })
+}
+
+/// Exact equality, used by `==`.
+pub fn equal(a: &Value, b: &Value) -> bool {
+    use Value::*;
+    match (a, b) {
+        (Num(x), Num(y)) => x == y,
+        (Bool(x), Bool(y)) => x == y,
+        (Str(x), Str(y)) => x == y,
+        (Vector(x), Vector(y)) => x == y,
+        (Quat(x), Quat(y)) => x == y,
+        (List(x), List(y)) => x.len() == y.len() && x.iter().zip(y.iter()).all(|(p, q)| equal(p, q)),
+        (Range(a1, b1), Range(a2, b2)) => a1 == a2 && b1 == b2,
+        _ => match (a.as_dmatrix(), b.as_dmatrix()) {
+            (Some(x), Some(y)) => x == y,
+            _ => false,
+        },
+    }
+}
+
+/// A unary operator.
+pub fn unary(op: UnOp, v: &Value) -> Result<Value, OpError> {
+    use Value::*;
+    match (op, v) {
+        (UnOp::Not, Bool(b)) => Ok(Bool(!b)),
+        (UnOp::Not, _) => Err(err("robo::type::operator", format!("`not` needs true or false, found {}", v.ty().phrase()))),
+        (UnOp::Neg, Num(x)) => Ok(Num(-x)),
+        (UnOp::Neg, Vector(x)) => Ok(Value::vector(-&**x)),
+        (UnOp::Neg, Matrix(x)) => Ok(Value::matrix(-&**x)),
+        (UnOp::Neg, Quat(q)) => Ok(Quat(Rc::new(-**q))),
+        (UnOp::Neg, Range(a, b)) => Ok(Range(-b, -a)),
+        (UnOp::Neg, _) => Err(err_help(
+            "robo::type::operator",
+            format!("cannot negate {}", v.ty().phrase()),
+            if matches!(v, Pose(_) | Rotation(_)) { "inv(…) inverts a pose or rotation" } else { "`-` negates numbers, vectors, matrices and quaternions" },
+        )),
+    }
+}
+
+/// Postfix `'`.
+pub fn transpose(v: &Value) -> Result<Value, OpError> {
+    match v {
+        Value::Num(x) => Ok(Value::Num(*x)),
+        Value::Vector(x) => Ok(Value::matrix(DMatrix::from_row_slice(1, x.len(), x.as_slice()))),
+        Value::Matrix(m) => {
+            let t = m.transpose();
+            Ok(if t.ncols() == 1 { Value::vector(t.column(0).into_owned()) } else { Value::matrix(t) })
+        }
+        Value::Rotation(r) => Ok(Value::Rotation(Rc::new(r.inverse()))),
+        Value::Pose(_) => Err(err_help("robo::type::operator", "a pose has no transpose", "inv(T) inverts a pose: [Rᵀ, −Rᵀp; 0, 1]")),
+        _ => Err(err("robo::type::operator", format!("cannot transpose {}", v.ty().phrase()))),
+    }
+}
+
+/// The outcome of `a ≈ b`.
+#[derive(Debug)]
+pub struct Approx {
+    /// Within tolerance.
+    pub equal: bool,
+    /// The largest difference found.
+    pub difference: f64,
+    /// Where the largest difference is, e.g. "at [2, 3]".
+    pub place: String,
+}
+
+/// Compares two values within `tol`: elementwise for numbers, vectors and matrices (rotations and poses
+/// as their matrices), quaternions up to sign (q ≡ −q), lists item by item.
+pub fn approx(a: &Value, b: &Value, tol: f64) -> Result<Approx, OpError> {
+    let d = difference(a, b)?;
+    Ok(Approx { equal: d.0 <= tol, difference: d.0, place: d.1 })
+}
+
+fn max_diff(x: &[f64], y: &[f64], rows: usize, cols: usize) -> (f64, String) {
+    let mut best = (0.0f64, String::new());
+    for (k, (p, q)) in x.iter().zip(y.iter()).enumerate() {
+        let d = (p - q).abs();
+        let d = if d.is_nan() { f64::INFINITY } else { d };
+        if d > best.0 || (k == 0 && best.1.is_empty()) {
+            let place = if cols == 1 { format!("at [{}]", k + 1) } else { format!("at [{}, {}]", k % rows + 1, k / rows + 1) };
+            best = (d, place);
+        }
+    }
+    best
+}
+
+fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
+    use Value::*;
+    match (a, b) {
+        (Num(x), Num(y)) => Ok(((x - y).abs(), String::new())),
+        (Bool(x), Bool(y)) => Ok((if x == y { 0.0 } else { f64::INFINITY }, String::new())),
+        (Str(x), Str(y)) => Ok((if x == y { 0.0 } else { f64::INFINITY }, String::new())),
+        (Vector(x), Vector(y)) => {
+            if x.len() != y.len() {
+                return Err(err("robo::value::size", format!("cannot compare vectors of length {} and {}", x.len(), y.len())));
+            }
+            Ok(max_diff(x.as_slice(), y.as_slice(), x.len(), 1))
+        }
+        (Quat(x), Quat(y)) => {
+            let plus = (x.coords - y.coords).amax();
+            let minus = (x.coords + y.coords).amax();
+            Ok((plus.min(minus), String::new()))
+        }
+        (DualQuat(x), DualQuat(y)) => {
+            let plus = (x.real.coords - y.real.coords).amax().max((x.dual.coords - y.dual.coords).amax());
+            let minus = (x.real.coords + y.real.coords).amax().max((x.dual.coords + y.dual.coords).amax());
+            Ok((plus.min(minus), String::new()))
+        }
+        (List(x), List(y)) => {
+            if x.len() != y.len() {
+                return Err(err("robo::value::size", format!("cannot compare lists of {} and {} items", x.len(), y.len())));
+            }
+            let mut best = (0.0, String::new());
+            for (i, (p, q)) in x.iter().zip(y.iter()).enumerate() {
+                let d = difference(p, q)?;
+                if d.0 > best.0 || i == 0 {
+                    best = (d.0, format!("in item {} {}", i + 1, d.1).trim_end().to_string());
+                }
+            }
+            Ok(best)
+        }
+        (Vector(v), m @ (Matrix(_) | Rotation(_) | Pose(_))) | (m @ (Matrix(_) | Rotation(_) | Pose(_)), Vector(v)) => {
+            let mm = m.as_dmatrix().unwrap_or_default();
+            if mm.len() != v.len() || (mm.nrows() != 1 && mm.ncols() != 1) {
+                return Err(err("robo::type::compare", format!("cannot compare a vector of {} with a {}×{} matrix", v.len(), mm.nrows(), mm.ncols())));
+            }
+            Ok(max_diff(mm.as_slice(), v.as_slice(), v.len(), 1))
+        }
+        _ => match (a.as_dmatrix(), b.as_dmatrix()) {
+            (Some(x), Some(y)) => {
+                if x.shape() != y.shape() {
+                    return Err(err(
+                        "robo::value::size",
+                        format!("cannot compare a {}×{} with a {}×{} matrix", x.nrows(), x.ncols(), y.nrows(), y.ncols()),
+                    ));
+                }
+                Ok(max_diff(x.as_slice(), y.as_slice(), x.nrows(), x.ncols()))
+            }
+            _ => Err(err("robo::type::compare", format!("cannot compare {} with {}", a.ty().phrase(), b.ty().phrase()))),
+        },
+    }
+}

@@ -1,0 +1,194 @@
+//! List literals (vector, matrix or list), 1-based indexing and slicing, and fields such as `T.p`.
+
+use std::rc::Rc;
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::diag::{did_you_mean, Diag};
+use crate::syntax::{Expr, Ident, Span};
+use crate::value::{format_number, Value};
+
+/// `[…]`: numbers make a vector, equal-length vectors make a matrix of rows, anything else a list.
+pub fn list_value(values: Vec<Value>, exprs: &[Expr]) -> Result<Value, Diag> {
+    if values.iter().all(|v| matches!(v, Value::Num(_))) {
+        return Ok(Value::vector(DVector::from_iterator(
+            values.len(),
+            values.iter().map(|v| if let Value::Num(x) = v { *x } else { 0.0 }),
+        )));
+    }
+    if values.iter().all(|v| matches!(v, Value::Vector(_))) {
+        let rows: Vec<&DVector<f64>> = values.iter().filter_map(|v| if let Value::Vector(x) = v { Some(&**x) } else { None }).collect();
+        let n = rows[0].len();
+        if let Some(bad) = rows.iter().position(|r| r.len() != n) {
+            return Err(Diag::error(
+                "robo::value::ragged",
+                format!("the rows of a matrix must have one length: row 1 has {n}, row {} has {}", bad + 1, rows[bad].len()),
+                exprs[bad].span,
+                format!("{} entries", rows[bad].len()),
+            )
+            .with_label(exprs[0].span, format!("{n} entries")));
+        }
+        return Ok(Value::matrix(DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j])));
+    }
+    Ok(Value::list(values))
+}
+
+/// One evaluated index.
+pub enum Index {
+    /// `:`
+    All(Span),
+    /// `i`
+    At(Value, Span),
+    /// `a:b`
+    Slice(Value, Value, Span),
+}
+
+fn position(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag> {
+    let Value::Num(x) = v else {
+        return Err(Diag::error("robo::type::index", format!("an index is a whole number, found {}", v.ty().phrase()), span, ""));
+    };
+    if x.fract() != 0.0 {
+        return Err(Diag::error("robo::value::index", format!("an index is a whole number, found {}", format_number(*x)), span, "not whole"));
+    }
+    if *x < 1.0 {
+        return Err(Diag::error("robo::value::index", format!("index {} is out of range", format_number(*x)), span, "too small")
+            .with_help("indices start at 1, as in the lecture's q₁ … qₙ"));
+    }
+    if *x as usize > len {
+        return Err(Diag::error(
+            "robo::value::index",
+            format!("index {} is out of range for {what} of {len}", format_number(*x)),
+            span,
+            "too large",
+        ));
+    }
+    Ok(*x as usize - 1)
+}
+
+/// The 0-based positions an index selects, and whether it was a single position.
+fn select(ix: &Index, len: usize, what: &str) -> Result<(Vec<usize>, bool), Diag> {
+    match ix {
+        Index::All(_) => Ok(((0..len).collect(), false)),
+        Index::At(v, s) => Ok((vec![position(v, *s, len, what)?], true)),
+        Index::Slice(a, b, s) => {
+            let lo = position(a, *s, len, what)?;
+            let hi = position(b, *s, len, what)?;
+            if hi < lo {
+                return Err(Diag::error("robo::value::index", "a slice a:b needs a ≤ b", *s, ""));
+            }
+            Ok(((lo..=hi).collect(), false))
+        }
+    }
+}
+
+fn index_span(ix: &Index) -> Span {
+    match ix {
+        Index::All(s) | Index::At(_, s) | Index::Slice(_, _, s) => *s,
+    }
+}
+
+/// `target[indices]`.
+pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -> Result<Value, Diag> {
+    match (target, indices) {
+        (Value::Vector(v), [i]) => {
+            let (pos, single) = select(i, v.len(), "a vector")?;
+            Ok(if single { Value::Num(v[pos[0]]) } else { Value::vector(DVector::from_iterator(pos.len(), pos.iter().map(|k| v[*k]))) })
+        }
+        (Value::List(items), [i]) => {
+            let (pos, single) = select(i, items.len(), "a list")?;
+            Ok(if single { items[pos[0]].clone() } else { Value::list(pos.iter().map(|k| items[*k].clone()).collect()) })
+        }
+        (Value::Str(s), [i]) => {
+            let chars: Vec<char> = s.chars().collect();
+            let (pos, _) = select(i, chars.len(), "a string")?;
+            Ok(Value::Str(Rc::from(pos.iter().map(|k| chars[*k]).collect::<String>())))
+        }
+        (Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_), [i, j]) => {
+            let m = target.as_dmatrix().unwrap_or_default();
+            let (rows, single_r) = select(i, m.nrows(), "the rows of a matrix")?;
+            let (cols, single_c) = select(j, m.ncols(), "the columns of a matrix")?;
+            Ok(match (single_r, single_c) {
+                (true, true) => Value::Num(m[(rows[0], cols[0])]),
+                (true, false) => Value::vector(DVector::from_iterator(cols.len(), cols.iter().map(|c| m[(rows[0], *c)]))),
+                (false, true) => Value::vector(DVector::from_iterator(rows.len(), rows.iter().map(|r| m[(*r, cols[0])]))),
+                (false, false) => Value::matrix(DMatrix::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])),
+            })
+        }
+        (Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_), [i]) => Err(Diag::error(
+            "robo::value::index",
+            format!("{} takes two indices [row, column]", target.ty().phrase()),
+            index_span(i),
+            "one index",
+        )
+        .with_help("M[i, :] is row i, M[:, j] column j")),
+        (Value::Vector(_) | Value::List(_) | Value::Str(_), _) => Err(Diag::error(
+            "robo::value::index",
+            format!("{} takes one index", target.ty().phrase()),
+            span,
+            format!("{} indices", indices.len()),
+        )),
+        _ => Err(Diag::error(
+            "robo::type::index",
+            format!("{} cannot be indexed", target.ty().phrase()),
+            target_span,
+            format!("this is {}", target.ty().phrase()),
+        )),
+    }
+}
+
+/// The fields each type has, for errors and completion.
+pub fn fields_of(v: &Value) -> &'static [&'static str] {
+    match v {
+        Value::Pose(_) => &["R", "p", "t"],
+        Value::Quat(_) => &["w", "x", "y", "z", "v"],
+        Value::DualQuat(_) => &["real", "dual"],
+        Value::Range(..) => &["lo", "hi"],
+        Value::Vector(_) => &["x", "y", "z"],
+        _ => &[],
+    }
+}
+
+/// `target.name`.
+pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, Diag> {
+    let f = &*name.name;
+    let v = match (target, f) {
+        (Value::Pose(p), "R") => Some(Value::Rotation(Rc::new(p.rotation))),
+        (Value::Pose(p), "p" | "t") => Some(Value::vec3(p.translation.vector)),
+        (Value::Quat(q), "w") => Some(Value::Num(q.w)),
+        (Value::Quat(q), "x") => Some(Value::Num(q.i)),
+        (Value::Quat(q), "y") => Some(Value::Num(q.j)),
+        (Value::Quat(q), "z") => Some(Value::Num(q.k)),
+        (Value::Quat(q), "v") => Some(Value::vec3(q.imag())),
+        (Value::DualQuat(d), "real") => Some(Value::Quat(Rc::new(d.real))),
+        (Value::DualQuat(d), "dual") => Some(Value::Quat(Rc::new(d.dual))),
+        (Value::Range(a, _), "lo") => Some(Value::Num(*a)),
+        (Value::Range(_, b), "hi") => Some(Value::Num(*b)),
+        (Value::Vector(v), "x" | "y" | "z") => {
+            let k = (f.as_bytes()[0] - b'x') as usize;
+            if k < v.len() {
+                Some(Value::Num(v[k]))
+            } else {
+                None
+            }
+        }
+        _ => None,
+    };
+    v.ok_or_else(|| {
+        let fields = fields_of(target);
+        let mut d = Diag::error(
+            "robo::field::unknown",
+            format!("{} has no field `{f}`", target.ty().phrase()),
+            name.span,
+            "unknown field",
+        )
+        .with_label(target_span, format!("this is {}", target.ty().phrase()));
+        d.help = if let Some(s) = did_you_mean(f, fields.iter().copied()) {
+            Some(format!("did you mean `.{s}`?"))
+        } else if fields.is_empty() {
+            None
+        } else {
+            Some(format!("fields: {}", fields.iter().map(|x| format!(".{x}")).collect::<Vec<_>>().join(", ")))
+        };
+        d
+    })
+}

@@ -1,0 +1,18 @@
+//! robo: a declarative robotics language and its interpreter.
+//!
+//! The pipeline is `syntax` (pest grammar → AST with spans) → `check` (names, arity, types, units) →
+//! `eval` (values), with `builtins` converting between values and the language-free `engine`.
+#![warn(missing_docs)]
+
+pub mod builtins;
+pub mod check;
+pub mod cli;
+pub mod diag;
+pub mod engine;
+pub mod eval;
+pub mod output;
+pub mod repl;
+pub mod session;
+pub mod stdlib;
+pub mod syntax;
+pub mod value;

@@ -1,0 +1,252 @@
+//! The REPL: rustyline with history, completion of builtins, names and keywords, multi-line input while a
+//! bracket is open, and the commands `:help`, `:load`, `:type`, `:quit`.
+
+use std::borrow::Cow;
+use std::cell::RefCell;
+use std::path::PathBuf;
+use std::rc::Rc;
+
+use rustyline::completion::{Completer, Pair};
+use rustyline::error::ReadlineError;
+use rustyline::highlight::Highlighter;
+use rustyline::hint::Hinter;
+use rustyline::history::DefaultHistory;
+use rustyline::validate::Validator;
+use rustyline::{Context, Editor, Helper};
+
+use crate::output::{Format, Output};
+use crate::session::Session;
+
+const COMMANDS: &[&str] = &[":help", ":load", ":type", ":quit"];
+
+struct RoboHelper {
+    names: Rc<RefCell<Vec<String>>>,
+}
+
+impl Completer for RoboHelper {
+    type Candidate = Pair;
+    fn complete(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+        let start = line[..pos].rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':')).map(|i| i + 1).unwrap_or(0);
+        let word = &line[start..pos];
+        if word.is_empty() {
+            return Ok((start, Vec::new()));
+        }
+        let mut out: Vec<Pair> = Vec::new();
+        let mut push = |s: &str| {
+            if s.starts_with(word) && !out.iter().any(|p| p.replacement == s) {
+                out.push(Pair { display: s.to_string(), replacement: s.to_string() });
+            }
+        };
+        if word.starts_with(':') {
+            COMMANDS.iter().for_each(|c| push(c));
+        } else {
+            self.names.borrow().iter().for_each(|n| push(n));
+            crate::builtins::all().iter().for_each(|b| push(b.name));
+            crate::builtins::CONSTANTS.iter().for_each(|c| push(c));
+            crate::check::KEYWORDS.iter().for_each(|k| push(k));
+        }
+        out.sort_by(|a, b| a.replacement.cmp(&b.replacement));
+        Ok((start, out))
+    }
+}
+
+impl Hinter for RoboHelper {
+    type Hint = String;
+}
+impl Highlighter for RoboHelper {
+    fn highlight<'l>(&self, line: &'l str, _pos: usize) -> Cow<'l, str> {
+        Cow::Borrowed(line)
+    }
+}
+impl Validator for RoboHelper {}
+impl Helper for RoboHelper {}
+
+/// Whether input is incomplete: a bracket still open (outside strings and comments) or a trailing `\`.
+pub fn is_incomplete(text: &str) -> bool {
+    let mut depth: i64 = 0;
+    let mut in_str = false;
+    let mut escaped = false;
+    for line in text.lines() {
+        let mut chars = line.chars().peekable();
+        while let Some(c) = chars.next() {
+            if in_str {
+                if escaped {
+                    escaped = false;
+                } else if c == '\\' {
+                    escaped = true;
+                } else if c == '"' {
+                    in_str = false;
+                }
+                continue;
+            }
+            match c {
+                '"' => in_str = true,
+                '#' => break,
+                '(' | '[' | '{' => depth += 1,
+                ')' | ']' | '}' => depth -= 1,
+                _ => {}
+            }
+        }
+        in_str = false;
+    }
+    depth > 0 || text.trim_end().ends_with('\\')
+}
+
+fn history_path() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("ROBO_HISTORY") {
+        return Some(PathBuf::from(p));
+    }
+    std::env::var_os("HOME").map(|h| PathBuf::from(h).join(".robo_history"))
+}
+
+/// What a REPL line asked for.
+#[derive(Debug, PartialEq)]
+pub enum Answer {
+    /// Keep reading.
+    Continue,
+    /// `:quit`
+    Quit,
+}
+
+/// Handles one complete input (a statement or a `:` command) in a session.
+pub fn handle(session: &mut Session, input: &str) -> Answer {
+    let trimmed = input.trim();
+    if trimmed.is_empty() {
+        return Answer::Continue;
+    }
+    if let Some(cmd) = trimmed.strip_prefix(':') {
+        let (name, arg) = cmd.split_once(char::is_whitespace).map(|(a, b)| (a, b.trim())).unwrap_or((cmd, ""));
+        match name {
+            "q" | "quit" | "exit" => return Answer::Quit,
+            "help" | "h" => {
+                if arg.is_empty() {
+                    session.output.line(
+                        "robo REPL: type statements or expressions; a bare expression prints its value.\n  \
+                         :help NAME   the doc entry of a builtin\n  :load FILE   run a script in this session\n  \
+                         :type EXPR   the type of a value\n  :quit        leave (also Ctrl-D)\nbuiltins: ",
+                    );
+                    let names: Vec<&str> = crate::builtins::all().iter().map(|b| b.name).collect();
+                    session.output.line(&format!("  {}", names.join(" ")));
+                } else {
+                    match crate::builtins::lookup(arg) {
+                        Some(b) => session.output.line(b.help_text().trim_end()),
+                        None => {
+                            let names = crate::builtins::all().iter().map(|b| b.name);
+                            let msg = match crate::diag::did_you_mean(arg, names) {
+                                Some(s) => format!("no builtin `{arg}`; did you mean `{s}`?"),
+                                None => format!("no builtin `{arg}`; `:help` lists them"),
+                            };
+                            session.output.line(&msg);
+                        }
+                    }
+                }
+            }
+            "load" | "l" => {
+                let path = PathBuf::from(arg.trim_matches('"'));
+                match std::fs::read_to_string(&path) {
+                    Ok(text) => {
+                        session.run_source(&path.display().to_string(), &text, Some(&path));
+                    }
+                    Err(e) => session.output.line(&format!("cannot read `{}`: {e}", path.display())),
+                }
+            }
+            "type" | "t" => {
+                if let Ok(v) = session.eval_expr_source(arg) {
+                    let shape = match &v {
+                        crate::value::Value::Vector(x) => format!(" of {}", x.len()),
+                        crate::value::Value::Matrix(m) => format!(" {}×{}", m.nrows(), m.ncols()),
+                        crate::value::Value::List(l) => format!(" of {}", l.len()),
+                        _ => String::new(),
+                    };
+                    session.output.line(&format!("{}{shape}", v.ty().name()));
+                }
+            }
+            other => {
+                let suggestion = crate::diag::did_you_mean(&format!(":{other}"), COMMANDS.iter().copied());
+                let msg = match suggestion {
+                    Some(s) => format!("unknown command `:{other}`; did you mean `{s}`?"),
+                    None => format!("unknown command `:{other}`; commands: {}", COMMANDS.join(" ")),
+                };
+                session.output.line(&msg);
+            }
+        }
+        return Answer::Continue;
+    }
+    session.run_source("<repl>", input, None);
+    Answer::Continue
+}
+
+/// Runs the REPL on the terminal (or on piped stdin); returns the exit code.
+pub fn run() -> i32 {
+    let names = Rc::new(RefCell::new(Vec::new()));
+    let mut editor: Editor<RoboHelper, DefaultHistory> = match Editor::new() {
+        Ok(e) => e,
+        Err(e) => {
+            eprintln!("error[robo::repl]: cannot start the line editor: {e}");
+            return 2;
+        }
+    };
+    editor.set_helper(Some(RoboHelper { names: names.clone() }));
+    let history = history_path();
+    if let Some(h) = &history {
+        let _ = editor.load_history(h);
+    }
+    let interactive = std::io::IsTerminal::is_terminal(&std::io::stdin());
+    if interactive {
+        println!("robo {} — :help for help, :quit to leave", env!("CARGO_PKG_VERSION"));
+    }
+    let mut session = Session::new(Output::stdio(Format::Text));
+    let mut buffer = String::new();
+    loop {
+        let prompt = if buffer.is_empty() { "robo> " } else { "  ... " };
+        match editor.readline(prompt) {
+            Ok(line) => {
+                if !buffer.is_empty() {
+                    buffer.push('\n');
+                }
+                buffer.push_str(&line);
+                if is_incomplete(&buffer) && !buffer.trim_start().starts_with(':') {
+                    continue;
+                }
+                let input = std::mem::take(&mut buffer);
+                if !input.trim().is_empty() {
+                    let _ = editor.add_history_entry(input.as_str());
+                }
+                if handle(&mut session, &input) == Answer::Quit {
+                    break;
+                }
+                let mut n = session.checker.global_names();
+                n.extend(session.interp.global_names());
+                n.sort();
+                n.dedup();
+                *names.borrow_mut() = n;
+            }
+            Err(ReadlineError::Interrupted) => {
+                buffer.clear();
+            }
+            Err(ReadlineError::Eof) => break,
+            Err(e) => {
+                eprintln!("error[robo::repl]: {e}");
+                break;
+            }
+        }
+    }
+    if let Some(h) = &history {
+        let _ = editor.save_history(h);
+    }
+    0
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn incomplete_input() {
+        assert!(is_incomplete("let m = ptp(a,"));
+        assert!(is_incomplete("for i in 1..3 {"));
+        assert!(!is_incomplete("let s = \"(\""));
+        assert!(!is_incomplete("f(1) # ("));
+        assert!(!is_incomplete("[1, 2]"));
+    }
+}

@@ -1,0 +1,243 @@
+//! The abstract syntax tree. Every node carries the span of its source text.
+
+use std::rc::Rc;
+
+use super::units::Dim;
+
+/// A byte range in one source file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
+pub struct Span {
+    /// Index into the session's `SourceMap`.
+    pub file: u32,
+    /// Start byte.
+    pub start: u32,
+    /// End byte (exclusive).
+    pub end: u32,
+}
+
+impl Span {
+    /// The smallest span covering both.
+    pub fn to(self, other: Span) -> Span {
+        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
+    }
+}
+
+/// A name and where it was written.
+#[derive(Clone, Debug)]
+pub struct Ident {
+    /// The name.
+    pub name: Rc<str>,
+    /// Where.
+    pub span: Span,
+}
+
+/// A whole script or REPL input.
+#[derive(Clone, Debug, Default)]
+pub struct Program {
+    /// The statements in order.
+    pub stmts: Vec<Stmt>,
+}
+
+/// A statement. (Fields are named as the variant's doc reads.)
+#[allow(missing_docs)]
+#[derive(Clone, Debug)]
+pub enum Stmt {
+    /// `let name = value`
+    Let { name: Ident, value: Expr, span: Span },
+    /// `name = value` (rebinds an existing name)
+    Assign { name: Ident, value: Expr, span: Span },
+    /// `fn name(params) = body`
+    Fn(Rc<FnDef>),
+    /// `for var in iter { body }`
+    For { var: Ident, iter: Expr, body: Block, span: Span },
+    /// `if cond { … } else …`
+    If { cond: Expr, then: Block, otherwise: Option<Box<Stmt>>, span: Span },
+    /// A bare block (the `else` of an `if`).
+    Block(Block),
+    /// `print a, b`
+    Print { args: Vec<Expr>, span: Span },
+    /// `check expr`
+    Check { expr: Expr, span: Span },
+    /// `use "path"`
+    Use { path: String, path_span: Span, span: Span },
+    /// `set key value`
+    Set { key: Ident, value: Ident, span: Span },
+    /// A bare expression: printed as `source = value`.
+    Expr(Expr),
+}
+
+impl Stmt {
+    /// The span of the whole statement.
+    pub fn span(&self) -> Span {
+        match self {
+            Stmt::Let { span, .. }
+            | Stmt::Assign { span, .. }
+            | Stmt::For { span, .. }
+            | Stmt::If { span, .. }
+            | Stmt::Print { span, .. }
+            | Stmt::Check { span, .. }
+            | Stmt::Use { span, .. }
+            | Stmt::Set { span, .. } => *span,
+            Stmt::Fn(f) => f.span,
+            Stmt::Block(b) => b.span,
+            Stmt::Expr(e) => e.span,
+        }
+    }
+}
+
+/// `{ stmt; stmt }`
+#[derive(Clone, Debug)]
+pub struct Block {
+    /// The statements.
+    pub stmts: Vec<Stmt>,
+    /// Where.
+    pub span: Span,
+}
+
+/// A user function.
+#[derive(Debug)]
+pub struct FnDef {
+    /// Its name.
+    pub name: Ident,
+    /// Parameter names.
+    pub params: Vec<Ident>,
+    /// The body expression.
+    pub body: Expr,
+    /// The whole definition.
+    pub span: Span,
+}
+
+/// An expression with its span.
+#[derive(Clone, Debug)]
+pub struct Expr {
+    /// What it is.
+    pub kind: ExprKind,
+    /// Where.
+    pub span: Span,
+}
+
+/// Unary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum UnOp {
+    /// `-x`
+    Neg,
+    /// `not x`
+    Not,
+}
+
+/// Binary operators.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    /// `+`
+    Add,
+    /// `-`
+    Sub,
+    /// `*`
+    Mul,
+    /// `/`
+    Div,
+    /// `^`
+    Pow,
+    /// `==`
+    Eq,
+    /// `!=`
+    Ne,
+    /// `<`
+    Lt,
+    /// `<=`
+    Le,
+    /// `>`
+    Gt,
+    /// `>=`
+    Ge,
+    /// `and`
+    And,
+    /// `or`
+    Or,
+}
+
+impl BinOp {
+    /// The operator as written.
+    pub fn symbol(self) -> &'static str {
+        match self {
+            BinOp::Add => "+",
+            BinOp::Sub => "-",
+            BinOp::Mul => "*",
+            BinOp::Div => "/",
+            BinOp::Pow => "^",
+            BinOp::Eq => "==",
+            BinOp::Ne => "!=",
+            BinOp::Lt => "<",
+            BinOp::Le => "<=",
+            BinOp::Gt => ">",
+            BinOp::Ge => ">=",
+            BinOp::And => "and",
+            BinOp::Or => "or",
+        }
+    }
+}
+
+/// A call argument, positional or `name: value`.
+#[derive(Clone, Debug)]
+pub struct Arg {
+    /// The keyword, if given.
+    pub name: Option<Ident>,
+    /// The value.
+    pub value: Expr,
+}
+
+/// One index inside `x[…]`.
+#[derive(Clone, Debug)]
+pub enum IndexArg {
+    /// `:`
+    All(Span),
+    /// `a:b` (inclusive, 1-based)
+    Slice(Expr, Expr),
+    /// `i`
+    At(Expr),
+}
+
+/// The value block of an `if` expression: local bindings, then the value.
+#[derive(Clone, Debug)]
+pub struct ValueBlock {
+    /// `let` and `fn` statements.
+    pub stmts: Vec<Stmt>,
+    /// The value.
+    pub value: Box<Expr>,
+}
+
+/// The kinds of expression. (Fields are named as the variant's doc reads.)
+#[allow(missing_docs)]
+#[derive(Clone, Debug)]
+pub enum ExprKind {
+    /// A number in SI, with the kind of its unit if it had one.
+    Num { value: f64, dim: Option<Dim> },
+    /// `true` / `false`
+    Bool(bool),
+    /// `"text"`
+    Str(Rc<str>),
+    /// A name.
+    Name(Rc<str>),
+    /// `[a, b, c]`
+    List(Vec<Expr>),
+    /// `-x`, `not x`
+    Unary { op: UnOp, expr: Box<Expr> },
+    /// `a + b`, …
+    Binary { op: BinOp, op_span: Span, lhs: Box<Expr>, rhs: Box<Expr> },
+    /// `a ≈ b tol t`
+    Approx { lhs: Box<Expr>, rhs: Box<Expr>, tol: Option<Box<Expr>> },
+    /// `lo..hi`
+    Range { lo: Box<Expr>, hi: Box<Expr> },
+    /// `f(args)`
+    Call { callee: Box<Expr>, args: Vec<Arg>, args_span: Span },
+    /// `x[i, j]`
+    Index { target: Box<Expr>, indices: Vec<IndexArg> },
+    /// `x.name`
+    Field { target: Box<Expr>, name: Ident },
+    /// `x'`
+    Transpose(Box<Expr>),
+    /// `if c { a } else { b }`
+    If { cond: Box<Expr>, then: ValueBlock, otherwise: Box<Expr> },
+    /// A value block standing as the else branch.
+    Block(ValueBlock),
+}

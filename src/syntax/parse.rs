@@ -1,0 +1,547 @@
+//! From source text to the AST: runs the pest grammar and maps its errors to diagnostics in plain words.
+
+use std::collections::HashMap;
+use std::rc::Rc;
+
+use pest::iterators::Pair;
+use pest::Parser;
+use pest_derive::Parser;
+
+use super::ast::*;
+use super::units;
+use crate::diag::Diag;
+
+#[derive(Parser)]
+#[grammar = "../grammar/robo.pest"]
+struct RoboParser;
+
+/// Parses a whole program. On failure returns every diagnostic found (syntax errors stop at the first).
+pub fn parse_program(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
+    let mut pairs = match RoboParser::parse(Rule::program, text) {
+        Ok(p) => p,
+        Err(e) => return Err(vec![syntax_error(e, text, file)]),
+    };
+    let program = pairs.next().expect("the grammar always yields a program");
+    let mut b = Builder { file, errors: Vec::new(), names: HashMap::new() };
+    let mut stmts = Vec::new();
+    for pair in program.into_inner() {
+        if pair.as_rule() != Rule::EOI {
+            stmts.push(b.stmt(pair));
+        }
+    }
+    if b.errors.is_empty() {
+        Ok(Program { stmts })
+    } else {
+        Err(b.errors)
+    }
+}
+
+/// A phrase for a grammar rule, as users should read it.
+pub fn phrase_for_rule(rule: &str) -> Option<&'static str> {
+    Some(match rule {
+        "expr" | "or_expr" | "and_expr" | "not_expr" | "cmp_expr" | "range_expr" | "add_expr" | "mul_expr"
+        | "unary_expr" | "pow_expr" | "postfix_expr" | "primary" => "an expression",
+        _ => return None,
+    })
+}
+
+fn rule_phrase(rule: &Rule) -> &'static str {
+    match rule {
+        Rule::EOI => "the end of the input",
+        Rule::expr
+        | Rule::or_expr
+        | Rule::and_expr
+        | Rule::not_expr
+        | Rule::cmp_expr
+        | Rule::range_expr
+        | Rule::add_expr
+        | Rule::mul_expr
+        | Rule::unary_expr
+        | Rule::pow_expr
+        | Rule::postfix_expr
+        | Rule::paren
+        | Rule::if_expr
+        | Rule::expr_stmt => "an expression",
+        Rule::number | Rule::digits => "a number",
+        Rule::unit => "a unit such as `mm` or `deg`",
+        Rule::string | Rule::str_inner => "a string in double quotes",
+        Rule::ident | Rule::kw_name => "a name",
+        Rule::list => "a list `[…]`",
+        Rule::call_args => "an argument list `(…)`",
+        Rule::index_args | Rule::index => "an index `[…]`",
+        Rule::field => "a field `.name`",
+        Rule::transpose => "`'`",
+        Rule::block | Rule::value_block => "a block `{ … }`",
+        Rule::params => "parameter names",
+        Rule::arg | Rule::kwarg => "an argument",
+        Rule::slice | Rule::slice_all => "a slice",
+        Rule::op_or => "`or`",
+        Rule::op_and => "`and`",
+        Rule::op_not => "`not`",
+        Rule::op_approx => "`≈`",
+        Rule::op_cmp => "a comparison",
+        Rule::op_range => "`..`",
+        Rule::op_add | Rule::op_mul | Rule::op_pow => "an operator",
+        Rule::op_neg => "`-`",
+        Rule::kw_let | Rule::let_stmt => "`let`",
+        Rule::kw_fn | Rule::fn_stmt => "`fn`",
+        Rule::kw_for | Rule::for_stmt => "`for`",
+        Rule::kw_in => "`in`",
+        Rule::kw_if | Rule::if_stmt => "`if`",
+        Rule::kw_else => "`else`",
+        Rule::kw_print | Rule::print_stmt => "`print`",
+        Rule::kw_check | Rule::check_stmt => "`check`",
+        Rule::kw_tol => "`tol`",
+        Rule::kw_use | Rule::use_stmt => "`use`",
+        Rule::kw_set | Rule::set_stmt => "`set`",
+        Rule::kw_true | Rule::kw_false => "a boolean",
+        Rule::assign_stmt => "an assignment",
+        Rule::program | Rule::stmt => "a statement",
+        Rule::keyword => "a keyword",
+        _ => "something else",
+    }
+}
+
+fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
+    use pest::error::{ErrorVariant, InputLocation};
+    let pos = match e.location {
+        InputLocation::Pos(p) => p,
+        InputLocation::Span((s, _)) => s,
+    };
+    // The offending token: up to the next whitespace or bracket, at least one char.
+    let rest = &text[pos..];
+    let found_len = if rest.is_empty() {
+        0
+    } else {
+        let first = rest.chars().next().map(char::len_utf8).unwrap_or(1);
+        let word: usize = rest
+            .char_indices()
+            .take_while(|(_, c)| c.is_alphanumeric() || *c == '_')
+            .map(|(_, c)| c.len_utf8())
+            .sum();
+        word.max(first)
+    };
+    let found = match rest.chars().next() {
+        None => "the end of the input".to_string(),
+        Some('\n') | Some('\r') => "the end of the line".to_string(),
+        Some(_) => format!("`{}`", &rest[..found_len]),
+    };
+    let span = Span { file, start: pos as u32, end: (pos + found_len.max(0)) as u32 };
+    let mut expected: Vec<&'static str> = match &e.variant {
+        ErrorVariant::ParsingError { positives, .. } => positives.iter().map(rule_phrase).collect(),
+        ErrorVariant::CustomError { .. } => vec![],
+    };
+    expected.sort();
+    expected.dedup();
+    expected.retain(|p| *p != "something else");
+    let expected_text = match expected.len() {
+        0 => String::new(),
+        1 => expected[0].to_string(),
+        n => format!("{} or {}", expected[..n - 1].join(", "), expected[n - 1]),
+    };
+    let message = if expected_text.is_empty() {
+        format!("unexpected {found}")
+    } else {
+        format!("expected {expected_text}, found {found}")
+    };
+    let mut diag = Diag::error("robo::syntax", message, span, "here");
+    diag.help = syntax_help(text, pos);
+    diag
+}
+
+/// Advice for common slips, read off the text around the error.
+fn syntax_help(text: &str, pos: usize) -> Option<String> {
+    let before = text[..pos].trim_end();
+    let rest = &text[pos..];
+    let opens = |o: char, c: char| {
+        let line_start = 0;
+        let s = &text[line_start..pos];
+        s.matches(o).count() as i64 - s.matches(c).count() as i64
+    };
+    if rest.starts_with('\'') && before.ends_with(|c: char| c.is_whitespace()) {
+        return Some("`'` transposes the value before it; strings use double quotes".into());
+    }
+    if rest.starts_with('\'') {
+        return Some("strings use double quotes: \"text\"".into());
+    }
+    if rest.starts_with(';') && opens('[', ']') > 0 {
+        return Some("write a matrix as a list of rows: [[1, 2], [3, 4]]".into());
+    }
+    if rest.is_empty() || rest.starts_with('\n') {
+        if opens('(', ')') > 0 {
+            return Some("a `(` is not closed".into());
+        }
+        if opens('[', ']') > 0 {
+            return Some("a `[` is not closed".into());
+        }
+        if opens('{', '}') > 0 {
+            return Some("a `{` is not closed".into());
+        }
+    }
+    if rest.starts_with('=') && !rest.starts_with("==") {
+        return Some("bind a name with `let name = value`; compare with `==`".into());
+    }
+    if before.ends_with("**") || rest.starts_with('*') && before.ends_with('*') {
+        return Some("powers are written `x ^ 2`".into());
+    }
+    if rest.starts_with("&&") || rest.starts_with("||") {
+        return Some("logical operators are written `and`, `or`, `not`".into());
+    }
+    None
+}
+
+struct Builder {
+    file: u32,
+    errors: Vec<Diag>,
+    names: HashMap<String, Rc<str>>,
+}
+
+impl Builder {
+    fn span(&self, pair: &Pair<Rule>) -> Span {
+        let s = pair.as_span();
+        Span { file: self.file, start: s.start() as u32, end: s.end() as u32 }
+    }
+
+    fn intern(&mut self, name: &str) -> Rc<str> {
+        if let Some(rc) = self.names.get(name) {
+            return rc.clone();
+        }
+        let rc: Rc<str> = Rc::from(name);
+        self.names.insert(name.to_string(), rc.clone());
+        rc
+    }
+
+    fn ident(&mut self, pair: Pair<Rule>) -> Ident {
+        let span = self.span(&pair);
+        Ident { name: self.intern(pair.as_str()), span }
+    }
+
+    fn stmt(&mut self, pair: Pair<Rule>) -> Stmt {
+        let span = self.span(&pair);
+        let rule = pair.as_rule();
+        let mut inner = pair.into_inner();
+        match rule {
+            Rule::let_stmt => {
+                inner.next(); // kw
+                let name = self.ident(inner.next().unwrap());
+                let value = self.expr(inner.next().unwrap());
+                Stmt::Let { name, value, span }
+            }
+            Rule::assign_stmt => {
+                let name = self.ident(inner.next().unwrap());
+                let value = self.expr(inner.next().unwrap());
+                Stmt::Assign { name, value, span }
+            }
+            Rule::fn_stmt => {
+                inner.next();
+                let name = self.ident(inner.next().unwrap());
+                let mut params = Vec::new();
+                let mut body = None;
+                for p in inner {
+                    match p.as_rule() {
+                        Rule::params => {
+                            for id in p.into_inner() {
+                                params.push(self.ident(id));
+                            }
+                        }
+                        _ => body = Some(self.expr(p)),
+                    }
+                }
+                Stmt::Fn(Rc::new(FnDef { name, params, body: body.unwrap(), span }))
+            }
+            Rule::for_stmt => {
+                inner.next();
+                let var = self.ident(inner.next().unwrap());
+                inner.next(); // in
+                let iter = self.expr(inner.next().unwrap());
+                let body = self.block(inner.next().unwrap());
+                Stmt::For { var, iter, body, span }
+            }
+            Rule::if_stmt => {
+                inner.next();
+                let cond = self.expr(inner.next().unwrap());
+                let then = self.block(inner.next().unwrap());
+                let otherwise = inner.nth(1).map(|p| {
+                    Box::new(if p.as_rule() == Rule::block { Stmt::Block(self.block(p)) } else { self.stmt(p) })
+                });
+                Stmt::If { cond, then, otherwise, span }
+            }
+            Rule::print_stmt => {
+                inner.next();
+                let args = inner.map(|p| self.expr(p)).collect();
+                Stmt::Print { args, span }
+            }
+            Rule::check_stmt => {
+                inner.next();
+                let expr = self.expr(inner.next().unwrap());
+                Stmt::Check { expr, span }
+            }
+            Rule::use_stmt => {
+                inner.next();
+                let s = inner.next().unwrap();
+                let path_span = self.span(&s);
+                let path = self.string(s);
+                Stmt::Use { path, path_span, span }
+            }
+            Rule::set_stmt => {
+                inner.next();
+                let key = self.ident(inner.next().unwrap());
+                let value = self.ident(inner.next().unwrap());
+                Stmt::Set { key, value, span }
+            }
+            Rule::expr_stmt => Stmt::Expr(self.expr(inner.next().unwrap())),
+            r => unreachable!("statement rule {r:?}"),
+        }
+    }
+
+    fn block(&mut self, pair: Pair<Rule>) -> Block {
+        let span = self.span(&pair);
+        Block { stmts: pair.into_inner().map(|p| self.stmt(p)).collect(), span }
+    }
+
+    fn value_block(&mut self, pair: Pair<Rule>) -> ValueBlock {
+        let mut stmts = Vec::new();
+        let mut value = None;
+        for p in pair.into_inner() {
+            match p.as_rule() {
+                Rule::let_stmt | Rule::fn_stmt => stmts.push(self.stmt(p)),
+                _ => value = Some(Box::new(self.expr(p))),
+            }
+        }
+        ValueBlock { stmts, value: value.unwrap() }
+    }
+
+    fn string(&mut self, pair: Pair<Rule>) -> String {
+        let raw = pair.into_inner().next().map(|p| p.as_str()).unwrap_or("");
+        let mut out = String::with_capacity(raw.len());
+        let mut chars = raw.chars();
+        while let Some(c) = chars.next() {
+            if c == '\\' {
+                match chars.next() {
+                    Some('n') => out.push('\n'),
+                    Some('t') => out.push('\t'),
+                    Some(other) => out.push(other),
+                    None => {}
+                }
+            } else {
+                out.push(c);
+            }
+        }
+        out
+    }
+
+    fn mk(&self, kind: ExprKind, span: Span) -> Expr {
+        Expr { kind, span }
+    }
+
+    fn expr(&mut self, pair: Pair<Rule>) -> Expr {
+        let span = self.span(&pair);
+        match pair.as_rule() {
+            Rule::expr | Rule::expr_stmt => self.expr(pair.into_inner().next().unwrap()),
+            Rule::or_expr | Rule::and_expr | Rule::add_expr | Rule::mul_expr => self.left_assoc(pair),
+            Rule::not_expr => {
+                let mut items: Vec<Pair<Rule>> = pair.into_inner().collect();
+                let operand = items.pop().unwrap();
+                let mut e = self.expr(operand);
+                for op in items.into_iter().rev() {
+                    let s = self.span(&op).to(e.span);
+                    e = self.mk(ExprKind::Unary { op: UnOp::Not, expr: Box::new(e) }, s);
+                }
+                e
+            }
+            Rule::unary_expr => {
+                let mut items: Vec<Pair<Rule>> = pair.into_inner().collect();
+                let operand = items.pop().unwrap();
+                let mut e = self.expr(operand);
+                for op in items.into_iter().rev() {
+                    let s = self.span(&op).to(e.span);
+                    if op.as_str() == "-" {
+                        e = match e.kind {
+                            ExprKind::Num { value, dim } if e.span.start == s.start + 1 => {
+                                self.mk(ExprKind::Num { value: -value, dim }, s)
+                            }
+                            kind => self.mk(ExprKind::Unary { op: UnOp::Neg, expr: Box::new(Expr { kind, span: e.span }) }, s),
+                        };
+                    } else {
+                        e.span = s;
+                    }
+                }
+                e
+            }
+            Rule::cmp_expr => {
+                let mut inner = pair.into_inner();
+                let lhs = self.expr(inner.next().unwrap());
+                let Some(op) = inner.next() else { return lhs };
+                let rhs = self.expr(inner.next().unwrap());
+                if op.as_rule() == Rule::op_approx {
+                    let tol = inner.nth(1).map(|p| Box::new(self.expr(p)));
+                    return self.mk(ExprKind::Approx { lhs: Box::new(lhs), rhs: Box::new(rhs), tol }, span);
+                }
+                let bop = match op.as_str() {
+                    "==" => BinOp::Eq,
+                    "!=" => BinOp::Ne,
+                    "<" => BinOp::Lt,
+                    "<=" => BinOp::Le,
+                    ">" => BinOp::Gt,
+                    _ => BinOp::Ge,
+                };
+                let op_span = self.span(&op);
+                self.mk(ExprKind::Binary { op: bop, op_span, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span)
+            }
+            Rule::range_expr => {
+                let mut inner = pair.into_inner();
+                let lo = self.expr(inner.next().unwrap());
+                if inner.next().is_none() {
+                    return lo;
+                }
+                let hi = self.expr(inner.next().unwrap());
+                self.mk(ExprKind::Range { lo: Box::new(lo), hi: Box::new(hi) }, span)
+            }
+            Rule::pow_expr => {
+                let mut inner = pair.into_inner();
+                let base = self.expr(inner.next().unwrap());
+                let Some(op) = inner.next() else { return base };
+                let op_span = self.span(&op);
+                let exp = self.expr(inner.next().unwrap());
+                self.mk(ExprKind::Binary { op: BinOp::Pow, op_span, lhs: Box::new(base), rhs: Box::new(exp) }, span)
+            }
+            Rule::postfix_expr => {
+                let mut inner = pair.into_inner();
+                let mut e = self.expr(inner.next().unwrap());
+                for post in inner {
+                    let pspan = self.span(&post);
+                    let whole = e.span.to(pspan);
+                    e = match post.as_rule() {
+                        Rule::call_args => {
+                            let args = post.into_inner().map(|a| self.arg(a)).collect();
+                            self.mk(ExprKind::Call { callee: Box::new(e), args, args_span: pspan }, whole)
+                        }
+                        Rule::index_args => {
+                            let indices = post.into_inner().map(|i| self.index(i)).collect();
+                            self.mk(ExprKind::Index { target: Box::new(e), indices }, whole)
+                        }
+                        Rule::field => {
+                            let name = self.ident(post.into_inner().next().unwrap());
+                            self.mk(ExprKind::Field { target: Box::new(e), name }, whole)
+                        }
+                        _ => self.mk(ExprKind::Transpose(Box::new(e)), whole),
+                    };
+                }
+                e
+            }
+            Rule::paren => {
+                let mut e = self.expr(pair.into_inner().next().unwrap());
+                e.span = span;
+                e
+            }
+            Rule::number => self.number(pair),
+            Rule::string => {
+                let s = self.string(pair);
+                self.mk(ExprKind::Str(Rc::from(s)), span)
+            }
+            Rule::kw_true => self.mk(ExprKind::Bool(true), span),
+            Rule::kw_false => self.mk(ExprKind::Bool(false), span),
+            Rule::ident => {
+                let name = self.intern(pair.as_str());
+                self.mk(ExprKind::Name(name), span)
+            }
+            Rule::list => {
+                let items = pair.into_inner().map(|p| self.expr(p)).collect();
+                self.mk(ExprKind::List(items), span)
+            }
+            Rule::if_expr => {
+                let mut inner = pair.into_inner();
+                inner.next();
+                let cond = Box::new(self.expr(inner.next().unwrap()));
+                let then = self.value_block(inner.next().unwrap());
+                inner.next(); // else
+                let other = inner.next().unwrap();
+                let otherwise = if other.as_rule() == Rule::value_block {
+                    let ospan = self.span(&other);
+                    let vb = self.value_block(other);
+                    Box::new(self.mk(ExprKind::Block(vb), ospan))
+                } else {
+                    Box::new(self.expr(other))
+                };
+                self.mk(ExprKind::If { cond, then, otherwise }, span)
+            }
+            r => unreachable!("expression rule {r:?}"),
+        }
+    }
+
+    fn left_assoc(&mut self, pair: Pair<Rule>) -> Expr {
+        let mut inner = pair.into_inner();
+        let mut lhs = self.expr(inner.next().unwrap());
+        while let Some(op) = inner.next() {
+            let rhs = self.expr(inner.next().unwrap());
+            let op_span = self.span(&op);
+            let bop = match op.as_str() {
+                "+" => BinOp::Add,
+                "-" => BinOp::Sub,
+                "*" => BinOp::Mul,
+                "/" => BinOp::Div,
+                "and" => BinOp::And,
+                _ => BinOp::Or,
+            };
+            let span = lhs.span.to(rhs.span);
+            lhs = self.mk(ExprKind::Binary { op: bop, op_span, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span);
+        }
+        lhs
+    }
+
+    fn arg(&mut self, pair: Pair<Rule>) -> Arg {
+        let inner = pair.into_inner().next().unwrap();
+        if inner.as_rule() == Rule::kwarg {
+            let mut kv = inner.into_inner();
+            let name = self.ident(kv.next().unwrap());
+            let value = self.expr(kv.next().unwrap());
+            Arg { name: Some(name), value }
+        } else {
+            Arg { name: None, value: self.expr(inner) }
+        }
+    }
+
+    fn index(&mut self, pair: Pair<Rule>) -> IndexArg {
+        let inner = pair.into_inner().next().unwrap();
+        match inner.as_rule() {
+            Rule::slice_all => IndexArg::All(self.span(&inner)),
+            Rule::slice => {
+                let mut it = inner.into_inner();
+                let lo = self.expr(it.next().unwrap());
+                let hi = self.expr(it.next().unwrap());
+                IndexArg::Slice(lo, hi)
+            }
+            _ => IndexArg::At(self.expr(inner)),
+        }
+    }
+
+    fn number(&mut self, pair: Pair<Rule>) -> Expr {
+        let span = self.span(&pair);
+        let mut inner = pair.into_inner();
+        let digits = inner.next().unwrap();
+        let raw: f64 = digits.as_str().parse().unwrap_or(f64::NAN);
+        let Some(unit) = inner.next() else {
+            return self.mk(ExprKind::Num { value: raw, dim: None }, span);
+        };
+        let uspan = self.span(&unit);
+        match units::lookup(unit.as_str()) {
+            Some((factor, dim)) => self.mk(ExprKind::Num { value: raw * factor, dim: Some(dim) }, span),
+            None => {
+                let name = unit.as_str();
+                let known: Vec<&str> = units::UNITS.iter().map(|u| u.0).collect();
+                let help = if name == "pi" {
+                    format!("write `{} * pi`", digits.as_str())
+                } else if let Some(s) = crate::diag::did_you_mean(name, known.iter().copied()) {
+                    format!("did you mean `{}{}`? units are deg, rad, m, cm, mm, s, ms, kg, g", digits.as_str(), s)
+                } else {
+                    "units are deg, rad, m, cm, mm, s, ms, kg, g; to multiply, write `2 * x`".to_string()
+                };
+                self.errors.push(
+                    Diag::error("robo::unit::unknown", format!("unknown unit `{name}`"), uspan, "not a unit")
+                        .with_help(help),
+                );
+                self.mk(ExprKind::Num { value: raw, dim: None }, span)
+            }
+        }
+    }
+}

@@ -1,0 +1,169 @@
+//! Runtime values of the language: numbers, vectors, matrices, rotations, poses, quaternions, …
+
+mod json;
+mod print;
+
+use std::rc::Rc;
+
+use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Rotation3};
+
+pub use json::to_json;
+pub use print::{format_number, Printer};
+
+use crate::syntax::FnDef;
+
+/// A value. Cloning is cheap: everything larger than a number is shared.
+#[derive(Clone, Debug)]
+pub enum Value {
+    /// A real number (SI units).
+    Num(f64),
+    /// `true` / `false`
+    Bool(bool),
+    /// Text.
+    Str(Rc<str>),
+    /// A column vector.
+    Vector(Rc<DVector<f64>>),
+    /// A matrix.
+    Matrix(Rc<DMatrix<f64>>),
+    /// An element of SO(3).
+    Rotation(Rc<Rotation3<f64>>),
+    /// An element of SE(3).
+    Pose(Rc<IsometryMatrix3<f64>>),
+    /// A quaternion (w, x, y, z), not necessarily unit.
+    Quat(Rc<Quaternion<f64>>),
+    /// A dual quaternion.
+    DualQuat(Rc<DualQuaternion<f64>>),
+    /// A list of values (what `frames`, `svd` or `euler(R, …)` return).
+    List(Rc<Vec<Value>>),
+    /// `lo..hi`: an interval, and in `for` the integers from lo to hi.
+    Range(f64, f64),
+    /// A user function.
+    Func(Rc<FnDef>),
+    /// A builtin function, by name.
+    Builtin(&'static crate::builtins::Builtin),
+}
+
+/// The static type of a value, as the checker and messages name it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Type {
+    /// number
+    Num,
+    /// bool
+    Bool,
+    /// string
+    Str,
+    /// vector
+    Vector,
+    /// matrix
+    Matrix,
+    /// rotation
+    Rotation,
+    /// pose
+    Pose,
+    /// quaternion
+    Quat,
+    /// dual quaternion
+    DualQuat,
+    /// list
+    List,
+    /// range
+    Range,
+    /// function
+    Func,
+}
+
+impl Type {
+    /// The name users see, also the `type` of `--format json`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Type::Num => "number",
+            Type::Bool => "bool",
+            Type::Str => "string",
+            Type::Vector => "vector",
+            Type::Matrix => "matrix",
+            Type::Rotation => "rotation",
+            Type::Pose => "pose",
+            Type::Quat => "quaternion",
+            Type::DualQuat => "dual_quaternion",
+            Type::List => "list",
+            Type::Range => "range",
+            Type::Func => "function",
+        }
+    }
+
+    /// "a number", "an expression"-style phrase for messages.
+    pub fn phrase(self) -> String {
+        let name = match self {
+            Type::DualQuat => "dual quaternion",
+            t => t.name(),
+        };
+        let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+        format!("{article} {name}")
+    }
+}
+
+impl Value {
+    /// Its type.
+    pub fn ty(&self) -> Type {
+        match self {
+            Value::Num(_) => Type::Num,
+            Value::Bool(_) => Type::Bool,
+            Value::Str(_) => Type::Str,
+            Value::Vector(_) => Type::Vector,
+            Value::Matrix(_) => Type::Matrix,
+            Value::Rotation(_) => Type::Rotation,
+            Value::Pose(_) => Type::Pose,
+            Value::Quat(_) => Type::Quat,
+            Value::DualQuat(_) => Type::DualQuat,
+            Value::List(_) => Type::List,
+            Value::Range(..) => Type::Range,
+            Value::Func(_) | Value::Builtin(_) => Type::Func,
+        }
+    }
+
+    /// A vector value.
+    pub fn vector(v: DVector<f64>) -> Value {
+        Value::Vector(Rc::new(v))
+    }
+
+    /// A matrix value.
+    pub fn matrix(m: DMatrix<f64>) -> Value {
+        Value::Matrix(Rc::new(m))
+    }
+
+    /// A vector of three.
+    pub fn vec3(v: nalgebra::Vector3<f64>) -> Value {
+        Value::vector(DVector::from_column_slice(v.as_slice()))
+    }
+
+    /// A list value.
+    pub fn list(items: Vec<Value>) -> Value {
+        Value::List(Rc::new(items))
+    }
+
+    /// Whether every number inside is finite (no NaN or infinity).
+    pub fn is_finite(&self) -> bool {
+        match self {
+            Value::Num(x) => x.is_finite(),
+            Value::Vector(v) => v.iter().all(|x| x.is_finite()),
+            Value::Matrix(m) => m.iter().all(|x| x.is_finite()),
+            Value::Rotation(r) => r.matrix().iter().all(|x| x.is_finite()),
+            Value::Pose(p) => p.to_homogeneous().iter().all(|x| x.is_finite()),
+            Value::Quat(q) => q.coords.iter().all(|x| x.is_finite()),
+            Value::DualQuat(d) => d.real.coords.iter().chain(d.dual.coords.iter()).all(|x| x.is_finite()),
+            Value::List(items) => items.iter().all(Value::is_finite),
+            Value::Range(a, b) => a.is_finite() && b.is_finite(),
+            _ => true,
+        }
+    }
+
+    /// The matrix of a matrix-like value (matrix, rotation, pose), for arithmetic and comparison.
+    pub fn as_dmatrix(&self) -> Option<DMatrix<f64>> {
+        match self {
+            Value::Matrix(m) => Some((**m).clone()),
+            Value::Rotation(r) => Some(DMatrix::from_column_slice(3, 3, r.matrix().as_slice())),
+            Value::Pose(p) => Some(DMatrix::from_column_slice(4, 4, p.to_homogeneous().as_slice())),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! Printing values for people: aligned matrices, round-off noise shown as 0, angles in deg or rad.
+
+use std::fmt::Write;
+
+use nalgebra::DMatrix;
+
+use super::Value;
+
+/// Formats a number with up to 6 significant digits, integers without a decimal point.
+pub fn format_number(x: f64) -> String {
+    if x.is_nan() {
+        return "NaN".into();
+    }
+    if x.is_infinite() {
+        return if x > 0.0 { "inf".into() } else { "-inf".into() };
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        return format!("{}", x as i64);
+    }
+    let ax = x.abs();
+    if !(1e-4..1e9).contains(&ax) {
+        let s = format!("{:.5e}", x);
+        // trim mantissa zeros: 1.50000e-5 -> 1.5e-5
+        if let Some((mant, exp)) = s.split_once('e') {
+            let mant = mant.trim_end_matches('0').trim_end_matches('.');
+            return format!("{mant}e{exp}");
+        }
+        return s;
+    }
+    let digits = 6 - 1 - ax.log10().floor() as i32;
+    let s = format!("{:.*}", digits.max(0) as usize, x);
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+    if s == "-0" {
+        "0".into()
+    } else {
+        s
+    }
+}
+
+/// How values are printed.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Printer {
+    /// Print angles in degrees (`set angles deg`).
+    pub degrees: bool,
+}
+
+impl Printer {
+    /// A number that is an angle: in degrees with `°` when set, else radians.
+    pub fn angle(&self, x: f64) -> String {
+        if self.degrees {
+            format!("{}°", format_number(clean(x.to_degrees(), 1.0)))
+        } else {
+            format_number(x)
+        }
+    }
+
+    /// Formats `value`; `angle` says the checker knows it holds angles. Multi-line values start with
+    /// their type on the first line and indent their rows by `indent` spaces.
+    pub fn format(&self, value: &Value, angle: bool, indent: usize) -> String {
+        let num = |x: f64| if angle { self.angle(x) } else { format_number(x) };
+        match value {
+            Value::Num(x) => num(*x),
+            Value::Bool(b) => b.to_string(),
+            Value::Str(s) => s.to_string(),
+            Value::Vector(v) => {
+                let scale = v.amax();
+                let items: Vec<String> = v.iter().map(|x| num(clean(*x, scale))).collect();
+                format!("[{}]", items.join(", "))
+            }
+            Value::Matrix(m) => format!("matrix {}×{}{}", m.nrows(), m.ncols(), self.rows(m, indent, angle)),
+            Value::Rotation(_) | Value::Pose(_) => {
+                let m = value.as_dmatrix().unwrap_or_else(|| DMatrix::zeros(0, 0));
+                format!("{}{}", value.ty().name(), self.rows(&m, indent, false))
+            }
+            Value::Quat(q) => format!(
+                "quat({}, {}, {}, {})",
+                format_number(clean(q.w, 1.0)),
+                format_number(clean(q.i, 1.0)),
+                format_number(clean(q.j, 1.0)),
+                format_number(clean(q.k, 1.0))
+            ),
+            Value::DualQuat(d) => format!(
+                "dualquat(real: {}, dual: {})",
+                self.format(&Value::Quat(std::rc::Rc::new(d.real)), false, indent),
+                self.format(&Value::Quat(std::rc::Rc::new(d.dual)), false, indent)
+            ),
+            Value::List(items) => {
+                if items.is_empty() {
+                    return "[]".into();
+                }
+                let mut out = format!("list of {}", items.len());
+                let pad = " ".repeat(indent);
+                for (i, item) in items.iter().enumerate() {
+                    let _ = write!(out, "\n{pad}[{}] {}", i + 1, self.format(item, angle, indent + 4));
+                }
+                out
+            }
+            Value::Range(a, b) => format!("{}..{}", num(*a), num(*b)),
+            Value::Func(f) => {
+                let params: Vec<&str> = f.params.iter().map(|p| &*p.name).collect();
+                format!("fn {}({})", f.name.name, params.join(", "))
+            }
+            Value::Builtin(b) => format!("builtin {}", b.name),
+        }
+    }
+
+    fn rows(&self, m: &DMatrix<f64>, indent: usize, angle: bool) -> String {
+        let scale = m.amax();
+        let cells: Vec<Vec<String>> = (0..m.nrows())
+            .map(|i| {
+                (0..m.ncols())
+                    .map(|j| {
+                        let x = clean(m[(i, j)], scale);
+                        if angle {
+                            self.angle(x)
+                        } else {
+                            format_number(x)
+                        }
+                    })
+                    .collect()
+            })
+            .collect();
+        let widths: Vec<usize> =
+            (0..m.ncols()).map(|j| cells.iter().map(|r| r[j].chars().count()).max().unwrap_or(1)).collect();
+        let pad = " ".repeat(indent);
+        let mut out = String::new();
+        for row in cells {
+            let _ = write!(out, "\n{pad}");
+            for (j, cell) in row.iter().enumerate() {
+                let w = widths[j];
+                let _ = write!(out, "{}{:>w$}", if j == 0 { "" } else { "  " }, cell, w = w);
+            }
+        }
+        out
+    }
+}
+
+/// Round-off noise (below 1e-12 relative to the largest entry) prints as 0.
+fn clean(x: f64, scale: f64) -> f64 {
+    if x.abs() < 1e-12 * scale.max(1.0) {
+        0.0
+    } else {
+        x
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers() {
+        assert_eq!(format_number(2.0), "2");
+        assert_eq!(format_number(-0.0), "0");
+        assert_eq!(format_number(std::f64::consts::PI), "3.14159");
+        assert_eq!(format_number(0.258819), "0.258819");
+        assert_eq!(format_number(1.5e-5), "1.5e-5");
+        assert_eq!(format_number(123456.789), "123457");
+        assert_eq!(format_number(-1.8), "-1.8");
+    }
+}
