@@ -98,22 +98,50 @@ pub struct Param {
 
 /// A required parameter.
 pub const fn p(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param { name, ty, dim: None, optional: false, variadic: false, doc }
+    Param {
+        name,
+        ty,
+        dim: None,
+        optional: false,
+        variadic: false,
+        doc,
+    }
 }
 
 /// A required parameter with a unit kind.
 pub const fn pd(name: &'static str, ty: PTy, dim: Dim, doc: &'static str) -> Param {
-    Param { name, ty, dim: Some(dim), optional: false, variadic: false, doc }
+    Param {
+        name,
+        ty,
+        dim: Some(dim),
+        optional: false,
+        variadic: false,
+        doc,
+    }
 }
 
 /// An optional parameter.
 pub const fn opt(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param { name, ty, dim: None, optional: true, variadic: false, doc }
+    Param {
+        name,
+        ty,
+        dim: None,
+        optional: true,
+        variadic: false,
+        doc,
+    }
 }
 
 /// A variadic parameter (one or more).
 pub const fn var(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param { name, ty, dim: None, optional: false, variadic: true, doc }
+    Param {
+        name,
+        ty,
+        dim: None,
+        optional: false,
+        variadic: true,
+        doc,
+    }
 }
 
 /// The static result of a builtin.
@@ -127,16 +155,25 @@ pub struct Returns {
 
 /// Returns a fixed type.
 pub const fn ret(ty: Type) -> Returns {
-    Returns { ty: Some(ty), angle: false }
+    Returns {
+        ty: Some(ty),
+        angle: false,
+    }
 }
 
 /// Returns angles of a fixed type.
 pub const fn ret_angle(ty: Type) -> Returns {
-    Returns { ty: Some(ty), angle: true }
+    Returns {
+        ty: Some(ty),
+        angle: true,
+    }
 }
 
 /// The result type depends on the arguments.
-pub const RET_ANY: Returns = Returns { ty: None, angle: false };
+pub const RET_ANY: Returns = Returns {
+    ty: None,
+    angle: false,
+};
 
 /// The implementation of a builtin.
 pub type BuiltinFn = fn(&mut Call) -> Result<Value, Diag>;
@@ -205,7 +242,14 @@ impl Builtin {
                 seen.push(p.name);
                 let unit = p.dim.map(|d| format!(" ({d})")).unwrap_or_default();
                 let optional = if p.optional { ", optional" } else { "" };
-                out.push_str(&format!("  {}: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
+                out.push_str(&format!(
+                    "  {}: {}{}{} — {}\n",
+                    p.name,
+                    p.ty.phrase(),
+                    unit,
+                    optional,
+                    p.doc
+                ));
             }
         }
         out.push_str(&format!("  example: {}\n", self.example));
@@ -231,7 +275,9 @@ pub fn all() -> &'static [&'static Builtin] {
 /// Looks a builtin up by name.
 pub fn lookup(name: &str) -> Option<&'static Builtin> {
     static MAP: OnceLock<HashMap<&'static str, &'static Builtin>> = OnceLock::new();
-    MAP.get_or_init(|| all().iter().map(|b| (b.name, *b)).collect()).get(name).copied()
+    MAP.get_or_init(|| all().iter().map(|b| (b.name, *b)).collect())
+        .get(name)
+        .copied()
 }
 
 /// Named constants.

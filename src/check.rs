@@ -17,6 +17,8 @@ struct Info {
     dim: Option<Dim>,
     /// For user functions: the number of parameters.
     arity: Option<usize>,
+    /// For user functions: the parameter list as written.
+    params: Option<String>,
 }
 
 /// What the checker knows about an expression.
@@ -28,7 +30,10 @@ struct ExprInfo {
 
 impl ExprInfo {
     fn ty(ty: Type) -> Self {
-        ExprInfo { ty: Some(ty), dim: None }
+        ExprInfo {
+            ty: Some(ty),
+            dim: None,
+        }
     }
 }
 
@@ -42,8 +47,10 @@ pub trait Loader {
 pub const SETTINGS: &[(&str, &[&str])] = &[("angles", &["deg", "rad"])];
 
 /// The keywords of the language (for completion and suggestions).
-pub const KEYWORDS: &[&str] =
-    &["let", "fn", "for", "in", "if", "else", "print", "check", "tol", "use", "set", "true", "false", "and", "or", "not"];
+pub const KEYWORDS: &[&str] = &[
+    "let", "fn", "for", "in", "if", "else", "print", "check", "tol", "use", "set", "true", "false",
+    "and", "or", "not",
+];
 
 /// The checker's state; kept between REPL lines.
 #[derive(Clone, Default)]
@@ -77,7 +84,11 @@ impl Checker {
                 return Some(info);
             }
         }
-        self.globals.iter().rev().find(|(n, _)| &**n == name).map(|(_, i)| i)
+        self.globals
+            .iter()
+            .rev()
+            .find(|(n, _)| &**n == name)
+            .map(|(_, i)| i)
     }
 
     fn define(&mut self, name: &Rc<str>, info: Info) {
@@ -109,19 +120,45 @@ impl Checker {
         match stmt {
             Stmt::Let { name, value, .. } => {
                 let info = self.expr(value);
-                self.define(&name.name, Info { ty: info.ty, dim: info.dim, arity: None });
+                self.define(
+                    &name.name,
+                    Info {
+                        ty: info.ty,
+                        dim: info.dim,
+                        arity: None,
+                        params: None,
+                    },
+                );
             }
             Stmt::Assign { name, value, .. } => {
                 let info = self.expr(value);
                 if self.lookup(&name.name).is_none() {
                     self.error(
-                        Diag::error("robo::name::unbound", format!("`{}` is not bound", name.name), name.span, "assigned here")
-                            .with_help(format!("bind it first with `let {} = …`", name.name)),
+                        Diag::error(
+                            "robo::name::unbound",
+                            format!("`{}` is not bound", name.name),
+                            name.span,
+                            "assigned here",
+                        )
+                        .with_help(format!("bind it first with `let {} = …`", name.name)),
                     );
-                    self.define(&name.name, Info { ty: info.ty, dim: info.dim, arity: None });
+                    self.define(
+                        &name.name,
+                        Info {
+                            ty: info.ty,
+                            dim: info.dim,
+                            arity: None,
+                            params: None,
+                        },
+                    );
                 } else {
                     // the type may change on assignment; forget what was known
-                    let merged = Info { ty: None, dim: None, arity: None };
+                    let merged = Info {
+                        ty: None,
+                        dim: None,
+                        arity: None,
+                        params: None,
+                    };
                     self.assign_info(&name.name, merged);
                 }
             }
@@ -137,30 +174,71 @@ impl Checker {
                 let mut seen: Vec<&str> = Vec::new();
                 for p in &def.params {
                     if seen.contains(&&*p.name) {
-                        self.error(Diag::error("robo::fn::duplicate_param", format!("parameter `{}` appears twice", p.name), p.span, "again"));
+                        self.error(Diag::error(
+                            "robo::fn::duplicate_param",
+                            format!("parameter `{}` appears twice", p.name),
+                            p.span,
+                            "again",
+                        ));
                     }
                     seen.push(&p.name);
                 }
-                self.define(&def.name.name, Info { ty: Some(Type::Func), dim: None, arity: Some(def.params.len()) });
+                let params = def
+                    .params
+                    .iter()
+                    .map(|p| p.name.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ");
+                self.define(
+                    &def.name.name,
+                    Info {
+                        ty: Some(Type::Func),
+                        dim: None,
+                        arity: Some(def.params.len()),
+                        params: Some(params),
+                    },
+                );
                 let saved = std::mem::take(&mut self.scopes);
-                self.scopes.push(def.params.iter().map(|p| (p.name.clone(), Info::default())).collect());
+                self.scopes.push(
+                    def.params
+                        .iter()
+                        .map(|p| (p.name.clone(), Info::default()))
+                        .collect(),
+                );
                 self.expr(&def.body);
                 self.scopes = saved;
             }
-            Stmt::For { var, iter, body, .. } => {
+            Stmt::For {
+                var, iter, body, ..
+            } => {
                 let it = self.expr(iter);
                 let elem = match it.ty {
-                    Some(Type::Range) | Some(Type::Vector) => Info { ty: Some(Type::Num), dim: it.dim, arity: None },
-                    Some(Type::Matrix) => Info { ty: Some(Type::Vector), dim: it.dim, arity: None },
+                    Some(Type::Range) | Some(Type::Vector) => Info {
+                        ty: Some(Type::Num),
+                        dim: it.dim,
+                        arity: None,
+                        params: None,
+                    },
+                    Some(Type::Matrix) => Info {
+                        ty: Some(Type::Vector),
+                        dim: it.dim,
+                        arity: None,
+                        params: None,
+                    },
                     Some(Type::List) | None => Info::default(),
                     Some(t) => {
                         self.error(
-                            Diag::error("robo::type::loop", format!("cannot loop over {}", t.phrase()), iter.span, format!("this is {}", t.phrase()))
-                                .with_help(if t == Type::Num {
-                                    "loop over a range such as `1..n`"
-                                } else {
-                                    "loop over a range `1..n`, a vector, a list or the rows of a matrix"
-                                }),
+                            Diag::error(
+                                "robo::type::loop",
+                                format!("cannot loop over {}", t.phrase()),
+                                iter.span,
+                                format!("this is {}", t.phrase()),
+                            )
+                            .with_help(if t == Type::Num {
+                                "loop over a range such as `1..n`"
+                            } else {
+                                "loop over a range `1..n`, a vector, a list or the rows of a matrix"
+                            }),
                         );
                         Info::default()
                     }
@@ -171,7 +249,12 @@ impl Checker {
                 }
                 self.scopes.pop();
             }
-            Stmt::If { cond, then, otherwise, .. } => {
+            Stmt::If {
+                cond,
+                then,
+                otherwise,
+                ..
+            } => {
                 self.condition(cond);
                 self.block(then, loader);
                 if let Some(o) = otherwise {
@@ -185,9 +268,16 @@ impl Checker {
                 }
             }
             Stmt::Check { expr, .. } => self.condition(expr),
-            Stmt::Use { path, path_span, .. } => {
+            Stmt::Use {
+                path, path_span, ..
+            } => {
                 if !top {
-                    self.error(Diag::error("robo::use::nested", "`use` stands at the top level of a script", *path_span, "inside a block"));
+                    self.error(Diag::error(
+                        "robo::use::nested",
+                        "`use` stands at the top level of a script",
+                        *path_span,
+                        "inside a block",
+                    ));
                     return;
                 }
                 match loader.load(path, *path_span) {
@@ -198,15 +288,32 @@ impl Checker {
             }
             Stmt::Set { key, value, .. } => match SETTINGS.iter().find(|(k, _)| *k == &*key.name) {
                 None => {
-                    let mut d = Diag::error("robo::set::unknown", format!("unknown setting `{}`", key.name), key.span, "not a setting");
-                    d.help = Some(format!("settings: {}", SETTINGS.iter().map(|(k, v)| format!("`set {k} {}`", v.join("|"))).collect::<Vec<_>>().join(", ")));
+                    let mut d = Diag::error(
+                        "robo::set::unknown",
+                        format!("unknown setting `{}`", key.name),
+                        key.span,
+                        "not a setting",
+                    );
+                    d.help = Some(format!(
+                        "settings: {}",
+                        SETTINGS
+                            .iter()
+                            .map(|(k, v)| format!("`set {k} {}`", v.join("|")))
+                            .collect::<Vec<_>>()
+                            .join(", ")
+                    ));
                     self.error(d);
                 }
                 Some((k, values)) => {
                     if !values.contains(&&*value.name) {
                         self.error(
-                            Diag::error("robo::set::value", format!("`set {k}` takes {}", values.join(" or ")), value.span, "not allowed")
-                                .with_help(format!("write `set {k} {}`", values[0])),
+                            Diag::error(
+                                "robo::set::value",
+                                format!("`set {k}` takes {}", values.join(" or ")),
+                                value.span,
+                                "not allowed",
+                            )
+                            .with_help(format!("write `set {k} {}`", values[0])),
                         );
                     }
                 }
@@ -237,8 +344,13 @@ impl Checker {
         if let Some(t) = info.ty {
             if t != Type::Bool {
                 self.error(
-                    Diag::error("robo::type::condition", format!("a condition must be true or false, found {}", t.phrase()), cond.span, "not a bool")
-                        .with_help("compare explicitly, e.g. `x != 0` or `a ≈ b tol 1e-9`"),
+                    Diag::error(
+                        "robo::type::condition",
+                        format!("a condition must be true or false, found {}", t.phrase()),
+                        cond.span,
+                        "not a bool",
+                    )
+                    .with_help("compare explicitly, e.g. `x != 0` or `a ≈ b tol 1e-9`"),
                 );
             }
         }
@@ -253,25 +365,41 @@ impl Checker {
         candidates.extend(builtins::CONSTANTS.iter().map(|c| c.to_string()));
         candidates.extend(["true", "false"].iter().map(|k| k.to_string()));
         let suggestion = did_you_mean(name, candidates.iter().map(|s| s.as_str()));
-        let mut d = Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined");
+        let mut d = Diag::error(
+            "robo::name::unknown",
+            format!("unknown name `{name}`"),
+            span,
+            "not defined",
+        );
         d.help = match suggestion {
             Some(s) => Some(format!("did you mean `{s}`?")),
-            None => Some(format!("bind it first with `let {name} = …`, or see `:help` for the builtins")),
+            None => Some(format!(
+                "bind it first with `let {name} = …`, or see `:help` for the builtins"
+            )),
         };
         self.error(d);
     }
 
     fn expr(&mut self, e: &Expr) -> ExprInfo {
         match &e.kind {
-            ExprKind::Num { dim, .. } => ExprInfo { ty: Some(Type::Num), dim: *dim },
+            ExprKind::Num { dim, .. } => ExprInfo {
+                ty: Some(Type::Num),
+                dim: *dim,
+            },
             ExprKind::Bool(_) => ExprInfo::ty(Type::Bool),
             ExprKind::Str(_) => ExprInfo::ty(Type::Str),
             ExprKind::Name(name) => {
                 if let Some(info) = self.lookup(name) {
-                    return ExprInfo { ty: info.ty, dim: info.dim };
+                    return ExprInfo {
+                        ty: info.ty,
+                        dim: info.dim,
+                    };
                 }
                 if builtins::constant(name).is_some() {
-                    return ExprInfo { ty: Some(Type::Num), dim: None };
+                    return ExprInfo {
+                        ty: Some(Type::Num),
+                        dim: None,
+                    };
                 }
                 if builtins::lookup(name).is_some() {
                     return ExprInfo::ty(Type::Func);
@@ -281,12 +409,18 @@ impl Checker {
             }
             ExprKind::List(items) => {
                 let infos: Vec<ExprInfo> = items.iter().map(|i| self.expr(i)).collect();
-                let dim = infos.first().and_then(|f| f.dim).filter(|d| infos.iter().all(|i| i.dim == Some(*d)));
+                let dim = infos
+                    .first()
+                    .and_then(|f| f.dim)
+                    .filter(|d| infos.iter().all(|i| i.dim == Some(*d)));
                 let ty = if infos.iter().all(|i| i.ty == Some(Type::Num)) {
                     Some(Type::Vector)
                 } else if !infos.is_empty() && infos.iter().all(|i| i.ty == Some(Type::Vector)) {
                     Some(Type::Matrix)
-                } else if infos.iter().any(|i| matches!(i.ty, Some(t) if t != Type::Num && t != Type::Vector)) {
+                } else if infos
+                    .iter()
+                    .any(|i| matches!(i.ty, Some(t) if t != Type::Num && t != Type::Vector))
+                {
                     Some(Type::List)
                 } else {
                     None
@@ -298,14 +432,24 @@ impl Checker {
                 match op {
                     UnOp::Not => {
                         if let Some(t) = inner.ty.filter(|t| *t != Type::Bool) {
-                            self.error(Diag::error("robo::type::operator", format!("`not` needs true or false, found {}", t.phrase()), expr.span, ""));
+                            self.error(Diag::error(
+                                "robo::type::operator",
+                                format!("`not` needs true or false, found {}", t.phrase()),
+                                expr.span,
+                                "",
+                            ));
                         }
                         ExprInfo::ty(Type::Bool)
                     }
                     UnOp::Neg => inner,
                 }
             }
-            ExprKind::Binary { op, op_span, lhs, rhs } => self.binary(*op, *op_span, lhs, rhs),
+            ExprKind::Binary {
+                op,
+                op_span,
+                lhs,
+                rhs,
+            } => self.binary(*op, *op_span, lhs, rhs),
             ExprKind::Approx { lhs, rhs, tol } => {
                 let (a, b) = (self.expr(lhs), self.expr(rhs));
                 self.same_dim(a, b, lhs, rhs, "compare");
@@ -317,7 +461,10 @@ impl Checker {
             ExprKind::Range { lo, hi } => {
                 let (a, b) = (self.expr(lo), self.expr(hi));
                 self.same_dim(a, b, lo, hi, "join in a range");
-                ExprInfo { ty: Some(Type::Range), dim: a.dim.or(b.dim) }
+                ExprInfo {
+                    ty: Some(Type::Range),
+                    dim: a.dim.or(b.dim),
+                }
             }
             ExprKind::Call { callee, args, .. } => self.call(callee, args, e.span),
             ExprKind::Index { target, indices } => {
@@ -337,12 +484,30 @@ impl Checker {
                     }
                 }
                 if let Some(ty) = t.ty {
-                    if matches!(ty, Type::Num | Type::Bool | Type::Quat | Type::DualQuat | Type::Func | Type::Range) {
-                        self.error(Diag::error("robo::type::index", format!("{} cannot be indexed", ty.phrase()), target.span, format!("this is {}", ty.phrase())));
+                    if matches!(
+                        ty,
+                        Type::Num
+                            | Type::Bool
+                            | Type::Quat
+                            | Type::DualQuat
+                            | Type::Func
+                            | Type::Range
+                    ) {
+                        self.error(Diag::error(
+                            "robo::type::index",
+                            format!("{} cannot be indexed", ty.phrase()),
+                            target.span,
+                            format!("this is {}", ty.phrase()),
+                        ));
                     }
                 }
                 let ty = match t.ty {
-                    Some(Type::Vector) | Some(Type::Matrix) | Some(Type::Rotation) | Some(Type::Pose) if all_single => Some(Type::Num),
+                    Some(Type::Vector) | Some(Type::Matrix) | Some(Type::Rotation)
+                    | Some(Type::Pose)
+                        if all_single =>
+                    {
+                        Some(Type::Num)
+                    }
                     _ => None,
                 };
                 ExprInfo { ty, dim: t.dim }
@@ -350,26 +515,63 @@ impl Checker {
             ExprKind::Field { target, name } => {
                 let t = self.expr(target);
                 let known: Option<&[(&str, Option<Type>)]> = match t.ty {
-                    Some(Type::Pose) => Some(&[("R", Some(Type::Rotation)), ("p", Some(Type::Vector)), ("t", Some(Type::Vector))]),
-                    Some(Type::Quat) => Some(&[("w", Some(Type::Num)), ("x", Some(Type::Num)), ("y", Some(Type::Num)), ("z", Some(Type::Num)), ("v", Some(Type::Vector))]),
-                    Some(Type::DualQuat) => Some(&[("real", Some(Type::Quat)), ("dual", Some(Type::Quat))]),
+                    Some(Type::Pose) => Some(&[
+                        ("R", Some(Type::Rotation)),
+                        ("p", Some(Type::Vector)),
+                        ("t", Some(Type::Vector)),
+                    ]),
+                    Some(Type::Quat) => Some(&[
+                        ("w", Some(Type::Num)),
+                        ("x", Some(Type::Num)),
+                        ("y", Some(Type::Num)),
+                        ("z", Some(Type::Num)),
+                        ("v", Some(Type::Vector)),
+                    ]),
+                    Some(Type::DualQuat) => {
+                        Some(&[("real", Some(Type::Quat)), ("dual", Some(Type::Quat))])
+                    }
                     Some(Type::Range) => Some(&[("lo", Some(Type::Num)), ("hi", Some(Type::Num))]),
-                    Some(Type::Vector) => Some(&[("x", Some(Type::Num)), ("y", Some(Type::Num)), ("z", Some(Type::Num))]),
-                    Some(Type::Num) | Some(Type::Bool) | Some(Type::Str) | Some(Type::Matrix) | Some(Type::Rotation) | Some(Type::Func) => Some(&[]),
+                    Some(Type::Vector) => Some(&[
+                        ("x", Some(Type::Num)),
+                        ("y", Some(Type::Num)),
+                        ("z", Some(Type::Num)),
+                    ]),
+                    Some(Type::Num) | Some(Type::Bool) | Some(Type::Str) | Some(Type::Matrix)
+                    | Some(Type::Rotation) | Some(Type::Func) => Some(&[]),
                     _ => None,
                 };
                 match known {
                     None => ExprInfo::default(),
                     Some(fields) => match fields.iter().find(|(f, _)| *f == &*name.name) {
-                        Some((_, ty)) => ExprInfo { ty: *ty, dim: if *ty == Some(Type::Vector) && &*name.name != "v" { Some(Dim::Length) } else { None } },
+                        Some((_, ty)) => ExprInfo {
+                            ty: *ty,
+                            dim: if *ty == Some(Type::Vector) && &*name.name != "v" {
+                                Some(Dim::Length)
+                            } else {
+                                None
+                            },
+                        },
                         None => {
                             let ty = t.ty.unwrap_or(Type::Num);
-                            let mut d = Diag::error("robo::field::unknown", format!("{} has no field `{}`", ty.phrase(), name.name), name.span, "unknown field")
-                                .with_label(target.span, format!("this is {}", ty.phrase()));
-                            d.help = match did_you_mean(&name.name, fields.iter().map(|(f, _)| *f)) {
+                            let mut d = Diag::error(
+                                "robo::field::unknown",
+                                format!("{} has no field `{}`", ty.phrase(), name.name),
+                                name.span,
+                                "unknown field",
+                            )
+                            .with_label(target.span, format!("this is {}", ty.phrase()));
+                            d.help = match did_you_mean(&name.name, fields.iter().map(|(f, _)| *f))
+                            {
                                 Some(s) => Some(format!("did you mean `.{s}`?")),
                                 None if fields.is_empty() => None,
-                                None => Some(format!("fields: {}", fields.iter().map(|(f, _)| format!(".{f}")).collect::<Vec<_>>().join(", "))),
+                                None => Some(format!(
+                                    "fields: {}",
+                                    fields
+                                        .iter()
+                                        .map(|(f, _)| format!(".{f}"))
+                                        .collect::<Vec<_>>()
+                                        .join(", ")
+                                )),
                             };
                             self.error(d);
                             ExprInfo::default()
@@ -380,7 +582,15 @@ impl Checker {
             ExprKind::Transpose(inner) => {
                 let t = self.expr(inner);
                 if t.ty == Some(Type::Pose) {
-                    self.error(Diag::error("robo::type::operator", "a pose has no transpose", e.span, "").with_help("inv(T) inverts a pose: [Rᵀ, −Rᵀp; 0, 1]"));
+                    self.error(
+                        Diag::error(
+                            "robo::type::operator",
+                            "a pose has no transpose",
+                            e.span,
+                            "",
+                        )
+                        .with_help("inv(T) inverts a pose: [Rᵀ, −Rᵀp; 0, 1]"),
+                    );
                 }
                 let ty = match t.ty {
                     Some(Type::Rotation) => Some(Type::Rotation),
@@ -389,11 +599,18 @@ impl Checker {
                 };
                 ExprInfo { ty, dim: t.dim }
             }
-            ExprKind::If { cond, then, otherwise } => {
+            ExprKind::If {
+                cond,
+                then,
+                otherwise,
+            } => {
                 self.condition(cond);
                 let a = self.value_block(then);
                 let b = self.expr(otherwise);
-                ExprInfo { ty: if a.ty == b.ty { a.ty } else { None }, dim: if a.dim == b.dim { a.dim } else { None } }
+                ExprInfo {
+                    ty: if a.ty == b.ty { a.ty } else { None },
+                    dim: if a.dim == b.dim { a.dim } else { None },
+                }
             }
             ExprKind::Block(b) => self.value_block(b),
         }
@@ -404,7 +621,15 @@ impl Checker {
         for s in &b.stmts {
             if let Stmt::Let { name, value, .. } = s {
                 let info = self.expr(value);
-                self.define(&name.name, Info { ty: info.ty, dim: info.dim, arity: None });
+                self.define(
+                    &name.name,
+                    Info {
+                        ty: info.ty,
+                        dim: info.dim,
+                        arity: None,
+                        params: None,
+                    },
+                );
             }
         }
         let v = self.expr(&b.value);
@@ -412,14 +637,25 @@ impl Checker {
         v
     }
 
-    fn same_dim(&mut self, a: ExprInfo, b: ExprInfo, lhs: &Expr, rhs: &Expr, verb: &str) -> Option<Dim> {
+    fn same_dim(
+        &mut self,
+        a: ExprInfo,
+        b: ExprInfo,
+        lhs: &Expr,
+        rhs: &Expr,
+        verb: &str,
+    ) -> Option<Dim> {
         match (a.dim, b.dim) {
             (Some(x), Some(y)) if x != y => {
                 self.error(
-                    Diag::error("robo::unit::mismatch", format!("cannot {verb} {} and {}", x.phrase(), y.phrase()), lhs.span.to(rhs.span), "")
-                        .with_label(lhs.span, format!("{x}"))
-                        .with_label(rhs.span, format!("{y}"))
-                        .with_help("both sides need the same kind of unit"),
+                    Diag::error(
+                        "robo::unit::mismatch",
+                        format!("cannot {verb} {} and {}", x.phrase(), y.phrase()),
+                        rhs.span,
+                        format!("this is {}", y.phrase()),
+                    )
+                    .with_label(lhs.span, format!("this is {}", x.phrase()))
+                    .with_help("both sides need the same kind of unit"),
                 );
                 None
             }
@@ -430,7 +666,13 @@ impl Checker {
     fn binary(&mut self, op: BinOp, op_span: Span, lhs: &Expr, rhs: &Expr) -> ExprInfo {
         let (a, b) = (self.expr(lhs), self.expr(rhs));
         let dim = match op {
-            BinOp::Add | BinOp::Sub => self.same_dim(a, b, lhs, rhs, if op == BinOp::Add { "add" } else { "subtract" }),
+            BinOp::Add | BinOp::Sub => self.same_dim(
+                a,
+                b,
+                lhs,
+                rhs,
+                if op == BinOp::Add { "add" } else { "subtract" },
+            ),
             BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge | BinOp::Eq | BinOp::Ne => {
                 self.same_dim(a, b, lhs, rhs, "compare");
                 None
@@ -452,7 +694,12 @@ impl Checker {
                 Err(help) => {
                     let mut d = Diag::error(
                         "robo::type::operator",
-                        format!("cannot apply `{}` to {} and {}", op.symbol(), x.phrase(), y.phrase()),
+                        format!(
+                            "cannot apply `{}` to {} and {}",
+                            op.symbol(),
+                            x.phrase(),
+                            y.phrase()
+                        ),
                         op_span,
                         "",
                     )
@@ -464,7 +711,14 @@ impl Checker {
                 }
             },
             _ => match op {
-                BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge | BinOp::Eq | BinOp::Ne | BinOp::And | BinOp::Or => Some(Type::Bool),
+                BinOp::Lt
+                | BinOp::Le
+                | BinOp::Gt
+                | BinOp::Ge
+                | BinOp::Eq
+                | BinOp::Ne
+                | BinOp::And
+                | BinOp::Or => Some(Type::Bool),
                 _ => None,
             },
         };
@@ -473,19 +727,40 @@ impl Checker {
 
     fn call(&mut self, callee: &Expr, args: &[Arg], span: Span) -> ExprInfo {
         let infos: Vec<ExprInfo> = args.iter().map(|a| self.expr(&a.value)).collect();
-        let spans: Vec<Span> = args.iter().map(|a| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span)).collect();
+        let spans: Vec<Span> = args
+            .iter()
+            .map(|a| {
+                a.name
+                    .as_ref()
+                    .map(|n| n.span.to(a.value.span))
+                    .unwrap_or(a.value.span)
+            })
+            .collect();
         if let ExprKind::Name(name) = &callee.kind {
             if let Some(info) = self.lookup(name).cloned() {
                 if let Some(n) = info.arity {
                     if let Some(kw) = args.iter().find_map(|a| a.name.as_ref()) {
-                        self.error(Diag::error("robo::call::keyword", format!("`{name}` takes positional arguments only"), kw.span, "keyword"));
-                    } else if n != args.len() {
                         self.error(Diag::error(
-                            "robo::call::arity",
-                            format!("`{name}` takes {n} argument{}, got {}", if n == 1 { "" } else { "s" }, args.len()),
-                            span,
-                            "",
+                            "robo::call::keyword",
+                            format!("`{name}` takes positional arguments only"),
+                            kw.span,
+                            "keyword",
                         ));
+                    } else if n != args.len() {
+                        let params = info.params.clone().unwrap_or_default();
+                        self.error(
+                            Diag::error(
+                                "robo::call::arity",
+                                format!(
+                                    "`{name}` takes {n} argument{}, got {}",
+                                    if n == 1 { "" } else { "s" },
+                                    args.len()
+                                ),
+                                span,
+                                format!("{} given", args.len()),
+                            )
+                            .with_help(format!("defined as {name}({})", params)),
+                        );
                     }
                 } else if let Some(t) = info.ty.filter(|t| *t != Type::Func) {
                     self.not_callable(t, callee.span);
@@ -493,7 +768,10 @@ impl Checker {
                 return ExprInfo::default();
             }
             if let Some(b) = builtins::lookup(name) {
-                let kws: Vec<Option<&str>> = args.iter().map(|a| a.name.as_ref().map(|n| &*n.name)).collect();
+                let kws: Vec<Option<&str>> = args
+                    .iter()
+                    .map(|a| a.name.as_ref().map(|n| &*n.name))
+                    .collect();
                 let types: Vec<Option<Type>> = infos.iter().map(|i| i.ty).collect();
                 match args::select_typed(b, &kws, &types) {
                     args::Selection::Form(form, slots) => {
@@ -505,10 +783,19 @@ impl Checker {
                         let found = types[arg].unwrap_or(Type::Num);
                         self.error(args::type_error_diag(b, form, param, found, spans[arg]));
                     }
-                    args::Selection::Args(err) => self.error(args::arg_error_diag(b, &err, span, &spans, &kws)),
+                    args::Selection::Args(err) => {
+                        self.error(args::arg_error_diag(b, &err, span, &spans, &kws))
+                    }
                 }
-                let dim = if b.returns.angle { Some(Dim::Angle) } else { None };
-                return ExprInfo { ty: b.returns.ty, dim };
+                let dim = if b.returns.angle {
+                    Some(Dim::Angle)
+                } else {
+                    None
+                };
+                return ExprInfo {
+                    ty: b.returns.ty,
+                    dim,
+                };
             }
             if builtins::constant(name).is_some() {
                 self.not_callable(Type::Num, callee.span);
@@ -526,23 +813,48 @@ impl Checker {
 
     fn not_callable(&mut self, t: Type, span: Span) {
         self.error(
-            Diag::error("robo::type::not_callable", format!("{} cannot be called", t.phrase()), span, format!("this is {}", t.phrase()))
-                .with_help(if t == Type::Num { "multiplication is written with `*`: 2 * (a + b)" } else { "only functions take arguments" }),
+            Diag::error(
+                "robo::type::not_callable",
+                format!("{} cannot be called", t.phrase()),
+                span,
+                format!("this is {}", t.phrase()),
+            )
+            .with_help(if t == Type::Num {
+                "multiplication is written with `*`: 2 * (a + b)"
+            } else {
+                "only functions take arguments"
+            }),
         );
     }
 
-    fn unit_check(&mut self, b: &builtins::Builtin, p: &builtins::Param, arg: &Expr, info: ExprInfo) {
+    fn unit_check(
+        &mut self,
+        b: &builtins::Builtin,
+        p: &builtins::Param,
+        arg: &Expr,
+        info: ExprInfo,
+    ) {
         let Some(expected) = p.dim else { return };
         match info.dim {
             Some(found) if found != expected => {
                 self.error(
                     Diag::error(
                         "robo::unit::mismatch",
-                        format!("`{}` expects {} for `{}`, found {}", b.name, expected.phrase(), p.name, found.phrase()),
+                        format!(
+                            "`{}` expects {} for `{}`, found {}",
+                            b.name,
+                            expected.phrase(),
+                            p.name,
+                            found.phrase()
+                        ),
                         arg.span,
                         format!("this is {}", found.phrase()),
                     )
-                    .with_help(format!("{} are written with {}", plural(expected), expected.units())),
+                    .with_help(format!(
+                        "{} are written with {}",
+                        plural(expected),
+                        expected.units()
+                    )),
                 );
             }
             None if expected == Dim::Angle => {
@@ -552,11 +864,19 @@ impl Checker {
                         self.warnings.push(
                             Diag::warning(
                                 "robo::unit::bare_angle",
-                                format!("`{}` is read as {} rad ({}°)", crate::value::format_number(value), crate::value::format_number(value), crate::value::format_number(deg.round())),
+                                format!(
+                                    "`{}` is read as {} rad ({}°)",
+                                    crate::value::format_number(value),
+                                    crate::value::format_number(value),
+                                    crate::value::format_number(deg.round())
+                                ),
                                 arg.span,
                                 "radians",
                             )
-                            .with_help(format!("bare numbers are SI; write `{}deg` for degrees", crate::value::format_number(value))),
+                            .with_help(format!(
+                                "bare numbers are SI; write `{}deg` for degrees",
+                                crate::value::format_number(value)
+                            )),
                         );
                     }
                 }
@@ -585,7 +905,10 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             if a == Bool && b == Bool {
                 Ok(Some(Bool))
             } else {
-                Err(Some(format!("`{}` joins conditions (true or false)", op.symbol())))
+                Err(Some(format!(
+                    "`{}` joins conditions (true or false)",
+                    op.symbol()
+                )))
             }
         }
         BinOp::Eq | BinOp::Ne => Ok(Some(Bool)),
@@ -593,7 +916,9 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             if a == Num && b == Num {
                 Ok(Some(Bool))
             } else {
-                Err(Some("compare sizes with norm(…) or single entries with v[i]".into()))
+                Err(Some(
+                    "compare sizes with norm(…) or single entries with v[i]".into(),
+                ))
             }
         }
         _ if never(a) || never(b) || a == Bool || b == Bool => Err(None),
@@ -602,7 +927,9 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             (Vector, Vector) => Ok(Some(Vector)),
             (Matrix, Matrix) => Ok(Some(Matrix)),
             (Quat, Quat) => Ok(Some(Quat)),
-            (Pose, _) | (_, Pose) => Err(Some("poses compose with `*`; T.p is the translation vector".into())),
+            (Pose, _) | (_, Pose) => Err(Some(
+                "poses compose with `*`; T.p is the translation vector".into(),
+            )),
             (Rotation, _) | (_, Rotation) => Err(Some("rotations compose with `*`".into())),
             _ => Err(None),
         },
@@ -613,19 +940,25 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             (Rotation | Pose | Quat | DualQuat, Vector) => Ok(Some(Vector)),
             (Quat, Quat) => Ok(Some(Quat)),
             (DualQuat, DualQuat) => Ok(Some(DualQuat)),
-            (Vector, Vector) => Err(Some("dot(a, b) or cross(a, b); elementwise is not an operator".into())),
+            (Vector, Vector) => Err(Some(
+                "dot(a, b) or cross(a, b); elementwise is not an operator".into(),
+            )),
             (Matrix, _) | (_, Matrix) => Ok(None),
             _ => Err(None),
         },
         BinOp::Div => match (a, b) {
             (t, Num) if matches!(t, Num | Vector | Matrix | Quat) => Ok(Some(t)),
-            _ => Err(Some("to divide by a matrix, multiply by inv(M) or use solve(A, b)".into())),
+            _ => Err(Some(
+                "to divide by a matrix, multiply by inv(M) or use solve(A, b)".into(),
+            )),
         },
         BinOp::Pow => match (a, b) {
             (Num, Num) => Ok(Some(Num)),
             (Matrix, Num) => Ok(Some(Matrix)),
             (Rotation, Num) => Ok(Some(Rotation)),
-            _ => Err(Some("`^` takes numbers, or a square matrix or rotation to a whole power".into())),
+            _ => Err(Some(
+                "`^` takes numbers, or a square matrix or rotation to a whole power".into(),
+            )),
         },
     }
 }

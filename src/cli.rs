@@ -9,7 +9,12 @@ use crate::session::{Session, Status};
 
 /// robo — a declarative robotics language.
 #[derive(Parser, Debug)]
-#[command(name = "robo", version, disable_help_subcommand = true, about = "A declarative robotics language: kinematics, dynamics, trajectories, planning")]
+#[command(
+    name = "robo",
+    version,
+    disable_help_subcommand = true,
+    about = "A declarative robotics language: kinematics, dynamics, trajectories, planning"
+)]
 pub struct Cli {
     /// What to do (the REPL when left out).
     #[command(subcommand)]
@@ -73,7 +78,10 @@ pub fn main_with(cli: Cli) -> i32 {
                 FormatArg::Json => Format::Json,
             };
             let mut session = Session::new(Output::stdio(format));
-            session.run_source(&file.display().to_string(), &text, Some(&file)).exit_code()
+            session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
+            session
+                .run_source(&file.display().to_string(), &text, Some(&file))
+                .exit_code()
         }
         Some(Command::Check { file }) => {
             let Ok(text) = read(&file) else { return 2 };
@@ -124,7 +132,12 @@ pub fn collect_robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
     let mut out = Vec::new();
     fn walk(p: &Path, out: &mut Vec<PathBuf>) {
         if p.is_dir() {
-            let mut entries: Vec<PathBuf> = std::fs::read_dir(p).into_iter().flatten().flatten().map(|e| e.path()).collect();
+            let mut entries: Vec<PathBuf> = std::fs::read_dir(p)
+                .into_iter()
+                .flatten()
+                .flatten()
+                .map(|e| e.path())
+                .collect();
             entries.sort();
             for e in entries {
                 walk(&e, out);
@@ -144,7 +157,11 @@ pub fn collect_robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
 }
 
 fn test(paths: Vec<PathBuf>) -> i32 {
-    let paths = if paths.is_empty() { vec![PathBuf::from(".")] } else { paths };
+    let paths = if paths.is_empty() {
+        vec![PathBuf::from(".")]
+    } else {
+        paths
+    };
     let files = collect_robo_files(&paths);
     if files.is_empty() {
         eprintln!("error[robo::test::none]: no .robo files found");
@@ -159,6 +176,7 @@ fn test(paths: Vec<PathBuf>) -> i32 {
         let mut output = Output::stdio(Format::Text);
         output.quiet = true;
         let mut session = Session::new(output);
+        session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
         let status = session.run_source(&file.display().to_string(), &text, Some(file));
         let c = session.interp.checks;
         passed += c.passed;
@@ -171,7 +189,12 @@ fn test(paths: Vec<PathBuf>) -> i32 {
                 "ERROR"
             }
         };
-        println!("{} ... {verdict} ({} passed, {} failed)", file.display(), c.passed, c.failed);
+        println!(
+            "{} ... {verdict} ({} passed, {} failed)",
+            file.display(),
+            c.passed,
+            c.failed
+        );
     }
     println!();
     println!("{} files, {errors} with errors", files.len());

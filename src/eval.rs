@@ -30,7 +30,20 @@ impl From<Diag> for Stop {
 pub type Flow<T> = Result<T, Stop>;
 
 /// The deepest chain of user-function calls before an error.
-pub const MAX_CALL_DEPTH: usize = 2000;
+pub const MAX_CALL_DEPTH: usize = 100_000;
+
+/// Stack the evaluator may use by default; the `robo` binary runs on a large stack and raises it.
+pub const DEFAULT_STACK_BUDGET: usize = 1 << 20;
+
+/// The budget under the `robo` binary, whose evaluation thread has a 512 MiB stack.
+pub const CLI_STACK_BUDGET: usize = 256 << 20;
+
+/// The address of a local: how deep the stack is (it grows down on every supported platform).
+#[inline(never)]
+fn stack_position() -> usize {
+    let marker = 0u8;
+    std::hint::black_box(&marker) as *const u8 as usize
+}
 
 /// Counts of `check` statements.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -42,12 +55,14 @@ pub struct CheckCounts {
 }
 
 /// The interpreter's state: bindings and settings, kept between REPL lines.
-#[derive(Default)]
 pub struct Interp {
     globals: Vec<(Rc<str>, Value)>,
     locals: Vec<(Rc<str>, Value)>,
     frame: usize,
     depth: usize,
+    stack_base: usize,
+    /// Bytes of stack evaluation may use before a deep recursion is reported as an error.
+    pub stack_budget: usize,
     /// Checks run so far.
     pub checks: CheckCounts,
 }
@@ -62,6 +77,20 @@ pub trait Host {
     fn is_angle(&self, span: Span) -> bool;
     /// The program a `use` statement refers to, if it has not run yet.
     fn take_use(&mut self, span: Span) -> Option<Rc<Program>>;
+}
+
+impl Default for Interp {
+    fn default() -> Self {
+        Interp {
+            globals: Vec::new(),
+            locals: Vec::new(),
+            frame: 0,
+            depth: 0,
+            stack_base: 0,
+            stack_budget: DEFAULT_STACK_BUDGET,
+            checks: CheckCounts::default(),
+        }
+    }
 }
 
 fn same(a: &Rc<str>, b: &Rc<str>) -> bool {
@@ -114,13 +143,21 @@ impl Interp {
                 return Ok(());
             }
         }
-        Err(Diag::error("robo::name::unbound", format!("`{}` is not bound", name.name), name.span, "assigned here")
-            .with_help(format!("bind it first with `let {} = …`", name.name))
-            .into())
+        Err(Diag::error(
+            "robo::name::unbound",
+            format!("`{}` is not bound", name.name),
+            name.span,
+            "assigned here",
+        )
+        .with_help(format!("bind it first with `let {} = …`", name.name))
+        .into())
     }
 
     /// Runs the statements of a program at the top level.
     pub fn run(&mut self, program: &Program, host: &mut dyn Host) -> Flow<()> {
+        if self.depth == 0 && self.locals.is_empty() {
+            self.stack_base = stack_position();
+        }
         for stmt in &program.stmts {
             self.exec(stmt, host, true)?;
             if host.output().closed() {
@@ -132,7 +169,10 @@ impl Interp {
 
     fn block(&mut self, block: &Block, host: &mut dyn Host) -> Flow<()> {
         let mark = self.locals.len();
-        let result = block.stmts.iter().try_for_each(|s| self.exec(s, host, false));
+        let result = block
+            .stmts
+            .iter()
+            .try_for_each(|s| self.exec(s, host, false));
         self.locals.truncate(mark);
         result
     }
@@ -148,8 +188,15 @@ impl Interp {
                 self.assign(name, v)?;
             }
             Stmt::Fn(def) => self.bind(&def.name.name, Value::Func(def.clone()), top),
-            Stmt::For { var, iter, body, .. } => self.for_loop(var, iter, body, host)?,
-            Stmt::If { cond, then, otherwise, .. } => {
+            Stmt::For {
+                var, iter, body, ..
+            } => self.for_loop(var, iter, body, host)?,
+            Stmt::If {
+                cond,
+                then,
+                otherwise,
+                ..
+            } => {
                 if self.condition(cond, host)? {
                     self.block(then, host)?;
                 } else if let Some(other) = otherwise {
@@ -166,8 +213,8 @@ impl Interp {
                 host.output().print(&items);
             }
             Stmt::Check { expr, span } => self.check(expr, *span, host)?,
-            Stmt::Use { span, .. } => {
-                if let Some(program) = host.take_use(*span) {
+            Stmt::Use { path_span, .. } => {
+                if let Some(program) = host.take_use(*path_span) {
                     let saved = (std::mem::take(&mut self.locals), self.frame);
                     self.frame = 0;
                     let result = self.run(&program, host);
@@ -191,7 +238,13 @@ impl Interp {
         Ok(())
     }
 
-    fn for_loop(&mut self, var: &Ident, iter: &Expr, body: &Block, host: &mut dyn Host) -> Flow<()> {
+    fn for_loop(
+        &mut self,
+        var: &Ident,
+        iter: &Expr,
+        body: &Block,
+        host: &mut dyn Host,
+    ) -> Flow<()> {
         let it = self.eval(iter, host)?;
         let mark = self.locals.len();
         self.locals.push((var.name.clone(), Value::Num(0.0)));
@@ -199,7 +252,10 @@ impl Interp {
         let mut run = |this: &mut Self, v: Value| -> Flow<()> {
             this.locals[slot].1 = v;
             let inner = this.locals.len();
-            let r = body.stmts.iter().try_for_each(|s| this.exec(s, host, false));
+            let r = body
+                .stmts
+                .iter()
+                .try_for_each(|s| this.exec(s, host, false));
             this.locals.truncate(inner);
             r
         };
@@ -218,9 +274,8 @@ impl Interp {
             }
             Value::Vector(v) => v.iter().try_for_each(|x| run(self, Value::Num(*x))),
             Value::List(items) => items.iter().try_for_each(|x| run(self, x.clone())),
-            Value::Matrix(m) => {
-                (0..m.nrows()).try_for_each(|i| run(self, Value::vector(m.row(i).transpose().into_owned())))
-            }
+            Value::Matrix(m) => (0..m.nrows())
+                .try_for_each(|i| run(self, Value::vector(m.row(i).transpose().into_owned()))),
             other => Err(Diag::error(
                 "robo::type::loop",
                 format!("cannot loop over {}", other.ty().phrase()),
@@ -239,7 +294,10 @@ impl Interp {
             Value::Bool(b) => Ok(b),
             other => Err(Diag::error(
                 "robo::type::condition",
-                format!("a condition must be true or false, found {}", other.ty().phrase()),
+                format!(
+                    "a condition must be true or false, found {}",
+                    other.ty().phrase()
+                ),
                 cond.span,
                 "not a bool",
             )
@@ -259,25 +317,66 @@ impl Interp {
                     let diff = crate::value::format_number(r.difference);
                     Diag::error(
                         "robo::check::failed",
-                        format!("check failed: the sides differ by {diff}{} (tol {})", if r.place.is_empty() { String::new() } else { format!(" {}", r.place) }, crate::value::format_number(tol_value)),
+                        format!(
+                            "check failed: the sides differ by {diff}{} (tol {})",
+                            if r.place.is_empty() {
+                                String::new()
+                            } else {
+                                format!(" {}", r.place)
+                            },
+                            crate::value::format_number(tol_value)
+                        ),
                         lhs.span,
-                        format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")),
+                        format!(
+                            "this is {}",
+                            printer.format(&a, false, 0).replace('\n', "; ")
+                        ),
                     )
-                    .with_label(rhs.span, format!("expected {}", printer.format(&b, false, 0).replace('\n', "; ")))
+                    .with_label(
+                        rhs.span,
+                        format!(
+                            "expected {}",
+                            printer.format(&b, false, 0).replace('\n', "; ")
+                        ),
+                    )
                 })
             }
-            ExprKind::Binary { op, lhs, rhs, .. } if matches!(op, BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge) => {
+            ExprKind::Binary { op, lhs, rhs, .. }
+                if matches!(
+                    op,
+                    BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge
+                ) =>
+            {
                 let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
                 let ok = ops::binary(*op, &a, &b).map_err(|e| op_diag(e, expr.span))?;
                 (!matches!(ok, Value::Bool(true))).then(|| {
                     let printer = host.output().printer;
-                    Diag::error("robo::check::failed", format!("check failed: `{}` does not hold", op.symbol()), lhs.span, format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")))
-                        .with_label(rhs.span, format!("this is {}", printer.format(&b, false, 0).replace('\n', "; ")))
+                    Diag::error(
+                        "robo::check::failed",
+                        format!("check failed: `{}` does not hold", op.symbol()),
+                        lhs.span,
+                        format!(
+                            "this is {}",
+                            printer.format(&a, false, 0).replace('\n', "; ")
+                        ),
+                    )
+                    .with_label(
+                        rhs.span,
+                        format!(
+                            "this is {}",
+                            printer.format(&b, false, 0).replace('\n', "; ")
+                        ),
+                    )
                 })
             }
             _ => match self.eval(expr, host)? {
                 Value::Bool(true) => None,
-                Value::Bool(false) => Some(Diag::error("robo::check::failed", "check failed", expr.span, "this is false")),
+                Value::Bool(false) => Some(Diag::error(
+                    "robo::check::failed",
+                    "check failed",
+                    expr.span,
+                    "this is false",
+                )),
                 other => {
                     return Err(Diag::error(
                         "robo::type::condition",
@@ -302,14 +401,19 @@ impl Interp {
     }
 
     fn tolerance(&mut self, tol: Option<&Expr>, host: &mut dyn Host) -> Flow<f64> {
-        let Some(t) = tol else { return Ok(DEFAULT_TOLERANCE) };
+        let Some(t) = tol else {
+            return Ok(DEFAULT_TOLERANCE);
+        };
         match self.eval(t, host)? {
             Value::Num(x) if x >= 0.0 => Ok(x),
             other => Err(Diag::error(
                 "robo::value::tolerance",
                 "a tolerance is a number ≥ 0",
                 t.span,
-                format!("this is {}", crate::value::Printer::default().format(&other, false, 0)),
+                format!(
+                    "this is {}",
+                    crate::value::Printer::default().format(&other, false, 0)
+                ),
             )
             .into()),
         }
@@ -333,7 +437,12 @@ impl Interp {
                 let v = self.eval(inner, host)?;
                 ops::unary(*op, &v).map_err(|e| op_diag(e, expr.span).into())
             }
-            ExprKind::Binary { op, op_span, lhs, rhs } => {
+            ExprKind::Binary {
+                op,
+                op_span,
+                lhs,
+                rhs,
+            } => {
                 // `and` / `or` short-circuit
                 if matches!(op, BinOp::And | BinOp::Or) {
                     let a = self.eval(lhs, host)?;
@@ -347,7 +456,8 @@ impl Interp {
                 }
                 let a = self.eval(lhs, host)?;
                 let b = self.eval(rhs, host)?;
-                let v = ops::binary(*op, &a, &b).map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
+                let v = ops::binary(*op, &a, &b)
+                    .map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
                 finite(v, expr.span)
             }
             ExprKind::Approx { lhs, rhs, tol } => {
@@ -362,7 +472,11 @@ impl Interp {
                     (Value::Num(x), Value::Num(y)) => Ok(Value::Range(x, y)),
                     (a, b) => Err(Diag::error(
                         "robo::type::range",
-                        format!("a range `lo..hi` needs numbers, found {} and {}", a.ty().phrase(), b.ty().phrase()),
+                        format!(
+                            "a range `lo..hi` needs numbers, found {} and {}",
+                            a.ty().phrase(),
+                            b.ty().phrase()
+                        ),
                         expr.span,
                         "",
                     )
@@ -377,9 +491,11 @@ impl Interp {
                     idx.push(match i {
                         IndexArg::All(s) => place::Index::All(*s),
                         IndexArg::At(e) => place::Index::At(self.eval(e, host)?, e.span),
-                        IndexArg::Slice(a, b) => {
-                            place::Index::Slice(self.eval(a, host)?, self.eval(b, host)?, a.span.to(b.span))
-                        }
+                        IndexArg::Slice(a, b) => place::Index::Slice(
+                            self.eval(a, host)?,
+                            self.eval(b, host)?,
+                            a.span.to(b.span),
+                        ),
                     });
                 }
                 place::index(&t, &idx, target.span, expr.span).map_err(Stop::from)
@@ -392,7 +508,11 @@ impl Interp {
                 let v = self.eval(inner, host)?;
                 ops::transpose(&v).map_err(|e| op_diag(e, expr.span).into())
             }
-            ExprKind::If { cond, then, otherwise } => {
+            ExprKind::If {
+                cond,
+                then,
+                otherwise,
+            } => {
                 if self.condition(cond, host)? {
                     self.value_block(then, host)
                 } else {
@@ -425,10 +545,22 @@ impl Interp {
         if let Some(b) = builtins::lookup(name) {
             return Ok(Value::Builtin(b));
         }
-        Err(Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined").into())
+        Err(Diag::error(
+            "robo::name::unknown",
+            format!("unknown name `{name}`"),
+            span,
+            "not defined",
+        )
+        .into())
     }
 
-    fn call(&mut self, callee: &Expr, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
+    fn call(
+        &mut self,
+        callee: &Expr,
+        args: &[Arg],
+        span: Span,
+        host: &mut dyn Host,
+    ) -> Flow<Value> {
         let f = match &callee.kind {
             ExprKind::Name(n) if self.lookup(n).is_none() => match builtins::lookup(n) {
                 Some(b) => return self.call_builtin(b, args, span, host),
@@ -445,29 +577,51 @@ impl Interp {
                 callee.span,
                 format!("this is {}", other.ty().phrase()),
             )
-            .with_help(if other.ty() == Type::Num { "multiplication is written with `*`: 2 * (a + b)" } else { "only functions take arguments" })
+            .with_help(if other.ty() == Type::Num {
+                "multiplication is written with `*`: 2 * (a + b)"
+            } else {
+                "only functions take arguments"
+            })
             .into()),
         }
     }
 
-    fn call_user(&mut self, def: &Rc<FnDef>, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
+    fn call_user(
+        &mut self,
+        def: &Rc<FnDef>,
+        args: &[Arg],
+        span: Span,
+        host: &mut dyn Host,
+    ) -> Flow<Value> {
         if let Some(kw) = args.iter().find_map(|a| a.name.as_ref()) {
-            return Err(Diag::error("robo::call::keyword", format!("`{}` takes positional arguments only", def.name.name), kw.span, "keyword")
-                .into());
+            return Err(Diag::error(
+                "robo::call::keyword",
+                format!("`{}` takes positional arguments only", def.name.name),
+                kw.span,
+                "keyword",
+            )
+            .into());
         }
         if args.len() != def.params.len() {
             return Err(Diag::error(
                 "robo::call::arity",
-                format!("`{}` takes {} argument{}, got {}", def.name.name, def.params.len(), if def.params.len() == 1 { "" } else { "s" }, args.len()),
+                format!(
+                    "`{}` takes {} argument{}, got {}",
+                    def.name.name,
+                    def.params.len(),
+                    if def.params.len() == 1 { "" } else { "s" },
+                    args.len()
+                ),
                 span,
                 "",
             )
             .into());
         }
-        if self.depth >= MAX_CALL_DEPTH {
+        let used = self.stack_base.saturating_sub(stack_position());
+        if self.depth >= MAX_CALL_DEPTH || used > self.stack_budget {
             return Err(Diag::error(
                 "robo::call::depth",
-                format!("calls nest deeper than {MAX_CALL_DEPTH} levels"),
+                "calls nest too deep".to_string(),
                 span,
                 "while calling this",
             )
@@ -492,20 +646,41 @@ impl Interp {
         r
     }
 
-    fn call_builtin(&mut self, b: &'static Builtin, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
+    fn call_builtin(
+        &mut self,
+        b: &'static Builtin,
+        args: &[Arg],
+        span: Span,
+        host: &mut dyn Host,
+    ) -> Flow<Value> {
         let mut values = Vec::with_capacity(args.len());
         for a in args {
             values.push(self.eval(&a.value, host)?);
         }
-        let kws: Vec<Option<&str>> = args.iter().map(|a| a.name.as_ref().map(|n| &*n.name)).collect();
+        let kws: Vec<Option<&str>> = args
+            .iter()
+            .map(|a| a.name.as_ref().map(|n| &*n.name))
+            .collect();
         let types: Vec<Option<Type>> = values.iter().map(|v| Some(v.ty())).collect();
-        let spans: Vec<Span> = args.iter().map(|a| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span)).collect();
+        let spans: Vec<Span> = args
+            .iter()
+            .map(|a| {
+                a.name
+                    .as_ref()
+                    .map(|n| n.span.to(a.value.span))
+                    .unwrap_or(a.value.span)
+            })
+            .collect();
         let (form, slots) = match args::select_typed(b, &kws, &types) {
             args::Selection::Form(f, s) => (f, s),
             args::Selection::Type { form, arg, param } => {
-                return Err(args::type_error_diag(b, form, param, values[arg].ty(), spans[arg]).into())
+                return Err(
+                    args::type_error_diag(b, form, param, values[arg].ty(), spans[arg]).into(),
+                )
             }
-            args::Selection::Args(e) => return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into()),
+            args::Selection::Args(e) => {
+                return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into())
+            }
         };
         let n_params = b.forms[form].len();
         let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
@@ -518,7 +693,14 @@ impl Interp {
             }
         }
         let mut warnings = Vec::new();
-        let mut call = Call { builtin: b, span, form, args: call_args, rest, warnings: &mut warnings };
+        let mut call = Call {
+            builtin: b,
+            span,
+            form,
+            args: call_args,
+            rest,
+            warnings: &mut warnings,
+        };
         let result = (b.func)(&mut call);
         for w in warnings {
             host.output().warning(&w);
@@ -534,9 +716,14 @@ fn finite(v: Value, span: Span) -> Flow<Value> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(Diag::error("robo::math::not_finite", "the result is not a finite number", span, "gives NaN or infinity")
-            .with_help("look for a division by a tiny number or an overflow")
-            .into())
+        Err(Diag::error(
+            "robo::math::not_finite",
+            "the result is not a finite number",
+            span,
+            "gives NaN or infinity",
+        )
+        .with_help("look for a division by a tiny number or an overflow")
+        .into())
     }
 }
 
@@ -548,7 +735,14 @@ fn op_diag(e: ops::OpError, span: Span) -> Diag {
     }
 }
 
-fn op_diag_sides(e: ops::OpError, op_span: Span, lhs: &Expr, a: &Value, rhs: &Expr, b: &Value) -> Stop {
+fn op_diag_sides(
+    e: ops::OpError,
+    op_span: Span,
+    lhs: &Expr,
+    a: &Value,
+    rhs: &Expr,
+    b: &Value,
+) -> Stop {
     let mut d = Diag::error(e.code, e.message, op_span, "")
         .with_label(lhs.span, describe(a))
         .with_label(rhs.span, describe(b));

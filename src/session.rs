@@ -56,15 +56,28 @@ struct LoadCtx<'a> {
 
 impl Loader for LoadCtx<'_> {
     fn load(&mut self, path: &str, span: Span) -> Result<Option<Rc<Program>>, Diag> {
-        let with_ext = if path.ends_with(".robo") { path.to_string() } else { format!("{path}.robo") };
+        let with_ext = if path.ends_with(".robo") {
+            path.to_string()
+        } else {
+            format!("{path}.robo")
+        };
         let mut found: Option<(String, String, String, Option<PathBuf>)> = None; // key, name, text, dir
         if let Some(dir) = self.state.dirs.get(&span.file) {
             let candidate = dir.join(&with_ext);
             if candidate.is_file() {
                 let text = std::fs::read_to_string(&candidate).map_err(|e| {
-                    Diag::error("robo::use::read", format!("cannot read `{}`: {e}", candidate.display()), span, "")
+                    Diag::error(
+                        "robo::use::read",
+                        format!("cannot read `{}`: {e}", candidate.display()),
+                        span,
+                        "",
+                    )
                 })?;
-                let key = candidate.canonicalize().unwrap_or(candidate.clone()).display().to_string();
+                let key = candidate
+                    .canonicalize()
+                    .unwrap_or(candidate.clone())
+                    .display()
+                    .to_string();
                 let parent = candidate.parent().map(Path::to_path_buf);
                 found = Some((key, candidate.display().to_string(), text, parent));
             }
@@ -72,11 +85,21 @@ impl Loader for LoadCtx<'_> {
         if found.is_none() {
             let name = with_ext.trim_end_matches(".robo");
             if let Some(text) = stdlib::get(name) {
-                found = Some((format!("stdlib:{name}"), format!("stdlib/{name}.robo"), text.to_string(), None));
+                found = Some((
+                    format!("stdlib:{name}"),
+                    format!("stdlib/{name}.robo"),
+                    text.to_string(),
+                    None,
+                ));
             }
         }
         let Some((key, name, text, dir)) = found else {
-            let mut d = Diag::error("robo::use::not_found", format!("cannot find `{path}`"), span, "no such file");
+            let mut d = Diag::error(
+                "robo::use::not_found",
+                format!("cannot find `{path}`"),
+                span,
+                "no such file",
+            );
             let suggestion = crate::diag::did_you_mean(path, stdlib::names());
             d.help = Some(match suggestion {
                 Some(s) => format!("did you mean \"{s}\"? the standard library has: {}", stdlib::names().collect::<Vec<_>>().join(", ")),
@@ -88,7 +111,12 @@ impl Loader for LoadCtx<'_> {
             return Err(d);
         };
         if self.state.in_progress.contains(&key) {
-            return Err(Diag::error("robo::use::cycle", format!("`{path}` uses itself (through a cycle of `use`)"), span, "cycle"));
+            return Err(Diag::error(
+                "robo::use::cycle",
+                format!("`{path}` uses itself (through a cycle of `use`)"),
+                span,
+                "cycle",
+            ));
         }
         if self.state.loaded.contains(&key) {
             return Ok(None);
@@ -100,7 +128,9 @@ impl Loader for LoadCtx<'_> {
         let program = parse_checked(&text, file).map_err(|mut errs| errs.remove(0))?;
         self.state.loaded.push(key.clone());
         let program = Rc::new(program);
-        self.state.pending.insert((span.file, span.start), program.clone());
+        self.state
+            .pending
+            .insert((span.file, span.start), program.clone());
         Ok(Some(program))
     }
 }
@@ -119,8 +149,17 @@ pub fn parse_checked(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
             '(' | '[' | '{' if !in_str => {
                 depth += 1;
                 if depth > MAX_NESTING {
-                    let span = Span { file, start: i as u32, end: i as u32 + 1 };
-                    return Err(vec![Diag::error("robo::syntax::nesting", format!("brackets nest deeper than {MAX_NESTING} levels"), span, "too deep")]);
+                    let span = Span {
+                        file,
+                        start: i as u32,
+                        end: i as u32 + 1,
+                    };
+                    return Err(vec![Diag::error(
+                        "robo::syntax::nesting",
+                        format!("brackets nest deeper than {MAX_NESTING} levels"),
+                        span,
+                        "too deep",
+                    )]);
                 }
             }
             ')' | ']' | '}' if !in_str => depth = depth.saturating_sub(1),
@@ -165,7 +204,12 @@ impl Host for HostImpl<'_> {
 impl Session {
     /// A new session writing to `output`.
     pub fn new(output: Output) -> Self {
-        Session { output, checker: Checker::default(), interp: Interp::default(), loads: LoadState::default() }
+        Session {
+            output,
+            checker: Checker::default(),
+            interp: Interp::default(),
+            loads: LoadState::default(),
+        }
     }
 
     /// Registers a source; `path` is the file it came from (for `use` relative to it).
@@ -173,13 +217,20 @@ impl Session {
         let id = self.output.sources.add(name, text);
         if let Some(p) = path {
             let dir = p.parent().map(Path::to_path_buf).unwrap_or_default();
-            let dir = if dir.as_os_str().is_empty() { PathBuf::from(".") } else { dir };
+            let dir = if dir.as_os_str().is_empty() {
+                PathBuf::from(".")
+            } else {
+                dir
+            };
             self.loads.dirs.insert(id, dir);
             if let Ok(c) = p.canonicalize() {
                 self.loads.in_progress.push(c.display().to_string());
             }
         } else {
-            self.loads.dirs.entry(id).or_insert_with(|| PathBuf::from("."));
+            self.loads
+                .dirs
+                .entry(id)
+                .or_insert_with(|| PathBuf::from("."));
         }
         id
     }
@@ -200,7 +251,10 @@ impl Session {
         self.checker.errors.clear();
         self.checker.warnings.clear();
         {
-            let mut ctx = LoadCtx { sources: &mut self.output.sources, state: &mut self.loads };
+            let mut ctx = LoadCtx {
+                sources: &mut self.output.sources,
+                state: &mut self.loads,
+            };
             self.checker.check_program(&program, &mut ctx);
         }
         let errors = std::mem::take(&mut self.checker.errors);
@@ -221,9 +275,15 @@ impl Session {
     /// Parses, checks and runs a source already registered.
     pub fn run_file_id(&mut self, file: u32) -> Status {
         let snapshot = self.checker.clone();
-        let Some(program) = self.prepare(file) else { return Status::Error };
+        let Some(program) = self.prepare(file) else {
+            return Status::Error;
+        };
         let failed_before = self.interp.checks.failed;
-        let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
+        let mut host = HostImpl {
+            output: &mut self.output,
+            checker: &self.checker,
+            loads: &mut self.loads,
+        };
         match self.interp.run(&program, &mut host) {
             Ok(()) | Err(Stop::Closed) => {
                 if self.interp.checks.failed > failed_before {
@@ -265,7 +325,11 @@ impl Session {
             return Err(());
         };
         let e = e.clone();
-        let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
+        let mut host = HostImpl {
+            output: &mut self.output,
+            checker: &self.checker,
+            loads: &mut self.loads,
+        };
         match self.interp.eval(&e, &mut host) {
             Ok(v) => Ok(v),
             Err(Stop::Error(d)) => {

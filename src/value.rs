@@ -97,7 +97,11 @@ impl Type {
             Type::DualQuat => "dual quaternion",
             t => t.name(),
         };
-        let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
+        let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) {
+            "an"
+        } else {
+            "a"
+        };
         format!("{article} {name}")
     }
 }
@@ -150,7 +154,12 @@ impl Value {
             Value::Rotation(r) => r.matrix().iter().all(|x| x.is_finite()),
             Value::Pose(p) => p.to_homogeneous().iter().all(|x| x.is_finite()),
             Value::Quat(q) => q.coords.iter().all(|x| x.is_finite()),
-            Value::DualQuat(d) => d.real.coords.iter().chain(d.dual.coords.iter()).all(|x| x.is_finite()),
+            Value::DualQuat(d) => d
+                .real
+                .coords
+                .iter()
+                .chain(d.dual.coords.iter())
+                .all(|x| x.is_finite()),
             Value::List(items) => items.iter().all(Value::is_finite),
             Value::Range(a, b) => a.is_finite() && b.is_finite(),
             _ => true,
@@ -162,7 +171,11 @@ impl Value {
         match self {
             Value::Matrix(m) => Some((**m).clone()),
             Value::Rotation(r) => Some(DMatrix::from_column_slice(3, 3, r.matrix().as_slice())),
-            Value::Pose(p) => Some(DMatrix::from_column_slice(4, 4, p.to_homogeneous().as_slice())),
+            Value::Pose(p) => Some(DMatrix::from_column_slice(
+                4,
+                4,
+                p.to_homogeneous().as_slice(),
+            )),
             _ => None,
         }
     }

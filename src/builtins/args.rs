@@ -2,7 +2,10 @@
 
 use std::rc::Rc;
 
-use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Matrix3, Matrix4, Quaternion, Rotation3, Translation3, Vector3};
+use nalgebra::{
+    DMatrix, DVector, DualQuaternion, IsometryMatrix3, Matrix3, Matrix4, Quaternion, Rotation3,
+    Translation3, Vector3,
+};
 
 use super::{Builtin, Param};
 use crate::diag::{did_you_mean, Diag};
@@ -61,7 +64,10 @@ pub fn match_form(form: &[Param], args: &[Option<&str>]) -> Result<Vec<usize>, A
             }
             Some(name) => {
                 let Some(idx) = form.iter().position(|p| p.name == *name) else {
-                    return Err(ArgError::UnknownKeyword { arg: i, suggestion: None });
+                    return Err(ArgError::UnknownKeyword {
+                        arg: i,
+                        suggestion: None,
+                    });
                 };
                 if filled[idx] {
                     return Err(ArgError::Duplicate { arg: i });
@@ -123,16 +129,29 @@ pub enum Selection {
 }
 
 /// Picks the first form whose arity and parameter types fit; `types[i]` is argument i's type if known.
-pub fn select_typed(b: &Builtin, kws: &[Option<&str>], types: &[Option<crate::value::Type>]) -> Selection {
+pub fn select_typed(
+    b: &Builtin,
+    kws: &[Option<&str>],
+    types: &[Option<crate::value::Type>],
+) -> Selection {
     let mut mismatch = None;
     for (fi, form) in b.forms.iter().enumerate() {
-        let Ok(slots) = match_form(form, kws) else { continue };
-        let bad = slots.iter().enumerate().find(|(ai, pi)| types[*ai].is_some_and(|t| !form[**pi].ty.accepts(t)));
+        let Ok(slots) = match_form(form, kws) else {
+            continue;
+        };
+        let bad = slots
+            .iter()
+            .enumerate()
+            .find(|(ai, pi)| types[*ai].is_some_and(|t| !form[**pi].ty.accepts(t)));
         match bad {
             None => return Selection::Form(fi, slots),
             Some((ai, pi)) => {
                 if mismatch.is_none() {
-                    mismatch = Some(Selection::Type { form: fi, arg: ai, param: *pi });
+                    mismatch = Some(Selection::Type {
+                        form: fi,
+                        arg: ai,
+                        param: *pi,
+                    });
                 }
             }
         }
@@ -147,11 +166,23 @@ pub fn select_typed(b: &Builtin, kws: &[Option<&str>], types: &[Option<crate::va
 }
 
 /// The diagnostic for an argument of the wrong type.
-pub fn type_error_diag(b: &Builtin, form: usize, param: usize, found: crate::value::Type, span: Span) -> Diag {
+pub fn type_error_diag(
+    b: &Builtin,
+    form: usize,
+    param: usize,
+    found: crate::value::Type,
+    span: Span,
+) -> Diag {
     let p = &b.forms[form][param];
     Diag::error(
         "robo::type::argument",
-        format!("`{}` expects {} for `{}`, found {}", b.name, p.ty.phrase(), p.name, found.phrase()),
+        format!(
+            "`{}` expects {} for `{}`, found {}",
+            b.name,
+            p.ty.phrase(),
+            p.name,
+            found.phrase()
+        ),
         span,
         format!("this is {}", found.phrase()),
     )
@@ -168,11 +199,21 @@ pub fn signature_list(b: &Builtin) -> String {
 }
 
 /// The diagnostic for an [`ArgError`] at a call.
-pub fn arg_error_diag(b: &Builtin, e: &ArgError, call_span: Span, arg_spans: &[Span], kws: &[Option<&str>]) -> Diag {
+pub fn arg_error_diag(
+    b: &Builtin,
+    e: &ArgError,
+    call_span: Span,
+    arg_spans: &[Span],
+    kws: &[Option<&str>],
+) -> Diag {
     let sigs = signature_list(b);
     match e {
         ArgError::Count { given } => {
-            let counts: Vec<usize> = b.forms.iter().map(|f| f.iter().filter(|p| !p.optional).count()).collect();
+            let counts: Vec<usize> = b
+                .forms
+                .iter()
+                .map(|f| f.iter().filter(|p| !p.optional).count())
+                .collect();
             let expected = if b.forms.len() == 1 && !b.forms[0].iter().any(|p| p.variadic) {
                 let n = counts[0];
                 format!("{n} argument{}", if n == 1 { "" } else { "s" })
@@ -189,14 +230,27 @@ pub fn arg_error_diag(b: &Builtin, e: &ArgError, call_span: Span, arg_spans: &[S
         }
         ArgError::UnknownKeyword { arg, .. } => {
             let name = kws.get(*arg).copied().flatten().unwrap_or("");
-            let all: Vec<&str> = b.forms.iter().flat_map(|f| f.iter().map(|p| p.name)).collect();
+            let all: Vec<&str> = b
+                .forms
+                .iter()
+                .flat_map(|f| f.iter().map(|p| p.name))
+                .collect();
             let help = match did_you_mean(name, all.iter().copied()) {
                 Some(s) => format!("did you mean `{s}:`? expected {sigs}"),
                 None => format!("expected {sigs}"),
             };
             let s = arg_spans[*arg];
-            let span = Span { end: s.start + name.len() as u32, ..s };
-            Diag::error("robo::call::keyword", format!("`{}` has no argument `{name}`", b.name), span, "unknown keyword").with_help(help)
+            let span = Span {
+                end: s.start + name.len() as u32,
+                ..s
+            };
+            Diag::error(
+                "robo::call::keyword",
+                format!("`{}` has no argument `{name}`", b.name),
+                span,
+                "unknown keyword",
+            )
+            .with_help(help)
         }
         ArgError::Duplicate { arg } => Diag::error(
             "robo::call::duplicate",
@@ -242,7 +296,13 @@ impl Call<'_> {
         let span = self.arg_span(i);
         Diag::error(
             "robo::type::argument",
-            format!("`{}` expects {} for `{}`, found {}", self.builtin.name, p.ty.phrase(), p.name, found.ty().phrase()),
+            format!(
+                "`{}` expects {} for `{}`, found {}",
+                self.builtin.name,
+                p.ty.phrase(),
+                p.name,
+                found.ty().phrase()
+            ),
             span,
             format!("this is {}", found.ty().phrase()),
         )
@@ -250,18 +310,33 @@ impl Call<'_> {
     }
 
     /// An error at argument `i` with a custom message.
-    pub fn error_at(&self, i: usize, code: &'static str, message: impl Into<String>, label: impl Into<String>) -> Diag {
+    pub fn error_at(
+        &self,
+        i: usize,
+        code: &'static str,
+        message: impl Into<String>,
+        label: impl Into<String>,
+    ) -> Diag {
         Diag::error(code, message, self.arg_span(i), label)
     }
 
     /// An error at the whole call.
-    pub fn error(&self, code: &'static str, message: impl Into<String>, label: impl Into<String>) -> Diag {
+    pub fn error(
+        &self,
+        code: &'static str,
+        message: impl Into<String>,
+        label: impl Into<String>,
+    ) -> Diag {
         Diag::error(code, message, self.span, label)
     }
 
     /// The span of argument `i` (the call if it was left out).
     pub fn arg_span(&self, i: usize) -> Span {
-        self.args.get(i).and_then(|a| a.as_ref()).map(|a| a.1).unwrap_or(self.span)
+        self.args
+            .get(i)
+            .and_then(|a| a.as_ref())
+            .map(|a| a.1)
+            .unwrap_or(self.span)
     }
 
     /// Whether argument `i` was given.
@@ -273,7 +348,11 @@ impl Call<'_> {
     pub fn value(&self, i: usize) -> Result<&Value, Diag> {
         match self.args.get(i).and_then(|a| a.as_ref()) {
             Some((v, _)) => Ok(v),
-            None => Err(self.error("robo::call::missing", format!("`{}` needs `{}`", self.builtin.name, self.param(i).name), "")),
+            None => Err(self.error(
+                "robo::call::missing",
+                format!("`{}` needs `{}`", self.builtin.name, self.param(i).name),
+                "",
+            )),
         }
     }
 
@@ -301,7 +380,12 @@ impl Call<'_> {
             return Err(self.error_at(
                 i,
                 "robo::value::integer",
-                format!("`{}` needs a whole number ≥ {min} for `{}`, got {}", self.builtin.name, self.param(i).name, format_number(x)),
+                format!(
+                    "`{}` needs a whole number ≥ {min} for `{}`, got {}",
+                    self.builtin.name,
+                    self.param(i).name,
+                    format_number(x)
+                ),
                 "not allowed here",
             ));
         }
@@ -331,7 +415,12 @@ impl Call<'_> {
             return Err(self.error_at(
                 i,
                 "robo::value::size",
-                format!("`{}` expects a vector of 3 numbers for `{}`, found one of {}", self.builtin.name, self.param(i).name, v.len()),
+                format!(
+                    "`{}` expects a vector of 3 numbers for `{}`, found one of {}",
+                    self.builtin.name,
+                    self.param(i).name,
+                    v.len()
+                ),
                 format!("length {}", v.len()),
             ));
         }
@@ -354,7 +443,12 @@ impl Call<'_> {
             return Err(self.error_at(
                 i,
                 "robo::value::size",
-                format!("`{}` needs a square matrix, found a {}×{} one", self.builtin.name, m.nrows(), m.ncols()),
+                format!(
+                    "`{}` needs a square matrix, found a {}×{} one",
+                    self.builtin.name,
+                    m.nrows(),
+                    m.ncols()
+                ),
                 format!("{}×{}", m.nrows(), m.ncols()),
             ));
         }
@@ -374,14 +468,23 @@ impl Call<'_> {
                     return Err(self.error_at(
                         i,
                         "robo::value::size",
-                        format!("a rotation matrix is 3×3, this one is {}×{}", m.nrows(), m.ncols()),
+                        format!(
+                            "a rotation matrix is 3×3, this one is {}×{}",
+                            m.nrows(),
+                            m.ncols()
+                        ),
                         "not 3×3",
                     ));
                 }
                 let m3 = Matrix3::from_fn(|r, c| m[(r, c)]);
                 rotation_from_matrix(&m3).map_err(|msg| {
-                    self.error_at(i, "robo::value::not_rotation", "this matrix is not a rotation", msg)
-                        .with_help("a rotation matrix has RᵀR = I and det R = 1 (tolerance 1e-6)")
+                    self.error_at(
+                        i,
+                        "robo::value::not_rotation",
+                        "this matrix is not a rotation",
+                        msg,
+                    )
+                    .with_help("a rotation matrix has RᵀR = I and det R = 1 (tolerance 1e-6)")
                 })
             }
             v => Err(self.type_error(i, v)),
@@ -425,14 +528,26 @@ impl Call<'_> {
         let n = q.norm();
         if (n - 1.0).abs() > 1e-6 {
             return Err(self
-                .error_at(i, "robo::value::not_unit", format!("this quaternion is not unit (norm {})", format_number(n)), "norm ≠ 1")
-                .with_help("only unit quaternions are rotations; normalize(q) divides by the norm"));
+                .error_at(
+                    i,
+                    "robo::value::not_unit",
+                    format!("this quaternion is not unit (norm {})", format_number(n)),
+                    "norm ≠ 1",
+                )
+                .with_help(
+                    "only unit quaternions are rotations; normalize(q) divides by the norm",
+                ));
         }
         Ok(())
     }
 
     /// Adds a warning at the call.
-    pub fn warn(&mut self, code: &'static str, message: impl Into<String>, help: impl Into<String>) {
+    pub fn warn(
+        &mut self,
+        code: &'static str,
+        message: impl Into<String>,
+        help: impl Into<String>,
+    ) {
         let d = Diag::warning(code, message, self.span, "").with_help(help);
         self.warnings.push(d);
     }
@@ -441,7 +556,9 @@ impl Call<'_> {
 /// A 3×3 matrix as a rotation, or why not.
 pub fn rotation_from_matrix(m: &Matrix3<f64>) -> Result<Rotation3<f64>, String> {
     rotation::rotation_from_matrix(m).map_err(|e| match e {
-        rotation::NotRotation::NotOrthogonal { error } => format!("RᵀR differs from I by {}", format_number(error)),
+        rotation::NotRotation::NotOrthogonal { error } => {
+            format!("RᵀR differs from I by {}", format_number(error))
+        }
         rotation::NotRotation::Reflection => "det R = -1: a reflection, not a rotation".to_string(),
         rotation::NotRotation::NotFinite => "has entries that are not finite".to_string(),
         rotation::NotRotation::Shape { rows, cols } => format!("{rows}×{cols}, not 3×3"),

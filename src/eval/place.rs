@@ -13,24 +13,45 @@ pub fn list_value(values: Vec<Value>, exprs: &[Expr]) -> Result<Value, Diag> {
     if values.iter().all(|v| matches!(v, Value::Num(_))) {
         return Ok(Value::vector(DVector::from_iterator(
             values.len(),
-            values.iter().map(|v| if let Value::Num(x) = v { *x } else { 0.0 }),
+            values
+                .iter()
+                .map(|v| if let Value::Num(x) = v { *x } else { 0.0 }),
         )));
     }
     if values.iter().all(|v| matches!(v, Value::Vector(_))) {
-        let rows: Vec<&DVector<f64>> = values.iter().filter_map(|v| if let Value::Vector(x) = v { Some(&**x) } else { None }).collect();
+        let rows: Vec<&DVector<f64>> = values
+            .iter()
+            .filter_map(|v| {
+                if let Value::Vector(x) = v {
+                    Some(&**x)
+                } else {
+                    None
+                }
+            })
+            .collect();
         let n = rows[0].len();
         if let Some(bad) = rows.iter().position(|r| r.len() != n) {
             return Err(Diag::error(
                 "robo::value::ragged",
-                format!("the rows of a matrix must have one length: row 1 has {n}, row {} has {}", bad + 1, rows[bad].len()),
+                format!(
+                    "the rows of a matrix must have one length: row 1 has {n}, row {} has {}",
+                    bad + 1,
+                    rows[bad].len()
+                ),
                 exprs[bad].span,
-                format!("{} entries", rows[bad].len()),
+                entries(rows[bad].len()),
             )
-            .with_label(exprs[0].span, format!("{n} entries")));
+            .with_label(exprs[0].span, entries(n)));
         }
-        return Ok(Value::matrix(DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j])));
+        return Ok(Value::matrix(DMatrix::from_fn(rows.len(), n, |i, j| {
+            rows[i][j]
+        })));
     }
     Ok(Value::list(values))
+}
+
+fn entries(n: usize) -> String {
+    format!("{n} {}", if n == 1 { "entry" } else { "entries" })
 }
 
 /// One evaluated index.
@@ -45,19 +66,37 @@ pub enum Index {
 
 fn position(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag> {
     let Value::Num(x) = v else {
-        return Err(Diag::error("robo::type::index", format!("an index is a whole number, found {}", v.ty().phrase()), span, ""));
+        return Err(Diag::error(
+            "robo::type::index",
+            format!("an index is a whole number, found {}", v.ty().phrase()),
+            span,
+            "",
+        ));
     };
     if x.fract() != 0.0 {
-        return Err(Diag::error("robo::value::index", format!("an index is a whole number, found {}", format_number(*x)), span, "not whole"));
+        return Err(Diag::error(
+            "robo::value::index",
+            format!("an index is a whole number, found {}", format_number(*x)),
+            span,
+            "not whole",
+        ));
     }
     if *x < 1.0 {
-        return Err(Diag::error("robo::value::index", format!("index {} is out of range", format_number(*x)), span, "too small")
-            .with_help("indices start at 1, as in the lecture's q₁ … qₙ"));
+        return Err(Diag::error(
+            "robo::value::index",
+            format!("index {} is out of range", format_number(*x)),
+            span,
+            "too small",
+        )
+        .with_help("indices start at 1, as in the lecture's q₁ … qₙ"));
     }
     if *x as usize > len {
         return Err(Diag::error(
             "robo::value::index",
-            format!("index {} is out of range for {what} of {len}", format_number(*x)),
+            format!(
+                "index {} is out of range for {what} of {len}",
+                format_number(*x)
+            ),
             span,
             "too large",
         ));
@@ -74,7 +113,12 @@ fn select(ix: &Index, len: usize, what: &str) -> Result<(Vec<usize>, bool), Diag
             let lo = position(a, *s, len, what)?;
             let hi = position(b, *s, len, what)?;
             if hi < lo {
-                return Err(Diag::error("robo::value::index", "a slice a:b needs a ≤ b", *s, ""));
+                return Err(Diag::error(
+                    "robo::value::index",
+                    "a slice a:b needs a ≤ b",
+                    *s,
+                    "",
+                ));
             }
             Ok(((lo..=hi).collect(), false))
         }
@@ -88,20 +132,35 @@ fn index_span(ix: &Index) -> Span {
 }
 
 /// `target[indices]`.
-pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -> Result<Value, Diag> {
+pub fn index(
+    target: &Value,
+    indices: &[Index],
+    target_span: Span,
+    span: Span,
+) -> Result<Value, Diag> {
     match (target, indices) {
         (Value::Vector(v), [i]) => {
             let (pos, single) = select(i, v.len(), "a vector")?;
-            Ok(if single { Value::Num(v[pos[0]]) } else { Value::vector(DVector::from_iterator(pos.len(), pos.iter().map(|k| v[*k]))) })
+            Ok(if single {
+                Value::Num(v[pos[0]])
+            } else {
+                Value::vector(DVector::from_iterator(pos.len(), pos.iter().map(|k| v[*k])))
+            })
         }
         (Value::List(items), [i]) => {
             let (pos, single) = select(i, items.len(), "a list")?;
-            Ok(if single { items[pos[0]].clone() } else { Value::list(pos.iter().map(|k| items[*k].clone()).collect()) })
+            Ok(if single {
+                items[pos[0]].clone()
+            } else {
+                Value::list(pos.iter().map(|k| items[*k].clone()).collect())
+            })
         }
         (Value::Str(s), [i]) => {
             let chars: Vec<char> = s.chars().collect();
             let (pos, _) = select(i, chars.len(), "a string")?;
-            Ok(Value::Str(Rc::from(pos.iter().map(|k| chars[*k]).collect::<String>())))
+            Ok(Value::Str(Rc::from(
+                pos.iter().map(|k| chars[*k]).collect::<String>(),
+            )))
         }
         (Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_), [i, j]) => {
             let m = target.as_dmatrix().unwrap_or_default();
@@ -109,9 +168,19 @@ pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -
             let (cols, single_c) = select(j, m.ncols(), "the columns of a matrix")?;
             Ok(match (single_r, single_c) {
                 (true, true) => Value::Num(m[(rows[0], cols[0])]),
-                (true, false) => Value::vector(DVector::from_iterator(cols.len(), cols.iter().map(|c| m[(rows[0], *c)]))),
-                (false, true) => Value::vector(DVector::from_iterator(rows.len(), rows.iter().map(|r| m[(*r, cols[0])]))),
-                (false, false) => Value::matrix(DMatrix::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])),
+                (true, false) => Value::vector(DVector::from_iterator(
+                    cols.len(),
+                    cols.iter().map(|c| m[(rows[0], *c)]),
+                )),
+                (false, true) => Value::vector(DVector::from_iterator(
+                    rows.len(),
+                    rows.iter().map(|r| m[(*r, cols[0])]),
+                )),
+                (false, false) => {
+                    Value::matrix(DMatrix::from_fn(rows.len(), cols.len(), |r, c| {
+                        m[(rows[r], cols[c])]
+                    }))
+                }
             })
         }
         (Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_), [i]) => Err(Diag::error(
@@ -187,7 +256,14 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         } else if fields.is_empty() {
             None
         } else {
-            Some(format!("fields: {}", fields.iter().map(|x| format!(".{x}")).collect::<Vec<_>>().join(", ")))
+            Some(format!(
+                "fields: {}",
+                fields
+                    .iter()
+                    .map(|x| format!(".{x}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
         };
         d
     })

@@ -18,7 +18,11 @@ pub struct Span {
 impl Span {
     /// The smallest span covering both.
     pub fn to(self, other: Span) -> Span {
-        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
+        Span {
+            file: self.file,
+            start: self.start.min(other.start),
+            end: self.end.max(other.end),
+        }
     }
 }
 
@@ -43,15 +47,33 @@ pub struct Program {
 #[derive(Clone, Debug)]
 pub enum Stmt {
     /// `let name = value`
-    Let { name: Ident, value: Expr, span: Span },
+    Let {
+        name: Ident,
+        value: Expr,
+        span: Span,
+    },
     /// `name = value` (rebinds an existing name)
-    Assign { name: Ident, value: Expr, span: Span },
+    Assign {
+        name: Ident,
+        value: Expr,
+        span: Span,
+    },
     /// `fn name(params) = body`
     Fn(Rc<FnDef>),
     /// `for var in iter { body }`
-    For { var: Ident, iter: Expr, body: Block, span: Span },
+    For {
+        var: Ident,
+        iter: Expr,
+        body: Block,
+        span: Span,
+    },
     /// `if cond { … } else …`
-    If { cond: Expr, then: Block, otherwise: Option<Box<Stmt>>, span: Span },
+    If {
+        cond: Expr,
+        then: Block,
+        otherwise: Option<Box<Stmt>>,
+        span: Span,
+    },
     /// A bare block (the `else` of an `if`).
     Block(Block),
     /// `print a, b`
@@ -59,9 +81,17 @@ pub enum Stmt {
     /// `check expr`
     Check { expr: Expr, span: Span },
     /// `use "path"`
-    Use { path: String, path_span: Span, span: Span },
+    Use {
+        path: String,
+        path_span: Span,
+        span: Span,
+    },
     /// `set key value`
-    Set { key: Ident, value: Ident, span: Span },
+    Set {
+        key: Ident,
+        value: Ident,
+        span: Span,
+    },
     /// A bare expression: printed as `source = value`.
     Expr(Expr),
 }
@@ -223,21 +253,41 @@ pub enum ExprKind {
     /// `-x`, `not x`
     Unary { op: UnOp, expr: Box<Expr> },
     /// `a + b`, …
-    Binary { op: BinOp, op_span: Span, lhs: Box<Expr>, rhs: Box<Expr> },
+    Binary {
+        op: BinOp,
+        op_span: Span,
+        lhs: Box<Expr>,
+        rhs: Box<Expr>,
+    },
     /// `a ≈ b tol t`
-    Approx { lhs: Box<Expr>, rhs: Box<Expr>, tol: Option<Box<Expr>> },
+    Approx {
+        lhs: Box<Expr>,
+        rhs: Box<Expr>,
+        tol: Option<Box<Expr>>,
+    },
     /// `lo..hi`
     Range { lo: Box<Expr>, hi: Box<Expr> },
     /// `f(args)`
-    Call { callee: Box<Expr>, args: Vec<Arg>, args_span: Span },
+    Call {
+        callee: Box<Expr>,
+        args: Vec<Arg>,
+        args_span: Span,
+    },
     /// `x[i, j]`
-    Index { target: Box<Expr>, indices: Vec<IndexArg> },
+    Index {
+        target: Box<Expr>,
+        indices: Vec<IndexArg>,
+    },
     /// `x.name`
     Field { target: Box<Expr>, name: Ident },
     /// `x'`
     Transpose(Box<Expr>),
     /// `if c { a } else { b }`
-    If { cond: Box<Expr>, then: ValueBlock, otherwise: Box<Expr> },
+    If {
+        cond: Box<Expr>,
+        then: ValueBlock,
+        otherwise: Box<Expr>,
+    },
     /// A value block standing as the else branch.
     Block(ValueBlock),
 }

@@ -22,7 +22,11 @@ pub fn parse_program(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
         Err(e) => return Err(vec![syntax_error(e, text, file)]),
     };
     let program = pairs.next().expect("the grammar always yields a program");
-    let mut b = Builder { file, errors: Vec::new(), names: HashMap::new() };
+    let mut b = Builder {
+        file,
+        errors: Vec::new(),
+        names: HashMap::new(),
+    };
     let mut stmts = Vec::new();
     for pair in program.into_inner() {
         if pair.as_rule() != Rule::EOI {
@@ -39,15 +43,15 @@ pub fn parse_program(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
 /// A phrase for a grammar rule, as users should read it.
 pub fn phrase_for_rule(rule: &str) -> Option<&'static str> {
     Some(match rule {
-        "expr" | "or_expr" | "and_expr" | "not_expr" | "cmp_expr" | "range_expr" | "add_expr" | "mul_expr"
-        | "unary_expr" | "pow_expr" | "postfix_expr" | "primary" => "an expression",
+        "expr" | "or_expr" | "and_expr" | "not_expr" | "cmp_expr" | "range_expr" | "add_expr"
+        | "mul_expr" | "unary_expr" | "pow_expr" | "postfix_expr" | "primary" => "an expression",
         _ => return None,
     })
 }
 
 fn rule_phrase(rule: &Rule) -> &'static str {
     match rule {
-        Rule::EOI => "the end of the input",
+        Rule::EOI => "the end of the statement",
         Rule::expr
         | Rule::or_expr
         | Rule::and_expr
@@ -126,12 +130,55 @@ fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
         Some('\n') | Some('\r') => "the end of the line".to_string(),
         Some(_) => format!("`{}`", &rest[..found_len]),
     };
-    let span = Span { file, start: pos as u32, end: (pos + found_len.max(0)) as u32 };
-    let mut expected: Vec<&'static str> = match &e.variant {
-        ErrorVariant::ParsingError { positives, .. } => positives.iter().map(rule_phrase).collect(),
+    let span = Span {
+        file,
+        start: pos as u32,
+        end: (pos + found_len.max(0)) as u32,
+    };
+    let positives: Vec<Rule> = match &e.variant {
+        ErrorVariant::ParsingError { positives, .. } => positives.clone(),
         ErrorVariant::CustomError { .. } => vec![],
     };
-    expected.sort();
+    // Tokens that would only continue an expression are summed up as "an operator": listing `'`, `..`,
+    // `≈`, `.name`, `(…)` and `[…]` one by one helps nobody.
+    let continues = |r: &Rule| {
+        matches!(
+            r,
+            Rule::transpose
+                | Rule::op_range
+                | Rule::op_and
+                | Rule::op_or
+                | Rule::op_approx
+                | Rule::op_cmp
+                | Rule::field
+                | Rule::call_args
+                | Rule::index_args
+                | Rule::op_add
+                | Rule::op_mul
+                | Rule::op_pow
+                | Rule::unit
+                | Rule::kw_tol
+        )
+    };
+    let mut expected: Vec<&'static str> = Vec::new();
+    if positives.iter().any(continues) {
+        expected.push("an operator");
+    }
+    for r in positives.iter().filter(|r| !continues(r)) {
+        expected.push(if *r == Rule::EOI {
+            "the end of the statement"
+        } else {
+            rule_phrase(r)
+        });
+    }
+    match opening_bracket(text, pos) {
+        Some(('(', _)) if positives.iter().any(continues) => expected.push("`,` or `)`"),
+        Some(('[', _)) if positives.iter().any(continues) => expected.push("`,` or `]`"),
+        None if positives.iter().any(continues) && !positives.contains(&Rule::EOI) => {
+            expected.push("the end of the statement")
+        }
+        _ => {}
+    }
     expected.dedup();
     expected.retain(|p| *p != "something else");
     let expected_text = match expected.len() {
@@ -145,49 +192,106 @@ fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
         format!("expected {expected_text}, found {found}")
     };
     let mut diag = Diag::error("robo::syntax", message, span, "here");
-    diag.help = syntax_help(text, pos);
+    let (help, label) = syntax_help(text, pos, file);
+    diag.help = help;
+    if let Some((s, l)) = label {
+        diag = diag.with_label(s, l);
+    }
     diag
 }
 
-/// Advice for common slips, read off the text around the error.
-fn syntax_help(text: &str, pos: usize) -> Option<String> {
+/// The innermost bracket still open at `pos` (outside strings and comments): its char and offset.
+fn opening_bracket(text: &str, pos: usize) -> Option<(char, usize)> {
+    let mut stack: Vec<(char, usize)> = Vec::new();
+    let mut in_str = false;
+    let mut in_comment = false;
+    let mut escaped = false;
+    for (i, c) in text[..pos].char_indices() {
+        if in_comment {
+            in_comment = c != '\n';
+            continue;
+        }
+        if in_str {
+            if escaped {
+                escaped = false;
+            } else if c == '\\' {
+                escaped = true;
+            } else if c == '"' || c == '\n' {
+                in_str = false;
+            }
+            continue;
+        }
+        match c {
+            '"' => in_str = true,
+            '#' => in_comment = true,
+            '(' | '[' | '{' => stack.push((c, i)),
+            ')' | ']' | '}' => {
+                stack.pop();
+            }
+            _ => {}
+        }
+    }
+    stack.pop()
+}
+
+fn line_of(text: &str, pos: usize) -> usize {
+    text[..pos].matches('\n').count() + 1
+}
+
+/// Advice for common slips, read off the text around the error, and an extra label if one helps.
+fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Span, String)>) {
     let before = text[..pos].trim_end();
     let rest = &text[pos..];
-    let opens = |o: char, c: char| {
-        let line_start = 0;
-        let s = &text[line_start..pos];
-        s.matches(o).count() as i64 - s.matches(c).count() as i64
-    };
-    if rest.starts_with('\'') && before.ends_with(|c: char| c.is_whitespace()) {
-        return Some("`'` transposes the value before it; strings use double quotes".into());
+    let help = |s: &str| (Some(s.to_string()), None);
+    if rest.starts_with('"') && !rest.lines().next().unwrap_or("")[1..].contains('"') {
+        return help("this string is not closed: strings end with `\"` on the same line");
     }
     if rest.starts_with('\'') {
-        return Some("strings use double quotes: \"text\"".into());
+        if before.ends_with(|c: char| c.is_whitespace() || c == '(' || c == ',')
+            || before.is_empty()
+            || before.ends_with("print")
+        {
+            return help("strings use double quotes: \"text\"");
+        }
+        return help("`'` transposes the value before it; strings use double quotes");
     }
-    if rest.starts_with(';') && opens('[', ']') > 0 {
-        return Some("write a matrix as a list of rows: [[1, 2], [3, 4]]".into());
+    if let Some((open, at)) = opening_bracket(text, pos) {
+        let close = match open {
+            '(' => ')',
+            '[' => ']',
+            _ => '}',
+        };
+        if rest.starts_with(';') && open == '[' {
+            return help("write a matrix as a list of rows: [[1, 2], [3, 4]]");
+        }
+        if line_of(text, at) < line_of(text, pos) || rest.trim().is_empty() {
+            let span = Span {
+                file,
+                start: at as u32,
+                end: at as u32 + 1,
+            };
+            return (
+                Some(format!("close the `{open}` with `{close}`")),
+                Some((span, format!("this `{open}` is not closed"))),
+            );
+        }
     }
-    if rest.is_empty() || rest.starts_with('\n') {
-        if opens('(', ')') > 0 {
-            return Some("a `(` is not closed".into());
-        }
-        if opens('[', ']') > 0 {
-            return Some("a `[` is not closed".into());
-        }
-        if opens('{', '}') > 0 {
-            return Some("a `{` is not closed".into());
-        }
+    if before.ends_with('}') && rest.trim().is_empty() && before.contains("if") {
+        return help("an `if` used as a value needs an `else` branch");
     }
     if rest.starts_with('=') && !rest.starts_with("==") {
-        return Some("bind a name with `let name = value`; compare with `==`".into());
+        return help("bind a name with `let name = value`; compare with `==`");
     }
-    if before.ends_with("**") || rest.starts_with('*') && before.ends_with('*') {
-        return Some("powers are written `x ^ 2`".into());
+    if rest.starts_with('*') && before.ends_with('*') {
+        return help("powers are written `x ^ 2`");
     }
-    if rest.starts_with("&&") || rest.starts_with("||") {
-        return Some("logical operators are written `and`, `or`, `not`".into());
+    if rest.starts_with("&&")
+        || rest.starts_with("||")
+        || rest.starts_with('!') && !rest.starts_with("!=")
+    {
+        return help("logical operators are written `and`, `or`, `not`");
     }
-    None
+    (None, None)
 }
 
 struct Builder {
@@ -199,7 +303,11 @@ struct Builder {
 impl Builder {
     fn span(&self, pair: &Pair<Rule>) -> Span {
         let s = pair.as_span();
-        Span { file: self.file, start: s.start() as u32, end: s.end() as u32 }
+        Span {
+            file: self.file,
+            start: s.start() as u32,
+            end: s.end() as u32,
+        }
     }
 
     fn intern(&mut self, name: &str) -> Rc<str> {
@@ -213,7 +321,10 @@ impl Builder {
 
     fn ident(&mut self, pair: Pair<Rule>) -> Ident {
         let span = self.span(&pair);
-        Ident { name: self.intern(pair.as_str()), span }
+        Ident {
+            name: self.intern(pair.as_str()),
+            span,
+        }
     }
 
     fn stmt(&mut self, pair: Pair<Rule>) -> Stmt {
@@ -247,7 +358,12 @@ impl Builder {
                         _ => body = Some(self.expr(p)),
                     }
                 }
-                Stmt::Fn(Rc::new(FnDef { name, params, body: body.unwrap(), span }))
+                Stmt::Fn(Rc::new(FnDef {
+                    name,
+                    params,
+                    body: body.unwrap(),
+                    span,
+                }))
             }
             Rule::for_stmt => {
                 inner.next();
@@ -255,16 +371,30 @@ impl Builder {
                 inner.next(); // in
                 let iter = self.expr(inner.next().unwrap());
                 let body = self.block(inner.next().unwrap());
-                Stmt::For { var, iter, body, span }
+                Stmt::For {
+                    var,
+                    iter,
+                    body,
+                    span,
+                }
             }
             Rule::if_stmt => {
                 inner.next();
                 let cond = self.expr(inner.next().unwrap());
                 let then = self.block(inner.next().unwrap());
                 let otherwise = inner.nth(1).map(|p| {
-                    Box::new(if p.as_rule() == Rule::block { Stmt::Block(self.block(p)) } else { self.stmt(p) })
+                    Box::new(if p.as_rule() == Rule::block {
+                        Stmt::Block(self.block(p))
+                    } else {
+                        self.stmt(p)
+                    })
                 });
-                Stmt::If { cond, then, otherwise, span }
+                Stmt::If {
+                    cond,
+                    then,
+                    otherwise,
+                    span,
+                }
             }
             Rule::print_stmt => {
                 inner.next();
@@ -281,7 +411,11 @@ impl Builder {
                 let s = inner.next().unwrap();
                 let path_span = self.span(&s);
                 let path = self.string(s);
-                Stmt::Use { path, path_span, span }
+                Stmt::Use {
+                    path,
+                    path_span,
+                    span,
+                }
             }
             Rule::set_stmt => {
                 inner.next();
@@ -296,7 +430,10 @@ impl Builder {
 
     fn block(&mut self, pair: Pair<Rule>) -> Block {
         let span = self.span(&pair);
-        Block { stmts: pair.into_inner().map(|p| self.stmt(p)).collect(), span }
+        Block {
+            stmts: pair.into_inner().map(|p| self.stmt(p)).collect(),
+            span,
+        }
     }
 
     fn value_block(&mut self, pair: Pair<Rule>) -> ValueBlock {
@@ -308,7 +445,10 @@ impl Builder {
                 _ => value = Some(Box::new(self.expr(p))),
             }
         }
-        ValueBlock { stmts, value: value.unwrap() }
+        ValueBlock {
+            stmts,
+            value: value.unwrap(),
+        }
     }
 
     fn string(&mut self, pair: Pair<Rule>) -> String {
@@ -338,14 +478,22 @@ impl Builder {
         let span = self.span(&pair);
         match pair.as_rule() {
             Rule::expr | Rule::expr_stmt => self.expr(pair.into_inner().next().unwrap()),
-            Rule::or_expr | Rule::and_expr | Rule::add_expr | Rule::mul_expr => self.left_assoc(pair),
+            Rule::or_expr | Rule::and_expr | Rule::add_expr | Rule::mul_expr => {
+                self.left_assoc(pair)
+            }
             Rule::not_expr => {
                 let mut items: Vec<Pair<Rule>> = pair.into_inner().collect();
                 let operand = items.pop().unwrap();
                 let mut e = self.expr(operand);
                 for op in items.into_iter().rev() {
                     let s = self.span(&op).to(e.span);
-                    e = self.mk(ExprKind::Unary { op: UnOp::Not, expr: Box::new(e) }, s);
+                    e = self.mk(
+                        ExprKind::Unary {
+                            op: UnOp::Not,
+                            expr: Box::new(e),
+                        },
+                        s,
+                    );
                 }
                 e
             }
@@ -360,7 +508,13 @@ impl Builder {
                             ExprKind::Num { value, dim } if e.span.start == s.start + 1 => {
                                 self.mk(ExprKind::Num { value: -value, dim }, s)
                             }
-                            kind => self.mk(ExprKind::Unary { op: UnOp::Neg, expr: Box::new(Expr { kind, span: e.span }) }, s),
+                            kind => self.mk(
+                                ExprKind::Unary {
+                                    op: UnOp::Neg,
+                                    expr: Box::new(Expr { kind, span: e.span }),
+                                },
+                                s,
+                            ),
                         };
                     } else {
                         e.span = s;
@@ -375,7 +529,14 @@ impl Builder {
                 let rhs = self.expr(inner.next().unwrap());
                 if op.as_rule() == Rule::op_approx {
                     let tol = inner.nth(1).map(|p| Box::new(self.expr(p)));
-                    return self.mk(ExprKind::Approx { lhs: Box::new(lhs), rhs: Box::new(rhs), tol }, span);
+                    return self.mk(
+                        ExprKind::Approx {
+                            lhs: Box::new(lhs),
+                            rhs: Box::new(rhs),
+                            tol,
+                        },
+                        span,
+                    );
                 }
                 let bop = match op.as_str() {
                     "==" => BinOp::Eq,
@@ -386,7 +547,15 @@ impl Builder {
                     _ => BinOp::Ge,
                 };
                 let op_span = self.span(&op);
-                self.mk(ExprKind::Binary { op: bop, op_span, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span)
+                self.mk(
+                    ExprKind::Binary {
+                        op: bop,
+                        op_span,
+                        lhs: Box::new(lhs),
+                        rhs: Box::new(rhs),
+                    },
+                    span,
+                )
             }
             Rule::range_expr => {
                 let mut inner = pair.into_inner();
@@ -395,7 +564,13 @@ impl Builder {
                     return lo;
                 }
                 let hi = self.expr(inner.next().unwrap());
-                self.mk(ExprKind::Range { lo: Box::new(lo), hi: Box::new(hi) }, span)
+                self.mk(
+                    ExprKind::Range {
+                        lo: Box::new(lo),
+                        hi: Box::new(hi),
+                    },
+                    span,
+                )
             }
             Rule::pow_expr => {
                 let mut inner = pair.into_inner();
@@ -403,7 +578,15 @@ impl Builder {
                 let Some(op) = inner.next() else { return base };
                 let op_span = self.span(&op);
                 let exp = self.expr(inner.next().unwrap());
-                self.mk(ExprKind::Binary { op: BinOp::Pow, op_span, lhs: Box::new(base), rhs: Box::new(exp) }, span)
+                self.mk(
+                    ExprKind::Binary {
+                        op: BinOp::Pow,
+                        op_span,
+                        lhs: Box::new(base),
+                        rhs: Box::new(exp),
+                    },
+                    span,
+                )
             }
             Rule::postfix_expr => {
                 let mut inner = pair.into_inner();
@@ -414,15 +597,34 @@ impl Builder {
                     e = match post.as_rule() {
                         Rule::call_args => {
                             let args = post.into_inner().map(|a| self.arg(a)).collect();
-                            self.mk(ExprKind::Call { callee: Box::new(e), args, args_span: pspan }, whole)
+                            self.mk(
+                                ExprKind::Call {
+                                    callee: Box::new(e),
+                                    args,
+                                    args_span: pspan,
+                                },
+                                whole,
+                            )
                         }
                         Rule::index_args => {
                             let indices = post.into_inner().map(|i| self.index(i)).collect();
-                            self.mk(ExprKind::Index { target: Box::new(e), indices }, whole)
+                            self.mk(
+                                ExprKind::Index {
+                                    target: Box::new(e),
+                                    indices,
+                                },
+                                whole,
+                            )
                         }
                         Rule::field => {
                             let name = self.ident(post.into_inner().next().unwrap());
-                            self.mk(ExprKind::Field { target: Box::new(e), name }, whole)
+                            self.mk(
+                                ExprKind::Field {
+                                    target: Box::new(e),
+                                    name,
+                                },
+                                whole,
+                            )
                         }
                         _ => self.mk(ExprKind::Transpose(Box::new(e)), whole),
                     };
@@ -463,7 +665,14 @@ impl Builder {
                 } else {
                     Box::new(self.expr(other))
                 };
-                self.mk(ExprKind::If { cond, then, otherwise }, span)
+                self.mk(
+                    ExprKind::If {
+                        cond,
+                        then,
+                        otherwise,
+                    },
+                    span,
+                )
             }
             r => unreachable!("expression rule {r:?}"),
         }
@@ -484,7 +693,15 @@ impl Builder {
                 _ => BinOp::Or,
             };
             let span = lhs.span.to(rhs.span);
-            lhs = self.mk(ExprKind::Binary { op: bop, op_span, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span);
+            lhs = self.mk(
+                ExprKind::Binary {
+                    op: bop,
+                    op_span,
+                    lhs: Box::new(lhs),
+                    rhs: Box::new(rhs),
+                },
+                span,
+            );
         }
         lhs
     }
@@ -495,9 +712,15 @@ impl Builder {
             let mut kv = inner.into_inner();
             let name = self.ident(kv.next().unwrap());
             let value = self.expr(kv.next().unwrap());
-            Arg { name: Some(name), value }
+            Arg {
+                name: Some(name),
+                value,
+            }
         } else {
-            Arg { name: None, value: self.expr(inner) }
+            Arg {
+                name: None,
+                value: self.expr(inner),
+            }
         }
     }
 
@@ -521,26 +744,54 @@ impl Builder {
         let digits = inner.next().unwrap();
         let raw: f64 = digits.as_str().parse().unwrap_or(f64::NAN);
         let Some(unit) = inner.next() else {
-            return self.mk(ExprKind::Num { value: raw, dim: None }, span);
+            return self.mk(
+                ExprKind::Num {
+                    value: raw,
+                    dim: None,
+                },
+                span,
+            );
         };
         let uspan = self.span(&unit);
         match units::lookup(unit.as_str()) {
-            Some((factor, dim)) => self.mk(ExprKind::Num { value: raw * factor, dim: Some(dim) }, span),
+            Some((factor, dim)) => self.mk(
+                ExprKind::Num {
+                    value: raw * factor,
+                    dim: Some(dim),
+                },
+                span,
+            ),
             None => {
                 let name = unit.as_str();
                 let known: Vec<&str> = units::UNITS.iter().map(|u| u.0).collect();
                 let help = if name == "pi" {
                     format!("write `{} * pi`", digits.as_str())
                 } else if let Some(s) = crate::diag::did_you_mean(name, known.iter().copied()) {
-                    format!("did you mean `{}{}`? units are deg, rad, m, cm, mm, s, ms, kg, g", digits.as_str(), s)
+                    format!(
+                        "did you mean `{}{}`? units are deg, rad, m, cm, mm, s, ms, kg, g",
+                        digits.as_str(),
+                        s
+                    )
                 } else {
-                    "units are deg, rad, m, cm, mm, s, ms, kg, g; to multiply, write `2 * x`".to_string()
+                    "units are deg, rad, m, cm, mm, s, ms, kg, g; to multiply, write `2 * x`"
+                        .to_string()
                 };
                 self.errors.push(
-                    Diag::error("robo::unit::unknown", format!("unknown unit `{name}`"), uspan, "not a unit")
-                        .with_help(help),
+                    Diag::error(
+                        "robo::unit::unknown",
+                        format!("unknown unit `{name}`"),
+                        uspan,
+                        "not a unit",
+                    )
+                    .with_help(help),
                 );
-                self.mk(ExprKind::Num { value: raw, dim: None }, span)
+                self.mk(
+                    ExprKind::Num {
+                        value: raw,
+                        dim: None,
+                    },
+                    span,
+                )
             }
         }
     }

@@ -32,7 +32,11 @@ pub fn format_number(x: f64) -> String {
     }
     let digits = 6 - 1 - ax.log10().floor() as i32;
     let s = format!("{:.*}", digits.max(0) as usize, x);
-    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+    let s = if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    };
     if s == "-0" {
         "0".into()
     } else {
@@ -60,7 +64,13 @@ impl Printer {
     /// Formats `value`; `angle` says the checker knows it holds angles. Multi-line values start with
     /// their type on the first line and indent their rows by `indent` spaces.
     pub fn format(&self, value: &Value, angle: bool, indent: usize) -> String {
-        let num = |x: f64| if angle { self.angle(x) } else { format_number(x) };
+        let num = |x: f64| {
+            if angle {
+                self.angle(x)
+            } else {
+                format_number(x)
+            }
+        };
         match value {
             Value::Num(x) => num(*x),
             Value::Bool(b) => b.to_string(),
@@ -70,7 +80,12 @@ impl Printer {
                 let items: Vec<String> = v.iter().map(|x| num(clean(*x, scale))).collect();
                 format!("[{}]", items.join(", "))
             }
-            Value::Matrix(m) => format!("matrix {}×{}{}", m.nrows(), m.ncols(), self.rows(m, indent, angle)),
+            Value::Matrix(m) => format!(
+                "matrix {}×{}{}",
+                m.nrows(),
+                m.ncols(),
+                self.rows(m, indent, angle)
+            ),
             Value::Rotation(_) | Value::Pose(_) => {
                 let m = value.as_dmatrix().unwrap_or_else(|| DMatrix::zeros(0, 0));
                 format!("{}{}", value.ty().name(), self.rows(&m, indent, false))
@@ -94,7 +109,12 @@ impl Printer {
                 let mut out = format!("list of {}", items.len());
                 let pad = " ".repeat(indent);
                 for (i, item) in items.iter().enumerate() {
-                    let _ = write!(out, "\n{pad}[{}] {}", i + 1, self.format(item, angle, indent + 4));
+                    let _ = write!(
+                        out,
+                        "\n{pad}[{}] {}",
+                        i + 1,
+                        self.format(item, angle, indent + 4)
+                    );
                 }
                 out
             }
@@ -123,8 +143,15 @@ impl Printer {
                     .collect()
             })
             .collect();
-        let widths: Vec<usize> =
-            (0..m.ncols()).map(|j| cells.iter().map(|r| r[j].chars().count()).max().unwrap_or(1)).collect();
+        let widths: Vec<usize> = (0..m.ncols())
+            .map(|j| {
+                cells
+                    .iter()
+                    .map(|r| r[j].chars().count())
+                    .max()
+                    .unwrap_or(1)
+            })
+            .collect();
         let pad = " ".repeat(indent);
         let mut out = String::new();
         for row in cells {

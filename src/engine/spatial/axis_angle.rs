@@ -12,7 +12,10 @@ pub fn from_axis_angle(axis: &Vector3<f64>, angle: f64) -> Result<Rotation3<f64>
     if !(norm > 1e-12) || !norm.is_finite() {
         return Err(ZeroAxis);
     }
-    Ok(Rotation3::from_axis_angle(&Unit::new_unchecked(axis / norm), angle))
+    Ok(Rotation3::from_axis_angle(
+        &Unit::new_unchecked(axis / norm),
+        angle,
+    ))
 }
 
 /// The unit axis and angle in [0, π] of a rotation; the axis is [0, 0, 1] for the identity.
@@ -30,11 +33,20 @@ mod tests {
     #[test]
     fn round_trip_including_near_pi() {
         let axis = Vector3::new(1.0, -2.0, 0.5).normalize();
-        for angle in [1e-9, 0.3, 2.0, std::f64::consts::PI - 1e-9, std::f64::consts::PI] {
+        for angle in [
+            1e-9,
+            0.3,
+            2.0,
+            std::f64::consts::PI - 1e-9,
+            std::f64::consts::PI,
+        ] {
             let r = from_axis_angle(&axis, angle).unwrap();
             let (a2, t2) = to_axis_angle(&r);
             let r2 = from_axis_angle(&a2, t2).unwrap();
-            assert!((r.matrix() - r2.matrix()).abs().max() < 1e-9, "angle {angle}");
+            assert!(
+                (r.matrix() - r2.matrix()).abs().max() < 1e-9,
+                "angle {angle}"
+            );
         }
         assert_eq!(from_axis_angle(&Vector3::zeros(), 1.0), Err(ZeroAxis));
     }

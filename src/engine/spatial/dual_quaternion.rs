@@ -1,6 +1,8 @@
 //! Dual quaternions for rigid transforms: σ = r + ε·½·t·r (lecture 1, "Duale Quaternionen").
 
-use nalgebra::{DualQuaternion, IsometryMatrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{
+    DualQuaternion, IsometryMatrix3, Quaternion, Translation3, UnitQuaternion, Vector3,
+};
 
 /// The dual quaternion of rotation `r` (unit) followed by translation `t`: real r, dual ½·t·r.
 pub fn from_rotation_translation(r: &Quaternion<f64>, t: &Vector3<f64>) -> DualQuaternion<f64> {
@@ -41,8 +43,14 @@ mod tests {
 
     #[test]
     fn product_composes_transforms() {
-        let a = from_rotation_translation(&quaternion::from_rotation(&rotation::rot_z(0.7)), &Vector3::new(1.0, 2.0, 3.0));
-        let b = from_rotation_translation(&quaternion::from_rotation(&rotation::rot_x(-0.4)), &Vector3::new(0.5, 0.0, -1.0));
+        let a = from_rotation_translation(
+            &quaternion::from_rotation(&rotation::rot_z(0.7)),
+            &Vector3::new(1.0, 2.0, 3.0),
+        );
+        let b = from_rotation_translation(
+            &quaternion::from_rotation(&rotation::rot_x(-0.4)),
+            &Vector3::new(0.5, 0.0, -1.0),
+        );
         let p = Vector3::new(0.3, -0.2, 0.9);
         let composed = transform_point(&(a * b), &p);
         let stepwise = transform_point(&a, &transform_point(&b, &p));

@@ -1,0 +1,86 @@
+//! Helpers shared by the integration tests: run robo source in-process and capture what it prints.
+
+#![allow(dead_code)]
+
+use std::cell::RefCell;
+use std::io::Write;
+use std::path::Path;
+use std::rc::Rc;
+
+use robo::output::{Format, Output};
+use robo::session::{Session, Status};
+
+/// A writer whose bytes can be read after the session is done.
+#[derive(Clone, Default)]
+pub struct Buf(pub Rc<RefCell<Vec<u8>>>);
+
+impl Write for Buf {
+    fn write(&mut self, data: &[u8]) -> std::io::Result<usize> {
+        self.0.borrow_mut().extend_from_slice(data);
+        Ok(data.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Buf {
+    pub fn text(&self) -> String {
+        String::from_utf8_lossy(&self.0.borrow()).into_owned()
+    }
+}
+
+/// What one run printed and how it ended.
+pub struct Run {
+    pub stdout: String,
+    pub stderr: String,
+    pub status: Status,
+}
+
+/// A session writing into buffers, without colour.
+pub fn session(format: Format) -> (Session, Buf, Buf) {
+    let (out, err) = (Buf::default(), Buf::default());
+    let output = Output::new(format, Box::new(out.clone()), Box::new(err.clone()), false);
+    (Session::new(output), out, err)
+}
+
+/// Runs source text as a script named `name` (at `path`, for `use`).
+pub fn run_text(name: &str, text: &str, path: Option<&Path>, format: Format) -> Run {
+    let (mut s, out, err) = session(format);
+    let status = s.run_source(name, text, path);
+    Run {
+        stdout: out.text(),
+        stderr: err.text(),
+        status,
+    }
+}
+
+/// Runs source text and returns stdout, panicking with the diagnostics if it did not succeed.
+pub fn run_ok(text: &str) -> String {
+    let r = run_text("<test>", text, None, Format::Text);
+    assert_eq!(
+        r.status,
+        Status::Ok,
+        "script failed:\n{text}\n--- stderr:\n{}",
+        r.stderr
+    );
+    r.stdout
+}
+
+/// Evaluates one expression and returns its JSON `value`.
+pub fn eval_json(expr: &str) -> serde_json::Value {
+    let r = run_text("<test>", expr, None, Format::Json);
+    assert_eq!(r.status, Status::Ok, "`{expr}` failed:\n{}", r.stderr);
+    let line = r
+        .stdout
+        .lines()
+        .last()
+        .unwrap_or_else(|| panic!("`{expr}` printed nothing"));
+    let obj: serde_json::Value = serde_json::from_str(line).expect("valid JSON");
+    obj["value"].clone()
+}
+
+/// The project root.
+pub fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
