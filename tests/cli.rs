@@ -1,0 +1,272 @@
+//! The `robo` command as a user runs it: exit codes, the JSON contract, `check`, `test`, the REPL on piped
+//! input, a closed pipe.
+
+use std::io::Write;
+use std::process::{Command, Stdio};
+
+fn robo(args: &[&str], dir: &std::path::Path) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_robo"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap()
+}
+
+fn temp_dir(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("robo-cli-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn write(dir: &std::path::Path, name: &str, text: &str) {
+    std::fs::write(dir.join(name), text).unwrap();
+}
+
+#[test]
+fn exit_codes_are_0_1_2() {
+    let d = temp_dir("exit");
+    write(&d, "ok.robo", "let a = 1\na + 1\n");
+    write(&d, "fail.robo", "check 1 ≈ 2\n");
+    write(&d, "err.robo", "rotzz(1)\n");
+    write(&d, "runtime.robo", "let v = [1, 2]\nv[3]\n");
+    assert_eq!(robo(&["run", "ok.robo"], &d).status.code(), Some(0));
+    assert_eq!(robo(&["run", "fail.robo"], &d).status.code(), Some(1));
+    let err = robo(&["run", "err.robo"], &d);
+    assert_eq!(err.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&err.stderr);
+    assert!(stderr.contains("did you mean `rotz`?"), "{stderr}");
+    assert!(err.stdout.is_empty(), "errors go to stderr only");
+    assert_eq!(robo(&["run", "runtime.robo"], &d).status.code(), Some(2));
+    assert_eq!(robo(&["run", "missing.robo"], &d).status.code(), Some(2));
+}
+
+#[test]
+fn json_contract() {
+    let d = temp_dir("json");
+    write(
+        &d,
+        "j.robo",
+        "1 + 1\ntrue\n\"s\"\n[1, 2]\n[[1, 2], [3, 4]]\nrotz(0)\ntrans(1, 2, 3)\nquat(1, 0, 0, 0)\n\
+         dualquat(rotation: quat(1, 0, 0, 0), translation: [2, 0, 0])\nprint 5, \"x\"\nrotzz(1)\n",
+    );
+    // rotzz is an error found before anything runs: nothing on stdout, exit 2
+    let out = robo(&["run", "j.robo", "--format", "json"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(out.stdout.is_empty());
+    write(
+        &d,
+        "j.robo",
+        &std::fs::read_to_string(d.join("j.robo"))
+            .unwrap()
+            .replace("rotzz(1)\n", ""),
+    );
+    let out = robo(&["run", "j.robo", "--format", "json"], &d);
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
+        .lines()
+        .map(|l| serde_json::from_str(l).expect("one JSON object per line"))
+        .collect();
+    let types: Vec<&str> = lines.iter().map(|l| l["type"].as_str().unwrap()).collect();
+    assert_eq!(
+        types,
+        [
+            "number",
+            "bool",
+            "string",
+            "vector",
+            "matrix",
+            "rotation",
+            "pose",
+            "quaternion",
+            "dual_quaternion",
+            "number",
+            "string"
+        ]
+    );
+    assert_eq!(lines[0]["source"], "1 + 1");
+    assert_eq!(lines[0]["value"], 2.0);
+    assert_eq!(lines[3]["value"], serde_json::json!([1.0, 2.0]));
+    assert_eq!(
+        lines[4]["value"],
+        serde_json::json!([[1.0, 2.0], [3.0, 4.0]])
+    );
+    assert_eq!(
+        lines[6]["value"][0],
+        serde_json::json!([1.0, 0.0, 0.0, 1.0])
+    );
+    assert_eq!(lines[7]["value"], serde_json::json!([1.0, 0.0, 0.0, 0.0]));
+    assert_eq!(
+        lines[8]["value"]["real"],
+        serde_json::json!([1.0, 0.0, 0.0, 0.0])
+    );
+    assert_eq!(
+        lines[8]["value"]["dual"],
+        serde_json::json!([0.0, 1.0, 0.0, 0.0])
+    );
+    assert_eq!(lines[10]["source"], "\"x\"");
+}
+
+#[test]
+fn check_command_does_not_run() {
+    let d = temp_dir("check");
+    write(&d, "c.robo", "print \"ran\"\ncheck 1 ≈ 2\n");
+    let out = robo(&["check", "c.robo"], &d);
+    assert_eq!(out.status.code(), Some(0));
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("ran"));
+    write(
+        &d,
+        "bad.robo",
+        "let a = tarns(1, 2, 3)\nlet b = rotz(1, 2)\n",
+    );
+    let out = robo(&["check", "bad.robo"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        stderr.contains("tarns") && stderr.contains("rotz"),
+        "both errors reported together: {stderr}"
+    );
+}
+
+#[test]
+fn test_command_reports_per_file_and_fails_on_a_failed_check() {
+    let d = temp_dir("test");
+    std::fs::create_dir_all(d.join("sub")).unwrap();
+    write(&d, "a.robo", "check 1 + 1 == 2\n");
+    write(
+        &d.join("sub"),
+        "b.robo",
+        "check 2 ≈ 2.5 tol 0.1\ncheck true\n",
+    );
+    let out = robo(&["test", "."], &d);
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains("a.robo ... ok (1 passed, 0 failed)"),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("b.robo ... FAILED (1 passed, 1 failed)"),
+        "{stdout}"
+    );
+    assert!(stdout.contains("checks: 2 passed, 1 failed"), "{stdout}");
+}
+
+#[test]
+fn use_relative_to_the_script() {
+    let d = temp_dir("use");
+    std::fs::create_dir_all(d.join("lib")).unwrap();
+    write(
+        &d.join("lib"),
+        "helpers.robo",
+        "fn double(x) = 2 * x\nlet answer = 42\n",
+    );
+    write(&d, "main.robo", "use \"lib/helpers\"\ndouble(answer)\n");
+    let out = robo(&["run", "main.robo"], &d);
+    assert_eq!(
+        String::from_utf8_lossy(&out.stdout),
+        "double(answer) = 84\n"
+    );
+    write(&d, "cycle_a.robo", "use \"cycle_b\"\n");
+    write(&d, "cycle_b.robo", "use \"cycle_a\"\n");
+    let out = robo(&["run", "cycle_a.robo"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("robo::use::cycle"));
+}
+
+#[test]
+fn repl_on_piped_input() {
+    let d = temp_dir("repl");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_robo"))
+        .arg("repl")
+        .env("ROBO_HISTORY", d.join("history"))
+        .current_dir(&d)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(
+            b"let x = 2\nx * 3\nlet m = [1,\n  2]\nm\n:type m\n:help rotz\nrotzz(1)\nx\n:quit\n",
+        )
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(stdout.contains("x * 3 = 6"), "{stdout}");
+    assert!(stdout.contains("m = [1, 2]"), "multi-line input: {stdout}");
+    assert!(stdout.contains("vector of 2"), "{stdout}");
+    assert!(stdout.contains("Rotation about the z axis"), "{stdout}");
+    assert!(stderr.contains("did you mean `rotz`?"), "{stderr}");
+    assert!(
+        stdout.contains("x = 2"),
+        "a bound name persists after an error: {stdout}"
+    );
+    assert!(
+        std::fs::read_to_string(d.join("history"))
+            .unwrap()
+            .contains("x * 3"),
+        "history is saved"
+    );
+}
+
+#[test]
+fn closed_pipe_is_not_a_panic() {
+    let d = temp_dir("pipe");
+    write(&d, "many.robo", "for i in 1..100000 { print i }\n");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_robo"))
+        .args(["run", "many.robo"])
+        .current_dir(&d)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut stdout = child.stdout.take().unwrap();
+    let mut first = [0u8; 4];
+    std::io::Read::read_exact(&mut stdout, &mut first).unwrap();
+    drop(stdout);
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        !String::from_utf8_lossy(&out.stderr).contains("panicked"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert_eq!(out.status.code(), Some(0));
+}
+
+#[test]
+fn deep_nesting_is_an_error_not_a_crash() {
+    let d = temp_dir("deep");
+    write(
+        &d,
+        "deep.robo",
+        &format!("{}1{}\n", "(".repeat(5000), ")".repeat(5000)),
+    );
+    let out = robo(&["run", "deep.robo"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("nest deeper"));
+    write(
+        &d,
+        "ok.robo",
+        &format!("{}1{}\n", "(".repeat(150), ")".repeat(150)),
+    );
+    assert_eq!(robo(&["run", "ok.robo"], &d).status.code(), Some(0));
+}
+
+#[test]
+fn help_command() {
+    let d = temp_dir("help");
+    let out = robo(&["help", "slerp"], &d);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("shorter arc"));
+    let out = robo(&["help", "slerpp"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `slerp`?"));
+}
