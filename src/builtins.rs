@@ -210,7 +210,7 @@ impl Builtin {
                     .map(|p| {
                         let mut s = p.name.to_string();
                         if p.variadic {
-                            s.push_str("…");
+                            s.push('…');
                         }
                         if p.optional {
                             s = format!("{s}:?");
@@ -290,3 +290,50 @@ pub fn constant(name: &str) -> Option<f64> {
 
 /// The names of all constants.
 pub const CONSTANTS: &[&str] = &["pi"];
+
+/// The function reference of docs/language.md, generated from the doc entries (a test keeps it current).
+pub fn markdown_reference() -> String {
+    let mut out = String::new();
+    let mut family = "";
+    for b in all() {
+        if b.family != family {
+            family = b.family;
+            out.push_str(&format!("\n### {}\n\n", capitalize(family)));
+        }
+        let sigs: Vec<String> = b.signatures().iter().map(|s| format!("`{s}`")).collect();
+        out.push_str(&format!("**{}** — {}\n\n", sigs.join(" · "), b.summary));
+        let mut seen = Vec::new();
+        for form in b.forms {
+            for p in *form {
+                if seen.contains(&p.name) {
+                    continue;
+                }
+                seen.push(p.name);
+                let unit = p.dim.map(|d| format!(", {d}")).unwrap_or_default();
+                let optional = if p.optional { ", optional" } else { "" };
+                out.push_str(&format!(
+                    "- `{}`: {}{}{} — {}\n",
+                    p.name,
+                    p.ty.phrase(),
+                    unit,
+                    optional,
+                    p.doc
+                ));
+            }
+        }
+        out.push_str(&format!("- example: `{}`\n", b.example));
+        if !b.reference.is_empty() {
+            out.push_str(&format!("- reference: {}\n", b.reference));
+        }
+        out.push('\n');
+    }
+    out
+}
+
+fn capitalize(s: &str) -> String {
+    let mut c = s.chars();
+    match c.next() {
+        Some(f) => f.to_uppercase().collect::<String>() + c.as_str(),
+        None => String::new(),
+    }
+}

@@ -78,8 +78,7 @@ pub fn is_incomplete(text: &str) -> bool {
     let mut in_str = false;
     let mut escaped = false;
     for line in text.lines() {
-        let mut chars = line.chars().peekable();
-        while let Some(c) = chars.next() {
+        for c in line.chars() {
             if in_str {
                 if escaped {
                     escaped = false;
@@ -167,7 +166,7 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
                 }
             }
             "type" | "t" => {
-                if let Ok(v) = session.eval_expr_source(arg) {
+                if let Some(v) = session.eval_expr_source(arg) {
                     let shape = match &v {
                         crate::value::Value::Vector(x) => format!(" of {}", x.len()),
                         crate::value::Value::Matrix(m) => format!(" {}×{}", m.nrows(), m.ncols()),

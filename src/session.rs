@@ -316,13 +316,14 @@ impl Session {
         }
     }
 
-    /// Evaluates one expression's source and returns its value (for the REPL's `:type`).
-    pub fn eval_expr_source(&mut self, text: &str) -> Result<crate::value::Value, ()> {
+    /// Evaluates one expression's source and returns its value (for the REPL's `:type`); `None` after an error,
+    /// which has been printed.
+    pub fn eval_expr_source(&mut self, text: &str) -> Option<crate::value::Value> {
         let id = self.add_source("<repl>", text, None);
-        let program = self.prepare(id).ok_or(())?;
+        let program = self.prepare(id)?;
         let Some(crate::syntax::Stmt::Expr(e)) = program.stmts.first() else {
             self.output.line("`:type` takes an expression");
-            return Err(());
+            return None;
         };
         let e = e.clone();
         let mut host = HostImpl {
@@ -331,12 +332,12 @@ impl Session {
             loads: &mut self.loads,
         };
         match self.interp.eval(&e, &mut host) {
-            Ok(v) => Ok(v),
+            Ok(v) => Some(v),
             Err(Stop::Error(d)) => {
                 self.output.diag(&d);
-                Err(())
+                None
             }
-            Err(Stop::Closed) => Err(()),
+            Err(Stop::Closed) => None,
         }
     }
 }

@@ -7,12 +7,11 @@ use crate::diag::Diag;
 use crate::syntax::units::Dim;
 use crate::value::{format_number, Type, Value};
 
+/// A domain test and its description, such as "values ≥ 0".
+type Domain = Option<(fn(f64) -> bool, &'static str)>;
+
 /// Applies `f` elementwise; `domain` rejects inputs outside it with a message.
-fn map(
-    c: &mut Call,
-    f: fn(f64) -> f64,
-    domain: Option<(fn(f64) -> bool, &'static str)>,
-) -> Result<Value, Diag> {
+fn map(c: &mut Call, f: fn(f64) -> f64, domain: Domain) -> Result<Value, Diag> {
     let check = |x: f64| -> Result<f64, Diag> {
         if let Some((ok, what)) = domain {
             if !ok(x) {

@@ -174,7 +174,7 @@ fn quat(c: &mut Call) -> Result<Value, Diag> {
         1 => {
             let axis = c.vec3(0)?;
             let angle = c.num(1)?;
-            if !(axis.norm() > 1e-12) {
+            if axis.norm().is_nan() || axis.norm() <= 1e-12 {
                 return Err(c.error_at(
                     0,
                     "robo::value::zero_axis",

@@ -133,7 +133,7 @@ fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
     let span = Span {
         file,
         start: pos as u32,
-        end: (pos + found_len.max(0)) as u32,
+        end: (pos + found_len) as u32,
     };
     let positives: Vec<Rule> = match &e.variant {
         ErrorVariant::ParsingError { positives, .. } => positives.clone(),
