@@ -6,12 +6,7 @@ use robo::output::{Format, Output};
 use robo::session::Session;
 
 fn run(text: &str) {
-    let output = Output::new(
-        Format::Text,
-        Box::new(std::io::sink()),
-        Box::new(std::io::sink()),
-        false,
-    );
+    let output = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(std::io::sink()), false);
     let mut session = Session::new(output);
     let status = session.run_source("<bench>", text, None);
     assert_eq!(status, robo::session::Status::Ok);
@@ -19,9 +14,7 @@ fn run(text: &str) {
 
 fn benches(c: &mut Criterion) {
     let small = include_str!("../bench/small.robo");
-    c.bench_function("small script (parse + check + run)", |b| {
-        b.iter(|| run(small))
-    });
+    c.bench_function("small script (parse + check + run)", |b| b.iter(|| run(small)));
     let looped = include_str!("../bench/loop_1e6.robo");
     let mut g = c.benchmark_group("loop");
     g.sample_size(10);

@@ -5,6 +5,7 @@
 //! and the function list in `docs/language.md` are generated from the same entries.
 
 pub mod args;
+mod kinematics;
 mod linalg;
 mod math;
 mod spatial;
@@ -43,6 +44,8 @@ pub enum PTy {
     Quat,
     /// A number, vector or matrix (elementwise functions).
     Numeric,
+    /// A robot.
+    Robot,
 }
 
 impl PTy {
@@ -60,6 +63,7 @@ impl PTy {
             PTy::Pose => "a pose (or a 4×4 homogeneous matrix)",
             PTy::Quat => "a quaternion",
             PTy::Numeric => "a number, vector or matrix",
+            PTy::Robot => "a robot",
         }
     }
 
@@ -75,6 +79,7 @@ impl PTy {
             PTy::Pose => matches!(t, Type::Pose | Type::Matrix | Type::DualQuat),
             PTy::Quat => t == Type::Quat,
             PTy::Numeric => matches!(t, Type::Num | Type::Vector | Type::Matrix),
+            PTy::Robot => t == Type::Robot,
         }
     }
 }
@@ -98,50 +103,22 @@ pub struct Param {
 
 /// A required parameter.
 pub const fn p(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param {
-        name,
-        ty,
-        dim: None,
-        optional: false,
-        variadic: false,
-        doc,
-    }
+    Param { name, ty, dim: None, optional: false, variadic: false, doc }
 }
 
 /// A required parameter with a unit kind.
 pub const fn pd(name: &'static str, ty: PTy, dim: Dim, doc: &'static str) -> Param {
-    Param {
-        name,
-        ty,
-        dim: Some(dim),
-        optional: false,
-        variadic: false,
-        doc,
-    }
+    Param { name, ty, dim: Some(dim), optional: false, variadic: false, doc }
 }
 
 /// An optional parameter.
 pub const fn opt(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param {
-        name,
-        ty,
-        dim: None,
-        optional: true,
-        variadic: false,
-        doc,
-    }
+    Param { name, ty, dim: None, optional: true, variadic: false, doc }
 }
 
 /// A variadic parameter (one or more).
 pub const fn var(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param {
-        name,
-        ty,
-        dim: None,
-        optional: false,
-        variadic: true,
-        doc,
-    }
+    Param { name, ty, dim: None, optional: false, variadic: true, doc }
 }
 
 /// The static result of a builtin.
@@ -155,25 +132,16 @@ pub struct Returns {
 
 /// Returns a fixed type.
 pub const fn ret(ty: Type) -> Returns {
-    Returns {
-        ty: Some(ty),
-        angle: false,
-    }
+    Returns { ty: Some(ty), angle: false }
 }
 
 /// Returns angles of a fixed type.
 pub const fn ret_angle(ty: Type) -> Returns {
-    Returns {
-        ty: Some(ty),
-        angle: true,
-    }
+    Returns { ty: Some(ty), angle: true }
 }
 
 /// The result type depends on the arguments.
-pub const RET_ANY: Returns = Returns {
-    ty: None,
-    angle: false,
-};
+pub const RET_ANY: Returns = Returns { ty: None, angle: false };
 
 /// The implementation of a builtin.
 pub type BuiltinFn = fn(&mut Call) -> Result<Value, Diag>;
@@ -242,14 +210,7 @@ impl Builtin {
                 seen.push(p.name);
                 let unit = p.dim.map(|d| format!(" ({d})")).unwrap_or_default();
                 let optional = if p.optional { ", optional" } else { "" };
-                out.push_str(&format!(
-                    "  {}: {}{}{} — {}\n",
-                    p.name,
-                    p.ty.phrase(),
-                    unit,
-                    optional,
-                    p.doc
-                ));
+                out.push_str(&format!("  {}: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
             }
         }
         out.push_str(&format!("  example: {}\n", self.example));
@@ -266,6 +227,7 @@ pub fn all() -> &'static [&'static Builtin] {
     ALL.get_or_init(|| {
         let mut v: Vec<&'static Builtin> = Vec::new();
         v.extend(spatial::BUILTINS.iter());
+        v.extend(kinematics::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());
         v
@@ -275,9 +237,7 @@ pub fn all() -> &'static [&'static Builtin] {
 /// Looks a builtin up by name.
 pub fn lookup(name: &str) -> Option<&'static Builtin> {
     static MAP: OnceLock<HashMap<&'static str, &'static Builtin>> = OnceLock::new();
-    MAP.get_or_init(|| all().iter().map(|b| (b.name, *b)).collect())
-        .get(name)
-        .copied()
+    MAP.get_or_init(|| all().iter().map(|b| (b.name, *b)).collect()).get(name).copied()
 }
 
 /// Named constants.
@@ -311,14 +271,7 @@ pub fn markdown_reference() -> String {
                 seen.push(p.name);
                 let unit = p.dim.map(|d| format!(", {d}")).unwrap_or_default();
                 let optional = if p.optional { ", optional" } else { "" };
-                out.push_str(&format!(
-                    "- `{}`: {}{}{} — {}\n",
-                    p.name,
-                    p.ty.phrase(),
-                    unit,
-                    optional,
-                    p.doc
-                ));
+                out.push_str(&format!("- `{}`: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
             }
         }
         out.push_str(&format!("- example: `{}`\n", b.example));

@@ -19,6 +19,8 @@ struct Info {
     arity: Option<usize>,
     /// For user functions: the parameter list as written.
     params: Option<String>,
+    /// For robots: the names of their configurations.
+    configs: Option<Rc<Vec<String>>>,
 }
 
 /// What the checker knows about an expression.
@@ -30,10 +32,7 @@ struct ExprInfo {
 
 impl ExprInfo {
     fn ty(ty: Type) -> Self {
-        ExprInfo {
-            ty: Some(ty),
-            dim: None,
-        }
+        ExprInfo { ty: Some(ty), dim: None }
     }
 }
 
@@ -48,8 +47,7 @@ pub const SETTINGS: &[(&str, &[&str])] = &[("angles", &["deg", "rad"])];
 
 /// The keywords of the language (for completion and suggestions).
 pub const KEYWORDS: &[&str] = &[
-    "let", "fn", "for", "in", "if", "else", "print", "check", "tol", "use", "set", "true", "false",
-    "and", "or", "not",
+    "let", "fn", "for", "in", "if", "else", "print", "check", "tol", "use", "set", "true", "false", "and", "or", "not",
 ];
 
 /// The checker's state; kept between REPL lines.
@@ -84,11 +82,7 @@ impl Checker {
                 return Some(info);
             }
         }
-        self.globals
-            .iter()
-            .rev()
-            .find(|(n, _)| &**n == name)
-            .map(|(_, i)| i)
+        self.globals.iter().rev().find(|(n, _)| &**n == name).map(|(_, i)| i)
     }
 
     fn define(&mut self, name: &Rc<str>, info: Info) {
@@ -120,15 +114,7 @@ impl Checker {
         match stmt {
             Stmt::Let { name, value, .. } => {
                 let info = self.expr(value);
-                self.define(
-                    &name.name,
-                    Info {
-                        ty: info.ty,
-                        dim: info.dim,
-                        arity: None,
-                        params: None,
-                    },
-                );
+                self.define(&name.name, Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None });
             }
             Stmt::Assign { name, value, .. } => {
                 let info = self.expr(value);
@@ -144,21 +130,11 @@ impl Checker {
                     );
                     self.define(
                         &name.name,
-                        Info {
-                            ty: info.ty,
-                            dim: info.dim,
-                            arity: None,
-                            params: None,
-                        },
+                        Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None },
                     );
                 } else {
                     // the type may change on assignment; forget what was known
-                    let merged = Info {
-                        ty: None,
-                        dim: None,
-                        arity: None,
-                        params: None,
-                    };
+                    let merged = Info { ty: None, dim: None, arity: None, params: None, configs: None };
                     self.assign_info(&name.name, merged);
                 }
             }
@@ -183,12 +159,7 @@ impl Checker {
                     }
                     seen.push(&p.name);
                 }
-                let params = def
-                    .params
-                    .iter()
-                    .map(|p| p.name.to_string())
-                    .collect::<Vec<_>>()
-                    .join(", ");
+                let params = def.params.iter().map(|p| p.name.to_string()).collect::<Vec<_>>().join(", ");
                 self.define(
                     &def.name.name,
                     Info {
@@ -196,35 +167,23 @@ impl Checker {
                         dim: None,
                         arity: Some(def.params.len()),
                         params: Some(params),
+                        configs: None,
                     },
                 );
                 let saved = std::mem::take(&mut self.scopes);
-                self.scopes.push(
-                    def.params
-                        .iter()
-                        .map(|p| (p.name.clone(), Info::default()))
-                        .collect(),
-                );
+                self.scopes.push(def.params.iter().map(|p| (p.name.clone(), Info::default())).collect());
                 self.expr(&def.body);
                 self.scopes = saved;
             }
-            Stmt::For {
-                var, iter, body, ..
-            } => {
+            Stmt::For { var, iter, body, .. } => {
                 let it = self.expr(iter);
                 let elem = match it.ty {
-                    Some(Type::Range) | Some(Type::Vector) => Info {
-                        ty: Some(Type::Num),
-                        dim: it.dim,
-                        arity: None,
-                        params: None,
-                    },
-                    Some(Type::Matrix) => Info {
-                        ty: Some(Type::Vector),
-                        dim: it.dim,
-                        arity: None,
-                        params: None,
-                    },
+                    Some(Type::Range) | Some(Type::Vector) => {
+                        Info { ty: Some(Type::Num), dim: it.dim, arity: None, params: None, configs: None }
+                    }
+                    Some(Type::Matrix) => {
+                        Info { ty: Some(Type::Vector), dim: it.dim, arity: None, params: None, configs: None }
+                    }
                     Some(Type::List) | None => Info::default(),
                     Some(t) => {
                         self.error(
@@ -249,12 +208,7 @@ impl Checker {
                 }
                 self.scopes.pop();
             }
-            Stmt::If {
-                cond,
-                then,
-                otherwise,
-                ..
-            } => {
+            Stmt::If { cond, then, otherwise, .. } => {
                 self.condition(cond);
                 self.block(then, loader);
                 if let Some(o) = otherwise {
@@ -268,9 +222,7 @@ impl Checker {
                 }
             }
             Stmt::Check { expr, .. } => self.condition(expr),
-            Stmt::Use {
-                path, path_span, ..
-            } => {
+            Stmt::Use { path, path_span, .. } => {
                 if !top {
                     self.error(Diag::error(
                         "robo::use::nested",
@@ -318,11 +270,231 @@ impl Checker {
                     }
                 }
             },
+            Stmt::Robot(def) => self.robot(def, top),
             Stmt::Expr(e) => {
                 let info = self.expr(e);
                 if info.dim == Some(Dim::Angle) {
                     self.angles.insert(e.span);
                 }
+            }
+        }
+    }
+
+    fn robot(&mut self, def: &RobotDef, top: bool) {
+        use crate::robots::{self, Column};
+        if !top {
+            self.error(Diag::error(
+                "robo::robot::nested",
+                "robots are defined at the top level of a script",
+                def.name.span,
+                "inside a block",
+            ));
+        }
+        let mut configs: Vec<String> = Vec::new();
+        if let Some(from) = &def.from {
+            match self.lookup(&from.name).cloned() {
+                Some(info) if info.ty == Some(Type::Robot) || info.ty.is_none() => {
+                    if let Some(c) = &info.configs {
+                        configs.extend(c.iter().cloned());
+                    }
+                }
+                Some(info) => {
+                    let t = info.ty.unwrap_or(Type::Num);
+                    self.error(Diag::error(
+                        "robo::type::robot",
+                        format!("`{}` is {}, not a robot", from.name, t.phrase()),
+                        from.span,
+                        "not a robot",
+                    ));
+                }
+                None => self.unknown_name(&from.name, from.span),
+            }
+        }
+        let mut tables = 0;
+        for item in &def.items {
+            match item {
+                RobotItem::Base(e) | RobotItem::Tool(e) => {
+                    let info = self.expr(e);
+                    if let Some(t) = info.ty.filter(|t| *t != Type::Pose) {
+                        self.error(
+                            Diag::error(
+                                "robo::type::pose",
+                                format!("`base` and `tool` are poses, found {}", t.phrase()),
+                                e.span,
+                                format!("this is {}", t.phrase()),
+                            )
+                            .with_help("for example `base trans(0, 0, 0.5)` or `tool trans(0, 0, 0.1) * rotz(-45deg)`"),
+                        );
+                    }
+                }
+                RobotItem::Config(n, e) => {
+                    let info = self.expr(e);
+                    if let Some(t) = info.ty.filter(|t| *t != Type::Vector) {
+                        self.error(Diag::error(
+                            "robo::type::config",
+                            format!("a configuration is a vector of joint values, found {}", t.phrase()),
+                            e.span,
+                            "not a vector",
+                        ));
+                    }
+                    configs.push(n.name.to_string());
+                }
+                RobotItem::Dh { convention, header, rows, span } => {
+                    tables += 1;
+                    if tables == 2 || def.from.is_some() {
+                        self.error(
+                            Diag::error(
+                                "robo::robot::from",
+                                "a robot has one chain: this is a second one",
+                                *span,
+                                "second chain",
+                            )
+                            .with_help(
+                                "a robot made `from` another takes its chain; define a new robot for a new table",
+                            ),
+                        );
+                    }
+                    if let Err(d) = robots::convention_of(convention, *span) {
+                        self.error(d);
+                    }
+                    let header_span = match (header.first(), header.last()) {
+                        (Some(a), Some(b)) => a.span.to(b.span),
+                        _ => *span,
+                    };
+                    let cols = match robots::header_columns(header, header_span) {
+                        Ok(c) => c,
+                        Err(errs) => {
+                            self.errors.extend(errs);
+                            continue;
+                        }
+                    };
+                    let mut joints = 0;
+                    let mut row_errors = false;
+                    for row in rows {
+                        let scope = self.clone();
+                        let bound = |n: &str| scope.lookup(n).is_some() || builtins::constant(n).is_some();
+                        let shape = match robots::row_shape(&cols, row, &bound) {
+                            Ok(s) => s,
+                            Err(errs) => {
+                                self.errors.extend(errs);
+                                row_errors = true;
+                                continue;
+                            }
+                        };
+                        if shape.joint.is_some() {
+                            joints += 1;
+                        }
+                        for (col, cell) in &shape.constants {
+                            let info = self.expr(cell);
+                            self.expect_dim(cell, info, robots::column_dim(*col), col_name(*col));
+                        }
+                        if let Some(v) = &shape.variable {
+                            if let Some((_, off)) = v.offset {
+                                let info = self.expr(off);
+                                let col = if shape.joint == Some(crate::engine::model::JointKind::Revolute) {
+                                    Column::Theta
+                                } else {
+                                    Column::D
+                                };
+                                self.expect_dim(off, info, robots::column_dim(col), col_name(col));
+                            }
+                        }
+                        if let Some(cell) = shape.limits {
+                            if matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
+                                continue;
+                            }
+                            let info = self.expr(cell);
+                            if let Some(t) = info.ty.filter(|t| *t != Type::Range) {
+                                self.error(
+                                    Diag::error(
+                                        "robo::dh::limits",
+                                        format!("limits are a range `lo..hi`, found {}", t.phrase()),
+                                        cell.span,
+                                        "not a range",
+                                    )
+                                    .with_help("for example `-170deg..170deg`, or `none` for a fixed row"),
+                                );
+                            }
+                            let expected = match shape.joint {
+                                Some(crate::engine::model::JointKind::Revolute) => Some(Dim::Angle),
+                                Some(crate::engine::model::JointKind::Prismatic) => Some(Dim::Length),
+                                None => None,
+                            };
+                            if shape.joint.is_none() {
+                                self.error(
+                                    Diag::error(
+                                        "robo::dh::limits",
+                                        "a fixed row (no joint variable) has no limits",
+                                        cell.span,
+                                        "no joint here",
+                                    )
+                                    .with_help("write `none` in the limits cell of a fixed row"),
+                                );
+                            } else if let (Some(found), Some(exp)) = (info.dim, expected) {
+                                if found != exp {
+                                    let kind = if exp == Dim::Angle { "revolute" } else { "prismatic" };
+                                    self.error(
+                                        Diag::error(
+                                            "robo::dh::limits_unit",
+                                            format!(
+                                                "the limits of a {kind} joint are {}s, found {}",
+                                                exp,
+                                                found.phrase()
+                                            ),
+                                            cell.span,
+                                            format!("this is {}", found.phrase()),
+                                        )
+                                        .with_help(format!(
+                                            "write them with {}, e.g. {}",
+                                            exp.units(),
+                                            if exp == Dim::Angle { "`-170deg..170deg`" } else { "`0.3m..1.2m`" }
+                                        )),
+                                    );
+                                }
+                            }
+                        }
+                    }
+                    if joints == 0 && !rows.is_empty() && !row_errors {
+                        self.error(Diag::error("robo::dh::no_joints", "this DH table has no joint variable", *span, "no joints")
+                            .with_help("a joint variable is a name such as `q1` in the theta column (revolute) or the d column (prismatic)"));
+                    }
+                    if rows.is_empty() {
+                        self.error(
+                            Diag::error("robo::dh::empty", "this DH table has no rows", *span, "empty")
+                                .with_help("after the header, one row per link: | q1 | 0 | 1m | 0 |"),
+                        );
+                    }
+                }
+            }
+        }
+        if tables == 0 && def.from.is_none() {
+            self.error(
+                Diag::error(
+                    "robo::robot::empty",
+                    format!("robot `{}` has no joints", def.name.name),
+                    def.name.span,
+                    "no chain",
+                )
+                .with_help(
+                    "give it a table `dh standard { | theta | d | a | alpha | … }` or build it `from` another robot",
+                ),
+            );
+        }
+        self.define(&def.name.name, Info { ty: Some(Type::Robot), configs: Some(Rc::new(configs)), ..Info::default() });
+    }
+
+    fn expect_dim(&mut self, e: &Expr, info: ExprInfo, expected: Option<Dim>, column: &str) {
+        if let (Some(found), Some(exp)) = (info.dim, expected) {
+            if found != exp {
+                self.error(
+                    Diag::error(
+                        "robo::unit::mismatch",
+                        format!("the {column} column holds {}s, found {}", exp, found.phrase()),
+                        e.span,
+                        format!("this is {}", found.phrase()),
+                    )
+                    .with_help(format!("{} are written with {}", plural(exp), exp.units())),
+                );
             }
         }
     }
@@ -365,41 +537,25 @@ impl Checker {
         candidates.extend(builtins::CONSTANTS.iter().map(|c| c.to_string()));
         candidates.extend(["true", "false"].iter().map(|k| k.to_string()));
         let suggestion = did_you_mean(name, candidates.iter().map(|s| s.as_str()));
-        let mut d = Diag::error(
-            "robo::name::unknown",
-            format!("unknown name `{name}`"),
-            span,
-            "not defined",
-        );
+        let mut d = Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined");
         d.help = match suggestion {
             Some(s) => Some(format!("did you mean `{s}`?")),
-            None => Some(format!(
-                "bind it first with `let {name} = …`, or see `:help` for the builtins"
-            )),
+            None => Some(format!("bind it first with `let {name} = …`, or see `:help` for the builtins")),
         };
         self.error(d);
     }
 
     fn expr(&mut self, e: &Expr) -> ExprInfo {
         match &e.kind {
-            ExprKind::Num { dim, .. } => ExprInfo {
-                ty: Some(Type::Num),
-                dim: *dim,
-            },
+            ExprKind::Num { dim, .. } => ExprInfo { ty: Some(Type::Num), dim: *dim },
             ExprKind::Bool(_) => ExprInfo::ty(Type::Bool),
             ExprKind::Str(_) => ExprInfo::ty(Type::Str),
             ExprKind::Name(name) => {
                 if let Some(info) = self.lookup(name) {
-                    return ExprInfo {
-                        ty: info.ty,
-                        dim: info.dim,
-                    };
+                    return ExprInfo { ty: info.ty, dim: info.dim };
                 }
                 if builtins::constant(name).is_some() {
-                    return ExprInfo {
-                        ty: Some(Type::Num),
-                        dim: None,
-                    };
+                    return ExprInfo { ty: Some(Type::Num), dim: None };
                 }
                 if builtins::lookup(name).is_some() {
                     return ExprInfo::ty(Type::Func);
@@ -409,18 +565,12 @@ impl Checker {
             }
             ExprKind::List(items) => {
                 let infos: Vec<ExprInfo> = items.iter().map(|i| self.expr(i)).collect();
-                let dim = infos
-                    .first()
-                    .and_then(|f| f.dim)
-                    .filter(|d| infos.iter().all(|i| i.dim == Some(*d)));
+                let dim = infos.first().and_then(|f| f.dim).filter(|d| infos.iter().all(|i| i.dim == Some(*d)));
                 let ty = if infos.iter().all(|i| i.ty == Some(Type::Num)) {
                     Some(Type::Vector)
                 } else if !infos.is_empty() && infos.iter().all(|i| i.ty == Some(Type::Vector)) {
                     Some(Type::Matrix)
-                } else if infos
-                    .iter()
-                    .any(|i| matches!(i.ty, Some(t) if t != Type::Num && t != Type::Vector))
-                {
+                } else if infos.iter().any(|i| matches!(i.ty, Some(t) if t != Type::Num && t != Type::Vector)) {
                     Some(Type::List)
                 } else {
                     None
@@ -444,12 +594,7 @@ impl Checker {
                     UnOp::Neg => inner,
                 }
             }
-            ExprKind::Binary {
-                op,
-                op_span,
-                lhs,
-                rhs,
-            } => self.binary(*op, *op_span, lhs, rhs),
+            ExprKind::Binary { op, op_span, lhs, rhs } => self.binary(*op, *op_span, lhs, rhs),
             ExprKind::Approx { lhs, rhs, tol } => {
                 let (a, b) = (self.expr(lhs), self.expr(rhs));
                 self.same_dim(a, b, lhs, rhs, "compare");
@@ -461,10 +606,7 @@ impl Checker {
             ExprKind::Range { lo, hi } => {
                 let (a, b) = (self.expr(lo), self.expr(hi));
                 self.same_dim(a, b, lo, hi, "join in a range");
-                ExprInfo {
-                    ty: Some(Type::Range),
-                    dim: a.dim.or(b.dim),
-                }
+                ExprInfo { ty: Some(Type::Range), dim: a.dim.or(b.dim) }
             }
             ExprKind::Call { callee, args, .. } => self.call(callee, args, e.span),
             ExprKind::Index { target, indices } => {
@@ -484,15 +626,7 @@ impl Checker {
                     }
                 }
                 if let Some(ty) = t.ty {
-                    if matches!(
-                        ty,
-                        Type::Num
-                            | Type::Bool
-                            | Type::Quat
-                            | Type::DualQuat
-                            | Type::Func
-                            | Type::Range
-                    ) {
+                    if matches!(ty, Type::Num | Type::Bool | Type::Quat | Type::DualQuat | Type::Func | Type::Range) {
                         self.error(Diag::error(
                             "robo::type::index",
                             format!("{} cannot be indexed", ty.phrase()),
@@ -502,10 +636,7 @@ impl Checker {
                     }
                 }
                 let ty = match t.ty {
-                    Some(Type::Vector) | Some(Type::Matrix) | Some(Type::Rotation)
-                    | Some(Type::Pose)
-                        if all_single =>
-                    {
+                    Some(Type::Vector) | Some(Type::Matrix) | Some(Type::Rotation) | Some(Type::Pose) if all_single => {
                         Some(Type::Num)
                     }
                     _ => None,
@@ -513,13 +644,21 @@ impl Checker {
                 ExprInfo { ty, dim: t.dim }
             }
             ExprKind::Field { target, name } => {
+                if let ExprKind::Name(n) = &target.kind {
+                    if let Some(info) = self.lookup(n).cloned() {
+                        if info.ty == Some(Type::Robot) {
+                            return self.robot_field(info, name, target.span);
+                        }
+                    }
+                }
                 let t = self.expr(target);
+                if t.ty == Some(Type::Robot) {
+                    return self.robot_field(Info::default(), name, target.span);
+                }
                 let known: Option<&[(&str, Option<Type>)]> = match t.ty {
-                    Some(Type::Pose) => Some(&[
-                        ("R", Some(Type::Rotation)),
-                        ("p", Some(Type::Vector)),
-                        ("t", Some(Type::Vector)),
-                    ]),
+                    Some(Type::Pose) => {
+                        Some(&[("R", Some(Type::Rotation)), ("p", Some(Type::Vector)), ("t", Some(Type::Vector))])
+                    }
                     Some(Type::Quat) => Some(&[
                         ("w", Some(Type::Num)),
                         ("x", Some(Type::Num)),
@@ -527,15 +666,11 @@ impl Checker {
                         ("z", Some(Type::Num)),
                         ("v", Some(Type::Vector)),
                     ]),
-                    Some(Type::DualQuat) => {
-                        Some(&[("real", Some(Type::Quat)), ("dual", Some(Type::Quat))])
-                    }
+                    Some(Type::DualQuat) => Some(&[("real", Some(Type::Quat)), ("dual", Some(Type::Quat))]),
                     Some(Type::Range) => Some(&[("lo", Some(Type::Num)), ("hi", Some(Type::Num))]),
-                    Some(Type::Vector) => Some(&[
-                        ("x", Some(Type::Num)),
-                        ("y", Some(Type::Num)),
-                        ("z", Some(Type::Num)),
-                    ]),
+                    Some(Type::Vector) => {
+                        Some(&[("x", Some(Type::Num)), ("y", Some(Type::Num)), ("z", Some(Type::Num))])
+                    }
                     Some(Type::Num) | Some(Type::Bool) | Some(Type::Str) | Some(Type::Matrix)
                     | Some(Type::Rotation) | Some(Type::Func) => Some(&[]),
                     _ => None,
@@ -545,11 +680,7 @@ impl Checker {
                     Some(fields) => match fields.iter().find(|(f, _)| *f == &*name.name) {
                         Some((_, ty)) => ExprInfo {
                             ty: *ty,
-                            dim: if *ty == Some(Type::Vector) && &*name.name != "v" {
-                                Some(Dim::Length)
-                            } else {
-                                None
-                            },
+                            dim: if *ty == Some(Type::Vector) && &*name.name != "v" { Some(Dim::Length) } else { None },
                         },
                         None => {
                             let ty = t.ty.unwrap_or(Type::Num);
@@ -560,17 +691,12 @@ impl Checker {
                                 "unknown field",
                             )
                             .with_label(target.span, format!("this is {}", ty.phrase()));
-                            d.help = match did_you_mean(&name.name, fields.iter().map(|(f, _)| *f))
-                            {
+                            d.help = match did_you_mean(&name.name, fields.iter().map(|(f, _)| *f)) {
                                 Some(s) => Some(format!("did you mean `.{s}`?")),
                                 None if fields.is_empty() => None,
                                 None => Some(format!(
                                     "fields: {}",
-                                    fields
-                                        .iter()
-                                        .map(|(f, _)| format!(".{f}"))
-                                        .collect::<Vec<_>>()
-                                        .join(", ")
+                                    fields.iter().map(|(f, _)| format!(".{f}")).collect::<Vec<_>>().join(", ")
                                 )),
                             };
                             self.error(d);
@@ -583,13 +709,8 @@ impl Checker {
                 let t = self.expr(inner);
                 if t.ty == Some(Type::Pose) {
                     self.error(
-                        Diag::error(
-                            "robo::type::operator",
-                            "a pose has no transpose",
-                            e.span,
-                            "",
-                        )
-                        .with_help("inv(T) inverts a pose: [Rᵀ, −Rᵀp; 0, 1]"),
+                        Diag::error("robo::type::operator", "a pose has no transpose", e.span, "")
+                            .with_help("inv(T) inverts a pose: [Rᵀ, −Rᵀp; 0, 1]"),
                     );
                 }
                 let ty = match t.ty {
@@ -599,21 +720,49 @@ impl Checker {
                 };
                 ExprInfo { ty, dim: t.dim }
             }
-            ExprKind::If {
-                cond,
-                then,
-                otherwise,
-            } => {
+            ExprKind::If { cond, then, otherwise } => {
                 self.condition(cond);
                 let a = self.value_block(then);
                 let b = self.expr(otherwise);
-                ExprInfo {
-                    ty: if a.ty == b.ty { a.ty } else { None },
-                    dim: if a.dim == b.dim { a.dim } else { None },
-                }
+                ExprInfo { ty: if a.ty == b.ty { a.ty } else { None }, dim: if a.dim == b.dim { a.dim } else { None } }
             }
             ExprKind::Block(b) => self.value_block(b),
         }
+    }
+
+    fn robot_field(&mut self, info: Info, name: &Ident, target_span: Span) -> ExprInfo {
+        let f = &*name.name;
+        let ty = match f {
+            "n" => Some(Type::Num),
+            "limits" => Some(Type::Matrix),
+            "base" | "tool" => Some(Type::Pose),
+            "name" | "title" | "structure" => Some(Type::Str),
+            "modified" => Some(Type::Robot),
+            _ => match &info.configs {
+                Some(c) if c.iter().any(|x| x == f) => Some(Type::Vector),
+                Some(c) => {
+                    let mut names: Vec<String> = crate::robots::ROBOT_FIELDS.iter().map(|s| s.to_string()).collect();
+                    names.extend(c.iter().cloned());
+                    let mut d = Diag::error(
+                        "robo::field::unknown",
+                        format!("a robot has no field `{f}`"),
+                        name.span,
+                        "unknown field",
+                    )
+                    .with_label(target_span, "this is a robot");
+                    d.help = Some(match did_you_mean(f, names.iter().map(|s| s.as_str())) {
+                        Some(s) => format!("did you mean `.{s}`?"),
+                        None => {
+                            format!("fields: {}", names.iter().map(|x| format!(".{x}")).collect::<Vec<_>>().join(", "))
+                        }
+                    });
+                    self.error(d);
+                    None
+                }
+                None => None,
+            },
+        };
+        ExprInfo { ty, dim: None }
     }
 
     fn value_block(&mut self, b: &ValueBlock) -> ExprInfo {
@@ -621,15 +770,7 @@ impl Checker {
         for s in &b.stmts {
             if let Stmt::Let { name, value, .. } = s {
                 let info = self.expr(value);
-                self.define(
-                    &name.name,
-                    Info {
-                        ty: info.ty,
-                        dim: info.dim,
-                        arity: None,
-                        params: None,
-                    },
-                );
+                self.define(&name.name, Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None });
             }
         }
         let v = self.expr(&b.value);
@@ -637,14 +778,7 @@ impl Checker {
         v
     }
 
-    fn same_dim(
-        &mut self,
-        a: ExprInfo,
-        b: ExprInfo,
-        lhs: &Expr,
-        rhs: &Expr,
-        verb: &str,
-    ) -> Option<Dim> {
+    fn same_dim(&mut self, a: ExprInfo, b: ExprInfo, lhs: &Expr, rhs: &Expr, verb: &str) -> Option<Dim> {
         match (a.dim, b.dim) {
             (Some(x), Some(y)) if x != y => {
                 self.error(
@@ -666,13 +800,7 @@ impl Checker {
     fn binary(&mut self, op: BinOp, op_span: Span, lhs: &Expr, rhs: &Expr) -> ExprInfo {
         let (a, b) = (self.expr(lhs), self.expr(rhs));
         let dim = match op {
-            BinOp::Add | BinOp::Sub => self.same_dim(
-                a,
-                b,
-                lhs,
-                rhs,
-                if op == BinOp::Add { "add" } else { "subtract" },
-            ),
+            BinOp::Add | BinOp::Sub => self.same_dim(a, b, lhs, rhs, if op == BinOp::Add { "add" } else { "subtract" }),
             BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge | BinOp::Eq | BinOp::Ne => {
                 self.same_dim(a, b, lhs, rhs, "compare");
                 None
@@ -694,12 +822,7 @@ impl Checker {
                 Err(help) => {
                     let mut d = Diag::error(
                         "robo::type::operator",
-                        format!(
-                            "cannot apply `{}` to {} and {}",
-                            op.symbol(),
-                            x.phrase(),
-                            y.phrase()
-                        ),
+                        format!("cannot apply `{}` to {} and {}", op.symbol(), x.phrase(), y.phrase()),
                         op_span,
                         "",
                     )
@@ -711,14 +834,9 @@ impl Checker {
                 }
             },
             _ => match op {
-                BinOp::Lt
-                | BinOp::Le
-                | BinOp::Gt
-                | BinOp::Ge
-                | BinOp::Eq
-                | BinOp::Ne
-                | BinOp::And
-                | BinOp::Or => Some(Type::Bool),
+                BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge | BinOp::Eq | BinOp::Ne | BinOp::And | BinOp::Or => {
+                    Some(Type::Bool)
+                }
                 _ => None,
             },
         };
@@ -727,15 +845,8 @@ impl Checker {
 
     fn call(&mut self, callee: &Expr, args: &[Arg], span: Span) -> ExprInfo {
         let infos: Vec<ExprInfo> = args.iter().map(|a| self.expr(&a.value)).collect();
-        let spans: Vec<Span> = args
-            .iter()
-            .map(|a| {
-                a.name
-                    .as_ref()
-                    .map(|n| n.span.to(a.value.span))
-                    .unwrap_or(a.value.span)
-            })
-            .collect();
+        let spans: Vec<Span> =
+            args.iter().map(|a| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span)).collect();
         if let ExprKind::Name(name) = &callee.kind {
             if let Some(info) = self.lookup(name).cloned() {
                 if let Some(n) = info.arity {
@@ -768,10 +879,7 @@ impl Checker {
                 return ExprInfo::default();
             }
             if let Some(b) = builtins::lookup(name) {
-                let kws: Vec<Option<&str>> = args
-                    .iter()
-                    .map(|a| a.name.as_ref().map(|n| &*n.name))
-                    .collect();
+                let kws: Vec<Option<&str>> = args.iter().map(|a| a.name.as_ref().map(|n| &*n.name)).collect();
                 let types: Vec<Option<Type>> = infos.iter().map(|i| i.ty).collect();
                 match args::select_typed(b, &kws, &types) {
                     args::Selection::Form(form, slots) => {
@@ -783,19 +891,10 @@ impl Checker {
                         let found = types[arg].unwrap_or(Type::Num);
                         self.error(args::type_error_diag(b, form, param, found, spans[arg]));
                     }
-                    args::Selection::Args(err) => {
-                        self.error(args::arg_error_diag(b, &err, span, &spans, &kws))
-                    }
+                    args::Selection::Args(err) => self.error(args::arg_error_diag(b, &err, span, &spans, &kws)),
                 }
-                let dim = if b.returns.angle {
-                    Some(Dim::Angle)
-                } else {
-                    None
-                };
-                return ExprInfo {
-                    ty: b.returns.ty,
-                    dim,
-                };
+                let dim = if b.returns.angle { Some(Dim::Angle) } else { None };
+                return ExprInfo { ty: b.returns.ty, dim };
             }
             if builtins::constant(name).is_some() {
                 self.not_callable(Type::Num, callee.span);
@@ -827,13 +926,7 @@ impl Checker {
         );
     }
 
-    fn unit_check(
-        &mut self,
-        b: &builtins::Builtin,
-        p: &builtins::Param,
-        arg: &Expr,
-        info: ExprInfo,
-    ) {
+    fn unit_check(&mut self, b: &builtins::Builtin, p: &builtins::Param, arg: &Expr, info: ExprInfo) {
         let Some(expected) = p.dim else { return };
         match info.dim {
             Some(found) if found != expected => {
@@ -886,6 +979,17 @@ impl Checker {
     }
 }
 
+fn col_name(c: crate::robots::Column) -> &'static str {
+    use crate::robots::Column;
+    match c {
+        Column::Theta => "theta",
+        Column::D => "d",
+        Column::A => "a",
+        Column::Alpha => "alpha",
+        Column::Limits => "limits",
+    }
+}
+
 fn plural(d: Dim) -> &'static str {
     match d {
         Dim::Angle => "angles",
@@ -905,10 +1009,7 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             if a == Bool && b == Bool {
                 Ok(Some(Bool))
             } else {
-                Err(Some(format!(
-                    "`{}` joins conditions (true or false)",
-                    op.symbol()
-                )))
+                Err(Some(format!("`{}` joins conditions (true or false)", op.symbol())))
             }
         }
         BinOp::Eq | BinOp::Ne => Ok(Some(Bool)),
@@ -916,9 +1017,7 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             if a == Num && b == Num {
                 Ok(Some(Bool))
             } else {
-                Err(Some(
-                    "compare sizes with norm(…) or single entries with v[i]".into(),
-                ))
+                Err(Some("compare sizes with norm(…) or single entries with v[i]".into()))
             }
         }
         _ if never(a) || never(b) || a == Bool || b == Bool => Err(None),
@@ -927,9 +1026,7 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             (Vector, Vector) => Ok(Some(Vector)),
             (Matrix, Matrix) => Ok(Some(Matrix)),
             (Quat, Quat) => Ok(Some(Quat)),
-            (Pose, _) | (_, Pose) => Err(Some(
-                "poses compose with `*`; T.p is the translation vector".into(),
-            )),
+            (Pose, _) | (_, Pose) => Err(Some("poses compose with `*`; T.p is the translation vector".into())),
             (Rotation, _) | (_, Rotation) => Err(Some("rotations compose with `*`".into())),
             _ => Err(None),
         },
@@ -940,25 +1037,19 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             (Rotation | Pose | Quat | DualQuat, Vector) => Ok(Some(Vector)),
             (Quat, Quat) => Ok(Some(Quat)),
             (DualQuat, DualQuat) => Ok(Some(DualQuat)),
-            (Vector, Vector) => Err(Some(
-                "dot(a, b) or cross(a, b); elementwise is not an operator".into(),
-            )),
+            (Vector, Vector) => Err(Some("dot(a, b) or cross(a, b); elementwise is not an operator".into())),
             (Matrix, _) | (_, Matrix) => Ok(None),
             _ => Err(None),
         },
         BinOp::Div => match (a, b) {
             (t, Num) if matches!(t, Num | Vector | Matrix | Quat) => Ok(Some(t)),
-            _ => Err(Some(
-                "to divide by a matrix, multiply by inv(M) or use solve(A, b)".into(),
-            )),
+            _ => Err(Some("to divide by a matrix, multiply by inv(M) or use solve(A, b)".into())),
         },
         BinOp::Pow => match (a, b) {
             (Num, Num) => Ok(Some(Num)),
             (Matrix, Num) => Ok(Some(Matrix)),
             (Rotation, Num) => Ok(Some(Rotation)),
-            _ => Err(Some(
-                "`^` takes numbers, or a square matrix or rotation to a whole power".into(),
-            )),
+            _ => Err(Some("`^` takes numbers, or a square matrix or rotation to a whole power".into())),
         },
     }
 }

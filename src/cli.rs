@@ -79,9 +79,7 @@ pub fn main_with(cli: Cli) -> i32 {
             };
             let mut session = Session::new(Output::stdio(format));
             session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
-            session
-                .run_source(&file.display().to_string(), &text, Some(&file))
-                .exit_code()
+            session.run_source(&file.display().to_string(), &text, Some(&file)).exit_code()
         }
         Some(Command::Check { file }) => {
             let Ok(text) = read(&file) else { return 2 };
@@ -132,12 +130,8 @@ pub fn collect_robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
     let mut out = Vec::new();
     fn walk(p: &Path, out: &mut Vec<PathBuf>) {
         if p.is_dir() {
-            let mut entries: Vec<PathBuf> = std::fs::read_dir(p)
-                .into_iter()
-                .flatten()
-                .flatten()
-                .map(|e| e.path())
-                .collect();
+            let mut entries: Vec<PathBuf> =
+                std::fs::read_dir(p).into_iter().flatten().flatten().map(|e| e.path()).collect();
             entries.sort();
             for e in entries {
                 walk(&e, out);
@@ -157,11 +151,7 @@ pub fn collect_robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
 }
 
 fn test(paths: Vec<PathBuf>) -> i32 {
-    let paths = if paths.is_empty() {
-        vec![PathBuf::from(".")]
-    } else {
-        paths
-    };
+    let paths = if paths.is_empty() { vec![PathBuf::from(".")] } else { paths };
     let files = collect_robo_files(&paths);
     if files.is_empty() {
         eprintln!("error[robo::test::none]: no .robo files found");
@@ -189,12 +179,7 @@ fn test(paths: Vec<PathBuf>) -> i32 {
                 "ERROR"
             }
         };
-        println!(
-            "{} ... {verdict} ({} passed, {} failed)",
-            file.display(),
-            c.passed,
-            c.failed
-        );
+        println!("{} ... {verdict} ({} passed, {} failed)", file.display(), c.passed, c.failed);
     }
     println!();
     println!("{} files, {errors} with errors", files.len());

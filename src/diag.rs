@@ -7,9 +7,7 @@
 use std::fmt;
 use std::sync::Arc;
 
-use miette::{
-    Diagnostic, GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, Severity,
-};
+use miette::{Diagnostic, GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource, Severity};
 
 use crate::syntax::Span;
 
@@ -39,35 +37,19 @@ pub struct Diag {
 
 impl Diag {
     /// A new error with a primary label.
-    pub fn error(
-        code: &'static str,
-        message: impl Into<String>,
-        span: Span,
-        label: impl Into<String>,
-    ) -> Self {
+    pub fn error(code: &'static str, message: impl Into<String>, span: Span, label: impl Into<String>) -> Self {
         Diag {
             code,
             message: message.into(),
-            labels: vec![Label {
-                span,
-                text: label.into(),
-            }],
+            labels: vec![Label { span, text: label.into() }],
             help: None,
             warning: false,
         }
     }
 
     /// A new warning with a primary label.
-    pub fn warning(
-        code: &'static str,
-        message: impl Into<String>,
-        span: Span,
-        label: impl Into<String>,
-    ) -> Self {
-        Diag {
-            warning: true,
-            ..Diag::error(code, message, span, label)
-        }
+    pub fn warning(code: &'static str, message: impl Into<String>, span: Span, label: impl Into<String>) -> Self {
+        Diag { warning: true, ..Diag::error(code, message, span, label) }
     }
 
     /// Adds help text.
@@ -78,10 +60,7 @@ impl Diag {
 
     /// Adds a secondary label.
     pub fn with_label(mut self, span: Span, text: impl Into<String>) -> Self {
-        self.labels.push(Label {
-            span,
-            text: text.into(),
-        });
+        self.labels.push(Label { span, text: text.into() });
         self
     }
 
@@ -117,10 +96,7 @@ pub struct SourceMap {
 impl SourceMap {
     /// Registers a file and returns its id.
     pub fn add(&mut self, name: impl Into<String>, text: impl Into<Arc<str>>) -> u32 {
-        self.files.push(SourceFile {
-            name: name.into(),
-            text: text.into(),
-        });
+        self.files.push(SourceFile { name: name.into(), text: text.into() });
         (self.files.len() - 1) as u32
     }
 
@@ -132,8 +108,7 @@ impl SourceMap {
     /// The text under a span.
     pub fn slice(&self, span: Span) -> &str {
         let text = &self.get(span.file).text;
-        text.get(span.start as usize..span.end as usize)
-            .unwrap_or("")
+        text.get(span.start as usize..span.end as usize).unwrap_or("")
     }
 }
 
@@ -159,44 +134,26 @@ impl Diagnostic for Rendered<'_> {
         Some(Box::new(self.diag.code))
     }
     fn severity(&self) -> Option<Severity> {
-        Some(if self.diag.warning {
-            Severity::Warning
-        } else {
-            Severity::Error
-        })
+        Some(if self.diag.warning { Severity::Warning } else { Severity::Error })
     }
     fn help<'b>(&'b self) -> Option<Box<dyn fmt::Display + 'b>> {
-        self.diag
-            .help
-            .as_ref()
-            .map(|h| Box::new(h.as_str()) as Box<dyn fmt::Display>)
+        self.diag.help.as_ref().map(|h| Box::new(h.as_str()) as Box<dyn fmt::Display>)
     }
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
         Some(&self.source)
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         let file = self.diag.file();
-        Some(Box::new(
-            self.diag
-                .labels
-                .iter()
-                .filter(move |l| l.span.file == file)
-                .enumerate()
-                .map(|(i, l)| {
-                    let text = if l.text.is_empty() {
-                        None
-                    } else {
-                        Some(l.text.clone())
-                    };
-                    let start = l.span.start as usize;
-                    let len = (l.span.end - l.span.start) as usize;
-                    if i == 0 {
-                        LabeledSpan::new_primary_with_span(text, (start, len))
-                    } else {
-                        LabeledSpan::new_with_span(text, (start, len))
-                    }
-                }),
-        ))
+        Some(Box::new(self.diag.labels.iter().filter(move |l| l.span.file == file).enumerate().map(|(i, l)| {
+            let text = if l.text.is_empty() { None } else { Some(l.text.clone()) };
+            let start = l.span.start as usize;
+            let len = (l.span.end - l.span.start) as usize;
+            if i == 0 {
+                LabeledSpan::new_primary_with_span(text, (start, len))
+            } else {
+                LabeledSpan::new_with_span(text, (start, len))
+            }
+        })))
     }
 }
 
@@ -208,23 +165,14 @@ pub struct Renderer {
 impl Renderer {
     /// A renderer; `color` picks the ANSI theme.
     pub fn new(color: bool, width: usize) -> Self {
-        let theme = if color {
-            GraphicalTheme::unicode()
-        } else {
-            GraphicalTheme::unicode_nocolor()
-        };
-        Renderer {
-            handler: GraphicalReportHandler::new_themed(theme).with_width(width),
-        }
+        let theme = if color { GraphicalTheme::unicode() } else { GraphicalTheme::unicode_nocolor() };
+        Renderer { handler: GraphicalReportHandler::new_themed(theme).with_width(width) }
     }
 
     /// Renders one diagnostic against the session's sources.
     pub fn render(&self, diag: &Diag, sources: &SourceMap) -> String {
         let file = sources.get(diag.file());
-        let rendered = Rendered {
-            diag,
-            source: NamedSource::new(file.name.clone(), file.text.clone()),
-        };
+        let rendered = Rendered { diag, source: NamedSource::new(file.name.clone(), file.text.clone()) };
         let mut out = String::new();
         if self.handler.render_report(&mut out, &rendered).is_err() {
             out = format!("{}: {}\n", diag.code, diag.message);
@@ -247,9 +195,7 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     for i in 1..=a.len() {
         for j in 1..=b.len() {
             let cost = usize::from(a[i - 1] != b[j - 1]);
-            d[i][j] = (d[i - 1][j] + 1)
-                .min(d[i][j - 1] + 1)
-                .min(d[i - 1][j - 1] + cost);
+            d[i][j] = (d[i - 1][j] + 1).min(d[i][j - 1] + 1).min(d[i - 1][j - 1] + cost);
             if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
                 d[i][j] = d[i][j].min(d[i - 2][j - 2] + 1);
             }
@@ -259,10 +205,7 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
 }
 
 /// The closest candidate to `name`, if one is close enough to suggest.
-pub fn did_you_mean<'a>(
-    name: &str,
-    candidates: impl IntoIterator<Item = &'a str>,
-) -> Option<&'a str> {
+pub fn did_you_mean<'a>(name: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
     let limit = match name.chars().count() {
         0..=1 => 0,
         2 => 1,
@@ -283,14 +226,8 @@ mod tests {
 
     #[test]
     fn suggestions() {
-        assert_eq!(
-            did_you_mean("rotzz", ["rotx", "rotz", "trans"]),
-            Some("rotz")
-        );
-        assert_eq!(
-            did_you_mean("tarns", ["rotx", "rotz", "trans"]),
-            Some("trans")
-        );
+        assert_eq!(did_you_mean("rotzz", ["rotx", "rotz", "trans"]), Some("rotz"));
+        assert_eq!(did_you_mean("tarns", ["rotx", "rotz", "trans"]), Some("trans"));
         assert_eq!(did_you_mean("banana", ["rotx", "rotz", "trans"]), None);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("dge", "deg"), 1);

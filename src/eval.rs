@@ -143,14 +143,9 @@ impl Interp {
                 return Ok(());
             }
         }
-        Err(Diag::error(
-            "robo::name::unbound",
-            format!("`{}` is not bound", name.name),
-            name.span,
-            "assigned here",
-        )
-        .with_help(format!("bind it first with `let {} = …`", name.name))
-        .into())
+        Err(Diag::error("robo::name::unbound", format!("`{}` is not bound", name.name), name.span, "assigned here")
+            .with_help(format!("bind it first with `let {} = …`", name.name))
+            .into())
     }
 
     /// Runs the statements of a program at the top level.
@@ -169,10 +164,7 @@ impl Interp {
 
     fn block(&mut self, block: &Block, host: &mut dyn Host) -> Flow<()> {
         let mark = self.locals.len();
-        let result = block
-            .stmts
-            .iter()
-            .try_for_each(|s| self.exec(s, host, false));
+        let result = block.stmts.iter().try_for_each(|s| self.exec(s, host, false));
         self.locals.truncate(mark);
         result
     }
@@ -188,15 +180,12 @@ impl Interp {
                 self.assign(name, v)?;
             }
             Stmt::Fn(def) => self.bind(&def.name.name, Value::Func(def.clone()), top),
-            Stmt::For {
-                var, iter, body, ..
-            } => self.for_loop(var, iter, body, host)?,
-            Stmt::If {
-                cond,
-                then,
-                otherwise,
-                ..
-            } => {
+            Stmt::Robot(def) => {
+                let r = crate::robots::build(self, def, host)?;
+                self.bind(&def.name.name, Value::Robot(Rc::new(r)), top);
+            }
+            Stmt::For { var, iter, body, .. } => self.for_loop(var, iter, body, host)?,
+            Stmt::If { cond, then, otherwise, .. } => {
                 if self.condition(cond, host)? {
                     self.block(then, host)?;
                 } else if let Some(other) = otherwise {
@@ -238,13 +227,7 @@ impl Interp {
         Ok(())
     }
 
-    fn for_loop(
-        &mut self,
-        var: &Ident,
-        iter: &Expr,
-        body: &Block,
-        host: &mut dyn Host,
-    ) -> Flow<()> {
+    fn for_loop(&mut self, var: &Ident, iter: &Expr, body: &Block, host: &mut dyn Host) -> Flow<()> {
         let it = self.eval(iter, host)?;
         let mark = self.locals.len();
         self.locals.push((var.name.clone(), Value::Num(0.0)));
@@ -252,10 +235,7 @@ impl Interp {
         let mut run = |this: &mut Self, v: Value| -> Flow<()> {
             this.locals[slot].1 = v;
             let inner = this.locals.len();
-            let r = body
-                .stmts
-                .iter()
-                .try_for_each(|s| this.exec(s, host, false));
+            let r = body.stmts.iter().try_for_each(|s| this.exec(s, host, false));
             this.locals.truncate(inner);
             r
         };
@@ -274,8 +254,9 @@ impl Interp {
             }
             Value::Vector(v) => v.iter().try_for_each(|x| run(self, Value::Num(*x))),
             Value::List(items) => items.iter().try_for_each(|x| run(self, x.clone())),
-            Value::Matrix(m) => (0..m.nrows())
-                .try_for_each(|i| run(self, Value::vector(m.row(i).transpose().into_owned()))),
+            Value::Matrix(m) => {
+                (0..m.nrows()).try_for_each(|i| run(self, Value::vector(m.row(i).transpose().into_owned())))
+            }
             other => Err(Diag::error(
                 "robo::type::loop",
                 format!("cannot loop over {}", other.ty().phrase()),
@@ -294,10 +275,7 @@ impl Interp {
             Value::Bool(b) => Ok(b),
             other => Err(Diag::error(
                 "robo::type::condition",
-                format!(
-                    "a condition must be true or false, found {}",
-                    other.ty().phrase()
-                ),
+                format!("a condition must be true or false, found {}", other.ty().phrase()),
                 cond.span,
                 "not a bool",
             )
@@ -319,33 +297,17 @@ impl Interp {
                         "robo::check::failed",
                         format!(
                             "check failed: the sides differ by {diff}{} (tol {})",
-                            if r.place.is_empty() {
-                                String::new()
-                            } else {
-                                format!(" {}", r.place)
-                            },
+                            if r.place.is_empty() { String::new() } else { format!(" {}", r.place) },
                             crate::value::format_number(tol_value)
                         ),
                         lhs.span,
-                        format!(
-                            "this is {}",
-                            printer.format(&a, false, 0).replace('\n', "; ")
-                        ),
+                        format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")),
                     )
-                    .with_label(
-                        rhs.span,
-                        format!(
-                            "expected {}",
-                            printer.format(&b, false, 0).replace('\n', "; ")
-                        ),
-                    )
+                    .with_label(rhs.span, format!("expected {}", printer.format(&b, false, 0).replace('\n', "; ")))
                 })
             }
             ExprKind::Binary { op, lhs, rhs, .. }
-                if matches!(
-                    op,
-                    BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge
-                ) =>
+                if matches!(op, BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge) =>
             {
                 let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
                 let ok = ops::binary(*op, &a, &b).map_err(|e| op_diag(e, expr.span))?;
@@ -355,28 +317,16 @@ impl Interp {
                         "robo::check::failed",
                         format!("check failed: `{}` does not hold", op.symbol()),
                         lhs.span,
-                        format!(
-                            "this is {}",
-                            printer.format(&a, false, 0).replace('\n', "; ")
-                        ),
+                        format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")),
                     )
-                    .with_label(
-                        rhs.span,
-                        format!(
-                            "this is {}",
-                            printer.format(&b, false, 0).replace('\n', "; ")
-                        ),
-                    )
+                    .with_label(rhs.span, format!("this is {}", printer.format(&b, false, 0).replace('\n', "; ")))
                 })
             }
             _ => match self.eval(expr, host)? {
                 Value::Bool(true) => None,
-                Value::Bool(false) => Some(Diag::error(
-                    "robo::check::failed",
-                    "check failed",
-                    expr.span,
-                    "this is false",
-                )),
+                Value::Bool(false) => {
+                    Some(Diag::error("robo::check::failed", "check failed", expr.span, "this is false"))
+                }
                 other => {
                     return Err(Diag::error(
                         "robo::type::condition",
@@ -410,10 +360,7 @@ impl Interp {
                 "robo::value::tolerance",
                 "a tolerance is a number ≥ 0",
                 t.span,
-                format!(
-                    "this is {}",
-                    crate::value::Printer::default().format(&other, false, 0)
-                ),
+                format!("this is {}", crate::value::Printer::default().format(&other, false, 0)),
             )
             .into()),
         }
@@ -437,12 +384,7 @@ impl Interp {
                 let v = self.eval(inner, host)?;
                 ops::unary(*op, &v).map_err(|e| op_diag(e, expr.span).into())
             }
-            ExprKind::Binary {
-                op,
-                op_span,
-                lhs,
-                rhs,
-            } => {
+            ExprKind::Binary { op, op_span, lhs, rhs } => {
                 // `and` / `or` short-circuit
                 if matches!(op, BinOp::And | BinOp::Or) {
                     let a = self.eval(lhs, host)?;
@@ -456,8 +398,7 @@ impl Interp {
                 }
                 let a = self.eval(lhs, host)?;
                 let b = self.eval(rhs, host)?;
-                let v = ops::binary(*op, &a, &b)
-                    .map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
+                let v = ops::binary(*op, &a, &b).map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
                 finite(v, expr.span)
             }
             ExprKind::Approx { lhs, rhs, tol } => {
@@ -472,11 +413,7 @@ impl Interp {
                     (Value::Num(x), Value::Num(y)) => Ok(Value::Range(x, y)),
                     (a, b) => Err(Diag::error(
                         "robo::type::range",
-                        format!(
-                            "a range `lo..hi` needs numbers, found {} and {}",
-                            a.ty().phrase(),
-                            b.ty().phrase()
-                        ),
+                        format!("a range `lo..hi` needs numbers, found {} and {}", a.ty().phrase(), b.ty().phrase()),
                         expr.span,
                         "",
                     )
@@ -491,11 +428,9 @@ impl Interp {
                     idx.push(match i {
                         IndexArg::All(s) => place::Index::All(*s),
                         IndexArg::At(e) => place::Index::At(self.eval(e, host)?, e.span),
-                        IndexArg::Slice(a, b) => place::Index::Slice(
-                            self.eval(a, host)?,
-                            self.eval(b, host)?,
-                            a.span.to(b.span),
-                        ),
+                        IndexArg::Slice(a, b) => {
+                            place::Index::Slice(self.eval(a, host)?, self.eval(b, host)?, a.span.to(b.span))
+                        }
                     });
                 }
                 place::index(&t, &idx, target.span, expr.span).map_err(Stop::from)
@@ -508,11 +443,7 @@ impl Interp {
                 let v = self.eval(inner, host)?;
                 ops::transpose(&v).map_err(|e| op_diag(e, expr.span).into())
             }
-            ExprKind::If {
-                cond,
-                then,
-                otherwise,
-            } => {
+            ExprKind::If { cond, then, otherwise } => {
                 if self.condition(cond, host)? {
                     self.value_block(then, host)
                 } else {
@@ -545,22 +476,10 @@ impl Interp {
         if let Some(b) = builtins::lookup(name) {
             return Ok(Value::Builtin(b));
         }
-        Err(Diag::error(
-            "robo::name::unknown",
-            format!("unknown name `{name}`"),
-            span,
-            "not defined",
-        )
-        .into())
+        Err(Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined").into())
     }
 
-    fn call(
-        &mut self,
-        callee: &Expr,
-        args: &[Arg],
-        span: Span,
-        host: &mut dyn Host,
-    ) -> Flow<Value> {
+    fn call(&mut self, callee: &Expr, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
         let f = match &callee.kind {
             ExprKind::Name(n) if self.lookup(n).is_none() => match builtins::lookup(n) {
                 Some(b) => return self.call_builtin(b, args, span, host),
@@ -586,13 +505,7 @@ impl Interp {
         }
     }
 
-    fn call_user(
-        &mut self,
-        def: &Rc<FnDef>,
-        args: &[Arg],
-        span: Span,
-        host: &mut dyn Host,
-    ) -> Flow<Value> {
+    fn call_user(&mut self, def: &Rc<FnDef>, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
         if let Some(kw) = args.iter().find_map(|a| a.name.as_ref()) {
             return Err(Diag::error(
                 "robo::call::keyword",
@@ -646,41 +559,21 @@ impl Interp {
         r
     }
 
-    fn call_builtin(
-        &mut self,
-        b: &'static Builtin,
-        args: &[Arg],
-        span: Span,
-        host: &mut dyn Host,
-    ) -> Flow<Value> {
+    fn call_builtin(&mut self, b: &'static Builtin, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
         let mut values = Vec::with_capacity(args.len());
         for a in args {
             values.push(self.eval(&a.value, host)?);
         }
-        let kws: Vec<Option<&str>> = args
-            .iter()
-            .map(|a| a.name.as_ref().map(|n| &*n.name))
-            .collect();
+        let kws: Vec<Option<&str>> = args.iter().map(|a| a.name.as_ref().map(|n| &*n.name)).collect();
         let types: Vec<Option<Type>> = values.iter().map(|v| Some(v.ty())).collect();
-        let spans: Vec<Span> = args
-            .iter()
-            .map(|a| {
-                a.name
-                    .as_ref()
-                    .map(|n| n.span.to(a.value.span))
-                    .unwrap_or(a.value.span)
-            })
-            .collect();
+        let spans: Vec<Span> =
+            args.iter().map(|a| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span)).collect();
         let (form, slots) = match args::select_typed(b, &kws, &types) {
             args::Selection::Form(f, s) => (f, s),
             args::Selection::Type { form, arg, param } => {
-                return Err(
-                    args::type_error_diag(b, form, param, values[arg].ty(), spans[arg]).into(),
-                )
+                return Err(args::type_error_diag(b, form, param, values[arg].ty(), spans[arg]).into())
             }
-            args::Selection::Args(e) => {
-                return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into())
-            }
+            args::Selection::Args(e) => return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into()),
         };
         let n_params = b.forms[form].len();
         let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
@@ -693,14 +586,7 @@ impl Interp {
             }
         }
         let mut warnings = Vec::new();
-        let mut call = Call {
-            builtin: b,
-            span,
-            form,
-            args: call_args,
-            rest,
-            warnings: &mut warnings,
-        };
+        let mut call = Call { builtin: b, span, form, args: call_args, rest, warnings: &mut warnings };
         let result = (b.func)(&mut call);
         for w in warnings {
             host.output().warning(&w);
@@ -716,14 +602,9 @@ fn finite(v: Value, span: Span) -> Flow<Value> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(Diag::error(
-            "robo::math::not_finite",
-            "the result is not a finite number",
-            span,
-            "gives NaN or infinity",
-        )
-        .with_help("look for a division by a tiny number or an overflow")
-        .into())
+        Err(Diag::error("robo::math::not_finite", "the result is not a finite number", span, "gives NaN or infinity")
+            .with_help("look for a division by a tiny number or an overflow")
+            .into())
     }
 }
 
@@ -735,17 +616,9 @@ fn op_diag(e: ops::OpError, span: Span) -> Diag {
     }
 }
 
-fn op_diag_sides(
-    e: ops::OpError,
-    op_span: Span,
-    lhs: &Expr,
-    a: &Value,
-    rhs: &Expr,
-    b: &Value,
-) -> Stop {
-    let mut d = Diag::error(e.code, e.message, op_span, "")
-        .with_label(lhs.span, describe(a))
-        .with_label(rhs.span, describe(b));
+fn op_diag_sides(e: ops::OpError, op_span: Span, lhs: &Expr, a: &Value, rhs: &Expr, b: &Value) -> Stop {
+    let mut d =
+        Diag::error(e.code, e.message, op_span, "").with_label(lhs.span, describe(a)).with_label(rhs.span, describe(b));
     d.help = e.help;
     d.into()
 }

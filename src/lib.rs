@@ -12,6 +12,7 @@ pub mod engine;
 pub mod eval;
 pub mod output;
 pub mod repl;
+pub mod robots;
 pub mod session;
 pub mod stdlib;
 pub mod syntax;

@@ -47,14 +47,8 @@ impl Output {
 
     /// Output to the process's stdout and stderr.
     pub fn stdio(format: Format) -> Self {
-        let color = std::io::IsTerminal::is_terminal(&io::stderr())
-            && std::env::var_os("NO_COLOR").is_none();
-        Output::new(
-            format,
-            Box::new(io::stdout()),
-            Box::new(io::stderr()),
-            color,
-        )
+        let color = std::io::IsTerminal::is_terminal(&io::stderr()) && std::env::var_os("NO_COLOR").is_none();
+        Output::new(format, Box::new(io::stdout()), Box::new(io::stderr()), color)
     }
 
     /// Whether stdout was closed by the reader.
@@ -66,11 +60,7 @@ impl Output {
         if self.closed {
             return;
         }
-        if let Err(e) = self
-            .out
-            .write_all(text.as_bytes())
-            .and_then(|_| self.out.flush())
-        {
+        if let Err(e) = self.out.write_all(text.as_bytes()).and_then(|_| self.out.flush()) {
             if e.kind() == io::ErrorKind::BrokenPipe {
                 self.closed = true;
             }
@@ -101,10 +91,7 @@ impl Output {
         }
         let text = match self.format {
             Format::Text => {
-                let parts: Vec<String> = items
-                    .iter()
-                    .map(|(_, v, a)| self.printer.format(v, *a, 2))
-                    .collect();
+                let parts: Vec<String> = items.iter().map(|(_, v, a)| self.printer.format(v, *a, 2)).collect();
                 format!("{}\n", parts.join(" "))
             }
             Format::Json => items.iter().map(|(s, v, _)| json_line(s, v)).collect(),
@@ -135,7 +122,6 @@ impl Output {
 }
 
 fn json_line(source: &str, value: &Value) -> String {
-    let obj =
-        serde_json::json!({"source": source, "type": value.ty().name(), "value": to_json(value)});
+    let obj = serde_json::json!({"source": source, "type": value.ty().name(), "value": to_json(value)});
     format!("{obj}\n")
 }

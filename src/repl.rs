@@ -25,16 +25,9 @@ struct RoboHelper {
 
 impl Completer for RoboHelper {
     type Candidate = Pair;
-    fn complete(
-        &self,
-        line: &str,
-        pos: usize,
-        _ctx: &Context<'_>,
-    ) -> rustyline::Result<(usize, Vec<Pair>)> {
-        let start = line[..pos]
-            .rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':'))
-            .map(|i| i + 1)
-            .unwrap_or(0);
+    fn complete(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+        let start =
+            line[..pos].rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':')).map(|i| i + 1).unwrap_or(0);
         let word = &line[start..pos];
         if word.is_empty() {
             return Ok((start, Vec::new()));
@@ -42,10 +35,7 @@ impl Completer for RoboHelper {
         let mut out: Vec<Pair> = Vec::new();
         let mut push = |s: &str| {
             if s.starts_with(word) && !out.iter().any(|p| p.replacement == s) {
-                out.push(Pair {
-                    display: s.to_string(),
-                    replacement: s.to_string(),
-                });
+                out.push(Pair { display: s.to_string(), replacement: s.to_string() });
             }
         };
         if word.starts_with(':') {
@@ -125,10 +115,7 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
         return Answer::Continue;
     }
     if let Some(cmd) = trimmed.strip_prefix(':') {
-        let (name, arg) = cmd
-            .split_once(char::is_whitespace)
-            .map(|(a, b)| (a, b.trim()))
-            .unwrap_or((cmd, ""));
+        let (name, arg) = cmd.split_once(char::is_whitespace).map(|(a, b)| (a, b.trim())).unwrap_or((cmd, ""));
         match name {
             "q" | "quit" | "exit" => return Answer::Quit,
             "help" | "h" => {
@@ -160,9 +147,7 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
                     Ok(text) => {
                         session.run_source(&path.display().to_string(), &text, Some(&path));
                     }
-                    Err(e) => session
-                        .output
-                        .line(&format!("cannot read `{}`: {e}", path.display())),
+                    Err(e) => session.output.line(&format!("cannot read `{}`: {e}", path.display())),
                 }
             }
             "type" | "t" => {
@@ -177,14 +162,10 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
                 }
             }
             other => {
-                let suggestion =
-                    crate::diag::did_you_mean(&format!(":{other}"), COMMANDS.iter().copied());
+                let suggestion = crate::diag::did_you_mean(&format!(":{other}"), COMMANDS.iter().copied());
                 let msg = match suggestion {
                     Some(s) => format!("unknown command `:{other}`; did you mean `{s}`?"),
-                    None => format!(
-                        "unknown command `:{other}`; commands: {}",
-                        COMMANDS.join(" ")
-                    ),
+                    None => format!("unknown command `:{other}`; commands: {}", COMMANDS.join(" ")),
                 };
                 session.output.line(&msg);
             }
@@ -205,29 +186,20 @@ pub fn run() -> i32 {
             return 2;
         }
     };
-    editor.set_helper(Some(RoboHelper {
-        names: names.clone(),
-    }));
+    editor.set_helper(Some(RoboHelper { names: names.clone() }));
     let history = history_path();
     if let Some(h) = &history {
         let _ = editor.load_history(h);
     }
     let interactive = std::io::IsTerminal::is_terminal(&std::io::stdin());
     if interactive {
-        println!(
-            "robo {} — :help for help, :quit to leave",
-            env!("CARGO_PKG_VERSION")
-        );
+        println!("robo {} — :help for help, :quit to leave", env!("CARGO_PKG_VERSION"));
     }
     let mut session = Session::new(Output::stdio(Format::Text));
     session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
     let mut buffer = String::new();
     loop {
-        let prompt = if buffer.is_empty() {
-            "robo> "
-        } else {
-            "  ... "
-        };
+        let prompt = if buffer.is_empty() { "robo> " } else { "  ... " };
         match editor.readline(prompt) {
             Ok(line) => {
                 if !buffer.is_empty() {

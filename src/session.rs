@@ -56,28 +56,15 @@ struct LoadCtx<'a> {
 
 impl Loader for LoadCtx<'_> {
     fn load(&mut self, path: &str, span: Span) -> Result<Option<Rc<Program>>, Diag> {
-        let with_ext = if path.ends_with(".robo") {
-            path.to_string()
-        } else {
-            format!("{path}.robo")
-        };
+        let with_ext = if path.ends_with(".robo") { path.to_string() } else { format!("{path}.robo") };
         let mut found: Option<(String, String, String, Option<PathBuf>)> = None; // key, name, text, dir
         if let Some(dir) = self.state.dirs.get(&span.file) {
             let candidate = dir.join(&with_ext);
             if candidate.is_file() {
                 let text = std::fs::read_to_string(&candidate).map_err(|e| {
-                    Diag::error(
-                        "robo::use::read",
-                        format!("cannot read `{}`: {e}", candidate.display()),
-                        span,
-                        "",
-                    )
+                    Diag::error("robo::use::read", format!("cannot read `{}`: {e}", candidate.display()), span, "")
                 })?;
-                let key = candidate
-                    .canonicalize()
-                    .unwrap_or(candidate.clone())
-                    .display()
-                    .to_string();
+                let key = candidate.canonicalize().unwrap_or(candidate.clone()).display().to_string();
                 let parent = candidate.parent().map(Path::to_path_buf);
                 found = Some((key, candidate.display().to_string(), text, parent));
             }
@@ -85,24 +72,17 @@ impl Loader for LoadCtx<'_> {
         if found.is_none() {
             let name = with_ext.trim_end_matches(".robo");
             if let Some(text) = stdlib::get(name) {
-                found = Some((
-                    format!("stdlib:{name}"),
-                    format!("stdlib/{name}.robo"),
-                    text.to_string(),
-                    None,
-                ));
+                found = Some((format!("stdlib:{name}"), format!("stdlib/{name}.robo"), text.to_string(), None));
             }
         }
         let Some((key, name, text, dir)) = found else {
-            let mut d = Diag::error(
-                "robo::use::not_found",
-                format!("cannot find `{path}`"),
-                span,
-                "no such file",
-            );
+            let mut d = Diag::error("robo::use::not_found", format!("cannot find `{path}`"), span, "no such file");
             let suggestion = crate::diag::did_you_mean(path, stdlib::names());
             d.help = Some(match suggestion {
-                Some(s) => format!("did you mean \"{s}\"? the standard library has: {}", stdlib::names().collect::<Vec<_>>().join(", ")),
+                Some(s) => format!(
+                    "did you mean \"{s}\"? the standard library has: {}",
+                    stdlib::names().collect::<Vec<_>>().join(", ")
+                ),
                 None => format!(
                     "paths are relative to the script's folder, `.robo` may be left out; the standard library has: {}",
                     stdlib::names().collect::<Vec<_>>().join(", ")
@@ -128,9 +108,7 @@ impl Loader for LoadCtx<'_> {
         let program = parse_checked(&text, file).map_err(|mut errs| errs.remove(0))?;
         self.state.loaded.push(key.clone());
         let program = Rc::new(program);
-        self.state
-            .pending
-            .insert((span.file, span.start), program.clone());
+        self.state.pending.insert((span.file, span.start), program.clone());
         Ok(Some(program))
     }
 }
@@ -149,11 +127,7 @@ pub fn parse_checked(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
             '(' | '[' | '{' if !in_str => {
                 depth += 1;
                 if depth > MAX_NESTING {
-                    let span = Span {
-                        file,
-                        start: i as u32,
-                        end: i as u32 + 1,
-                    };
+                    let span = Span { file, start: i as u32, end: i as u32 + 1 };
                     return Err(vec![Diag::error(
                         "robo::syntax::nesting",
                         format!("brackets nest deeper than {MAX_NESTING} levels"),
@@ -204,12 +178,7 @@ impl Host for HostImpl<'_> {
 impl Session {
     /// A new session writing to `output`.
     pub fn new(output: Output) -> Self {
-        Session {
-            output,
-            checker: Checker::default(),
-            interp: Interp::default(),
-            loads: LoadState::default(),
-        }
+        Session { output, checker: Checker::default(), interp: Interp::default(), loads: LoadState::default() }
     }
 
     /// Registers a source; `path` is the file it came from (for `use` relative to it).
@@ -217,20 +186,13 @@ impl Session {
         let id = self.output.sources.add(name, text);
         if let Some(p) = path {
             let dir = p.parent().map(Path::to_path_buf).unwrap_or_default();
-            let dir = if dir.as_os_str().is_empty() {
-                PathBuf::from(".")
-            } else {
-                dir
-            };
+            let dir = if dir.as_os_str().is_empty() { PathBuf::from(".") } else { dir };
             self.loads.dirs.insert(id, dir);
             if let Ok(c) = p.canonicalize() {
                 self.loads.in_progress.push(c.display().to_string());
             }
         } else {
-            self.loads
-                .dirs
-                .entry(id)
-                .or_insert_with(|| PathBuf::from("."));
+            self.loads.dirs.entry(id).or_insert_with(|| PathBuf::from("."));
         }
         id
     }
@@ -251,10 +213,7 @@ impl Session {
         self.checker.errors.clear();
         self.checker.warnings.clear();
         {
-            let mut ctx = LoadCtx {
-                sources: &mut self.output.sources,
-                state: &mut self.loads,
-            };
+            let mut ctx = LoadCtx { sources: &mut self.output.sources, state: &mut self.loads };
             self.checker.check_program(&program, &mut ctx);
         }
         let errors = std::mem::take(&mut self.checker.errors);
@@ -279,11 +238,7 @@ impl Session {
             return Status::Error;
         };
         let failed_before = self.interp.checks.failed;
-        let mut host = HostImpl {
-            output: &mut self.output,
-            checker: &self.checker,
-            loads: &mut self.loads,
-        };
+        let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
         match self.interp.run(&program, &mut host) {
             Ok(()) | Err(Stop::Closed) => {
                 if self.interp.checks.failed > failed_before {
@@ -326,11 +281,7 @@ impl Session {
             return None;
         };
         let e = e.clone();
-        let mut host = HostImpl {
-            output: &mut self.output,
-            checker: &self.checker,
-            loads: &mut self.loads,
-        };
+        let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
         match self.interp.eval(&e, &mut host) {
             Ok(v) => Some(v),
             Err(Stop::Error(d)) => {

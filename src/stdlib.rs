@@ -1,7 +1,16 @@
 //! The standard library: `.robo` files under `stdlib/`, built into the binary so `use` works anywhere.
 
 /// Every stdlib file by the name `use` takes (its path under `stdlib/` without `.robo`).
-pub const FILES: &[(&str, &str)] = &[("angles", include_str!("../stdlib/angles.robo"))];
+pub const FILES: &[(&str, &str)] = &[
+    ("angles", include_str!("../stdlib/angles.robo")),
+    ("robots/planar2", include_str!("../stdlib/robots/planar2.robo")),
+    ("robots/planar3", include_str!("../stdlib/robots/planar3.robo")),
+    ("robots/scara", include_str!("../stdlib/robots/scara.robo")),
+    ("robots/puma560", include_str!("../stdlib/robots/puma560.robo")),
+    ("robots/stanford", include_str!("../stdlib/robots/stanford.robo")),
+    ("robots/panda", include_str!("../stdlib/robots/panda.robo")),
+    ("robots/ur5", include_str!("../stdlib/robots/ur5.robo")),
+];
 
 /// The text of a stdlib file.
 pub fn get(name: &str) -> Option<&'static str> {

@@ -41,6 +41,8 @@ pub enum Value {
     Func(Rc<FnDef>),
     /// A builtin function, by name.
     Builtin(&'static crate::builtins::Builtin),
+    /// A robot: its chain, DH table and named configurations.
+    Robot(Rc<crate::robots::RobotValue>),
 }
 
 /// The static type of a value, as the checker and messages name it.
@@ -70,6 +72,8 @@ pub enum Type {
     Range,
     /// function
     Func,
+    /// robot
+    Robot,
 }
 
 impl Type {
@@ -88,6 +92,7 @@ impl Type {
             Type::List => "list",
             Type::Range => "range",
             Type::Func => "function",
+            Type::Robot => "robot",
         }
     }
 
@@ -97,11 +102,7 @@ impl Type {
             Type::DualQuat => "dual quaternion",
             t => t.name(),
         };
-        let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) {
-            "an"
-        } else {
-            "a"
-        };
+        let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
         format!("{article} {name}")
     }
 }
@@ -122,6 +123,7 @@ impl Value {
             Value::List(_) => Type::List,
             Value::Range(..) => Type::Range,
             Value::Func(_) | Value::Builtin(_) => Type::Func,
+            Value::Robot(_) => Type::Robot,
         }
     }
 
@@ -154,12 +156,7 @@ impl Value {
             Value::Rotation(r) => r.matrix().iter().all(|x| x.is_finite()),
             Value::Pose(p) => p.to_homogeneous().iter().all(|x| x.is_finite()),
             Value::Quat(q) => q.coords.iter().all(|x| x.is_finite()),
-            Value::DualQuat(d) => d
-                .real
-                .coords
-                .iter()
-                .chain(d.dual.coords.iter())
-                .all(|x| x.is_finite()),
+            Value::DualQuat(d) => d.real.coords.iter().chain(d.dual.coords.iter()).all(|x| x.is_finite()),
             Value::List(items) => items.iter().all(Value::is_finite),
             Value::Range(a, b) => a.is_finite() && b.is_finite(),
             _ => true,
@@ -171,11 +168,7 @@ impl Value {
         match self {
             Value::Matrix(m) => Some((**m).clone()),
             Value::Rotation(r) => Some(DMatrix::from_column_slice(3, 3, r.matrix().as_slice())),
-            Value::Pose(p) => Some(DMatrix::from_column_slice(
-                4,
-                4,
-                p.to_homogeneous().as_slice(),
-            )),
+            Value::Pose(p) => Some(DMatrix::from_column_slice(4, 4, p.to_homogeneous().as_slice())),
             _ => None,
         }
     }

@@ -5,11 +5,7 @@ use std::io::Write;
 use std::process::{Command, Stdio};
 
 fn robo(args: &[&str], dir: &std::path::Path) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_robo"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap()
+    Command::new(env!("CARGO_BIN_EXE_robo")).args(args).current_dir(dir).output().unwrap()
 }
 
 fn temp_dir(name: &str) -> std::path::PathBuf {
@@ -53,20 +49,9 @@ fn json_contract() {
     let out = robo(&["run", "j.robo", "--format", "json"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(out.stdout.is_empty());
-    write(
-        &d,
-        "j.robo",
-        &std::fs::read_to_string(d.join("j.robo"))
-            .unwrap()
-            .replace("rotzz(1)\n", ""),
-    );
+    write(&d, "j.robo", &std::fs::read_to_string(d.join("j.robo")).unwrap().replace("rotzz(1)\n", ""));
     let out = robo(&["run", "j.robo", "--format", "json"], &d);
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
     let lines: Vec<serde_json::Value> = String::from_utf8_lossy(&out.stdout)
         .lines()
         .map(|l| serde_json::from_str(l).expect("one JSON object per line"))
@@ -91,23 +76,11 @@ fn json_contract() {
     assert_eq!(lines[0]["source"], "1 + 1");
     assert_eq!(lines[0]["value"], 2.0);
     assert_eq!(lines[3]["value"], serde_json::json!([1.0, 2.0]));
-    assert_eq!(
-        lines[4]["value"],
-        serde_json::json!([[1.0, 2.0], [3.0, 4.0]])
-    );
-    assert_eq!(
-        lines[6]["value"][0],
-        serde_json::json!([1.0, 0.0, 0.0, 1.0])
-    );
+    assert_eq!(lines[4]["value"], serde_json::json!([[1.0, 2.0], [3.0, 4.0]]));
+    assert_eq!(lines[6]["value"][0], serde_json::json!([1.0, 0.0, 0.0, 1.0]));
     assert_eq!(lines[7]["value"], serde_json::json!([1.0, 0.0, 0.0, 0.0]));
-    assert_eq!(
-        lines[8]["value"]["real"],
-        serde_json::json!([1.0, 0.0, 0.0, 0.0])
-    );
-    assert_eq!(
-        lines[8]["value"]["dual"],
-        serde_json::json!([0.0, 1.0, 0.0, 0.0])
-    );
+    assert_eq!(lines[8]["value"]["real"], serde_json::json!([1.0, 0.0, 0.0, 0.0]));
+    assert_eq!(lines[8]["value"]["dual"], serde_json::json!([0.0, 1.0, 0.0, 0.0]));
     assert_eq!(lines[10]["source"], "\"x\"");
 }
 
@@ -118,18 +91,11 @@ fn check_command_does_not_run() {
     let out = robo(&["check", "c.robo"], &d);
     assert_eq!(out.status.code(), Some(0));
     assert!(!String::from_utf8_lossy(&out.stdout).contains("ran"));
-    write(
-        &d,
-        "bad.robo",
-        "let a = tarns(1, 2, 3)\nlet b = rotz(1, 2)\n",
-    );
+    write(&d, "bad.robo", "let a = tarns(1, 2, 3)\nlet b = rotz(1, 2)\n");
     let out = robo(&["check", "bad.robo"], &d);
     assert_eq!(out.status.code(), Some(2));
     let stderr = String::from_utf8_lossy(&out.stderr);
-    assert!(
-        stderr.contains("tarns") && stderr.contains("rotz"),
-        "both errors reported together: {stderr}"
-    );
+    assert!(stderr.contains("tarns") && stderr.contains("rotz"), "both errors reported together: {stderr}");
 }
 
 #[test]
@@ -137,22 +103,12 @@ fn test_command_reports_per_file_and_fails_on_a_failed_check() {
     let d = temp_dir("test");
     std::fs::create_dir_all(d.join("sub")).unwrap();
     write(&d, "a.robo", "check 1 + 1 == 2\n");
-    write(
-        &d.join("sub"),
-        "b.robo",
-        "check 2 ≈ 2.5 tol 0.1\ncheck true\n",
-    );
+    write(&d.join("sub"), "b.robo", "check 2 ≈ 2.5 tol 0.1\ncheck true\n");
     let out = robo(&["test", "."], &d);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert_eq!(out.status.code(), Some(1), "{stdout}");
-    assert!(
-        stdout.contains("a.robo ... ok (1 passed, 0 failed)"),
-        "{stdout}"
-    );
-    assert!(
-        stdout.contains("b.robo ... FAILED (1 passed, 1 failed)"),
-        "{stdout}"
-    );
+    assert!(stdout.contains("a.robo ... ok (1 passed, 0 failed)"), "{stdout}");
+    assert!(stdout.contains("b.robo ... FAILED (1 passed, 1 failed)"), "{stdout}");
     assert!(stdout.contains("checks: 2 passed, 1 failed"), "{stdout}");
 }
 
@@ -160,17 +116,10 @@ fn test_command_reports_per_file_and_fails_on_a_failed_check() {
 fn use_relative_to_the_script() {
     let d = temp_dir("use");
     std::fs::create_dir_all(d.join("lib")).unwrap();
-    write(
-        &d.join("lib"),
-        "helpers.robo",
-        "fn double(x) = 2 * x\nlet answer = 42\n",
-    );
+    write(&d.join("lib"), "helpers.robo", "fn double(x) = 2 * x\nlet answer = 42\n");
     write(&d, "main.robo", "use \"lib/helpers\"\ndouble(answer)\n");
     let out = robo(&["run", "main.robo"], &d);
-    assert_eq!(
-        String::from_utf8_lossy(&out.stdout),
-        "double(answer) = 84\n"
-    );
+    assert_eq!(String::from_utf8_lossy(&out.stdout), "double(answer) = 84\n");
     write(&d, "cycle_a.robo", "use \"cycle_b\"\n");
     write(&d, "cycle_b.robo", "use \"cycle_a\"\n");
     let out = robo(&["run", "cycle_a.robo"], &d);
@@ -194,9 +143,7 @@ fn repl_on_piped_input() {
         .stdin
         .take()
         .unwrap()
-        .write_all(
-            b"let x = 2\nx * 3\nlet m = [1,\n  2]\nm\n:type m\n:help rotz\nrotzz(1)\nx\n:quit\n",
-        )
+        .write_all(b"let x = 2\nx * 3\nlet m = [1,\n  2]\nm\n:type m\n:help rotz\nrotzz(1)\nx\n:quit\n")
         .unwrap();
     let out = child.wait_with_output().unwrap();
     let stdout = String::from_utf8_lossy(&out.stdout);
@@ -206,16 +153,8 @@ fn repl_on_piped_input() {
     assert!(stdout.contains("vector of 2"), "{stdout}");
     assert!(stdout.contains("Rotation about the z axis"), "{stdout}");
     assert!(stderr.contains("did you mean `rotz`?"), "{stderr}");
-    assert!(
-        stdout.contains("x = 2"),
-        "a bound name persists after an error: {stdout}"
-    );
-    assert!(
-        std::fs::read_to_string(d.join("history"))
-            .unwrap()
-            .contains("x * 3"),
-        "history is saved"
-    );
+    assert!(stdout.contains("x = 2"), "a bound name persists after an error: {stdout}");
+    assert!(std::fs::read_to_string(d.join("history")).unwrap().contains("x * 3"), "history is saved");
 }
 
 #[test]
@@ -234,30 +173,18 @@ fn closed_pipe_is_not_a_panic() {
     std::io::Read::read_exact(&mut stdout, &mut first).unwrap();
     drop(stdout);
     let out = child.wait_with_output().unwrap();
-    assert!(
-        !String::from_utf8_lossy(&out.stderr).contains("panicked"),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(!String::from_utf8_lossy(&out.stderr).contains("panicked"), "{}", String::from_utf8_lossy(&out.stderr));
     assert_eq!(out.status.code(), Some(0));
 }
 
 #[test]
 fn deep_nesting_is_an_error_not_a_crash() {
     let d = temp_dir("deep");
-    write(
-        &d,
-        "deep.robo",
-        &format!("{}1{}\n", "(".repeat(5000), ")".repeat(5000)),
-    );
+    write(&d, "deep.robo", &format!("{}1{}\n", "(".repeat(5000), ")".repeat(5000)));
     let out = robo(&["run", "deep.robo"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("nest deeper"));
-    write(
-        &d,
-        "ok.robo",
-        &format!("{}1{}\n", "(".repeat(150), ")".repeat(150)),
-    );
+    write(&d, "ok.robo", &format!("{}1{}\n", "(".repeat(150), ")".repeat(150)));
     assert_eq!(robo(&["run", "ok.robo"], &d).status.code(), Some(0));
 }
 

@@ -31,18 +31,8 @@ fn run_blocks(file: &str) {
     let blocks = robo_blocks(&text);
     assert!(!blocks.is_empty(), "{file} has robo blocks");
     for (line, code) in blocks {
-        let r = common::run_text(
-            &format!("{file}:{line}"),
-            &code,
-            Some(&common::root().join(file)),
-            Format::Text,
-        );
-        assert_eq!(
-            r.status,
-            Status::Ok,
-            "{file} block at line {line} failed:\n{code}\n{}",
-            r.stderr
-        );
+        let r = common::run_text(&format!("{file}:{line}"), &code, Some(&common::root().join(file)), Format::Text);
+        assert_eq!(r.status, Status::Ok, "{file} block at line {line} failed:\n{code}\n{}", r.stderr);
     }
 }
 
@@ -78,40 +68,14 @@ fn builtin_reference_is_current() {
 #[test]
 fn every_builtin_example_runs_and_every_builtin_is_documented() {
     for b in robo::builtins::all() {
-        assert!(
-            !b.summary.is_empty() && !b.example.is_empty(),
-            "{} needs a summary and an example",
-            b.name
-        );
-        assert!(
-            b.example.contains(b.name),
-            "{}'s example should call it: {}",
-            b.name,
-            b.example
-        );
+        assert!(!b.summary.is_empty() && !b.example.is_empty(), "{} needs a summary and an example", b.name);
+        assert!(b.example.contains(b.name), "{}'s example should call it: {}", b.name, b.example);
         let r = common::run_text("<example>", b.example, None, Format::Text);
-        assert_eq!(
-            r.status,
-            Status::Ok,
-            "example of {}: {}\n{}",
-            b.name,
-            b.example,
-            r.stderr
-        );
-        assert!(
-            r.stderr.is_empty(),
-            "example of {} warns: {}",
-            b.name,
-            r.stderr
-        );
+        assert_eq!(r.status, Status::Ok, "example of {}: {}\n{}", b.name, b.example, r.stderr);
+        assert!(r.stderr.is_empty(), "example of {} warns: {}", b.name, r.stderr);
         for form in b.forms {
             for p in *form {
-                assert!(
-                    !p.doc.is_empty(),
-                    "{}: parameter {} undocumented",
-                    b.name,
-                    p.name
-                );
+                assert!(!p.doc.is_empty(), "{}: parameter {} undocumented", b.name, p.name);
             }
         }
     }
@@ -125,17 +89,8 @@ fn every_example_file_runs() {
         let p = entry.path();
         if p.extension().is_some_and(|e| e == "robo") {
             n += 1;
-            let out = Command::new(env!("CARGO_BIN_EXE_robo"))
-                .arg("run")
-                .arg(&p)
-                .output()
-                .unwrap();
-            assert!(
-                out.status.success(),
-                "{} failed:\n{}",
-                p.display(),
-                String::from_utf8_lossy(&out.stderr)
-            );
+            let out = Command::new(env!("CARGO_BIN_EXE_robo")).arg("run").arg(&p).output().unwrap();
+            assert!(out.status.success(), "{} failed:\n{}", p.display(), String::from_utf8_lossy(&out.stderr));
         }
     }
     assert!(n >= 1);
@@ -151,14 +106,7 @@ fn every_stdlib_file_is_built_in() {
             if p.is_dir() {
                 walk(&p, base, out);
             } else if p.extension().is_some_and(|x| x == "robo") {
-                out.push(
-                    p.strip_prefix(base)
-                        .unwrap()
-                        .with_extension("")
-                        .display()
-                        .to_string()
-                        .replace('\\', "/"),
-                );
+                out.push(p.strip_prefix(base).unwrap().with_extension("").display().to_string().replace('\\', "/"));
             }
         }
     }
@@ -166,10 +114,7 @@ fn every_stdlib_file_is_built_in() {
     on_disk.sort();
     let mut built_in: Vec<String> = robo::stdlib::names().map(str::to_string).collect();
     built_in.sort();
-    assert_eq!(
-        on_disk, built_in,
-        "src/stdlib.rs must list every file under stdlib/"
-    );
+    assert_eq!(on_disk, built_in, "src/stdlib.rs must list every file under stdlib/");
     for name in &built_in {
         let r = common::run_text("<stdlib>", &format!("use \"{name}\"\n"), None, Format::Text);
         assert_eq!(r.status, Status::Ok, "stdlib {name}: {}", r.stderr);

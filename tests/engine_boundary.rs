@@ -45,12 +45,7 @@ fn engine_does_not_import_the_language_side() {
         for (n, line) in text.lines().enumerate() {
             let code = line.split("//").next().unwrap_or("");
             for word in forbidden {
-                assert!(
-                    !code.contains(word),
-                    "{}:{}: the engine uses `{word}`: {line}",
-                    f.display(),
-                    n + 1
-                );
+                assert!(!code.contains(word), "{}:{}: the engine uses `{word}`: {line}", f.display(), n + 1);
             }
         }
     }

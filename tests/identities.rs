@@ -15,11 +15,8 @@ fn euler_round_trips_all_conventions_through_the_language() {
     let mut script = String::new();
     for conv in euler::ALL {
         for _ in 0..5 {
-            let (a, b, c): (f64, f64, f64) = (
-                rng.random_range(-PI..PI),
-                rng.random_range(-PI..PI),
-                rng.random_range(-PI..PI),
-            );
+            let (a, b, c): (f64, f64, f64) =
+                (rng.random_range(-PI..PI), rng.random_range(-PI..PI), rng.random_range(-PI..PI));
             script.push_str(&format!(
                 "let R = euler(\"{conv}\", {a}, {b}, {c})\n\
                  check R' * R ≈ eye(3) tol 1e-14\n\
@@ -46,11 +43,7 @@ fn euler_first_solution_recovers_the_angles_in_range() {
             let a = rng.random_range(-3.1..3.1);
             let c = rng.random_range(-3.1..3.1);
             // middle angle inside the principal range, away from gimbal lock
-            let b = if conv.is_proper() {
-                rng.random_range(0.05..PI - 0.05)
-            } else {
-                rng.random_range(-1.5..1.5)
-            };
+            let b = if conv.is_proper() { rng.random_range(0.05..PI - 0.05) } else { rng.random_range(-1.5..1.5) };
             let sols = euler::from_rotation(&euler::to_rotation(conv, [a, b, c]), conv);
             let s = sols.solutions[0];
             assert!(
@@ -66,11 +59,7 @@ fn euler_first_solution_recovers_the_angles_in_range() {
 fn quaternion_identities() {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for _ in 0..500 {
-        let r = rotation::rpy(
-            rng.random_range(-PI..PI),
-            rng.random_range(-1.5..1.5),
-            rng.random_range(-PI..PI),
-        );
+        let r = rotation::rpy(rng.random_range(-PI..PI), rng.random_range(-1.5..1.5), rng.random_range(-PI..PI));
         let q = quaternion::from_rotation(&r);
         let qq = q * q.conjugate();
         assert!((qq.w - 1.0).abs() < 1e-14 && qq.imag().norm() < 1e-14);
@@ -80,12 +69,7 @@ fn quaternion_identities() {
             rng.random_range(-1.0..1.0),
         );
         assert!((quaternion::rotate(&q, &v) - r * v).norm() < 1e-14);
-        assert!(
-            (quaternion::to_rotation(&q).matrix() - r.matrix())
-                .abs()
-                .max()
-                < 1e-14
-        );
+        assert!((quaternion::to_rotation(&q).matrix() - r.matrix()).abs().max() < 1e-14);
     }
 }
 
@@ -113,15 +97,8 @@ fn slerp_endpoints_and_constant_speed() {
         let steps = 10;
         for k in 0..steps {
             let (t0, t1) = (k as f64 / steps as f64, (k + 1) as f64 / steps as f64);
-            let step = angle(
-                &quaternion::slerp(&a, &b, t0),
-                &quaternion::slerp(&a, &b, t1),
-            );
-            assert!(
-                (step - total / steps as f64).abs() < 1e-7,
-                "step {k}: {step} vs {}",
-                total / steps as f64
-            );
+            let step = angle(&quaternion::slerp(&a, &b, t0), &quaternion::slerp(&a, &b, t1));
+            assert!((step - total / steps as f64).abs() < 1e-7, "step {k}: {step} vs {}", total / steps as f64);
         }
     }
 }

@@ -140,11 +140,9 @@ fn mutated_valid_scripts_never_panic() {
                 0 => {
                     chars.remove(at);
                 }
-                1 => chars.insert(
-                    at,
-                    ['(', ')', '[', ']', ',', '\'', '"', '-', '0', 'x', '\n']
-                        [rng.random_range(0..11)],
-                ),
+                1 => {
+                    chars.insert(at, ['(', ')', '[', ']', ',', '\'', '"', '-', '0', 'x', '\n'][rng.random_range(0..11)])
+                }
                 _ => {
                     let other = base[rng.random_range(0..base.len())];
                     chars[at] = other;

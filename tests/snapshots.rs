@@ -44,3 +44,4 @@ stage!(syntax, "cases/syntax/**/*.robo");
 stage!(check, "cases/check/**/*.robo");
 stage!(eval, "cases/eval/**/*.robo");
 stage!(spatial, "cases/spatial/**/*.robo");
+stage!(robot, "cases/robot/**/*.robo");

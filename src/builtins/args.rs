@@ -3,8 +3,7 @@
 use std::rc::Rc;
 
 use nalgebra::{
-    DMatrix, DVector, DualQuaternion, IsometryMatrix3, Matrix3, Matrix4, Quaternion, Rotation3,
-    Translation3, Vector3,
+    DMatrix, DVector, DualQuaternion, IsometryMatrix3, Matrix3, Matrix4, Quaternion, Rotation3, Translation3, Vector3,
 };
 
 use super::{Builtin, Param};
@@ -64,10 +63,7 @@ pub fn match_form(form: &[Param], args: &[Option<&str>]) -> Result<Vec<usize>, A
             }
             Some(name) => {
                 let Some(idx) = form.iter().position(|p| p.name == *name) else {
-                    return Err(ArgError::UnknownKeyword {
-                        arg: i,
-                        suggestion: None,
-                    });
+                    return Err(ArgError::UnknownKeyword { arg: i, suggestion: None });
                 };
                 if filled[idx] {
                     return Err(ArgError::Duplicate { arg: i });
@@ -129,29 +125,18 @@ pub enum Selection {
 }
 
 /// Picks the first form whose arity and parameter types fit; `types[i]` is argument i's type if known.
-pub fn select_typed(
-    b: &Builtin,
-    kws: &[Option<&str>],
-    types: &[Option<crate::value::Type>],
-) -> Selection {
+pub fn select_typed(b: &Builtin, kws: &[Option<&str>], types: &[Option<crate::value::Type>]) -> Selection {
     let mut mismatch = None;
     for (fi, form) in b.forms.iter().enumerate() {
         let Ok(slots) = match_form(form, kws) else {
             continue;
         };
-        let bad = slots
-            .iter()
-            .enumerate()
-            .find(|(ai, pi)| types[*ai].is_some_and(|t| !form[**pi].ty.accepts(t)));
+        let bad = slots.iter().enumerate().find(|(ai, pi)| types[*ai].is_some_and(|t| !form[**pi].ty.accepts(t)));
         match bad {
             None => return Selection::Form(fi, slots),
             Some((ai, pi)) => {
                 if mismatch.is_none() {
-                    mismatch = Some(Selection::Type {
-                        form: fi,
-                        arg: ai,
-                        param: *pi,
-                    });
+                    mismatch = Some(Selection::Type { form: fi, arg: ai, param: *pi });
                 }
             }
         }
@@ -166,23 +151,11 @@ pub fn select_typed(
 }
 
 /// The diagnostic for an argument of the wrong type.
-pub fn type_error_diag(
-    b: &Builtin,
-    form: usize,
-    param: usize,
-    found: crate::value::Type,
-    span: Span,
-) -> Diag {
+pub fn type_error_diag(b: &Builtin, form: usize, param: usize, found: crate::value::Type, span: Span) -> Diag {
     let p = &b.forms[form][param];
     Diag::error(
         "robo::type::argument",
-        format!(
-            "`{}` expects {} for `{}`, found {}",
-            b.name,
-            p.ty.phrase(),
-            p.name,
-            found.phrase()
-        ),
+        format!("`{}` expects {} for `{}`, found {}", b.name, p.ty.phrase(), p.name, found.phrase()),
         span,
         format!("this is {}", found.phrase()),
     )
@@ -199,21 +172,11 @@ pub fn signature_list(b: &Builtin) -> String {
 }
 
 /// The diagnostic for an [`ArgError`] at a call.
-pub fn arg_error_diag(
-    b: &Builtin,
-    e: &ArgError,
-    call_span: Span,
-    arg_spans: &[Span],
-    kws: &[Option<&str>],
-) -> Diag {
+pub fn arg_error_diag(b: &Builtin, e: &ArgError, call_span: Span, arg_spans: &[Span], kws: &[Option<&str>]) -> Diag {
     let sigs = signature_list(b);
     match e {
         ArgError::Count { given } => {
-            let counts: Vec<usize> = b
-                .forms
-                .iter()
-                .map(|f| f.iter().filter(|p| !p.optional).count())
-                .collect();
+            let counts: Vec<usize> = b.forms.iter().map(|f| f.iter().filter(|p| !p.optional).count()).collect();
             let expected = if b.forms.len() == 1 && !b.forms[0].iter().any(|p| p.variadic) {
                 let n = counts[0];
                 format!("{n} argument{}", if n == 1 { "" } else { "s" })
@@ -230,20 +193,13 @@ pub fn arg_error_diag(
         }
         ArgError::UnknownKeyword { arg, .. } => {
             let name = kws.get(*arg).copied().flatten().unwrap_or("");
-            let all: Vec<&str> = b
-                .forms
-                .iter()
-                .flat_map(|f| f.iter().map(|p| p.name))
-                .collect();
+            let all: Vec<&str> = b.forms.iter().flat_map(|f| f.iter().map(|p| p.name)).collect();
             let help = match did_you_mean(name, all.iter().copied()) {
                 Some(s) => format!("did you mean `{s}:`? expected {sigs}"),
                 None => format!("expected {sigs}"),
             };
             let s = arg_spans[*arg];
-            let span = Span {
-                end: s.start + name.len() as u32,
-                ..s
-            };
+            let span = Span { end: s.start + name.len() as u32, ..s };
             Diag::error(
                 "robo::call::keyword",
                 format!("`{}` has no argument `{name}`", b.name),
@@ -310,33 +266,18 @@ impl Call<'_> {
     }
 
     /// An error at argument `i` with a custom message.
-    pub fn error_at(
-        &self,
-        i: usize,
-        code: &'static str,
-        message: impl Into<String>,
-        label: impl Into<String>,
-    ) -> Diag {
+    pub fn error_at(&self, i: usize, code: &'static str, message: impl Into<String>, label: impl Into<String>) -> Diag {
         Diag::error(code, message, self.arg_span(i), label)
     }
 
     /// An error at the whole call.
-    pub fn error(
-        &self,
-        code: &'static str,
-        message: impl Into<String>,
-        label: impl Into<String>,
-    ) -> Diag {
+    pub fn error(&self, code: &'static str, message: impl Into<String>, label: impl Into<String>) -> Diag {
         Diag::error(code, message, self.span, label)
     }
 
     /// The span of argument `i` (the call if it was left out).
     pub fn arg_span(&self, i: usize) -> Span {
-        self.args
-            .get(i)
-            .and_then(|a| a.as_ref())
-            .map(|a| a.1)
-            .unwrap_or(self.span)
+        self.args.get(i).and_then(|a| a.as_ref()).map(|a| a.1).unwrap_or(self.span)
     }
 
     /// Whether argument `i` was given.
@@ -443,12 +384,7 @@ impl Call<'_> {
             return Err(self.error_at(
                 i,
                 "robo::value::size",
-                format!(
-                    "`{}` needs a square matrix, found a {}×{} one",
-                    self.builtin.name,
-                    m.nrows(),
-                    m.ncols()
-                ),
+                format!("`{}` needs a square matrix, found a {}×{} one", self.builtin.name, m.nrows(), m.ncols()),
                 format!("{}×{}", m.nrows(), m.ncols()),
             ));
         }
@@ -468,23 +404,14 @@ impl Call<'_> {
                     return Err(self.error_at(
                         i,
                         "robo::value::size",
-                        format!(
-                            "a rotation matrix is 3×3, this one is {}×{}",
-                            m.nrows(),
-                            m.ncols()
-                        ),
+                        format!("a rotation matrix is 3×3, this one is {}×{}", m.nrows(), m.ncols()),
                         "not 3×3",
                     ));
                 }
                 let m3 = Matrix3::from_fn(|r, c| m[(r, c)]);
                 rotation_from_matrix(&m3).map_err(|msg| {
-                    self.error_at(
-                        i,
-                        "robo::value::not_rotation",
-                        "this matrix is not a rotation",
-                        msg,
-                    )
-                    .with_help("a rotation matrix has RᵀR = I and det R = 1 (tolerance 1e-6)")
+                    self.error_at(i, "robo::value::not_rotation", "this matrix is not a rotation", msg)
+                        .with_help("a rotation matrix has RᵀR = I and det R = 1 (tolerance 1e-6)")
                 })
             }
             v => Err(self.type_error(i, v)),
@@ -534,22 +461,80 @@ impl Call<'_> {
                     format!("this quaternion is not unit (norm {})", format_number(n)),
                     "norm ≠ 1",
                 )
-                .with_help(
-                    "only unit quaternions are rotations; normalize(q) divides by the norm",
-                ));
+                .with_help("only unit quaternions are rotations; normalize(q) divides by the norm"));
         }
         Ok(())
     }
 
+    /// Argument `i` as a robot.
+    pub fn robot(&self, i: usize) -> Result<Rc<crate::robots::RobotValue>, Diag> {
+        match self.value(i)? {
+            Value::Robot(r) => Ok(r.clone()),
+            v => Err(self.type_error(i, v)),
+        }
+    }
+
+    /// Argument `i` as a joint vector of the robot's length.
+    pub fn joints(&self, i: usize, robot: &crate::robots::RobotValue) -> Result<Vec<f64>, Diag> {
+        let v = self.vector(i)?;
+        let n = robot.robot.n();
+        if v.len() != n {
+            return Err(self
+                .error_at(
+                    i,
+                    "robo::value::size",
+                    format!("`{}` has {n} joints, this vector {} values", robot.robot.name, v.len()),
+                    format!("{} values", v.len()),
+                )
+                .with_help(format!(
+                    "one value per joint: [{}]",
+                    (1..=n).map(|k| format!("q{k}")).collect::<Vec<_>>().join(", ")
+                )));
+        }
+        Ok(v.iter().copied().collect())
+    }
+
+    /// Argument `i` as one of the given strings (`default` when left out).
+    pub fn choice(&self, i: usize, options: &[&'static str], default: &'static str) -> Result<&'static str, Diag> {
+        if !self.has(i) {
+            return Ok(default);
+        }
+        let s = self.str(i)?;
+        match options.iter().find(|o| **o == &*s) {
+            Some(o) => Ok(o),
+            None => {
+                let mut d = self.error_at(
+                    i,
+                    "robo::value::choice",
+                    format!(
+                        "`{}` takes {} for `{}`, found \"{s}\"",
+                        self.builtin.name,
+                        or_list(options),
+                        self.param(i).name
+                    ),
+                    "not one of them",
+                );
+                if let Some(m) = did_you_mean(&s, options.iter().copied()) {
+                    d.help = Some(format!("did you mean \"{m}\"?"));
+                }
+                Err(d)
+            }
+        }
+    }
+
     /// Adds a warning at the call.
-    pub fn warn(
-        &mut self,
-        code: &'static str,
-        message: impl Into<String>,
-        help: impl Into<String>,
-    ) {
+    pub fn warn(&mut self, code: &'static str, message: impl Into<String>, help: impl Into<String>) {
         let d = Diag::warning(code, message, self.span, "").with_help(help);
         self.warnings.push(d);
+    }
+}
+
+/// `"a", "b" or "c"`.
+fn or_list(options: &[&str]) -> String {
+    let quoted: Vec<String> = options.iter().map(|o| format!("\"{o}\"")).collect();
+    match quoted.len() {
+        0 | 1 => quoted.join(""),
+        n => format!("{} or {}", quoted[..n - 1].join(", "), quoted[n - 1]),
     }
 }
 

@@ -45,19 +45,14 @@ fn diag(c: &mut Call) -> Result<Value, Diag> {
             other => {
                 return Err(Diag::error(
                     "robo::type::argument",
-                    format!(
-                        "`diag` takes numbers, one vector or one matrix, found {}",
-                        other.ty().phrase()
-                    ),
+                    format!("`diag` takes numbers, one vector or one matrix, found {}", other.ty().phrase()),
                     *span,
                     "here",
                 ))
             }
         }
     }
-    Ok(Value::matrix(DMatrix::from_diagonal(&DVector::from_vec(
-        items,
-    ))))
+    Ok(Value::matrix(DMatrix::from_diagonal(&DVector::from_vec(items))))
 }
 
 fn det(c: &mut Call) -> Result<Value, Diag> {
@@ -71,18 +66,11 @@ fn inv(c: &mut Call) -> Result<Value, Diag> {
         Value::Quat(q) => {
             let n2 = q.norm_squared();
             if n2 < 1e-300 {
-                return Err(c.error_at(
-                    0,
-                    "robo::value::singular",
-                    "the zero quaternion has no inverse",
-                    "norm 0",
-                ));
+                return Err(c.error_at(0, "robo::value::singular", "the zero quaternion has no inverse", "norm 0"));
             }
             Ok(Value::Quat(Rc::new(q.conjugate() / n2)))
         }
-        Value::DualQuat(d) => Ok(super::args::dq_value(
-            crate::engine::spatial::dual_quaternion::conjugate(&d),
-        )),
+        Value::DualQuat(d) => Ok(super::args::dq_value(crate::engine::spatial::dual_quaternion::conjugate(&d))),
         Value::Num(x) if x != 0.0 => Ok(Value::Num(1.0 / x)),
         Value::Num(_) => Err(c.error_at(0, "robo::value::singular", "0 has no inverse", "zero")),
         Value::Matrix(_) => {
@@ -99,14 +87,9 @@ fn inv(c: &mut Call) -> Result<Value, Diag> {
                     )
                     .with_help("pinv(M) gives the pseudoinverse"));
             }
-            m.try_inverse().map(Value::matrix).ok_or_else(|| {
-                c.error_at(
-                    0,
-                    "robo::value::singular",
-                    "this matrix is singular",
-                    "singular",
-                )
-            })
+            m.try_inverse()
+                .map(Value::matrix)
+                .ok_or_else(|| c.error_at(0, "robo::value::singular", "this matrix is singular", "singular"))
         }
         v => Err(c.type_error(0, &v)),
     }
@@ -121,23 +104,14 @@ pub fn pose_inverse(p: &IsometryMatrix3<f64>) -> IsometryMatrix3<f64> {
 
 fn pinv(c: &mut Call) -> Result<Value, Diag> {
     let m = c.matrix(0)?;
-    m.pseudo_inverse(1e-12).map(Value::matrix).map_err(|e| {
-        c.error_at(
-            0,
-            "robo::value::svd",
-            format!("the pseudoinverse failed: {e}"),
-            "",
-        )
-    })
+    m.pseudo_inverse(1e-12)
+        .map(Value::matrix)
+        .map_err(|e| c.error_at(0, "robo::value::svd", format!("the pseudoinverse failed: {e}"), ""))
 }
 
 fn transpose(c: &mut Call) -> Result<Value, Diag> {
     match c.value(0)?.clone() {
-        Value::Vector(v) => Ok(Value::matrix(DMatrix::from_row_slice(
-            1,
-            v.len(),
-            v.as_slice(),
-        ))),
+        Value::Vector(v) => Ok(Value::matrix(DMatrix::from_row_slice(1, v.len(), v.as_slice()))),
         Value::Rotation(r) => Ok(Value::Rotation(Rc::new(r.inverse()))),
         Value::Matrix(m) => Ok(Value::matrix(m.transpose())),
         Value::Num(x) => Ok(Value::Num(x)),
@@ -172,11 +146,7 @@ fn dot(c: &mut Call) -> Result<Value, Diag> {
     if a.len() != b.len() {
         return Err(c.error(
             "robo::value::size",
-            format!(
-                "`dot` needs vectors of one length, found {} and {}",
-                a.len(),
-                b.len()
-            ),
+            format!("`dot` needs vectors of one length, found {} and {}", a.len(), b.len()),
             "different lengths",
         ));
     }
@@ -187,35 +157,16 @@ fn svd(c: &mut Call) -> Result<Value, Diag> {
     let m = c.matrix(0)?;
     let svd = m.clone().svd(true, true);
     let (Some(u), Some(vt)) = (svd.u, svd.v_t) else {
-        return Err(c.error_at(
-            0,
-            "robo::value::svd",
-            "the singular value decomposition failed",
-            "",
-        ));
+        return Err(c.error_at(0, "robo::value::svd", "the singular value decomposition failed", ""));
     };
     // nalgebra does not sort: order by descending singular value
     let s = svd.singular_values;
     let mut order: Vec<usize> = (0..s.len()).collect();
     order.sort_by(|a, b| s[*b].total_cmp(&s[*a]));
-    let u = DMatrix::from_columns(
-        &order
-            .iter()
-            .map(|i| u.column(*i).into_owned())
-            .collect::<Vec<_>>(),
-    );
-    let v = DMatrix::from_columns(
-        &order
-            .iter()
-            .map(|i| vt.row(*i).transpose())
-            .collect::<Vec<_>>(),
-    );
+    let u = DMatrix::from_columns(&order.iter().map(|i| u.column(*i).into_owned()).collect::<Vec<_>>());
+    let v = DMatrix::from_columns(&order.iter().map(|i| vt.row(*i).transpose()).collect::<Vec<_>>());
     let s = DVector::from_iterator(order.len(), order.iter().map(|i| s[*i]));
-    Ok(Value::list(vec![
-        Value::matrix(u),
-        Value::vector(s),
-        Value::matrix(v),
-    ]))
+    Ok(Value::list(vec![Value::matrix(u), Value::vector(s), Value::matrix(v)]))
 }
 
 fn eig(c: &mut Call) -> Result<Value, Diag> {
@@ -230,29 +181,19 @@ fn eig(c: &mut Call) -> Result<Value, Diag> {
             ));
         }
         let (values, vectors) = linalg::symmetric_eigen(&m);
-        return Ok(Value::list(vec![
-            Value::vector(values),
-            Value::matrix(vectors),
-        ]));
+        return Ok(Value::list(vec![Value::vector(values), Value::matrix(vectors)]));
     }
     match linalg::eigenvalues(&m) {
         Ok(v) => Ok(Value::vector(v)),
-        Err(linalg::EigError::NotSquare) => {
-            Err(c.error_at(0, "robo::value::size", "eig needs a square matrix", ""))
-        }
+        Err(linalg::EigError::NotSquare) => Err(c.error_at(0, "robo::value::size", "eig needs a square matrix", "")),
         Err(linalg::EigError::Complex { imaginary }) => Err(c
             .error_at(
                 0,
                 "robo::value::complex",
-                format!(
-                    "this matrix has complex eigenvalues (imaginary parts up to {})",
-                    format_number(imaginary)
-                ),
+                format!("this matrix has complex eigenvalues (imaginary parts up to {})", format_number(imaginary)),
                 "complex eigenvalues",
             )
-            .with_help(
-                "robo has real numbers only; symmetric matrices always have real eigenvalues",
-            )),
+            .with_help("robo has real numbers only; symmetric matrices always have real eigenvalues")),
     }
 }
 
@@ -264,29 +205,16 @@ fn solve(c: &mut Call) -> Result<Value, Diag> {
         return Err(c.error_at(
             1,
             "robo::value::size",
-            format!(
-                "solve(A, b) needs b with {} rows, found {}",
-                a.nrows(),
-                b.nrows()
-            ),
+            format!("solve(A, b) needs b with {} rows, found {}", a.nrows(), b.nrows()),
             "wrong size",
         ));
     }
     let Some(x) = linalg::solve(&a, &b) else {
         return Err(c
-            .error_at(
-                0,
-                "robo::value::singular",
-                "A is singular: A x = b has no unique solution",
-                "singular",
-            )
+            .error_at(0, "robo::value::singular", "A is singular: A x = b has no unique solution", "singular")
             .with_help("pinv(A) * b gives the least-squares solution"));
     };
-    Ok(if b_is_vector {
-        Value::vector(x.column(0).into_owned())
-    } else {
-        Value::matrix(x)
-    })
+    Ok(if b_is_vector { Value::vector(x.column(0).into_owned()) } else { Value::matrix(x) })
 }
 
 fn linspace(c: &mut Call) -> Result<Value, Diag> {
@@ -295,9 +223,7 @@ fn linspace(c: &mut Call) -> Result<Value, Diag> {
     if n == 1 {
         return Ok(Value::vector(DVector::from_element(1, b)));
     }
-    Ok(Value::vector(DVector::from_fn(n, |i, _| {
-        a + (b - a) * i as f64 / (n - 1) as f64
-    })))
+    Ok(Value::vector(DVector::from_fn(n, |i, _| a + (b - a) * i as f64 / (n - 1) as f64)))
 }
 
 fn length(c: &mut Call) -> Result<Value, Diag> {

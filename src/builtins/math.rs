@@ -18,11 +18,7 @@ fn map(c: &mut Call, f: fn(f64) -> f64, domain: Domain) -> Result<Value, Diag> {
                 return Err(c.error_at(
                     0,
                     "robo::math::domain",
-                    format!(
-                        "`{}` is defined for {what}, got {}",
-                        c.builtin.name,
-                        format_number(x)
-                    ),
+                    format!("`{}` is defined for {what}, got {}", c.builtin.name, format_number(x)),
                     "outside the domain",
                 ));
             }
@@ -59,29 +55,13 @@ macro_rules! elementwise {
 
 elementwise!(sin, f64::sin, None);
 elementwise!(cos, f64::cos, None);
-elementwise!(
-    tan,
-    f64::tan,
-    Some((|x: f64| x.cos().abs() > 1e-15, "angles other than ±90°"))
-);
-elementwise!(
-    asin,
-    f64::asin,
-    Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]"))
-);
-elementwise!(
-    acos,
-    f64::acos,
-    Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]"))
-);
+elementwise!(tan, f64::tan, Some((|x: f64| x.cos().abs() > 1e-15, "angles other than ±90°")));
+elementwise!(asin, f64::asin, Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]")));
+elementwise!(acos, f64::acos, Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]")));
 elementwise!(atan, f64::atan, None);
 elementwise!(sqrt, f64::sqrt, Some((|x: f64| x >= 0.0, "values ≥ 0")));
 elementwise!(abs, f64::abs, None);
-elementwise!(
-    exp,
-    f64::exp,
-    Some((|x: f64| x < 709.0, "values below 709 (larger overflow)"))
-);
+elementwise!(exp, f64::exp, Some((|x: f64| x < 709.0, "values below 709 (larger overflow)")));
 elementwise!(log, f64::ln, Some((|x: f64| x > 0.0, "values > 0")));
 elementwise!(floor, f64::floor, None);
 elementwise!(ceil, f64::ceil, None);
@@ -123,11 +103,7 @@ fn numbers(c: &Call) -> Result<Vec<f64>, Diag> {
             Value::Matrix(m) => Ok(m.iter().copied().collect()),
             v => Err(Diag::error(
                 "robo::type::argument",
-                format!(
-                    "`{}` takes numbers or one vector, found {}",
-                    c.builtin.name,
-                    v.ty().phrase()
-                ),
+                format!("`{}` takes numbers or one vector, found {}", c.builtin.name, v.ty().phrase()),
                 c.rest[0].1,
                 "here",
             )),
@@ -139,11 +115,7 @@ fn numbers(c: &Call) -> Result<Vec<f64>, Diag> {
             Value::Num(x) => Ok(*x),
             other => Err(Diag::error(
                 "robo::type::argument",
-                format!(
-                    "`{}` takes numbers or one vector, found {}",
-                    c.builtin.name,
-                    other.ty().phrase()
-                ),
+                format!("`{}` takes numbers or one vector, found {}", c.builtin.name, other.ty().phrase()),
                 *span,
                 "here",
             )),
@@ -152,14 +124,10 @@ fn numbers(c: &Call) -> Result<Vec<f64>, Diag> {
 }
 
 fn min(c: &mut Call) -> Result<Value, Diag> {
-    Ok(Value::Num(
-        numbers(c)?.into_iter().fold(f64::INFINITY, f64::min),
-    ))
+    Ok(Value::Num(numbers(c)?.into_iter().fold(f64::INFINITY, f64::min)))
 }
 fn max(c: &mut Call) -> Result<Value, Diag> {
-    Ok(Value::Num(
-        numbers(c)?.into_iter().fold(f64::NEG_INFINITY, f64::max),
-    ))
+    Ok(Value::Num(numbers(c)?.into_iter().fold(f64::NEG_INFINITY, f64::max)))
 }
 fn sum(c: &mut Call) -> Result<Value, Diag> {
     Ok(Value::Num(match c.value(0)? {
@@ -177,137 +145,44 @@ const fn elem(
     returns: Returns,
     func: super::BuiltinFn,
 ) -> Builtin {
-    Builtin {
-        name,
-        family: "math",
-        forms: ELEM_FORMS,
-        returns,
-        summary,
-        example,
-        reference: "",
-        func,
-    }
+    Builtin { name, family: "math", forms: ELEM_FORMS, returns, summary, example, reference: "", func }
 }
 
-const fn trig(
-    name: &'static str,
-    summary: &'static str,
-    example: &'static str,
-    func: super::BuiltinFn,
-) -> Builtin {
-    Builtin {
-        name,
-        family: "math",
-        forms: TRIG_FORMS,
-        returns: RET_ANY,
-        summary,
-        example,
-        reference: "",
-        func,
-    }
+const fn trig(name: &'static str, summary: &'static str, example: &'static str, func: super::BuiltinFn) -> Builtin {
+    Builtin { name, family: "math", forms: TRIG_FORMS, returns: RET_ANY, summary, example, reference: "", func }
 }
 
-const ELEM_FORMS: &[&[super::Param]] = &[&[p(
-    "x",
-    PTy::Numeric,
-    "a number, or a vector or matrix (elementwise)",
-)]];
-const TRIG_FORMS: &[&[super::Param]] = &[&[pd(
-    "x",
-    PTy::Numeric,
-    Dim::Angle,
-    "an angle (or a vector or matrix of them)",
-)]];
+const ELEM_FORMS: &[&[super::Param]] = &[&[p("x", PTy::Numeric, "a number, or a vector or matrix (elementwise)")]];
+const TRIG_FORMS: &[&[super::Param]] =
+    &[&[pd("x", PTy::Numeric, Dim::Angle, "an angle (or a vector or matrix of them)")]];
 
 const NUM_OR_SAME: Returns = RET_ANY;
 
 /// The maths builtins.
 pub static BUILTINS: &[Builtin] = &[
     trig("sin", "The sine of an angle in radians.", "sin(30deg)", sin),
-    trig(
-        "cos",
-        "The cosine of an angle in radians.",
-        "cos(60deg)",
-        cos,
-    ),
-    trig(
-        "tan",
-        "The tangent of an angle in radians.",
-        "tan(45deg)",
-        tan,
-    ),
-    elem(
-        "asin",
-        "The arcsine in [−π/2, π/2] (radians).",
-        "asin(0.5)",
-        ret_angle_any(),
-        asin,
-    ),
-    elem(
-        "acos",
-        "The arccosine in [0, π] (radians).",
-        "acos(0.5)",
-        ret_angle_any(),
-        acos,
-    ),
-    elem(
-        "atan",
-        "The arctangent in (−π/2, π/2) (radians).",
-        "atan(1)",
-        ret_angle_any(),
-        atan,
-    ),
+    trig("cos", "The cosine of an angle in radians.", "cos(60deg)", cos),
+    trig("tan", "The tangent of an angle in radians.", "tan(45deg)", tan),
+    elem("asin", "The arcsine in [−π/2, π/2] (radians).", "asin(0.5)", ret_angle_any(), asin),
+    elem("acos", "The arccosine in [0, π] (radians).", "acos(0.5)", ret_angle_any(), acos),
+    elem("atan", "The arctangent in (−π/2, π/2) (radians).", "atan(1)", ret_angle_any(), atan),
     Builtin {
         name: "atan2",
         family: "math",
-        forms: &[&[
-            p("y", PTy::Num, "the y (sine) part"),
-            p("x", PTy::Num, "the x (cosine) part"),
-        ]],
+        forms: &[&[p("y", PTy::Num, "the y (sine) part"), p("x", PTy::Num, "the x (cosine) part")]],
         returns: ret_angle(Type::Num),
-        summary:
-            "The angle of the point (x, y) in (−π, π], quadrant-correct. Note the order: y first.",
+        summary: "The angle of the point (x, y) in (−π, π], quadrant-correct. Note the order: y first.",
         example: "atan2(1, -1)",
         reference: "",
         func: atan2,
     },
-    elem(
-        "sqrt",
-        "The square root (of values ≥ 0).",
-        "sqrt(2)",
-        NUM_OR_SAME,
-        sqrt,
-    ),
+    elem("sqrt", "The square root (of values ≥ 0).", "sqrt(2)", NUM_OR_SAME, sqrt),
     elem("abs", "The absolute value.", "abs(-3)", NUM_OR_SAME, abs),
     elem("exp", "e to the power x.", "exp(1)", NUM_OR_SAME, exp),
-    elem(
-        "log",
-        "The natural logarithm (of values > 0).",
-        "log(10)",
-        NUM_OR_SAME,
-        log,
-    ),
-    elem(
-        "floor",
-        "Rounds down to a whole number.",
-        "floor(2.7)",
-        NUM_OR_SAME,
-        floor,
-    ),
-    elem(
-        "ceil",
-        "Rounds up to a whole number.",
-        "ceil(2.1)",
-        NUM_OR_SAME,
-        ceil,
-    ),
-    elem(
-        "to_deg",
-        "Radians to a plain number of degrees (to_deg(pi) = 180).",
-        "to_deg(pi / 4)",
-        NUM_OR_SAME,
-        to_deg,
-    ),
+    elem("log", "The natural logarithm (of values > 0).", "log(10)", NUM_OR_SAME, log),
+    elem("floor", "Rounds down to a whole number.", "floor(2.7)", NUM_OR_SAME, floor),
+    elem("ceil", "Rounds up to a whole number.", "ceil(2.1)", NUM_OR_SAME, ceil),
+    elem("to_deg", "Radians to a plain number of degrees (to_deg(pi) = 180).", "to_deg(pi / 4)", NUM_OR_SAME, to_deg),
     elem(
         "to_rad",
         "A plain number of degrees to radians (to_rad(180) = π); same as the unit `deg`.",
@@ -361,8 +236,5 @@ pub static BUILTINS: &[Builtin] = &[
 ];
 
 const fn ret_angle_any() -> Returns {
-    Returns {
-        ty: None,
-        angle: true,
-    }
+    Returns { ty: None, angle: true }
 }

@@ -38,15 +38,8 @@ fn rotz(c: &mut Call) -> Result<Value, Diag> {
 }
 
 fn trans(c: &mut Call) -> Result<Value, Diag> {
-    let t = if c.form == 0 {
-        Vector3::new(c.num(0)?, c.num(1)?, c.num(2)?)
-    } else {
-        c.vec3(0)?
-    };
-    Ok(pose_value(IsometryMatrix3::from_parts(
-        Translation3::from(t),
-        nalgebra::Rotation3::identity(),
-    )))
+    let t = if c.form == 0 { Vector3::new(c.num(0)?, c.num(1)?, c.num(2)?) } else { c.vec3(0)? };
+    Ok(pose_value(IsometryMatrix3::from_parts(Translation3::from(t), nalgebra::Rotation3::identity())))
 }
 
 fn pose(c: &mut Call) -> Result<Value, Diag> {
@@ -55,10 +48,7 @@ fn pose(c: &mut Call) -> Result<Value, Diag> {
         _ => {
             let r = c.rotation(0)?;
             let t = c.vec3(1)?;
-            Ok(pose_value(IsometryMatrix3::from_parts(
-                Translation3::from(t),
-                r,
-            )))
+            Ok(pose_value(IsometryMatrix3::from_parts(Translation3::from(t), r)))
         }
     }
 }
@@ -72,16 +62,9 @@ fn rotation_fn(c: &mut Call) -> Result<Value, Diag> {
         _ => {
             let axis = c.vec3(0)?;
             let angle = c.num(1)?;
-            axis_angle::from_axis_angle(&axis, angle)
-                .map(rot_value)
-                .map_err(|_| {
-                    c.error_at(
-                        0,
-                        "robo::value::zero_axis",
-                        "the rotation axis is the zero vector",
-                        "zero axis",
-                    )
-                })
+            axis_angle::from_axis_angle(&axis, angle).map(rot_value).map_err(|_| {
+                c.error_at(0, "robo::value::zero_axis", "the rotation axis is the zero vector", "zero axis")
+            })
         }
     }
 }
@@ -91,29 +74,18 @@ fn conv(c: &Call, i: usize) -> Result<euler::Convention, Diag> {
     euler::Convention::parse(&name).ok_or_else(|| {
         let suggestion = crate::diag::did_you_mean(&name, euler::ALL.iter().copied());
         let help = match suggestion {
-            Some(s) => format!(
-                "did you mean \"{s}\"? conventions: {}",
-                euler::ALL.join(", ")
-            ),
+            Some(s) => format!("did you mean \"{s}\"? conventions: {}", euler::ALL.join(", ")),
             None => format!("conventions: {}", euler::ALL.join(", ")),
         };
-        c.error_at(
-            i,
-            "robo::euler::convention",
-            format!("unknown Euler convention \"{name}\""),
-            "not a convention",
-        )
-        .with_help(help)
+        c.error_at(i, "robo::euler::convention", format!("unknown Euler convention \"{name}\""), "not a convention")
+            .with_help(help)
     })
 }
 
 fn euler_fn(c: &mut Call) -> Result<Value, Diag> {
     if c.form == 0 {
         let cv = conv(c, 0)?;
-        return Ok(rot_value(euler::to_rotation(
-            cv,
-            [c.num(1)?, c.num(2)?, c.num(3)?],
-        )));
+        return Ok(rot_value(euler::to_rotation(cv, [c.num(1)?, c.num(2)?, c.num(3)?])));
     }
     let r = c.rotation(0)?;
     let cv = conv(c, 1)?;
@@ -126,11 +98,8 @@ fn euler_fn(c: &mut Call) -> Result<Value, Diag> {
             "one solution is given, with the third angle set to 0",
         );
     }
-    let items: Vec<Value> = sols
-        .solutions
-        .iter()
-        .map(|s| Value::vector(nalgebra::DVector::from_column_slice(s)))
-        .collect();
+    let items: Vec<Value> =
+        sols.solutions.iter().map(|s| Value::vector(nalgebra::DVector::from_column_slice(s))).collect();
     Ok(Value::list(items))
 }
 
@@ -140,10 +109,8 @@ fn rpy_fn(c: &mut Call) -> Result<Value, Diag> {
     }
     let r = c.rotation(0)?;
     // rpy(r, p, y) = Rz(y) Ry(p) Rx(r) = euler("zyx", y, p, r)
-    let sols = euler::from_rotation(
-        &r,
-        euler::Convention::parse("zyx").unwrap_or(euler::Convention { axes: [2, 1, 0] }),
-    );
+    let sols =
+        euler::from_rotation(&r, euler::Convention::parse("zyx").unwrap_or(euler::Convention { axes: [2, 1, 0] }));
     if sols.gimbal_lock {
         c.warn(
             "robo::euler::gimbal_lock",
@@ -152,9 +119,7 @@ fn rpy_fn(c: &mut Call) -> Result<Value, Diag> {
         );
     }
     let s = sols.solutions[0];
-    Ok(Value::vector(nalgebra::DVector::from_vec(vec![
-        s[2], s[1], s[0],
-    ])))
+    Ok(Value::vector(nalgebra::DVector::from_vec(vec![s[2], s[1], s[0]])))
 }
 
 fn axis_angle_fn(c: &mut Call) -> Result<Value, Diag> {
@@ -165,12 +130,7 @@ fn axis_angle_fn(c: &mut Call) -> Result<Value, Diag> {
 
 fn quat(c: &mut Call) -> Result<Value, Diag> {
     match c.form {
-        0 => Ok(quat_value(Quaternion::new(
-            c.num(0)?,
-            c.num(1)?,
-            c.num(2)?,
-            c.num(3)?,
-        ))),
+        0 => Ok(quat_value(Quaternion::new(c.num(0)?, c.num(1)?, c.num(2)?, c.num(3)?))),
         1 => {
             let axis = c.vec3(0)?;
             let angle = c.num(1)?;
@@ -184,12 +144,7 @@ fn quat(c: &mut Call) -> Result<Value, Diag> {
             }
             let half = angle / 2.0;
             let u = axis.normalize();
-            Ok(quat_value(Quaternion::new(
-                half.cos(),
-                u.x * half.sin(),
-                u.y * half.sin(),
-                u.z * half.sin(),
-            )))
+            Ok(quat_value(Quaternion::new(half.cos(), u.x * half.sin(), u.y * half.sin(), u.z * half.sin())))
         }
         _ => match c.value(0)? {
             Value::Pose(p) => Ok(quat_value(quaternion::from_rotation(&p.rotation))),
@@ -214,12 +169,7 @@ fn normalize(c: &mut Call) -> Result<Value, Diag> {
         _ => return Err(c.type_error(0, &v)),
     };
     if n < 1e-300 {
-        return Err(c.error_at(
-            0,
-            "robo::value::zero",
-            "cannot normalize a zero value",
-            "norm 0",
-        ));
+        return Err(c.error_at(0, "robo::value::zero", "cannot normalize a zero value", "norm 0"));
     }
     Ok(match v {
         Value::Quat(q) => quat_value(*q / n),
@@ -255,33 +205,20 @@ fn dualquat(c: &mut Call) -> Result<Value, Diag> {
                 }
                 _ => quaternion::from_rotation(&c.rotation(0)?),
             };
-            let t = if c.has(1) {
-                c.vec3(1)?
-            } else {
-                Vector3::zeros()
-            };
+            let t = if c.has(1) { c.vec3(1)? } else { Vector3::zeros() };
             Ok(dq_value(dual_quaternion::from_rotation_translation(&r, &t)))
         }
         1 => {
             let p = c.pose(0)?;
             let r = quaternion::from_rotation(&p.rotation);
-            Ok(dq_value(dual_quaternion::from_rotation_translation(
-                &r,
-                &p.translation.vector,
-            )))
+            Ok(dq_value(dual_quaternion::from_rotation_translation(&r, &p.translation.vector)))
         }
-        _ => Ok(dq_value(nalgebra::DualQuaternion::from_real_and_dual(
-            c.quat(0)?,
-            c.quat(1)?,
-        ))),
+        _ => Ok(dq_value(nalgebra::DualQuaternion::from_real_and_dual(c.quat(0)?, c.quat(1)?))),
     }
 }
 
 /// Rotations from angles, angles from rotations: the angles print in degrees under `set angles deg`.
-const RET_ANGLES: super::Returns = super::Returns {
-    ty: None,
-    angle: true,
-};
+const RET_ANGLES: super::Returns = super::Returns { ty: None, angle: true };
 
 /// The spatial builtins.
 pub static BUILTINS: &[Builtin] = &[

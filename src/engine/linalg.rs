@@ -32,12 +32,7 @@ pub fn eigenvalues(m: &DMatrix<f64>) -> Result<DVector<f64>, EigError> {
     }
     let symmetric = (m - m.transpose()).abs().max() <= 1e-12 * m.abs().max().max(1.0);
     let mut values: Vec<f64> = if symmetric {
-        m.clone()
-            .symmetric_eigen()
-            .eigenvalues
-            .iter()
-            .cloned()
-            .collect()
+        m.clone().symmetric_eigen().eigenvalues.iter().cloned().collect()
     } else {
         let complex = m.clone().complex_eigenvalues();
         let imaginary = complex.iter().map(|c| c.im.abs()).fold(0.0, f64::max);
@@ -56,12 +51,8 @@ pub fn symmetric_eigen(m: &DMatrix<f64>) -> (DVector<f64>, DMatrix<f64>) {
     let mut order: Vec<usize> = (0..eig.eigenvalues.len()).collect();
     order.sort_by(|a, b| eig.eigenvalues[*a].total_cmp(&eig.eigenvalues[*b]));
     let values = DVector::from_iterator(order.len(), order.iter().map(|i| eig.eigenvalues[*i]));
-    let vectors = DMatrix::from_columns(
-        &order
-            .iter()
-            .map(|i| eig.eigenvectors.column(*i).into_owned())
-            .collect::<Vec<_>>(),
-    );
+    let vectors =
+        DMatrix::from_columns(&order.iter().map(|i| eig.eigenvectors.column(*i).into_owned()).collect::<Vec<_>>());
     (values, vectors)
 }
 

@@ -20,19 +20,11 @@ pub struct OpError {
 }
 
 fn err(code: &'static str, message: impl Into<String>) -> OpError {
-    OpError {
-        code,
-        message: message.into(),
-        help: None,
-    }
+    OpError { code, message: message.into(), help: None }
 }
 
 fn err_help(code: &'static str, message: impl Into<String>, help: impl Into<String>) -> OpError {
-    OpError {
-        code,
-        message: message.into(),
-        help: Some(help.into()),
-    }
+    OpError { code, message: message.into(), help: Some(help.into()) }
 }
 
 fn vec3(v: &DVector<f64>) -> Option<Vector3<f64>> {
@@ -41,49 +33,28 @@ fn vec3(v: &DVector<f64>) -> Option<Vector3<f64>> {
 
 fn mismatch(op: BinOp, a: &Value, b: &Value) -> OpError {
     let help = match (op, a, b) {
-        (BinOp::Add | BinOp::Sub, Value::Pose(_), _)
-        | (BinOp::Add | BinOp::Sub, _, Value::Pose(_)) => {
+        (BinOp::Add | BinOp::Sub, Value::Pose(_), _) | (BinOp::Add | BinOp::Sub, _, Value::Pose(_)) => {
             Some("poses compose with `*`; T.p is the translation vector".to_string())
         }
-        (BinOp::Add | BinOp::Sub, Value::Rotation(_), _)
-        | (BinOp::Add | BinOp::Sub, _, Value::Rotation(_)) => {
+        (BinOp::Add | BinOp::Sub, Value::Rotation(_), _) | (BinOp::Add | BinOp::Sub, _, Value::Rotation(_)) => {
             Some("rotations compose with `*`".to_string())
         }
         (BinOp::Mul, Value::Vector(_), Value::Vector(_)) => {
             Some("dot(a, b) or cross(a, b); elementwise is not an operator".to_string())
         }
-        (_, Value::Str(_), _) | (_, _, Value::Str(_)) => {
-            Some("strings do not take part in arithmetic".to_string())
-        }
-        (BinOp::Mul, Value::Vector(_), _) => {
-            Some("a matrix multiplies a vector from the left: M * v".to_string())
-        }
+        (_, Value::Str(_), _) | (_, _, Value::Str(_)) => Some("strings do not take part in arithmetic".to_string()),
+        (BinOp::Mul, Value::Vector(_), _) => Some("a matrix multiplies a vector from the left: M * v".to_string()),
         _ => None,
     };
     OpError {
         code: "robo::type::operator",
-        message: format!(
-            "cannot apply `{}` to {} and {}",
-            op.symbol(),
-            a.ty().phrase(),
-            b.ty().phrase()
-        ),
+        message: format!("cannot apply `{}` to {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
         help,
     }
 }
 
 fn size_error(op: BinOp, a: (usize, usize), b: (usize, usize)) -> OpError {
-    err(
-        "robo::value::size",
-        format!(
-            "sizes do not fit for `{}`: {}×{} and {}×{}",
-            op.symbol(),
-            a.0,
-            a.1,
-            b.0,
-            b.1
-        ),
-    )
+    err("robo::value::size", format!("sizes do not fit for `{}`: {}×{} and {}×{}", op.symbol(), a.0, a.1, b.0, b.1))
 }
 
 /// A matrix result, collapsed to a number when 1×1 (so v' * v is a number).
@@ -128,12 +99,7 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
             })),
             _ => Err(err_help(
                 "robo::type::operator",
-                format!(
-                    "`{}` compares numbers, found {} and {}",
-                    op.symbol(),
-                    a.ty().phrase(),
-                    b.ty().phrase()
-                ),
+                format!("`{}` compares numbers, found {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
                 "compare sizes with norm(…) or single entries with v[i]",
             )),
         },
@@ -143,9 +109,7 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
                 (Num(x), Num(y)) => Ok(Num(x + s * y)),
                 (Vector(x), Vector(y)) if x.len() == y.len() => Ok(Value::vector(&**x + &**y * s)),
                 (Vector(x), Vector(y)) => Err(size_error(op, (x.len(), 1), (y.len(), 1))),
-                (Matrix(x), Matrix(y)) if x.shape() == y.shape() => {
-                    Ok(Value::matrix(&**x + &**y * s))
-                }
+                (Matrix(x), Matrix(y)) if x.shape() == y.shape() => Ok(Value::matrix(&**x + &**y * s)),
                 (Matrix(x), Matrix(y)) => Err(size_error(op, x.shape(), y.shape())),
                 (Quat(x), Quat(y)) => Ok(Quat(Rc::new(**x + **y * s))),
                 _ => Err(mismatch(op, a, b)),
@@ -153,9 +117,7 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
         }
         BinOp::Mul => multiply(a, b),
         BinOp::Div => match (a, b) {
-            (_, Num(y)) if *y == 0.0 => {
-                Err(err("robo::math::division_by_zero", "division by zero"))
-            }
+            (_, Num(y)) if *y == 0.0 => Err(err("robo::math::division_by_zero", "division by zero")),
             (Num(x), Num(y)) => Ok(Num(x / y)),
             (Vector(x), Num(y)) => Ok(Value::vector(&**x / *y)),
             (Matrix(x), Num(y)) => Ok(Value::matrix(&**x / *y)),
@@ -178,30 +140,19 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
                     ));
                 }
                 if *x == 0.0 && *y < 0.0 {
-                    return Err(err(
-                        "robo::math::division_by_zero",
-                        "0 to a negative power is a division by zero",
-                    ));
+                    return Err(err("robo::math::division_by_zero", "0 to a negative power is a division by zero"));
                 }
                 Ok(Num(x.powf(*y)))
             }
             (Matrix(m), Num(k)) if m.is_square() && k.fract() == 0.0 && *k >= 0.0 => {
-                Ok(Value::matrix((0..*k as usize).fold(
-                    DMatrix::identity(m.nrows(), m.ncols()),
-                    |acc, _| acc * &**m,
-                )))
+                Ok(Value::matrix((0..*k as usize).fold(DMatrix::identity(m.nrows(), m.ncols()), |acc, _| acc * &**m)))
             }
             (Rotation(r), Num(k)) if k.fract() == 0.0 => {
                 let base = if *k < 0.0 { r.inverse() } else { **r };
-                Ok(Rotation(Rc::new(
-                    (0..k.abs() as usize)
-                        .fold(nalgebra::Rotation3::identity(), |acc, _| acc * base),
-                )))
+                Ok(Rotation(Rc::new((0..k.abs() as usize).fold(nalgebra::Rotation3::identity(), |acc, _| acc * base))))
             }
             _ => Err(OpError {
-                help: Some(
-                    "`^` takes numbers, or a square matrix or rotation to a whole power".into(),
-                ),
+                help: Some("`^` takes numbers, or a square matrix or rotation to a whole power".into()),
                 ..mismatch(op, a, b)
             }),
         },
@@ -249,12 +200,12 @@ fn multiply(a: &Value, b: &Value) -> Result<Value, OpError> {
             None => return Err(size_error(op, (3, 3), (v.len(), 1))),
         },
         (Pose(t), Pose(u)) => Pose(Rc::new(**t * **u)),
-        (Pose(t), Rotation(r)) => Pose(Rc::new(
-            **t * nalgebra::IsometryMatrix3::from_parts(nalgebra::Translation3::identity(), **r),
-        )),
-        (Rotation(r), Pose(t)) => Pose(Rc::new(
-            nalgebra::IsometryMatrix3::from_parts(nalgebra::Translation3::identity(), **r) * **t,
-        )),
+        (Pose(t), Rotation(r)) => {
+            Pose(Rc::new(**t * nalgebra::IsometryMatrix3::from_parts(nalgebra::Translation3::identity(), **r)))
+        }
+        (Rotation(r), Pose(t)) => {
+            Pose(Rc::new(nalgebra::IsometryMatrix3::from_parts(nalgebra::Translation3::identity(), **r) * **t))
+        }
         (Pose(t), Vector(v)) => match vec3(v) {
             Some(p) => Value::vec3(t.transform_point(&p.into()).coords),
             None => {
@@ -269,20 +220,14 @@ fn multiply(a: &Value, b: &Value) -> Result<Value, OpError> {
             let Some(p) = vec3(v) else {
                 return Err(err(
                     "robo::value::size",
-                    format!(
-                        "a quaternion rotates a vector of 3, found one of {}",
-                        v.len()
-                    ),
+                    format!("a quaternion rotates a vector of 3, found one of {}", v.len()),
                 ));
             };
             let n = q.norm();
             if (n - 1.0).abs() > 1e-6 {
                 return Err(err_help(
                     "robo::value::not_unit",
-                    format!(
-                        "only a unit quaternion rotates a vector; this one has norm {}",
-                        format_number(n)
-                    ),
+                    format!("only a unit quaternion rotates a vector; this one has norm {}", format_number(n)),
                     "normalize(q) divides by the norm",
                 ));
             }
@@ -293,26 +238,17 @@ fn multiply(a: &Value, b: &Value) -> Result<Value, OpError> {
             let Some(p) = vec3(v) else {
                 return Err(err(
                     "robo::value::size",
-                    format!(
-                        "a dual quaternion transforms a point of 3, found one of {}",
-                        v.len()
-                    ),
+                    format!("a dual quaternion transforms a point of 3, found one of {}", v.len()),
                 ));
             };
             if !dual_quaternion::is_unit(d, 1e-6) {
-                return Err(err(
-                    "robo::value::not_unit",
-                    "only a unit dual quaternion is a rigid transform",
-                ));
+                return Err(err("robo::value::not_unit", "only a unit dual quaternion is a rigid transform"));
             }
             Value::vec3(dual_quaternion::transform_point(d, &p))
         }
         // matrix-like mixed with a plain matrix: as matrices
         (Matrix(_), Rotation(_) | Pose(_)) | (Rotation(_) | Pose(_), Matrix(_)) => {
-            let (x, y) = (
-                a.as_dmatrix().unwrap_or_default(),
-                b.as_dmatrix().unwrap_or_default(),
-            );
+            let (x, y) = (a.as_dmatrix().unwrap_or_default(), b.as_dmatrix().unwrap_or_default());
             if x.ncols() != y.nrows() {
                 return Err(size_error(op, x.shape(), y.shape()));
             }
@@ -331,9 +267,7 @@ pub fn equal(a: &Value, b: &Value) -> bool {
         (Str(x), Str(y)) => x == y,
         (Vector(x), Vector(y)) => x == y,
         (Quat(x), Quat(y)) => x == y,
-        (List(x), List(y)) => {
-            x.len() == y.len() && x.iter().zip(y.iter()).all(|(p, q)| equal(p, q))
-        }
+        (List(x), List(y)) => x.len() == y.len() && x.iter().zip(y.iter()).all(|(p, q)| equal(p, q)),
         (Range(a1, b1), Range(a2, b2)) => a1 == a2 && b1 == b2,
         _ => match (a.as_dmatrix(), b.as_dmatrix()) {
             (Some(x), Some(y)) => x == y,
@@ -347,10 +281,9 @@ pub fn unary(op: UnOp, v: &Value) -> Result<Value, OpError> {
     use Value::*;
     match (op, v) {
         (UnOp::Not, Bool(b)) => Ok(Bool(!b)),
-        (UnOp::Not, _) => Err(err(
-            "robo::type::operator",
-            format!("`not` needs true or false, found {}", v.ty().phrase()),
-        )),
+        (UnOp::Not, _) => {
+            Err(err("robo::type::operator", format!("`not` needs true or false, found {}", v.ty().phrase())))
+        }
         (UnOp::Neg, Num(x)) => Ok(Num(-x)),
         (UnOp::Neg, Vector(x)) => Ok(Value::vector(-&**x)),
         (UnOp::Neg, Matrix(x)) => Ok(Value::matrix(-&**x)),
@@ -372,29 +305,16 @@ pub fn unary(op: UnOp, v: &Value) -> Result<Value, OpError> {
 pub fn transpose(v: &Value) -> Result<Value, OpError> {
     match v {
         Value::Num(x) => Ok(Value::Num(*x)),
-        Value::Vector(x) => Ok(Value::matrix(DMatrix::from_row_slice(
-            1,
-            x.len(),
-            x.as_slice(),
-        ))),
+        Value::Vector(x) => Ok(Value::matrix(DMatrix::from_row_slice(1, x.len(), x.as_slice()))),
         Value::Matrix(m) => {
             let t = m.transpose();
-            Ok(if t.ncols() == 1 {
-                Value::vector(t.column(0).into_owned())
-            } else {
-                Value::matrix(t)
-            })
+            Ok(if t.ncols() == 1 { Value::vector(t.column(0).into_owned()) } else { Value::matrix(t) })
         }
         Value::Rotation(r) => Ok(Value::Rotation(Rc::new(r.inverse()))),
-        Value::Pose(_) => Err(err_help(
-            "robo::type::operator",
-            "a pose has no transpose",
-            "inv(T) inverts a pose: [Rᵀ, −Rᵀp; 0, 1]",
-        )),
-        _ => Err(err(
-            "robo::type::operator",
-            format!("cannot transpose {}", v.ty().phrase()),
-        )),
+        Value::Pose(_) => {
+            Err(err_help("robo::type::operator", "a pose has no transpose", "inv(T) inverts a pose: [Rᵀ, −Rᵀp; 0, 1]"))
+        }
+        _ => Err(err("robo::type::operator", format!("cannot transpose {}", v.ty().phrase()))),
     }
 }
 
@@ -413,11 +333,7 @@ pub struct Approx {
 /// as their matrices), quaternions up to sign (q ≡ −q), lists item by item.
 pub fn approx(a: &Value, b: &Value, tol: f64) -> Result<Approx, OpError> {
     let d = difference(a, b)?;
-    Ok(Approx {
-        equal: d.0 <= tol,
-        difference: d.0,
-        place: d.1,
-    })
+    Ok(Approx { equal: d.0 <= tol, difference: d.0, place: d.1 })
 }
 
 fn max_diff(x: &[f64], y: &[f64], rows: usize, cols: usize) -> (f64, String) {
@@ -426,11 +342,8 @@ fn max_diff(x: &[f64], y: &[f64], rows: usize, cols: usize) -> (f64, String) {
         let d = (p - q).abs();
         let d = if d.is_nan() { f64::INFINITY } else { d };
         if d > best.0 || (k == 0 && best.1.is_empty()) {
-            let place = if cols == 1 {
-                format!("at [{}]", k + 1)
-            } else {
-                format!("at [{}, {}]", k % rows + 1, k / rows + 1)
-            };
+            let place =
+                if cols == 1 { format!("at [{}]", k + 1) } else { format!("at [{}, {}]", k % rows + 1, k / rows + 1) };
             best = (d, place);
         }
     }
@@ -447,11 +360,7 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
             if x.len() != y.len() {
                 return Err(err(
                     "robo::value::size",
-                    format!(
-                        "cannot compare vectors of length {} and {}",
-                        x.len(),
-                        y.len()
-                    ),
+                    format!("cannot compare vectors of length {} and {}", x.len(), y.len()),
                 ));
             }
             Ok(max_diff(x.as_slice(), y.as_slice(), x.len(), 1))
@@ -462,12 +371,8 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
             Ok((plus.min(minus), String::new()))
         }
         (DualQuat(x), DualQuat(y)) => {
-            let plus = (x.real.coords - y.real.coords)
-                .amax()
-                .max((x.dual.coords - y.dual.coords).amax());
-            let minus = (x.real.coords + y.real.coords)
-                .amax()
-                .max((x.dual.coords + y.dual.coords).amax());
+            let plus = (x.real.coords - y.real.coords).amax().max((x.dual.coords - y.dual.coords).amax());
+            let minus = (x.real.coords + y.real.coords).amax().max((x.dual.coords + y.dual.coords).amax());
             Ok((plus.min(minus), String::new()))
         }
         (List(x), List(y)) => {
@@ -481,26 +386,17 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
             for (i, (p, q)) in x.iter().zip(y.iter()).enumerate() {
                 let d = difference(p, q)?;
                 if d.0 > best.0 || i == 0 {
-                    best = (
-                        d.0,
-                        format!("in item {} {}", i + 1, d.1).trim_end().to_string(),
-                    );
+                    best = (d.0, format!("in item {} {}", i + 1, d.1).trim_end().to_string());
                 }
             }
             Ok(best)
         }
-        (Vector(v), m @ (Matrix(_) | Rotation(_) | Pose(_)))
-        | (m @ (Matrix(_) | Rotation(_) | Pose(_)), Vector(v)) => {
+        (Vector(v), m @ (Matrix(_) | Rotation(_) | Pose(_))) | (m @ (Matrix(_) | Rotation(_) | Pose(_)), Vector(v)) => {
             let mm = m.as_dmatrix().unwrap_or_default();
             if mm.len() != v.len() || (mm.nrows() != 1 && mm.ncols() != 1) {
                 return Err(err(
                     "robo::type::compare",
-                    format!(
-                        "cannot compare a vector of {} with a {}×{} matrix",
-                        v.len(),
-                        mm.nrows(),
-                        mm.ncols()
-                    ),
+                    format!("cannot compare a vector of {} with a {}×{} matrix", v.len(), mm.nrows(), mm.ncols()),
                 ));
             }
             Ok(max_diff(mm.as_slice(), v.as_slice(), v.len(), 1))
@@ -521,14 +417,9 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
                 }
                 Ok(max_diff(x.as_slice(), y.as_slice(), x.nrows(), x.ncols()))
             }
-            _ => Err(err(
-                "robo::type::compare",
-                format!(
-                    "cannot compare {} with {}",
-                    a.ty().phrase(),
-                    b.ty().phrase()
-                ),
-            )),
+            _ => {
+                Err(err("robo::type::compare", format!("cannot compare {} with {}", a.ty().phrase(), b.ty().phrase())))
+            }
         },
     }
 }

@@ -13,22 +13,12 @@ pub fn list_value(values: Vec<Value>, exprs: &[Expr]) -> Result<Value, Diag> {
     if values.iter().all(|v| matches!(v, Value::Num(_))) {
         return Ok(Value::vector(DVector::from_iterator(
             values.len(),
-            values
-                .iter()
-                .map(|v| if let Value::Num(x) = v { *x } else { 0.0 }),
+            values.iter().map(|v| if let Value::Num(x) = v { *x } else { 0.0 }),
         )));
     }
     if values.iter().all(|v| matches!(v, Value::Vector(_))) {
-        let rows: Vec<&DVector<f64>> = values
-            .iter()
-            .filter_map(|v| {
-                if let Value::Vector(x) = v {
-                    Some(&**x)
-                } else {
-                    None
-                }
-            })
-            .collect();
+        let rows: Vec<&DVector<f64>> =
+            values.iter().filter_map(|v| if let Value::Vector(x) = v { Some(&**x) } else { None }).collect();
         let n = rows[0].len();
         if let Some(bad) = rows.iter().position(|r| r.len() != n) {
             return Err(Diag::error(
@@ -43,9 +33,7 @@ pub fn list_value(values: Vec<Value>, exprs: &[Expr]) -> Result<Value, Diag> {
             )
             .with_label(exprs[0].span, entries(n)));
         }
-        return Ok(Value::matrix(DMatrix::from_fn(rows.len(), n, |i, j| {
-            rows[i][j]
-        })));
+        return Ok(Value::matrix(DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j])));
     }
     Ok(Value::list(values))
 }
@@ -93,10 +81,7 @@ fn position(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag
     if *x as usize > len {
         return Err(Diag::error(
             "robo::value::index",
-            format!(
-                "index {} is out of range for {what} of {len}",
-                format_number(*x)
-            ),
+            format!("index {} is out of range for {what} of {len}", format_number(*x)),
             span,
             "too large",
         ));
@@ -113,12 +98,7 @@ fn select(ix: &Index, len: usize, what: &str) -> Result<(Vec<usize>, bool), Diag
             let lo = position(a, *s, len, what)?;
             let hi = position(b, *s, len, what)?;
             if hi < lo {
-                return Err(Diag::error(
-                    "robo::value::index",
-                    "a slice a:b needs a ≤ b",
-                    *s,
-                    "",
-                ));
+                return Err(Diag::error("robo::value::index", "a slice a:b needs a ≤ b", *s, ""));
             }
             Ok(((lo..=hi).collect(), false))
         }
@@ -132,12 +112,7 @@ fn index_span(ix: &Index) -> Span {
 }
 
 /// `target[indices]`.
-pub fn index(
-    target: &Value,
-    indices: &[Index],
-    target_span: Span,
-    span: Span,
-) -> Result<Value, Diag> {
+pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -> Result<Value, Diag> {
     match (target, indices) {
         (Value::Vector(v), [i]) => {
             let (pos, single) = select(i, v.len(), "a vector")?;
@@ -158,9 +133,7 @@ pub fn index(
         (Value::Str(s), [i]) => {
             let chars: Vec<char> = s.chars().collect();
             let (pos, _) = select(i, chars.len(), "a string")?;
-            Ok(Value::Str(Rc::from(
-                pos.iter().map(|k| chars[*k]).collect::<String>(),
-            )))
+            Ok(Value::Str(Rc::from(pos.iter().map(|k| chars[*k]).collect::<String>())))
         }
         (Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_), [i, j]) => {
             let m = target.as_dmatrix().unwrap_or_default();
@@ -168,19 +141,13 @@ pub fn index(
             let (cols, single_c) = select(j, m.ncols(), "the columns of a matrix")?;
             Ok(match (single_r, single_c) {
                 (true, true) => Value::Num(m[(rows[0], cols[0])]),
-                (true, false) => Value::vector(DVector::from_iterator(
-                    cols.len(),
-                    cols.iter().map(|c| m[(rows[0], *c)]),
-                )),
-                (false, true) => Value::vector(DVector::from_iterator(
-                    rows.len(),
-                    rows.iter().map(|r| m[(*r, cols[0])]),
-                )),
-                (false, false) => {
-                    Value::matrix(DMatrix::from_fn(rows.len(), cols.len(), |r, c| {
-                        m[(rows[r], cols[c])]
-                    }))
+                (true, false) => {
+                    Value::vector(DVector::from_iterator(cols.len(), cols.iter().map(|c| m[(rows[0], *c)])))
                 }
+                (false, true) => {
+                    Value::vector(DVector::from_iterator(rows.len(), rows.iter().map(|r| m[(*r, cols[0])])))
+                }
+                (false, false) => Value::matrix(DMatrix::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])),
             })
         }
         (Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_), [i]) => Err(Diag::error(
@@ -217,6 +184,28 @@ pub fn fields_of(v: &Value) -> &'static [&'static str] {
     }
 }
 
+fn robot_field(r: &Rc<crate::robots::RobotValue>, f: &str) -> Option<Value> {
+    let robot = &r.robot;
+    Some(match f {
+        "n" => Value::Num(robot.n() as f64),
+        "name" => Value::Str(Rc::from(robot.name.as_str())),
+        "title" => Value::Str(Rc::from(r.title.clone().unwrap_or_default().as_str())),
+        "structure" => Value::Str(Rc::from(r.structure().as_str())),
+        "base" => Value::Pose(Rc::new(robot.base)),
+        "tool" => Value::Pose(Rc::new(robot.tool)),
+        "limits" => Value::matrix(DMatrix::from_fn(robot.n(), 2, |i, k| {
+            let (lo, hi) = robot.joints[i].limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+            if k == 0 {
+                lo
+            } else {
+                hi
+            }
+        })),
+        "modified" => Value::Robot(Rc::new(r.other_convention()?)),
+        other => Value::vector(r.configs.iter().find(|(n, _)| n == other)?.1.clone()),
+    })
+}
+
 /// `target.name`.
 pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, Diag> {
     let f = &*name.name;
@@ -232,6 +221,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::DualQuat(d), "dual") => Some(Value::Quat(Rc::new(d.dual))),
         (Value::Range(a, _), "lo") => Some(Value::Num(*a)),
         (Value::Range(_, b), "hi") => Some(Value::Num(*b)),
+        (Value::Robot(r), _) => robot_field(r, f),
         (Value::Vector(v), "x" | "y" | "z") => {
             let k = (f.as_bytes()[0] - b'x') as usize;
             if k < v.len() {
@@ -243,6 +233,21 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         _ => None,
     };
     v.ok_or_else(|| {
+        if let Value::Robot(r) = target {
+            let mut names: Vec<String> = crate::robots::ROBOT_FIELDS.iter().map(|s| s.to_string()).collect();
+            names.extend(r.configs.iter().map(|(n, _)| n.clone()));
+            let mut d = Diag::error(
+                "robo::field::unknown",
+                format!("robot `{}` has no field `{f}`", r.robot.name),
+                name.span,
+                "unknown field",
+            );
+            d.help = Some(match did_you_mean(f, names.iter().map(|s| s.as_str())) {
+                Some(s) => format!("did you mean `.{s}`?"),
+                None => format!("fields: {}", names.iter().map(|x| format!(".{x}")).collect::<Vec<_>>().join(", ")),
+            });
+            return d;
+        }
         let fields = fields_of(target);
         let mut d = Diag::error(
             "robo::field::unknown",
@@ -256,14 +261,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         } else if fields.is_empty() {
             None
         } else {
-            Some(format!(
-                "fields: {}",
-                fields
-                    .iter()
-                    .map(|x| format!(".{x}"))
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            ))
+            Some(format!("fields: {}", fields.iter().map(|x| format!(".{x}")).collect::<Vec<_>>().join(", ")))
         };
         d
     })

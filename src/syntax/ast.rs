@@ -18,11 +18,7 @@ pub struct Span {
 impl Span {
     /// The smallest span covering both.
     pub fn to(self, other: Span) -> Span {
-        Span {
-            file: self.file,
-            start: self.start.min(other.start),
-            end: self.end.max(other.end),
-        }
+        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
     }
 }
 
@@ -47,33 +43,15 @@ pub struct Program {
 #[derive(Clone, Debug)]
 pub enum Stmt {
     /// `let name = value`
-    Let {
-        name: Ident,
-        value: Expr,
-        span: Span,
-    },
+    Let { name: Ident, value: Expr, span: Span },
     /// `name = value` (rebinds an existing name)
-    Assign {
-        name: Ident,
-        value: Expr,
-        span: Span,
-    },
+    Assign { name: Ident, value: Expr, span: Span },
     /// `fn name(params) = body`
     Fn(Rc<FnDef>),
     /// `for var in iter { body }`
-    For {
-        var: Ident,
-        iter: Expr,
-        body: Block,
-        span: Span,
-    },
+    For { var: Ident, iter: Expr, body: Block, span: Span },
     /// `if cond { … } else …`
-    If {
-        cond: Expr,
-        then: Block,
-        otherwise: Option<Box<Stmt>>,
-        span: Span,
-    },
+    If { cond: Expr, then: Block, otherwise: Option<Box<Stmt>>, span: Span },
     /// A bare block (the `else` of an `if`).
     Block(Block),
     /// `print a, b`
@@ -81,19 +59,51 @@ pub enum Stmt {
     /// `check expr`
     Check { expr: Expr, span: Span },
     /// `use "path"`
-    Use {
-        path: String,
-        path_span: Span,
-        span: Span,
-    },
+    Use { path: String, path_span: Span, span: Span },
     /// `set key value`
-    Set {
-        key: Ident,
-        value: Ident,
-        span: Span,
-    },
+    Set { key: Ident, value: Ident, span: Span },
+    /// `robot NAME "title" from OTHER { … }`
+    Robot(Rc<RobotDef>),
     /// A bare expression: printed as `source = value`.
     Expr(Expr),
+}
+
+/// A robot definition.
+#[derive(Debug)]
+pub struct RobotDef {
+    /// Its name.
+    pub name: Ident,
+    /// The optional title string.
+    pub title: Option<String>,
+    /// `from OTHER`: the robot whose chain it takes.
+    pub from: Option<Ident>,
+    /// The items of the block, in order.
+    pub items: Vec<RobotItem>,
+    /// The whole definition.
+    pub span: Span,
+}
+
+/// One item of a robot block.
+#[allow(missing_docs)]
+#[derive(Clone, Debug)]
+pub enum RobotItem {
+    /// `dh standard { | header | … | }`: the header cells and the rows of cells.
+    Dh { convention: Option<Ident>, header: Vec<Expr>, rows: Vec<DhRowSyntax>, span: Span },
+    /// `base expr`
+    Base(Expr),
+    /// `tool expr`
+    Tool(Expr),
+    /// `config name = expr`
+    Config(Ident, Expr),
+}
+
+/// One row of a DH table as written.
+#[derive(Clone, Debug)]
+pub struct DhRowSyntax {
+    /// The cells in header order.
+    pub cells: Vec<Expr>,
+    /// The whole row.
+    pub span: Span,
 }
 
 impl Stmt {
@@ -109,6 +119,7 @@ impl Stmt {
             | Stmt::Use { span, .. }
             | Stmt::Set { span, .. } => *span,
             Stmt::Fn(f) => f.span,
+            Stmt::Robot(r) => r.span,
             Stmt::Block(b) => b.span,
             Stmt::Expr(e) => e.span,
         }
@@ -253,41 +264,21 @@ pub enum ExprKind {
     /// `-x`, `not x`
     Unary { op: UnOp, expr: Box<Expr> },
     /// `a + b`, …
-    Binary {
-        op: BinOp,
-        op_span: Span,
-        lhs: Box<Expr>,
-        rhs: Box<Expr>,
-    },
+    Binary { op: BinOp, op_span: Span, lhs: Box<Expr>, rhs: Box<Expr> },
     /// `a ≈ b tol t`
-    Approx {
-        lhs: Box<Expr>,
-        rhs: Box<Expr>,
-        tol: Option<Box<Expr>>,
-    },
+    Approx { lhs: Box<Expr>, rhs: Box<Expr>, tol: Option<Box<Expr>> },
     /// `lo..hi`
     Range { lo: Box<Expr>, hi: Box<Expr> },
     /// `f(args)`
-    Call {
-        callee: Box<Expr>,
-        args: Vec<Arg>,
-        args_span: Span,
-    },
+    Call { callee: Box<Expr>, args: Vec<Arg>, args_span: Span },
     /// `x[i, j]`
-    Index {
-        target: Box<Expr>,
-        indices: Vec<IndexArg>,
-    },
+    Index { target: Box<Expr>, indices: Vec<IndexArg> },
     /// `x.name`
     Field { target: Box<Expr>, name: Ident },
     /// `x'`
     Transpose(Box<Expr>),
     /// `if c { a } else { b }`
-    If {
-        cond: Box<Expr>,
-        then: ValueBlock,
-        otherwise: Box<Expr>,
-    },
+    If { cond: Box<Expr>, then: ValueBlock, otherwise: Box<Expr> },
     /// A value block standing as the else branch.
     Block(ValueBlock),
 }

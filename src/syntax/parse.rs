@@ -22,11 +22,7 @@ pub fn parse_program(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
         Err(e) => return Err(vec![syntax_error(e, text, file)]),
     };
     let program = pairs.next().expect("the grammar always yields a program");
-    let mut b = Builder {
-        file,
-        errors: Vec::new(),
-        names: HashMap::new(),
-    };
+    let mut b = Builder { file, errors: Vec::new(), names: HashMap::new() };
     let mut stmts = Vec::new();
     for pair in program.into_inner() {
         if pair.as_rule() != Rule::EOI {
@@ -43,8 +39,8 @@ pub fn parse_program(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
 /// A phrase for a grammar rule, as users should read it.
 pub fn phrase_for_rule(rule: &str) -> Option<&'static str> {
     Some(match rule {
-        "expr" | "or_expr" | "and_expr" | "not_expr" | "cmp_expr" | "range_expr" | "add_expr"
-        | "mul_expr" | "unary_expr" | "pow_expr" | "postfix_expr" | "primary" => "an expression",
+        "expr" | "or_expr" | "and_expr" | "not_expr" | "cmp_expr" | "range_expr" | "add_expr" | "mul_expr"
+        | "unary_expr" | "pow_expr" | "postfix_expr" | "primary" => "an expression",
         _ => return None,
     })
 }
@@ -102,6 +98,16 @@ fn rule_phrase(rule: &Rule) -> &'static str {
         Rule::assign_stmt => "an assignment",
         Rule::program | Rule::stmt => "a statement",
         Rule::keyword => "a keyword",
+        Rule::robot_stmt | Rule::ctx_robot => "`robot`",
+        Rule::robot_body => "a robot block `{ … }`",
+        Rule::dh_block | Rule::ctx_dh => "`dh standard { … }`",
+        Rule::dh_conv => "`standard` or `modified`",
+        Rule::dh_row => "a table row `| … |`",
+        Rule::dh_cell => "a table cell",
+        Rule::base_item | Rule::ctx_base => "`base`",
+        Rule::tool_item | Rule::ctx_tool => "`tool`",
+        Rule::config_item | Rule::ctx_config => "`config`",
+        Rule::ctx_from => "`from`",
         _ => "something else",
     }
 }
@@ -118,11 +124,8 @@ fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
         0
     } else {
         let first = rest.chars().next().map(char::len_utf8).unwrap_or(1);
-        let word: usize = rest
-            .char_indices()
-            .take_while(|(_, c)| c.is_alphanumeric() || *c == '_')
-            .map(|(_, c)| c.len_utf8())
-            .sum();
+        let word: usize =
+            rest.char_indices().take_while(|(_, c)| c.is_alphanumeric() || *c == '_').map(|(_, c)| c.len_utf8()).sum();
         word.max(first)
     };
     let found = match rest.chars().next() {
@@ -130,11 +133,7 @@ fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
         Some('\n') | Some('\r') => "the end of the line".to_string(),
         Some(_) => format!("`{}`", &rest[..found_len]),
     };
-    let span = Span {
-        file,
-        start: pos as u32,
-        end: (pos + found_len) as u32,
-    };
+    let span = Span { file, start: pos as u32, end: (pos + found_len) as u32 };
     let positives: Vec<Rule> = match &e.variant {
         ErrorVariant::ParsingError { positives, .. } => positives.clone(),
         ErrorVariant::CustomError { .. } => vec![],
@@ -165,11 +164,7 @@ fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
         expected.push("an operator");
     }
     for r in positives.iter().filter(|r| !continues(r)) {
-        expected.push(if *r == Rule::EOI {
-            "the end of the statement"
-        } else {
-            rule_phrase(r)
-        });
+        expected.push(if *r == Rule::EOI { "the end of the statement" } else { rule_phrase(r) });
     }
     match opening_bracket(text, pos) {
         Some(('(', _)) if positives.iter().any(continues) => expected.push("`,` or `)`"),
@@ -265,11 +260,7 @@ fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Sp
             return help("write a matrix as a list of rows: [[1, 2], [3, 4]]");
         }
         if line_of(text, at) < line_of(text, pos) || rest.trim().is_empty() {
-            let span = Span {
-                file,
-                start: at as u32,
-                end: at as u32 + 1,
-            };
+            let span = Span { file, start: at as u32, end: at as u32 + 1 };
             return (
                 Some(format!("close the `{open}` with `{close}`")),
                 Some((span, format!("this `{open}` is not closed"))),
@@ -285,10 +276,7 @@ fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Sp
     if rest.starts_with('*') && before.ends_with('*') {
         return help("powers are written `x ^ 2`");
     }
-    if rest.starts_with("&&")
-        || rest.starts_with("||")
-        || rest.starts_with('!') && !rest.starts_with("!=")
-    {
+    if rest.starts_with("&&") || rest.starts_with("||") || rest.starts_with('!') && !rest.starts_with("!=") {
         return help("logical operators are written `and`, `or`, `not`");
     }
     (None, None)
@@ -303,11 +291,7 @@ struct Builder {
 impl Builder {
     fn span(&self, pair: &Pair<Rule>) -> Span {
         let s = pair.as_span();
-        Span {
-            file: self.file,
-            start: s.start() as u32,
-            end: s.end() as u32,
-        }
+        Span { file: self.file, start: s.start() as u32, end: s.end() as u32 }
     }
 
     fn intern(&mut self, name: &str) -> Rc<str> {
@@ -321,10 +305,7 @@ impl Builder {
 
     fn ident(&mut self, pair: Pair<Rule>) -> Ident {
         let span = self.span(&pair);
-        Ident {
-            name: self.intern(pair.as_str()),
-            span,
-        }
+        Ident { name: self.intern(pair.as_str()), span }
     }
 
     fn stmt(&mut self, pair: Pair<Rule>) -> Stmt {
@@ -358,12 +339,7 @@ impl Builder {
                         _ => body = Some(self.expr(p)),
                     }
                 }
-                Stmt::Fn(Rc::new(FnDef {
-                    name,
-                    params,
-                    body: body.unwrap(),
-                    span,
-                }))
+                Stmt::Fn(Rc::new(FnDef { name, params, body: body.unwrap(), span }))
             }
             Rule::for_stmt => {
                 inner.next();
@@ -371,30 +347,16 @@ impl Builder {
                 inner.next(); // in
                 let iter = self.expr(inner.next().unwrap());
                 let body = self.block(inner.next().unwrap());
-                Stmt::For {
-                    var,
-                    iter,
-                    body,
-                    span,
-                }
+                Stmt::For { var, iter, body, span }
             }
             Rule::if_stmt => {
                 inner.next();
                 let cond = self.expr(inner.next().unwrap());
                 let then = self.block(inner.next().unwrap());
                 let otherwise = inner.nth(1).map(|p| {
-                    Box::new(if p.as_rule() == Rule::block {
-                        Stmt::Block(self.block(p))
-                    } else {
-                        self.stmt(p)
-                    })
+                    Box::new(if p.as_rule() == Rule::block { Stmt::Block(self.block(p)) } else { self.stmt(p) })
                 });
-                Stmt::If {
-                    cond,
-                    then,
-                    otherwise,
-                    span,
-                }
+                Stmt::If { cond, then, otherwise, span }
             }
             Rule::print_stmt => {
                 inner.next();
@@ -411,11 +373,7 @@ impl Builder {
                 let s = inner.next().unwrap();
                 let path_span = self.span(&s);
                 let path = self.string(s);
-                Stmt::Use {
-                    path,
-                    path_span,
-                    span,
-                }
+                Stmt::Use { path, path_span, span }
             }
             Rule::set_stmt => {
                 inner.next();
@@ -423,17 +381,65 @@ impl Builder {
                 let value = self.ident(inner.next().unwrap());
                 Stmt::Set { key, value, span }
             }
+            Rule::robot_stmt => {
+                inner.next(); // `robot`
+                let name = self.ident(inner.next().unwrap());
+                let mut title = None;
+                let mut from = None;
+                let mut items = Vec::new();
+                while let Some(p) = inner.next() {
+                    match p.as_rule() {
+                        Rule::string => title = Some(self.string(p)),
+                        Rule::ctx_from => from = Some(self.ident(inner.next().unwrap())),
+                        Rule::robot_body => {
+                            for item in p.into_inner() {
+                                items.push(self.robot_item(item));
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                Stmt::Robot(Rc::new(RobotDef { name, title, from, items, span }))
+            }
             Rule::expr_stmt => Stmt::Expr(self.expr(inner.next().unwrap())),
             r => unreachable!("statement rule {r:?}"),
         }
     }
 
+    fn robot_item(&mut self, pair: Pair<Rule>) -> RobotItem {
+        let span = self.span(&pair);
+        let rule = pair.as_rule();
+        let mut inner = pair.into_inner();
+        inner.next(); // the item's word
+        match rule {
+            Rule::dh_block => {
+                let mut convention = None;
+                let mut rows: Vec<DhRowSyntax> = Vec::new();
+                for p in inner {
+                    match p.as_rule() {
+                        Rule::dh_conv => convention = Some(self.ident(p.into_inner().next().unwrap())),
+                        _ => {
+                            let rspan = self.span(&p);
+                            let cells = p.into_inner().map(|c| self.expr(c.into_inner().next().unwrap())).collect();
+                            rows.push(DhRowSyntax { cells, span: rspan });
+                        }
+                    }
+                }
+                let header = if rows.is_empty() { Vec::new() } else { rows.remove(0).cells };
+                RobotItem::Dh { convention, header, rows, span }
+            }
+            Rule::base_item => RobotItem::Base(self.expr(inner.next().unwrap())),
+            Rule::tool_item => RobotItem::Tool(self.expr(inner.next().unwrap())),
+            _ => {
+                let name = self.ident(inner.next().unwrap());
+                RobotItem::Config(name, self.expr(inner.next().unwrap()))
+            }
+        }
+    }
+
     fn block(&mut self, pair: Pair<Rule>) -> Block {
         let span = self.span(&pair);
-        Block {
-            stmts: pair.into_inner().map(|p| self.stmt(p)).collect(),
-            span,
-        }
+        Block { stmts: pair.into_inner().map(|p| self.stmt(p)).collect(), span }
     }
 
     fn value_block(&mut self, pair: Pair<Rule>) -> ValueBlock {
@@ -445,10 +451,7 @@ impl Builder {
                 _ => value = Some(Box::new(self.expr(p))),
             }
         }
-        ValueBlock {
-            stmts,
-            value: value.unwrap(),
-        }
+        ValueBlock { stmts, value: value.unwrap() }
     }
 
     fn string(&mut self, pair: Pair<Rule>) -> String {
@@ -478,22 +481,14 @@ impl Builder {
         let span = self.span(&pair);
         match pair.as_rule() {
             Rule::expr | Rule::expr_stmt => self.expr(pair.into_inner().next().unwrap()),
-            Rule::or_expr | Rule::and_expr | Rule::add_expr | Rule::mul_expr => {
-                self.left_assoc(pair)
-            }
+            Rule::or_expr | Rule::and_expr | Rule::add_expr | Rule::mul_expr => self.left_assoc(pair),
             Rule::not_expr => {
                 let mut items: Vec<Pair<Rule>> = pair.into_inner().collect();
                 let operand = items.pop().unwrap();
                 let mut e = self.expr(operand);
                 for op in items.into_iter().rev() {
                     let s = self.span(&op).to(e.span);
-                    e = self.mk(
-                        ExprKind::Unary {
-                            op: UnOp::Not,
-                            expr: Box::new(e),
-                        },
-                        s,
-                    );
+                    e = self.mk(ExprKind::Unary { op: UnOp::Not, expr: Box::new(e) }, s);
                 }
                 e
             }
@@ -508,13 +503,8 @@ impl Builder {
                             ExprKind::Num { value, dim } if e.span.start == s.start + 1 => {
                                 self.mk(ExprKind::Num { value: -value, dim }, s)
                             }
-                            kind => self.mk(
-                                ExprKind::Unary {
-                                    op: UnOp::Neg,
-                                    expr: Box::new(Expr { kind, span: e.span }),
-                                },
-                                s,
-                            ),
+                            kind => self
+                                .mk(ExprKind::Unary { op: UnOp::Neg, expr: Box::new(Expr { kind, span: e.span }) }, s),
                         };
                     } else {
                         e.span = s;
@@ -529,14 +519,7 @@ impl Builder {
                 let rhs = self.expr(inner.next().unwrap());
                 if op.as_rule() == Rule::op_approx {
                     let tol = inner.nth(1).map(|p| Box::new(self.expr(p)));
-                    return self.mk(
-                        ExprKind::Approx {
-                            lhs: Box::new(lhs),
-                            rhs: Box::new(rhs),
-                            tol,
-                        },
-                        span,
-                    );
+                    return self.mk(ExprKind::Approx { lhs: Box::new(lhs), rhs: Box::new(rhs), tol }, span);
                 }
                 let bop = match op.as_str() {
                     "==" => BinOp::Eq,
@@ -547,15 +530,7 @@ impl Builder {
                     _ => BinOp::Ge,
                 };
                 let op_span = self.span(&op);
-                self.mk(
-                    ExprKind::Binary {
-                        op: bop,
-                        op_span,
-                        lhs: Box::new(lhs),
-                        rhs: Box::new(rhs),
-                    },
-                    span,
-                )
+                self.mk(ExprKind::Binary { op: bop, op_span, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span)
             }
             Rule::range_expr => {
                 let mut inner = pair.into_inner();
@@ -564,13 +539,7 @@ impl Builder {
                     return lo;
                 }
                 let hi = self.expr(inner.next().unwrap());
-                self.mk(
-                    ExprKind::Range {
-                        lo: Box::new(lo),
-                        hi: Box::new(hi),
-                    },
-                    span,
-                )
+                self.mk(ExprKind::Range { lo: Box::new(lo), hi: Box::new(hi) }, span)
             }
             Rule::pow_expr => {
                 let mut inner = pair.into_inner();
@@ -578,15 +547,7 @@ impl Builder {
                 let Some(op) = inner.next() else { return base };
                 let op_span = self.span(&op);
                 let exp = self.expr(inner.next().unwrap());
-                self.mk(
-                    ExprKind::Binary {
-                        op: BinOp::Pow,
-                        op_span,
-                        lhs: Box::new(base),
-                        rhs: Box::new(exp),
-                    },
-                    span,
-                )
+                self.mk(ExprKind::Binary { op: BinOp::Pow, op_span, lhs: Box::new(base), rhs: Box::new(exp) }, span)
             }
             Rule::postfix_expr => {
                 let mut inner = pair.into_inner();
@@ -597,34 +558,15 @@ impl Builder {
                     e = match post.as_rule() {
                         Rule::call_args => {
                             let args = post.into_inner().map(|a| self.arg(a)).collect();
-                            self.mk(
-                                ExprKind::Call {
-                                    callee: Box::new(e),
-                                    args,
-                                    args_span: pspan,
-                                },
-                                whole,
-                            )
+                            self.mk(ExprKind::Call { callee: Box::new(e), args, args_span: pspan }, whole)
                         }
                         Rule::index_args => {
                             let indices = post.into_inner().map(|i| self.index(i)).collect();
-                            self.mk(
-                                ExprKind::Index {
-                                    target: Box::new(e),
-                                    indices,
-                                },
-                                whole,
-                            )
+                            self.mk(ExprKind::Index { target: Box::new(e), indices }, whole)
                         }
                         Rule::field => {
                             let name = self.ident(post.into_inner().next().unwrap());
-                            self.mk(
-                                ExprKind::Field {
-                                    target: Box::new(e),
-                                    name,
-                                },
-                                whole,
-                            )
+                            self.mk(ExprKind::Field { target: Box::new(e), name }, whole)
                         }
                         _ => self.mk(ExprKind::Transpose(Box::new(e)), whole),
                     };
@@ -665,14 +607,7 @@ impl Builder {
                 } else {
                     Box::new(self.expr(other))
                 };
-                self.mk(
-                    ExprKind::If {
-                        cond,
-                        then,
-                        otherwise,
-                    },
-                    span,
-                )
+                self.mk(ExprKind::If { cond, then, otherwise }, span)
             }
             r => unreachable!("expression rule {r:?}"),
         }
@@ -693,15 +628,7 @@ impl Builder {
                 _ => BinOp::Or,
             };
             let span = lhs.span.to(rhs.span);
-            lhs = self.mk(
-                ExprKind::Binary {
-                    op: bop,
-                    op_span,
-                    lhs: Box::new(lhs),
-                    rhs: Box::new(rhs),
-                },
-                span,
-            );
+            lhs = self.mk(ExprKind::Binary { op: bop, op_span, lhs: Box::new(lhs), rhs: Box::new(rhs) }, span);
         }
         lhs
     }
@@ -712,15 +639,9 @@ impl Builder {
             let mut kv = inner.into_inner();
             let name = self.ident(kv.next().unwrap());
             let value = self.expr(kv.next().unwrap());
-            Arg {
-                name: Some(name),
-                value,
-            }
+            Arg { name: Some(name), value }
         } else {
-            Arg {
-                name: None,
-                value: self.expr(inner),
-            }
+            Arg { name: None, value: self.expr(inner) }
         }
     }
 
@@ -744,54 +665,26 @@ impl Builder {
         let digits = inner.next().unwrap();
         let raw: f64 = digits.as_str().parse().unwrap_or(f64::NAN);
         let Some(unit) = inner.next() else {
-            return self.mk(
-                ExprKind::Num {
-                    value: raw,
-                    dim: None,
-                },
-                span,
-            );
+            return self.mk(ExprKind::Num { value: raw, dim: None }, span);
         };
         let uspan = self.span(&unit);
         match units::lookup(unit.as_str()) {
-            Some((factor, dim)) => self.mk(
-                ExprKind::Num {
-                    value: raw * factor,
-                    dim: Some(dim),
-                },
-                span,
-            ),
+            Some((factor, dim)) => self.mk(ExprKind::Num { value: raw * factor, dim: Some(dim) }, span),
             None => {
                 let name = unit.as_str();
                 let known: Vec<&str> = units::UNITS.iter().map(|u| u.0).collect();
                 let help = if name == "pi" {
                     format!("write `{} * pi`", digits.as_str())
                 } else if let Some(s) = crate::diag::did_you_mean(name, known.iter().copied()) {
-                    format!(
-                        "did you mean `{}{}`? units are deg, rad, m, cm, mm, s, ms, kg, g",
-                        digits.as_str(),
-                        s
-                    )
+                    format!("did you mean `{}{}`? units are deg, rad, m, cm, mm, s, ms, kg, g", digits.as_str(), s)
                 } else {
-                    "units are deg, rad, m, cm, mm, s, ms, kg, g; to multiply, write `2 * x`"
-                        .to_string()
+                    "units are deg, rad, m, cm, mm, s, ms, kg, g; to multiply, write `2 * x`".to_string()
                 };
                 self.errors.push(
-                    Diag::error(
-                        "robo::unit::unknown",
-                        format!("unknown unit `{name}`"),
-                        uspan,
-                        "not a unit",
-                    )
-                    .with_help(help),
+                    Diag::error("robo::unit::unknown", format!("unknown unit `{name}`"), uspan, "not a unit")
+                        .with_help(help),
                 );
-                self.mk(
-                    ExprKind::Num {
-                        value: raw,
-                        dim: None,
-                    },
-                    span,
-                )
+                self.mk(ExprKind::Num { value: raw, dim: None }, span)
             }
         }
     }

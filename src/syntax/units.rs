@@ -64,8 +64,5 @@ pub const UNITS: &[(&str, f64, Dim)] = &[
 
 /// Looks a unit suffix up.
 pub fn lookup(unit: &str) -> Option<(f64, Dim)> {
-    UNITS
-        .iter()
-        .find(|(name, _, _)| *name == unit)
-        .map(|(_, f, d)| (*f, *d))
+    UNITS.iter().find(|(name, _, _)| *name == unit).map(|(_, f, d)| (*f, *d))
 }

@@ -6,17 +6,11 @@ use super::Value;
 
 fn num(x: f64) -> Json {
     // JSON has no NaN/inf; the evaluator never lets them reach output, but stay total.
-    serde_json::Number::from_f64(x)
-        .map(Json::Number)
-        .unwrap_or(Json::Null)
+    serde_json::Number::from_f64(x).map(Json::Number).unwrap_or(Json::Null)
 }
 
 fn rows(m: &nalgebra::DMatrix<f64>) -> Json {
-    Json::Array(
-        (0..m.nrows())
-            .map(|i| Json::Array((0..m.ncols()).map(|j| num(m[(i, j)])).collect()))
-            .collect(),
-    )
+    Json::Array((0..m.nrows()).map(|i| Json::Array((0..m.ncols()).map(|j| num(m[(i, j)])).collect())).collect())
 }
 
 /// The JSON `value` of a value.
@@ -26,25 +20,36 @@ pub fn to_json(value: &Value) -> Json {
         Value::Bool(b) => Json::Bool(*b),
         Value::Str(s) => Json::String(s.to_string()),
         Value::Vector(v) => Json::Array(v.iter().map(|x| num(*x)).collect()),
-        Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_) => {
-            rows(&value.as_dmatrix().unwrap_or_default())
-        }
+        Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_) => rows(&value.as_dmatrix().unwrap_or_default()),
         Value::Quat(q) => json!([num(q.w), num(q.i), num(q.j), num(q.k)]),
         Value::DualQuat(d) => json!({
             "real": [num(d.real.w), num(d.real.i), num(d.real.j), num(d.real.k)],
             "dual": [num(d.dual.w), num(d.dual.i), num(d.dual.j), num(d.dual.k)],
         }),
-        Value::List(items) => Json::Array(
-            items
-                .iter()
-                .map(|v| json!({"type": v.ty().name(), "value": to_json(v)}))
-                .collect(),
-        ),
+        Value::List(items) => {
+            Json::Array(items.iter().map(|v| json!({"type": v.ty().name(), "value": to_json(v)})).collect())
+        }
         Value::Range(a, b) => json!({"lo": num(*a), "hi": num(*b)}),
         Value::Func(f) => json!({
             "name": &*f.name.name,
             "params": f.params.iter().map(|p| p.name.to_string()).collect::<Vec<_>>(),
         }),
         Value::Builtin(b) => json!({"name": b.name, "builtin": true}),
+        Value::Robot(r) => {
+            let limits: Vec<Json> = r
+                .robot
+                .joints
+                .iter()
+                .map(|j| j.limits.map(|(lo, hi)| json!([num(lo), num(hi)])).unwrap_or(Json::Null))
+                .collect();
+            json!({
+                "name": r.robot.name,
+                "title": r.title,
+                "n": r.robot.n(),
+                "structure": r.structure(),
+                "limits": limits,
+                "configs": r.configs.iter().map(|(n, q)| (n.clone(), Json::Array(q.iter().map(|x| num(*x)).collect()))).collect::<serde_json::Map<String, Json>>(),
+            })
+        }
     }
 }

@@ -32,11 +32,7 @@ pub fn format_number(x: f64) -> String {
     }
     let digits = 6 - 1 - ax.log10().floor() as i32;
     let s = format!("{:.*}", digits.max(0) as usize, x);
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    };
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
     if s == "-0" {
         "0".into()
     } else {
@@ -80,12 +76,7 @@ impl Printer {
                 let items: Vec<String> = v.iter().map(|x| num(clean(*x, scale))).collect();
                 format!("[{}]", items.join(", "))
             }
-            Value::Matrix(m) => format!(
-                "matrix {}×{}{}",
-                m.nrows(),
-                m.ncols(),
-                self.rows(m, indent, angle)
-            ),
+            Value::Matrix(m) => format!("matrix {}×{}{}", m.nrows(), m.ncols(), self.rows(m, indent, angle)),
             Value::Rotation(_) | Value::Pose(_) => {
                 let m = value.as_dmatrix().unwrap_or_else(|| DMatrix::zeros(0, 0));
                 format!("{}{}", value.ty().name(), self.rows(&m, indent, false))
@@ -109,12 +100,7 @@ impl Printer {
                 let mut out = format!("list of {}", items.len());
                 let pad = " ".repeat(indent);
                 for (i, item) in items.iter().enumerate() {
-                    let _ = write!(
-                        out,
-                        "\n{pad}[{}] {}",
-                        i + 1,
-                        self.format(item, angle, indent + 4)
-                    );
+                    let _ = write!(out, "\n{pad}[{}] {}", i + 1, self.format(item, angle, indent + 4));
                 }
                 out
             }
@@ -124,6 +110,82 @@ impl Printer {
                 format!("fn {}({})", f.name.name, params.join(", "))
             }
             Value::Builtin(b) => format!("builtin {}", b.name),
+            Value::Robot(r) => self.robot(r, indent),
+        }
+    }
+
+    fn robot(&self, r: &crate::robots::RobotValue, indent: usize) -> String {
+        use crate::engine::model::dh::Convention;
+        let pad = " ".repeat(indent);
+        let mut out = format!("robot {}", r.robot.name);
+        if let Some(t) = &r.title {
+            let _ = write!(out, " \"{t}\"");
+        }
+        let conv = match r.dh.as_ref().map(|d| d.convention) {
+            Some(Convention::Standard) => ", standard DH",
+            Some(Convention::Modified) => ", modified DH",
+            None => "",
+        };
+        let _ = write!(out, ": {} joints ({}){conv}", r.robot.n(), r.structure());
+        if let Some(table) = &r.dh {
+            let header = match table.convention {
+                Convention::Standard => ["θ", "d", "a", "α"],
+                Convention::Modified => ["θ", "d", "a₍ᵢ₋₁₎", "α₍ᵢ₋₁₎"],
+            };
+            let mut cells: Vec<Vec<String>> = vec![vec![
+                "j".into(),
+                header[0].into(),
+                header[1].into(),
+                header[2].into(),
+                header[3].into(),
+                "limits".into(),
+            ]];
+            let mut j = 0;
+            for row in &table.rows {
+                let (tag, theta, d) = match row.joint {
+                    Some(crate::engine::model::JointKind::Revolute) => {
+                        j += 1;
+                        (j.to_string(), with_offset(&row.name, row.theta, self, true), format_number(row.d))
+                    }
+                    Some(crate::engine::model::JointKind::Prismatic) => {
+                        j += 1;
+                        (j.to_string(), self.angle_or_rad(row.theta), with_offset(&row.name, row.d, self, false))
+                    }
+                    None => ("-".into(), self.angle_or_rad(row.theta), format_number(row.d)),
+                };
+                let limits = match (row.limits, row.joint) {
+                    (Some((lo, hi)), Some(crate::engine::model::JointKind::Revolute)) => {
+                        format!("{}..{}", self.angle_or_rad(lo), self.angle_or_rad(hi))
+                    }
+                    (Some((lo, hi)), _) => format!("{}..{}", format_number(lo), format_number(hi)),
+                    (None, _) => "-".into(),
+                };
+                cells.push(vec![tag, theta, d, format_number(row.a), self.angle_or_rad(row.alpha), limits]);
+            }
+            let widths: Vec<usize> =
+                (0..6).map(|c| cells.iter().map(|r| r[c].chars().count()).max().unwrap_or(1)).collect();
+            for row in cells {
+                let _ = write!(out, "\n{pad}");
+                for (c, cell) in row.iter().enumerate() {
+                    let w = widths[c];
+                    let _ = write!(out, "{}{:<w$}", if c == 0 { "" } else { "  " }, cell, w = w);
+                }
+                out = out.trim_end().to_string();
+            }
+        }
+        if !r.configs.is_empty() {
+            let names: Vec<&str> = r.configs.iter().map(|(n, _)| n.as_str()).collect();
+            let _ = write!(out, "\n{pad}configurations: {}", names.join(", "));
+        }
+        out
+    }
+
+    /// An angle in degrees with `°` under `set angles deg`, else in radians; DH tables print angles so.
+    fn angle_or_rad(&self, x: f64) -> String {
+        if self.degrees {
+            format!("{}°", format_number(clean(x.to_degrees(), 1.0)))
+        } else {
+            format_number(clean(x, 1.0))
         }
     }
 
@@ -143,15 +205,8 @@ impl Printer {
                     .collect()
             })
             .collect();
-        let widths: Vec<usize> = (0..m.ncols())
-            .map(|j| {
-                cells
-                    .iter()
-                    .map(|r| r[j].chars().count())
-                    .max()
-                    .unwrap_or(1)
-            })
-            .collect();
+        let widths: Vec<usize> =
+            (0..m.ncols()).map(|j| cells.iter().map(|r| r[j].chars().count()).max().unwrap_or(1)).collect();
         let pad = " ".repeat(indent);
         let mut out = String::new();
         for row in cells {
@@ -163,6 +218,14 @@ impl Printer {
         }
         out
     }
+}
+
+fn with_offset(name: &str, offset: f64, p: &Printer, angle: bool) -> String {
+    if offset == 0.0 {
+        return name.to_string();
+    }
+    let v = if angle { p.angle_or_rad(offset.abs()) } else { format_number(offset.abs()) };
+    format!("{name} {} {v}", if offset < 0.0 { "-" } else { "+" })
 }
 
 /// Round-off noise (below 1e-12 relative to the largest entry) prints as 0.

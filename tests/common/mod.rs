@@ -48,22 +48,13 @@ pub fn session(format: Format) -> (Session, Buf, Buf) {
 pub fn run_text(name: &str, text: &str, path: Option<&Path>, format: Format) -> Run {
     let (mut s, out, err) = session(format);
     let status = s.run_source(name, text, path);
-    Run {
-        stdout: out.text(),
-        stderr: err.text(),
-        status,
-    }
+    Run { stdout: out.text(), stderr: err.text(), status }
 }
 
 /// Runs source text and returns stdout, panicking with the diagnostics if it did not succeed.
 pub fn run_ok(text: &str) -> String {
     let r = run_text("<test>", text, None, Format::Text);
-    assert_eq!(
-        r.status,
-        Status::Ok,
-        "script failed:\n{text}\n--- stderr:\n{}",
-        r.stderr
-    );
+    assert_eq!(r.status, Status::Ok, "script failed:\n{text}\n--- stderr:\n{}", r.stderr);
     r.stdout
 }
 
@@ -71,11 +62,7 @@ pub fn run_ok(text: &str) -> String {
 pub fn eval_json(expr: &str) -> serde_json::Value {
     let r = run_text("<test>", expr, None, Format::Json);
     assert_eq!(r.status, Status::Ok, "`{expr}` failed:\n{}", r.stderr);
-    let line = r
-        .stdout
-        .lines()
-        .last()
-        .unwrap_or_else(|| panic!("`{expr}` printed nothing"));
+    let line = r.stdout.lines().last().unwrap_or_else(|| panic!("`{expr}` printed nothing"));
     let obj: serde_json::Value = serde_json::from_str(line).expect("valid JSON");
     obj["value"].clone()
 }

@@ -1,8 +1,6 @@
 //! Dual quaternions for rigid transforms: σ = r + ε·½·t·r (lecture 1, "Duale Quaternionen").
 
-use nalgebra::{
-    DualQuaternion, IsometryMatrix3, Quaternion, Translation3, UnitQuaternion, Vector3,
-};
+use nalgebra::{DualQuaternion, IsometryMatrix3, Quaternion, Translation3, UnitQuaternion, Vector3};
 
 /// The dual quaternion of rotation `r` (unit) followed by translation `t`: real r, dual ½·t·r.
 pub fn from_rotation_translation(r: &Quaternion<f64>, t: &Vector3<f64>) -> DualQuaternion<f64> {
@@ -43,10 +41,8 @@ mod tests {
 
     #[test]
     fn product_composes_transforms() {
-        let a = from_rotation_translation(
-            &quaternion::from_rotation(&rotation::rot_z(0.7)),
-            &Vector3::new(1.0, 2.0, 3.0),
-        );
+        let a =
+            from_rotation_translation(&quaternion::from_rotation(&rotation::rot_z(0.7)), &Vector3::new(1.0, 2.0, 3.0));
         let b = from_rotation_translation(
             &quaternion::from_rotation(&rotation::rot_x(-0.4)),
             &Vector3::new(0.5, 0.0, -1.0),

@@ -19,9 +19,7 @@ pub struct Convention {
 }
 
 /// All twelve conventions, as written.
-pub const ALL: [&str; 12] = [
-    "xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz",
-];
+pub const ALL: [&str; 12] = ["xyz", "xzy", "yxz", "yzx", "zxy", "zyx", "xyx", "xzx", "yxy", "yzy", "zxz", "zyz"];
 
 impl Convention {
     /// Parses `"zxz"`, `"XYZ"`, … ; `None` unless it is one of the twelve.
@@ -45,9 +43,7 @@ impl Convention {
 
 /// R = R_a1(a)·R_a2(b)·R_a3(c).
 pub fn to_rotation(conv: Convention, angles: [f64; 3]) -> Rotation3<f64> {
-    rot_axis(conv.axes[0], angles[0])
-        * rot_axis(conv.axes[1], angles[1])
-        * rot_axis(conv.axes[2], angles[2])
+    rot_axis(conv.axes[0], angles[0]) * rot_axis(conv.axes[1], angles[1]) * rot_axis(conv.axes[2], angles[2])
 }
 
 /// The angles recovered from a rotation.
@@ -117,17 +113,11 @@ pub fn from_rotation(r: &Rotation3<f64>, conv: Convention) -> EulerSolutions {
     }
     let first = [wrap(a), b, wrap(c)];
     if locked {
-        return EulerSolutions {
-            solutions: vec![first],
-            gimbal_lock: true,
-        };
+        return EulerSolutions { solutions: vec![first], gimbal_lock: true };
     }
     let second_b = if conv.is_proper() { -b } else { wrap(PI - b) };
     let second = [wrap(a + PI), second_b, wrap(c + PI)];
-    EulerSolutions {
-        solutions: vec![first, second],
-        gimbal_lock: false,
-    }
+    EulerSolutions { solutions: vec![first, second], gimbal_lock: false }
 }
 
 #[cfg(test)]
@@ -140,12 +130,7 @@ mod tests {
 
     #[test]
     fn every_convention_round_trips_both_solutions() {
-        let samples = [
-            [0.3, 0.7, -1.1],
-            [-2.9, 0.2, 2.0],
-            [1.0, -1.3, 0.4],
-            [3.0, 2.5, -0.1],
-        ];
+        let samples = [[0.3, 0.7, -1.1], [-2.9, 0.2, 2.0], [1.0, -1.3, 0.4], [3.0, 2.5, -0.1]];
         for name in ALL {
             let conv = Convention::parse(name).unwrap();
             for angles in samples {
@@ -153,10 +138,7 @@ mod tests {
                 let sols = from_rotation(&r, conv);
                 assert_eq!(sols.solutions.len(), 2, "{name} {angles:?}");
                 for sol in &sols.solutions {
-                    assert!(
-                        close(&to_rotation(conv, *sol), &r),
-                        "{name} {angles:?} -> {sol:?}"
-                    );
+                    assert!(close(&to_rotation(conv, *sol), &r), "{name} {angles:?} -> {sol:?}");
                 }
             }
         }

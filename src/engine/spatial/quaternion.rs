@@ -60,9 +60,6 @@ mod tests {
         let b = -from_rotation(&rot_z(0.5));
         let mid = slerp(&a, &b, 0.5);
         let expected = from_rotation(&rot_z(0.3));
-        assert!(
-            (mid.coords - expected.coords).norm() < 1e-12
-                || (mid.coords + expected.coords).norm() < 1e-12
-        );
+        assert!((mid.coords - expected.coords).norm() < 1e-12 || (mid.coords + expected.coords).norm() < 1e-12);
     }
 }

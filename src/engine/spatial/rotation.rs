@@ -81,10 +81,7 @@ pub fn orthonormalize(m: &Matrix3<f64>) -> Rotation3<f64> {
         return Rotation3::from_matrix_unchecked(*m);
     }
     let svd = m.svd(true, true);
-    let (u, vt) = (
-        svd.u.unwrap_or_else(Matrix3::identity),
-        svd.v_t.unwrap_or_else(Matrix3::identity),
-    );
+    let (u, vt) = (svd.u.unwrap_or_else(Matrix3::identity), svd.v_t.unwrap_or_else(Matrix3::identity));
     Rotation3::from_matrix_unchecked(u * vt)
 }
 
@@ -111,15 +108,9 @@ mod tests {
     #[test]
     fn rejects_non_rotations() {
         let scaled = Matrix3::identity() * 2.0;
-        assert!(matches!(
-            rotation_from_matrix(&scaled),
-            Err(NotRotation::NotOrthogonal { .. })
-        ));
+        assert!(matches!(rotation_from_matrix(&scaled), Err(NotRotation::NotOrthogonal { .. })));
         let mirror = Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -1.0));
         assert_eq!(rotation_from_matrix(&mirror), Err(NotRotation::Reflection));
-        assert_eq!(
-            rotation_from_matrix(&Matrix3::from_element(f64::NAN)),
-            Err(NotRotation::NotFinite)
-        );
+        assert_eq!(rotation_from_matrix(&Matrix3::from_element(f64::NAN)), Err(NotRotation::NotFinite));
     }
 }

@@ -1,0 +1,505 @@
+//! Robots on the language side: reading `robot NAME { dh … }` blocks (checked statically, built when run),
+//! and the robot value with its DH table, configurations and title.
+
+use std::rc::Rc;
+
+use nalgebra::DVector;
+
+use crate::diag::{did_you_mean, Diag};
+use crate::engine::model::chain::Iso;
+use crate::engine::model::dh::{self, Convention, DhRow};
+use crate::engine::model::{JointKind, Robot};
+use crate::syntax::units::Dim;
+use crate::syntax::*;
+
+/// A robot value.
+#[derive(Clone, Debug)]
+pub struct RobotValue {
+    /// The general chain every algorithm runs on.
+    pub robot: Robot,
+    /// The title string of the definition.
+    pub title: Option<String>,
+    /// The DH table it was built from, if any (for `.modified` and `dh_matrix`).
+    pub dh: Option<DhTable>,
+    /// Named configurations (`config qn = […]`).
+    pub configs: Vec<(String, DVector<f64>)>,
+}
+
+/// A DH table with its convention.
+#[derive(Clone, Debug)]
+pub struct DhTable {
+    /// Standard or modified.
+    pub convention: Convention,
+    /// The rows, fixed rows included.
+    pub rows: Vec<DhRow>,
+}
+
+impl RobotValue {
+    /// The same table read in the other convention (a common student mistake that hints can name).
+    pub fn other_convention(&self) -> Option<RobotValue> {
+        let table = self.dh.as_ref()?;
+        let convention = match table.convention {
+            Convention::Standard => Convention::Modified,
+            Convention::Modified => Convention::Standard,
+        };
+        let robot =
+            dh::robot_from_dh(&self.robot.name, convention, &table.rows, self.robot.base, self.robot.tool).ok()?;
+        Some(RobotValue { robot, dh: Some(DhTable { convention, rows: table.rows.clone() }), ..self.clone() })
+    }
+
+    /// The joint structure as letters, e.g. "RRPRRR".
+    pub fn structure(&self) -> String {
+        self.robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { 'R' } else { 'P' }).collect()
+    }
+}
+
+/// The columns a DH header may name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Column {
+    /// θ
+    Theta,
+    /// d
+    D,
+    /// a
+    A,
+    /// α
+    Alpha,
+    /// limits of the joint variable
+    Limits,
+}
+
+const COLUMN_NAMES: &[(&str, Column)] = &[
+    ("theta", Column::Theta),
+    ("θ", Column::Theta),
+    ("d", Column::D),
+    ("a", Column::A),
+    ("alpha", Column::Alpha),
+    ("α", Column::Alpha),
+    ("limits", Column::Limits),
+    ("qlim", Column::Limits),
+];
+
+/// The fields every robot has (configurations come on top).
+pub const ROBOT_FIELDS: &[&str] = &["n", "limits", "base", "tool", "name", "title", "modified", "structure"];
+
+/// Reads the header row into columns; errors for unknown, repeated or missing columns.
+pub fn header_columns(header: &[Expr], span: Span) -> Result<Vec<Column>, Vec<Diag>> {
+    let mut cols = Vec::new();
+    let mut errors = Vec::new();
+    for cell in header {
+        let name = match &cell.kind {
+            ExprKind::Name(n) => n.to_string(),
+            _ => String::new(),
+        };
+        match COLUMN_NAMES.iter().find(|(n, _)| *n == name) {
+            Some((_, c)) => {
+                if cols.contains(c) {
+                    errors.push(Diag::error(
+                        "robo::dh::column",
+                        format!("the column `{name}` appears twice"),
+                        cell.span,
+                        "again",
+                    ));
+                }
+                cols.push(*c);
+            }
+            None => {
+                let mut d = Diag::error("robo::dh::column", "not a DH column", cell.span, "unknown column");
+                d.help = Some(match did_you_mean(&name, COLUMN_NAMES.iter().map(|c| c.0)) {
+                    Some(s) if !name.is_empty() => {
+                        format!("did you mean `{s}`? the columns are theta, d, a, alpha and limits")
+                    }
+                    _ => "the header names the columns: theta (θ), d, a, alpha (α) and optionally limits".into(),
+                });
+                errors.push(d);
+                cols.push(Column::Limits);
+            }
+        }
+    }
+    if errors.is_empty() {
+        for (needed, name) in [(Column::Theta, "theta"), (Column::D, "d"), (Column::A, "a"), (Column::Alpha, "alpha")] {
+            if !cols.contains(&needed) {
+                errors.push(
+                    Diag::error(
+                        "robo::dh::missing_column",
+                        format!("the DH table has no `{name}` column"),
+                        span,
+                        format!("`{name}` missing"),
+                    )
+                    .with_help("a DH table needs the columns theta, d, a and alpha (in any order), and may add limits"),
+                );
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(cols)
+    } else {
+        Err(errors)
+    }
+}
+
+/// A joint variable in a θ or d cell: `q1`, `q2 + 90deg`, `-90deg + q3`, `q4 - 0.1`.
+pub struct Variable<'a> {
+    /// Its name.
+    pub name: Rc<str>,
+    /// Where the name is written.
+    pub span: Span,
+    /// The constant offset expression, and its sign.
+    pub offset: Option<(f64, &'a Expr)>,
+}
+
+/// Whether a name in a θ or d cell is a joint variable: `q` followed by digits, or any unbound name.
+pub fn is_variable_name(name: &str, bound: &dyn Fn(&str) -> bool) -> bool {
+    let qn = name.len() > 1 && name.starts_with('q') && name[1..].chars().all(|c| c.is_ascii_digit());
+    qn || !bound(name)
+}
+
+/// The joint variable of a cell, if it has one.
+pub fn variable_of<'a>(cell: &'a Expr, bound: &dyn Fn(&str) -> bool) -> Option<Variable<'a>> {
+    match &cell.kind {
+        ExprKind::Name(n) if is_variable_name(n, bound) && crate::builtins::constant(n).is_none() => {
+            Some(Variable { name: n.clone(), span: cell.span, offset: None })
+        }
+        ExprKind::Binary { op: op @ (BinOp::Add | BinOp::Sub), lhs, rhs, .. } => {
+            if let ExprKind::Name(n) = &lhs.kind {
+                if is_variable_name(n, bound) && crate::builtins::constant(n).is_none() {
+                    let sign = if *op == BinOp::Add { 1.0 } else { -1.0 };
+                    return Some(Variable { name: n.clone(), span: lhs.span, offset: Some((sign, rhs)) });
+                }
+            }
+            if let (ExprKind::Name(n), BinOp::Add) = (&rhs.kind, op) {
+                if is_variable_name(n, bound) && crate::builtins::constant(n).is_none() {
+                    return Some(Variable { name: n.clone(), span: rhs.span, offset: Some((1.0, lhs)) });
+                }
+            }
+            None
+        }
+        _ => None,
+    }
+}
+
+/// The unit kind a column's constants have.
+pub fn column_dim(c: Column) -> Option<Dim> {
+    match c {
+        Column::Theta | Column::Alpha => Some(Dim::Angle),
+        Column::D | Column::A => Some(Dim::Length),
+        Column::Limits => None,
+    }
+}
+
+/// What the static check needs to know of one row.
+pub struct RowShape<'a> {
+    /// Revolute, prismatic or fixed.
+    pub joint: Option<JointKind>,
+    /// The variable, if any.
+    pub variable: Option<Variable<'a>>,
+    /// (column, cell) pairs of the constant cells.
+    pub constants: Vec<(Column, &'a Expr)>,
+    /// The limits cell.
+    pub limits: Option<&'a Expr>,
+}
+
+/// Classifies a row's cells; errors for a variable outside θ/d, two variables, limits on a fixed row.
+pub fn row_shape<'a>(
+    cols: &[Column],
+    row: &'a DhRowSyntax,
+    bound: &dyn Fn(&str) -> bool,
+) -> Result<RowShape<'a>, Vec<Diag>> {
+    let mut errors = Vec::new();
+    if row.cells.len() != cols.len() {
+        return Err(vec![Diag::error(
+            "robo::dh::row_length",
+            format!("this row has {} cells, the header {}", row.cells.len(), cols.len()),
+            row.span,
+            format!("{} cells", row.cells.len()),
+        )
+        .with_help("every row has one cell per column of the header")]);
+    }
+    let mut shape = RowShape { joint: None, variable: None, constants: Vec::new(), limits: None };
+    for (col, cell) in cols.iter().zip(&row.cells) {
+        match col {
+            Column::Limits => shape.limits = Some(cell),
+            Column::Theta | Column::D => match variable_of(cell, bound) {
+                Some(v) => {
+                    if let Some(first) = &shape.variable {
+                        errors.push(
+                            Diag::error(
+                                "robo::dh::two_variables",
+                                "a row with two joint variables",
+                                v.span,
+                                "second variable",
+                            )
+                            .with_label(first.span, "first variable")
+                            .with_help("a joint is revolute (variable in θ) or prismatic (variable in d), not both"),
+                        );
+                    } else {
+                        shape.joint =
+                            Some(if *col == Column::Theta { JointKind::Revolute } else { JointKind::Prismatic });
+                        shape.variable = Some(v);
+                    }
+                }
+                None => shape.constants.push((*col, cell)),
+            },
+            Column::A | Column::Alpha => {
+                if let Some(v) = variable_of(cell, &|n| bound(n) || !n.starts_with('q')) {
+                    errors.push(
+                        Diag::error(
+                            "robo::dh::variable_column",
+                            format!(
+                                "a joint variable `{}` in the {} column",
+                                v.name,
+                                if *col == Column::A { "a" } else { "alpha" }
+                            ),
+                            v.span,
+                            "only θ or d vary",
+                        )
+                        .with_help("joint variables stand in the theta column (revolute) or the d column (prismatic)"),
+                    );
+                } else {
+                    shape.constants.push((*col, cell));
+                }
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(shape)
+    } else {
+        Err(errors)
+    }
+}
+
+/// Builds the engine robot of a table whose cells are already numbers.
+pub fn build_dh(
+    name: &str,
+    convention: Convention,
+    rows: Vec<DhRow>,
+    base: Iso,
+    tool: Iso,
+) -> Result<RobotValue, String> {
+    let robot = dh::robot_from_dh(name, convention, &rows, base, tool).map_err(|e| format!("{e:?}"))?;
+    Ok(RobotValue { robot, title: None, dh: Some(DhTable { convention, rows }), configs: Vec::new() })
+}
+
+/// The convention named after `dh`, or the error.
+pub fn convention_of(conv: &Option<Ident>, span: Span) -> Result<Convention, Diag> {
+    match conv.as_ref().map(|c| &*c.name) {
+        Some("standard") => Ok(Convention::Standard),
+        Some("modified") => Ok(Convention::Modified),
+        Some(other) => Err(Diag::error(
+            "robo::dh::convention",
+            format!("unknown DH convention `{other}`"),
+            conv.as_ref().map(|c| c.span).unwrap_or(span),
+            "not a convention",
+        )
+        .with_help("write `dh standard { … }` (Rz·Tz·Tx·Rx) or `dh modified { … }` (Craig: Tx·Rx·Rz·Tz)")),
+        None => Err(Diag::error("robo::dh::convention", "a DH table needs its convention", span, "which convention?")
+            .with_help("write `dh standard { … }` (Rz·Tz·Tx·Rx) or `dh modified { … }` (Craig: Tx·Rx·Rz·Tz)")),
+    }
+}
+
+/// Evaluates a robot definition into a robot value (the checker has validated its shape).
+pub fn build(
+    interp: &mut crate::eval::Interp,
+    def: &RobotDef,
+    host: &mut dyn crate::eval::Host,
+) -> crate::eval::Flow<RobotValue> {
+    use crate::eval::Stop;
+    use crate::value::Value;
+    let name = def.name.name.to_string();
+    let mut value: Option<RobotValue> = None;
+    if let Some(from) = &def.from {
+        match interp.lookup(&from.name) {
+            Some(Value::Robot(r)) => {
+                let mut v = (**r).clone();
+                v.robot.name = name.clone();
+                value = Some(v);
+            }
+            Some(other) => {
+                return Err(Diag::error(
+                    "robo::type::robot",
+                    format!("`{}` is {}, not a robot", from.name, other.ty().phrase()),
+                    from.span,
+                    "not a robot",
+                )
+                .into())
+            }
+            None => {
+                return Err(Diag::error(
+                    "robo::name::unknown",
+                    format!("unknown robot `{}`", from.name),
+                    from.span,
+                    "not defined",
+                )
+                .into())
+            }
+        }
+    }
+    let mut base = value.as_ref().map(|v| v.robot.base).unwrap_or_else(Iso::identity);
+    let mut tool = value.as_ref().map(|v| v.robot.tool).unwrap_or_else(Iso::identity);
+    let mut configs: Vec<(String, DVector<f64>, Span)> = Vec::new();
+    let mut table: Option<(Convention, Vec<DhRow>, Span)> = None;
+    for item in &def.items {
+        match item {
+            RobotItem::Base(e) | RobotItem::Tool(e) => {
+                let v = interp.eval(e, host)?;
+                let Value::Pose(p) = v else {
+                    return Err(Diag::error(
+                        "robo::type::pose",
+                        format!("`base` and `tool` are poses, found {}", v.ty().phrase()),
+                        e.span,
+                        "not a pose",
+                    )
+                    .with_help("for example `base trans(0, 0, 0.5)` or `tool trans(0, 0, 0.1) * rotz(-45deg)`")
+                    .into());
+                };
+                if matches!(item, RobotItem::Base(_)) {
+                    base = *p;
+                } else {
+                    tool = *p;
+                }
+            }
+            RobotItem::Config(n, e) => {
+                let v = interp.eval(e, host)?;
+                let Value::Vector(q) = v else {
+                    return Err(Diag::error(
+                        "robo::type::config",
+                        format!("a configuration is a vector of joint values, found {}", v.ty().phrase()),
+                        e.span,
+                        "not a vector",
+                    )
+                    .into());
+                };
+                configs.push((n.name.to_string(), (*q).clone(), e.span));
+            }
+            RobotItem::Dh { convention, header, rows, span } => {
+                let conv = convention_of(convention, *span)?;
+                let cols = header_columns(header, *span).map_err(|mut e| Stop::from(e.remove(0)))?;
+                let mut out = Vec::new();
+                for (k, row) in rows.iter().enumerate() {
+                    let bound =
+                        |n: &str| interp.lookup(&Rc::from(n)).is_some() || crate::builtins::constant(n).is_some();
+                    let shape = row_shape(&cols, row, &bound).map_err(|mut e| Stop::from(e.remove(0)))?;
+                    let mut r = DhRow {
+                        theta: 0.0,
+                        d: 0.0,
+                        a: 0.0,
+                        alpha: 0.0,
+                        joint: shape.joint,
+                        name: format!("q{}", k + 1),
+                        limits: None,
+                    };
+                    for (col, cell) in &shape.constants {
+                        let x = number(interp, cell, host)?;
+                        match col {
+                            Column::Theta => r.theta = x,
+                            Column::D => r.d = x,
+                            Column::A => r.a = x,
+                            Column::Alpha => r.alpha = x,
+                            Column::Limits => {}
+                        }
+                    }
+                    if let Some(var) = &shape.variable {
+                        r.name = var.name.to_string();
+                        let offset = match var.offset {
+                            Some((sign, e)) => sign * number(interp, e, host)?,
+                            None => 0.0,
+                        };
+                        match shape.joint {
+                            Some(JointKind::Revolute) => r.theta = offset,
+                            _ => r.d = offset,
+                        }
+                    }
+                    if let Some(cell) = shape.limits {
+                        if !matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
+                            match interp.eval(cell, host)? {
+                                Value::Range(lo, hi) if lo <= hi => r.limits = Some((lo, hi)),
+                                Value::Range(..) => {
+                                    return Err(Diag::error(
+                                        "robo::dh::limits",
+                                        "the lower limit is above the upper one",
+                                        cell.span,
+                                        "lo > hi",
+                                    )
+                                    .into())
+                                }
+                                other => {
+                                    return Err(Diag::error(
+                                        "robo::dh::limits",
+                                        format!("limits are a range `lo..hi`, found {}", other.ty().phrase()),
+                                        cell.span,
+                                        "not a range",
+                                    )
+                                    .with_help("for example `-170deg..170deg`, or `none` for a fixed row")
+                                    .into())
+                                }
+                            }
+                        }
+                    }
+                    out.push(r);
+                }
+                table = Some((conv, out, *span));
+            }
+        }
+    }
+    let mut v = match (table, value) {
+        (Some((conv, rows, span)), None) => build_dh(&name, conv, rows, base, tool).map_err(|e| {
+            Stop::from(Diag::error("robo::dh::invalid", format!("cannot build the chain: {e}"), span, ""))
+        })?,
+        (None, Some(mut v)) => {
+            v.robot = v.robot.with_base_tool(base, tool);
+            v
+        }
+        (Some((_, _, span)), Some(_)) => {
+            return Err(Diag::error(
+                "robo::robot::from",
+                "a robot made `from` another takes its chain; it cannot have a DH table too",
+                span,
+                "second chain",
+            )
+            .into())
+        }
+        (None, None) => {
+            return Err(Diag::error(
+                "robo::robot::empty",
+                format!("robot `{name}` has no joints"),
+                def.name.span,
+                "no chain",
+            )
+            .with_help("give it a table `dh standard { | theta | d | a | alpha | … }` or build it `from` another robot")
+            .into())
+        }
+    };
+    v.title = def.title.clone().or(v.title);
+    for (n, q, span) in configs {
+        if q.len() != v.robot.n() {
+            return Err(Diag::error(
+                "robo::robot::config",
+                format!(
+                    "configuration `{n}` has {} values, the robot has {} joint{}",
+                    q.len(),
+                    v.robot.n(),
+                    if v.robot.n() == 1 { "" } else { "s" }
+                ),
+                span,
+                format!("{} values", q.len()),
+            )
+            .into());
+        }
+        v.configs.retain(|(m, _)| *m != n);
+        v.configs.push((n, q));
+    }
+    Ok(v)
+}
+
+fn number(interp: &mut crate::eval::Interp, e: &Expr, host: &mut dyn crate::eval::Host) -> crate::eval::Flow<f64> {
+    match interp.eval(e, host)? {
+        crate::value::Value::Num(x) => Ok(x),
+        other => Err(Diag::error(
+            "robo::dh::cell",
+            format!("a DH cell is a number, found {}", other.ty().phrase()),
+            e.span,
+            "not a number",
+        )
+        .into()),
+    }
+}
