@@ -8,12 +8,15 @@ pub mod args;
 mod kinematics;
 mod linalg;
 mod math;
+mod plot;
 mod spatial;
+mod urdf;
 
 use std::collections::HashMap;
 use std::sync::OnceLock;
 
 pub use args::{match_form, ArgError, Call};
+pub use urdf::resolve_package;
 
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
@@ -228,6 +231,8 @@ pub fn all() -> &'static [&'static Builtin] {
         let mut v: Vec<&'static Builtin> = Vec::new();
         v.extend(spatial::BUILTINS.iter());
         v.extend(kinematics::BUILTINS.iter());
+        v.extend(urdf::BUILTINS.iter());
+        v.extend(plot::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());
         v

@@ -77,6 +77,8 @@ pub trait Host {
     fn is_angle(&self, span: Span) -> bool;
     /// The program a `use` statement refers to, if it has not run yet.
     fn take_use(&mut self, span: Span) -> Option<Rc<Program>>;
+    /// The folder of a source file, for paths relative to the script.
+    fn file_dir(&self, file: u32) -> Option<std::path::PathBuf>;
 }
 
 impl Default for Interp {
@@ -586,7 +588,8 @@ impl Interp {
             }
         }
         let mut warnings = Vec::new();
-        let mut call = Call { builtin: b, span, form, args: call_args, rest, warnings: &mut warnings };
+        let dir = host.file_dir(span.file);
+        let mut call = Call { builtin: b, span, form, args: call_args, rest, warnings: &mut warnings, dir };
         let result = (b.func)(&mut call);
         for w in warnings {
             host.output().warning(&w);

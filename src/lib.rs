@@ -11,6 +11,7 @@ pub mod diag;
 pub mod engine;
 pub mod eval;
 pub mod output;
+pub mod plot;
 pub mod repl;
 pub mod robots;
 pub mod session;

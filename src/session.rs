@@ -173,6 +173,9 @@ impl Host for HostImpl<'_> {
     fn take_use(&mut self, span: Span) -> Option<Rc<Program>> {
         self.loads.pending.remove(&(span.file, span.start))
     }
+    fn file_dir(&self, file: u32) -> Option<PathBuf> {
+        self.loads.dirs.get(&file).cloned()
+    }
 }
 
 impl Session {

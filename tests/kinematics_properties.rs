@@ -61,8 +61,19 @@ fn jacobian_equals_finite_differences_of_fk() {
                 // angular velocity: (R(q+h) R(q-h)ᵀ) ≈ exp([ω] 2h)
                 let w = log_so3(&(tp.rotation.matrix() * tm.rotation.matrix().transpose())) / (2.0 * h);
                 for k in 0..3 {
-                    assert!((j[(k, i)] - v[k]).abs() < 1e-7, "{name} q={q:?} column {i} row {k}: {} vs {}", j[(k, i)], v[k]);
-                    assert!((j[(k + 3, i)] - w[k]).abs() < 1e-7, "{name} q={q:?} column {i} row {}: {} vs {}", k + 3, j[(k + 3, i)], w[k]);
+                    assert!(
+                        (j[(k, i)] - v[k]).abs() < 1e-7,
+                        "{name} q={q:?} column {i} row {k}: {} vs {}",
+                        j[(k, i)],
+                        v[k]
+                    );
+                    assert!(
+                        (j[(k + 3, i)] - w[k]).abs() < 1e-7,
+                        "{name} q={q:?} column {i} row {}: {} vs {}",
+                        k + 3,
+                        j[(k + 3, i)],
+                        w[k]
+                    );
                 }
             }
             // the tool-frame Jacobian is the world one rotated into the tool
@@ -130,7 +141,8 @@ fn every_method_converges_on_puma() {
                 limits: false,
                 ..ik::Options::default()
             };
-            let sol = ik::solve(&robot, &ik::Target::Pose(target), &opts).unwrap_or_else(|e| panic!("{method:?}: {e:?}"));
+            let sol =
+                ik::solve(&robot, &ik::Target::Pose(target), &opts).unwrap_or_else(|e| panic!("{method:?}: {e:?}"));
             let reached = fk::fk(&robot, &sol.q).unwrap();
             assert!((reached.translation.vector - target.translation.vector).norm() < 1e-8, "{method:?}");
         }
@@ -158,7 +170,10 @@ fn closed_form_ik_reproduces_the_target_on_every_branch() {
             };
             assert_eq!(sols.len(), expected, "{name} at {q_true:?}");
             let wrap = robo::engine::spatial::euler::wrap;
-            assert!(sols.iter().any(|s| s.iter().zip(&q_true).all(|(a, b)| wrap(a - b).abs() < 1e-7)), "{name}: the generating q is a branch");
+            assert!(
+                sols.iter().any(|s| s.iter().zip(&q_true).all(|(a, b)| wrap(a - b).abs() < 1e-7)),
+                "{name}: the generating q is a branch"
+            );
             for s in sols {
                 let t = fk::fk(&robot, &s).unwrap();
                 assert!((t.translation.vector - target.translation.vector).norm() < 1e-9);

@@ -239,6 +239,8 @@ pub struct Call<'a> {
     pub rest: Vec<(Value, Span)>,
     /// Warnings to report after the call.
     pub warnings: &'a mut Vec<Diag>,
+    /// The folder of the script making the call (for file arguments).
+    pub dir: Option<std::path::PathBuf>,
 }
 
 impl Call<'_> {

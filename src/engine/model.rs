@@ -3,5 +3,7 @@
 
 pub mod chain;
 pub mod dh;
+pub mod link;
+pub mod urdf;
 
 pub use chain::{Joint, JointKind, Robot, RobotError};

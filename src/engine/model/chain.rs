@@ -71,6 +71,8 @@ pub struct Robot {
     pub base: Iso,
     /// Frame n → tool.
     pub tool: Iso,
+    /// Per link 0..=n: inertial data and collision shapes (empty for a bare DH table).
+    pub links: Vec<super::link::Link>,
     /// fixed[0] = base·Pre₁, fixed[i] = Postᵢ·Preᵢ₊₁, fixed[n] = Postₙ·tool: FK multiplies one per joint.
     fixed: Vec<Iso>,
     /// Whether each axis is +z (every DH joint), which has a cheaper motion.
@@ -87,7 +89,8 @@ impl Robot {
                 }
             }
         }
-        let mut r = Robot { name: name.into(), joints, base, tool, fixed: Vec::new(), z_axis: Vec::new() };
+        let links = vec![super::link::Link::default(); joints.len() + 1];
+        let mut r = Robot { name: name.into(), joints, base, tool, links, fixed: Vec::new(), z_axis: Vec::new() };
         r.precompute();
         Ok(r)
     }

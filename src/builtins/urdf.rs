@@ -1,0 +1,128 @@
+//! The `urdf` builtin: reads a URDF file (relative to the script) into a robot value.
+
+use std::path::{Path, PathBuf};
+use std::rc::Rc;
+
+use nalgebra::DVector;
+
+use super::{opt, p, ret, Builtin, Call, PTy};
+use crate::diag::{did_you_mean, Diag};
+use crate::engine::model::urdf::{self, UrdfError};
+use crate::robots::RobotValue;
+use crate::value::{Type, Value};
+
+/// Resolves `package://pkg/rest` against the folders in `ROBO_PACKAGE_PATH` and the URDF's own folder and
+/// its ancestors (no ROS needed); other names are taken relative to the URDF's folder.
+pub fn resolve_package(name: &str, urdf_dir: &Path) -> String {
+    let Some(rest) = name.strip_prefix("package://") else {
+        if name.starts_with("file://") {
+            return name.trim_start_matches("file://").to_string();
+        }
+        return urdf_dir.join(name).display().to_string();
+    };
+    let (pkg, tail) = rest.split_once('/').unwrap_or((rest, ""));
+    let mut search: Vec<PathBuf> =
+        std::env::var_os("ROBO_PACKAGE_PATH").map(|v| std::env::split_paths(&v).collect()).unwrap_or_default();
+    search.extend(urdf_dir.ancestors().map(Path::to_path_buf));
+    for dir in search {
+        for candidate in [
+            dir.join(pkg).join(tail),
+            if dir.file_name().is_some_and(|n| n == pkg) { dir.join(tail) } else { PathBuf::new() },
+        ] {
+            if !candidate.as_os_str().is_empty() && candidate.exists() {
+                return candidate.display().to_string();
+            }
+        }
+    }
+    name.to_string()
+}
+
+fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
+    let file = c.str(0)?;
+    let path = match &c.dir {
+        Some(d) if Path::new(&*file).is_relative() => d.join(&*file),
+        _ => PathBuf::from(&*file),
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        c.error_at(0, "robo::urdf::read", format!("cannot read `{file}`: {e}"), "here")
+            .with_help("the path is relative to the script's folder")
+    })?;
+    let model = urdf_rs::read_from_string(&text)
+        .map_err(|e| c.error_at(0, "robo::urdf::parse", format!("`{file}` is not valid URDF: {e}"), "invalid URDF"))?;
+    let tip = if c.has(1) { Some(c.str(1)?.to_string()) } else { None };
+    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+    let robot = urdf::robot_from_urdf(&model, tip.as_deref(), &|n| resolve_package(n, &dir)).map_err(|e| match e {
+        UrdfError::SeveralLeaves { leaves } => c
+            .error_at(
+                0,
+                "robo::urdf::leaves",
+                format!("the URDF branches: it has {} leaf links", leaves.len()),
+                "several tips",
+            )
+            .with_help(format!(
+                "choose the tip link, e.g. urdf(\"{file}\", tip: \"{}\"); the leaves are {}",
+                leaves[0],
+                leaves.join(", ")
+            )),
+        UrdfError::UnknownTip { tip, links } => {
+            let mut d = c.error_at(1, "robo::urdf::tip", format!("the URDF has no link `{tip}`"), "no such link");
+            d.help = Some(match did_you_mean(&tip, links.iter().map(|s| s.as_str())) {
+                Some(s) => format!("did you mean \"{s}\"?"),
+                None => format!("the links are {}", links.join(", ")),
+            });
+            d
+        }
+        UrdfError::Root { roots } => c.error_at(
+            0,
+            "robo::urdf::root",
+            if roots.is_empty() {
+                "the URDF's joints form a loop: no root link".to_string()
+            } else {
+                format!("the URDF has {} root links: {}", roots.len(), roots.join(", "))
+            },
+            "not one tree",
+        ),
+        UrdfError::JointType { joint, kind } => c
+            .error_at(
+                0,
+                "robo::urdf::joint_type",
+                format!("joint `{joint}` is {kind}: robo models revolute, continuous, prismatic and fixed joints"),
+                "unsupported joint",
+            )
+            .with_help("replace it by a chain of revolute/prismatic joints"),
+        UrdfError::ZeroAxis { joint } => {
+            c.error_at(0, "robo::urdf::axis", format!("joint `{joint}` has an axis of length 0"), "bad axis")
+        }
+        UrdfError::UnknownLink { joint, link } => c.error_at(
+            0,
+            "robo::urdf::link",
+            format!("joint `{joint}` names the link `{link}`, which does not exist"),
+            "unknown link",
+        ),
+        UrdfError::NoJoints => {
+            c.error_at(0, "robo::urdf::no_joints", "the chain to the tip has no movable joint", "no joints")
+        }
+    })?;
+    let n = robot.n();
+    Ok(Value::Robot(Rc::new(RobotValue {
+        robot,
+        title: None,
+        dh: None,
+        configs: vec![("qz".into(), DVector::zeros(n))],
+    })))
+}
+
+/// The URDF builtins.
+pub static BUILTINS: &[Builtin] = &[Builtin {
+    name: "urdf",
+    family: "kinematics",
+    forms: &[&[
+        p("file", PTy::Str, "the URDF file, relative to the script's folder"),
+        opt("tip", PTy::Str, "the link the chain ends at (default: the only leaf link)"),
+    ]],
+    returns: ret(Type::Robot),
+    summary: "A robot from a URDF file: revolute, continuous, prismatic and fixed joints, origins (xyz/rpy), axes, limits, inertials and collision shapes, as the serial chain from the root link to the tip (fixed joints included, so a tool frame counts). `package://` paths resolve against ROBO_PACKAGE_PATH and the file's folders, without ROS.",
+    example: "let arm = urdf(\"examples/ur5.urdf\"); fk(arm, arm.qz)",
+    reference: "ROS URDF specification",
+    func: urdf_fn,
+}];

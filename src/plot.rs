@@ -1,0 +1,257 @@
+//! Pictures as SVG, written by hand (no font or system libraries needed): the stick figure of an arm with
+//! its frames, in top and side views for spatial arms, with the manipulability ellipse for planar ones.
+
+use std::fmt::Write;
+
+use nalgebra::{DMatrix, Vector3};
+
+use crate::engine::kinematics::jacobian::{self, JacobianFrame};
+use crate::engine::kinematics::{fk, manipulability};
+use crate::engine::model::chain::Iso;
+use crate::engine::model::Robot;
+
+const VIEW: f64 = 420.0;
+const MARGIN: f64 = 40.0;
+
+/// A 2-D view: which world axes go right and up, and its title.
+struct View {
+    right: usize,
+    up: usize,
+    title: &'static str,
+}
+
+struct Frame2 {
+    min: [f64; 2],
+    scale: f64,
+    x0: f64,
+}
+
+impl Frame2 {
+    fn map(&self, p: [f64; 2]) -> (f64, f64) {
+        (self.x0 + MARGIN + (p[0] - self.min[0]) * self.scale, MARGIN + VIEW - (p[1] - self.min[1]) * self.scale)
+    }
+}
+
+fn project(v: &View, p: &Vector3<f64>) -> [f64; 2] {
+    [p[v.right], p[v.up]]
+}
+
+/// The SVG of `robot` at `q`. Planar arms get one view (x–y) with the velocity manipulability ellipse at
+/// the tool; spatial arms a top view (x–y) and a side view (x–z).
+pub fn arm_svg(robot: &Robot, q: &[f64]) -> Result<String, String> {
+    let frames = fk::frames(robot, q).map_err(|e| format!("{e:?}"))?;
+    let tool = fk::fk(robot, q).map_err(|e| format!("{e:?}"))?;
+    let task = manipulability::task_rows(robot);
+    let planar = task.len() < 6;
+    let views: Vec<View> = if planar {
+        vec![View { right: 0, up: 1, title: "x–y" }]
+    } else {
+        vec![View { right: 0, up: 1, title: "top view (x–y)" }, View { right: 0, up: 2, title: "side view (x–z)" }]
+    };
+    // the joint origins, then each link's frame origin, then the tool: the polyline of the arm
+    let mut points: Vec<Vector3<f64>> = Vec::new();
+    for (i, j) in robot.joints.iter().enumerate() {
+        points.push(frames[i].translation.vector);
+        points.push((frames[i] * j.pre).translation.vector);
+    }
+    points.push(frames[robot.n()].translation.vector);
+    points.push(tool.translation.vector);
+    points.dedup_by(|a, b| (*a - *b).norm() < 1e-12);
+    let reach: f64 = points.windows(2).map(|w| (w[1] - w[0]).norm()).sum::<f64>().max(1e-3);
+    let axis_len = 0.12 * reach;
+    let width = views.len() as f64 * (VIEW + 2.0 * MARGIN);
+    let height = VIEW + 2.0 * MARGIN + 30.0;
+    let mut svg = String::new();
+    let _ = write!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = write!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let ellipse = if planar { planar_ellipse(robot, q) } else { None };
+    for (k, v) in views.iter().enumerate() {
+        let mut pts: Vec<[f64; 2]> = points.iter().map(|p| project(v, p)).collect();
+        pts.push(project(v, &robot.base.translation.vector));
+        for f in &frames {
+            for a in 0..3 {
+                pts.push(project(v, &(f.translation.vector + f.rotation.matrix().column(a) * axis_len)));
+            }
+        }
+        if let Some((r, _)) = &ellipse {
+            let c = project(v, &tool.translation.vector);
+            pts.push([c[0] - r, c[1] - r]);
+            pts.push([c[0] + r, c[1] + r]);
+        }
+        let (mut min, mut max) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &pts {
+            for d in 0..2 {
+                min[d] = min[d].min(p[d]);
+                max[d] = max[d].max(p[d]);
+            }
+        }
+        let span = (max[0] - min[0]).max(max[1] - min[1]).max(1e-3) * 1.1;
+        let centre = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0];
+        let min = [centre[0] - span / 2.0, centre[1] - span / 2.0];
+        let f2 = Frame2 { min, scale: VIEW / span, x0: k as f64 * (VIEW + 2.0 * MARGIN) };
+        draw_view(&mut svg, v, &f2, span, robot, &frames, &tool, &points, axis_len, ellipse.as_ref());
+    }
+    let _ = write!(svg, "</svg>");
+    Ok(svg)
+}
+
+/// The velocity ellipse of a planar arm at the tool: the image of ‖q̇‖ = 1 under the x–y Jacobian, scaled
+/// to be visible; (largest radius in the drawing, [(axis, radius)]).
+/// An ellipse as (its largest radius, [(unit axis, radius)]), in metres.
+type Ellipse = (f64, Vec<([f64; 2], f64)>);
+
+fn planar_ellipse(robot: &Robot, q: &[f64]) -> Option<Ellipse> {
+    let j = jacobian::jacobian(robot, q, JacobianFrame::World).ok()?;
+    let jxy = DMatrix::from_fn(2, robot.n(), |r, c| j[(r, c)]);
+    let svd = jxy.svd(true, false);
+    let u = svd.u?;
+    let s = svd.singular_values;
+    let reach: f64 = s.iter().copied().fold(0.0, f64::max).max(1e-9);
+    let scale = 0.25 * crate::engine::kinematics::ik::reach(robot).min(10.0) / reach;
+    let axes = (0..2).map(|i| ([u[(0, i)], u[(1, i)]], s[i] * scale)).collect::<Vec<_>>();
+    let r = axes.iter().map(|a| a.1).fold(0.0, f64::max);
+    Some((r, axes))
+}
+
+#[allow(clippy::too_many_arguments)]
+fn draw_view(
+    svg: &mut String,
+    v: &View,
+    f2: &Frame2,
+    span: f64,
+    robot: &Robot,
+    frames: &[Iso],
+    tool: &Iso,
+    points: &[Vector3<f64>],
+    axis_len: f64,
+    ellipse: Option<&Ellipse>,
+) {
+    let names = ["x", "y", "z"];
+    // title and grid with a scale bar
+    let _ = write!(
+        svg,
+        r##"<text x="{:.1}" y="{:.1}" fill="#333" text-anchor="middle" font-size="14">{} — {}</text>"##,
+        f2.x0 + MARGIN + VIEW / 2.0,
+        MARGIN - 16.0,
+        robot.name,
+        v.title
+    );
+    let step = nice_step(span / 5.0);
+    let first = (f2.min[0] / step).ceil() as i64;
+    let last = ((f2.min[0] + span) / step).floor() as i64;
+    for i in first..=last {
+        let x = i as f64 * step;
+        let (px, py0) = f2.map([x, f2.min[1]]);
+        let (_, py1) = f2.map([x, f2.min[1] + span]);
+        let _ = write!(svg, r##"<line x1="{px:.1}" y1="{py0:.1}" x2="{px:.1}" y2="{py1:.1}" stroke="#eee"/>"##);
+        let _ = write!(
+            svg,
+            r##"<text x="{px:.1}" y="{:.1}" fill="#999" text-anchor="middle">{}</text>"##,
+            py0 + 14.0,
+            crate::value::format_number(x)
+        );
+    }
+    let first = (f2.min[1] / step).ceil() as i64;
+    let last = ((f2.min[1] + span) / step).floor() as i64;
+    for i in first..=last {
+        let y = i as f64 * step;
+        let (px0, py) = f2.map([f2.min[0], y]);
+        let (px1, _) = f2.map([f2.min[0] + span, y]);
+        let _ = write!(svg, r##"<line x1="{px0:.1}" y1="{py:.1}" x2="{px1:.1}" y2="{py:.1}" stroke="#eee"/>"##);
+        let _ = write!(
+            svg,
+            r##"<text x="{:.1}" y="{:.1}" fill="#999" text-anchor="end">{}</text>"##,
+            px0 - 4.0,
+            py + 4.0,
+            crate::value::format_number(y)
+        );
+    }
+    let _ = write!(
+        svg,
+        r##"<text x="{:.1}" y="{:.1}" fill="#666">{} (m) →</text><text x="{:.1}" y="{:.1}" fill="#666">↑ {} (m)</text>"##,
+        f2.x0 + MARGIN + VIEW - 60.0,
+        MARGIN + VIEW + 28.0,
+        names[v.right],
+        f2.x0 + 4.0,
+        MARGIN - 2.0,
+        names[v.up]
+    );
+    // base
+    let (bx, by) = f2.map(project(v, &robot.base.translation.vector));
+    let _ = write!(svg, r##"<path d="M {:.1} {:.1} l -10 16 h 20 z" fill="#bbb" stroke="#555"/>"##, bx, by);
+    // links
+    let path: Vec<String> = points
+        .iter()
+        .map(|p| {
+            let (x, y) = f2.map(project(v, p));
+            format!("{x:.1},{y:.1}")
+        })
+        .collect();
+    let _ = write!(
+        svg,
+        r##"<polyline points="{}" fill="none" stroke="#3465a4" stroke-width="6" stroke-linecap="round" stroke-linejoin="round"/>"##,
+        path.join(" ")
+    );
+    // joints
+    for (i, _) in robot.joints.iter().enumerate() {
+        let p = (frames[i] * robot.joints[i].pre).translation.vector;
+        let (x, y) = f2.map(project(v, &p));
+        let _ = write!(
+            svg,
+            r##"<circle cx="{x:.1}" cy="{y:.1}" r="6" fill="white" stroke="#204a87" stroke-width="2"/><text x="{:.1}" y="{:.1}" fill="#204a87">{}</text>"##,
+            x + 8.0,
+            y - 8.0,
+            i + 1
+        );
+    }
+    // frames: x red, y green, z blue
+    let colours = ["#cc0000", "#4e9a06", "#3465a4"];
+    for f in frames.iter().chain(std::iter::once(tool)) {
+        let o = f.translation.vector;
+        let (ox, oy) = f2.map(project(v, &o));
+        for (a, colour) in colours.iter().enumerate() {
+            let tip = o + f.rotation.matrix().column(a) * axis_len;
+            let (x, y) = f2.map(project(v, &tip));
+            if ((x - ox).powi(2) + (y - oy).powi(2)).sqrt() > 1.0 {
+                let _ = write!(
+                    svg,
+                    r##"<line x1="{ox:.1}" y1="{oy:.1}" x2="{x:.1}" y2="{y:.1}" stroke="{}" stroke-width="1.5"/>"##,
+                    colour
+                );
+            }
+        }
+    }
+    // tool point and the ellipse
+    let (ex, ey) = f2.map(project(v, &tool.translation.vector));
+    let _ = write!(svg, r##"<circle cx="{ex:.1}" cy="{ey:.1}" r="4" fill="#cc0000"/>"##);
+    if let Some((_, axes)) = ellipse {
+        let (a0, r0) = axes[0];
+        let r1 = axes[1].1;
+        let angle = -a0[1].atan2(a0[0]).to_degrees();
+        let _ = write!(
+            svg,
+            r##"<ellipse cx="{ex:.1}" cy="{ey:.1}" rx="{:.2}" ry="{:.2}" transform="rotate({angle:.2} {ex:.1} {ey:.1})" fill="#f57900" fill-opacity="0.15" stroke="#ce5c00"/>"##,
+            (r0 * f2.scale).max(0.5),
+            (r1 * f2.scale).max(0.5)
+        );
+        let _ =
+            write!(svg, r##"<text x="{:.1}" y="{:.1}" fill="#ce5c00">velocity ellipse</text>"##, ex + 8.0, ey + 16.0);
+    }
+}
+
+fn nice_step(x: f64) -> f64 {
+    let e = 10f64.powf(x.log10().floor());
+    let m = x / e;
+    e * if m < 1.5 {
+        1.0
+    } else if m < 3.5 {
+        2.0
+    } else if m < 7.5 {
+        5.0
+    } else {
+        10.0
+    }
+}
