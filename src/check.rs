@@ -881,7 +881,7 @@ impl Checker {
             if let Some(b) = builtins::lookup(name) {
                 let kws: Vec<Option<&str>> = args.iter().map(|a| a.name.as_ref().map(|n| &*n.name)).collect();
                 let types: Vec<Option<Type>> = infos.iter().map(|i| i.ty).collect();
-                match args::select_typed(b, &kws, &types) {
+                match args::select_typed(b, args.len(), &|i| kws[i], &|i| types[i]) {
                     args::Selection::Form(form, slots) => {
                         for (ai, pi) in slots.iter().enumerate() {
                             self.unit_check(b, &b.forms[form][*pi], &args[ai].value, infos[ai]);

@@ -61,6 +61,7 @@ pub struct Interp {
     frame: usize,
     depth: usize,
     stack_base: usize,
+    dir_cache: Option<(u32, Option<Rc<std::path::Path>>)>,
     /// Bytes of stack evaluation may use before a deep recursion is reported as an error.
     pub stack_budget: usize,
     /// Checks run so far.
@@ -89,6 +90,7 @@ impl Default for Interp {
             frame: 0,
             depth: 0,
             stack_base: 0,
+            dir_cache: None,
             stack_budget: DEFAULT_STACK_BUDGET,
             checks: CheckCounts::default(),
         }
@@ -507,6 +509,18 @@ impl Interp {
         }
     }
 
+    /// The folder of a source file, cached (builtins get it with every call).
+    fn dir_of(&mut self, file: u32, host: &dyn Host) -> Option<Rc<std::path::Path>> {
+        if let Some((f, d)) = &self.dir_cache {
+            if *f == file {
+                return d.clone();
+            }
+        }
+        let d: Option<Rc<std::path::Path>> = host.file_dir(file).map(|p| Rc::from(p.as_path()));
+        self.dir_cache = Some((file, d.clone()));
+        d
+    }
+
     fn call_user(&mut self, def: &Rc<FnDef>, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
         if let Some(kw) = args.iter().find_map(|a| a.name.as_ref()) {
             return Err(Diag::error(
@@ -566,29 +580,31 @@ impl Interp {
         for a in args {
             values.push(self.eval(&a.value, host)?);
         }
-        let kws: Vec<Option<&str>> = args.iter().map(|a| a.name.as_ref().map(|n| &*n.name)).collect();
-        let types: Vec<Option<Type>> = values.iter().map(|v| Some(v.ty())).collect();
-        let spans: Vec<Span> =
-            args.iter().map(|a| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span)).collect();
-        let (form, slots) = match args::select_typed(b, &kws, &types) {
+        let kw = |i: usize| args[i].name.as_ref().map(|n| &*n.name);
+        let arg_span = |a: &Arg| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span);
+        let (form, slots) = match args::select_typed(b, args.len(), &kw, &|i| Some(values[i].ty())) {
             args::Selection::Form(f, s) => (f, s),
             args::Selection::Type { form, arg, param } => {
-                return Err(args::type_error_diag(b, form, param, values[arg].ty(), spans[arg]).into())
+                return Err(args::type_error_diag(b, form, param, values[arg].ty(), arg_span(&args[arg])).into())
             }
-            args::Selection::Args(e) => return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into()),
+            args::Selection::Args(e) => {
+                let spans: Vec<Span> = args.iter().map(arg_span).collect();
+                let kws: Vec<Option<&str>> = (0..args.len()).map(kw).collect();
+                return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into());
+            }
         };
         let n_params = b.forms[form].len();
         let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
         let mut rest = Vec::new();
-        for ((v, s), slot) in values.into_iter().zip(spans).zip(slots) {
+        for ((v, a), slot) in values.into_iter().zip(args).zip(slots) {
             if b.forms[form][slot].variadic {
-                rest.push((v, s));
+                rest.push((v, arg_span(a)));
             } else {
-                call_args[slot] = Some((v, s));
+                call_args[slot] = Some((v, arg_span(a)));
             }
         }
         let mut warnings = Vec::new();
-        let dir = host.file_dir(span.file);
+        let dir = self.dir_of(span.file, host);
         let mut call = Call { builtin: b, span, form, args: call_args, rest, warnings: &mut warnings, dir };
         let result = (b.func)(&mut call);
         for w in warnings {

@@ -40,42 +40,44 @@ pub enum ArgError {
 }
 
 /// For one form: the parameter index each argument goes to, or why it does not fit.
-/// `args` lists each argument's keyword (None = positional), in call order.
-pub fn match_form(form: &[Param], args: &[Option<&str>]) -> Result<Vec<usize>, ArgError> {
-    let mut filled = vec![false; form.len()];
-    let mut slots = Vec::with_capacity(args.len());
+/// `kw(i)` is argument i's keyword (None = positional), for i in 0..n, in call order.
+pub fn match_form<'k>(form: &[Param], n: usize, kw: &dyn Fn(usize) -> Option<&'k str>) -> Result<Vec<usize>, ArgError> {
+    debug_assert!(form.len() <= 64, "forms have at most 64 parameters");
+    let mut filled: u64 = 0;
+    let bit = |i: usize| 1u64 << i;
+    let mut slots = Vec::with_capacity(n);
     let mut next = 0;
-    let positional = args.iter().filter(|a| a.is_none()).count();
-    for (i, kw) in args.iter().enumerate() {
-        match kw {
+    let positional = (0..n).filter(|i| kw(*i).is_none()).count();
+    for i in 0..n {
+        match kw(i) {
             None => {
-                while next < form.len() && filled[next] && !form[next].variadic {
+                while next < form.len() && filled & bit(next) != 0 && !form[next].variadic {
                     next += 1;
                 }
                 if next >= form.len() {
                     return Err(ArgError::Count { given: positional });
                 }
-                filled[next] = true;
+                filled |= bit(next);
                 slots.push(next);
                 if !form[next].variadic {
                     next += 1;
                 }
             }
             Some(name) => {
-                let Some(idx) = form.iter().position(|p| p.name == *name) else {
+                let Some(idx) = form.iter().position(|p| p.name == name) else {
                     return Err(ArgError::UnknownKeyword { arg: i, suggestion: None });
                 };
-                if filled[idx] {
+                if filled & bit(idx) != 0 {
                     return Err(ArgError::Duplicate { arg: i });
                 }
-                filled[idx] = true;
+                filled |= bit(idx);
                 slots.push(idx);
             }
         }
     }
     for (i, p) in form.iter().enumerate() {
-        if !filled[i] && !p.optional {
-            return Err(if args.iter().any(|a| a.is_some()) {
+        if filled & bit(i) == 0 && !p.optional {
+            return Err(if (0..n).any(|a| kw(a).is_some()) {
                 ArgError::Missing { name: p.name }
             } else {
                 ArgError::Count { given: positional }
@@ -86,10 +88,14 @@ pub fn match_form(form: &[Param], args: &[Option<&str>]) -> Result<Vec<usize>, A
 }
 
 /// Picks the first form the arguments fit; on failure, the error of the form that came closest.
-pub fn select_form(b: &Builtin, args: &[Option<&str>]) -> Result<(usize, Vec<usize>), ArgError> {
+pub fn select_form<'k>(
+    b: &Builtin,
+    n: usize,
+    kw: &dyn Fn(usize) -> Option<&'k str>,
+) -> Result<(usize, Vec<usize>), ArgError> {
     let mut best: Option<ArgError> = None;
     for (fi, form) in b.forms.iter().enumerate() {
-        match match_form(form, args) {
+        match match_form(form, n, kw) {
             Ok(slots) => return Ok((fi, slots)),
             Err(e) => {
                 let rank = |e: &ArgError| match e {
@@ -104,7 +110,7 @@ pub fn select_form(b: &Builtin, args: &[Option<&str>]) -> Result<(usize, Vec<usi
             }
         }
     }
-    Err(best.unwrap_or(ArgError::Count { given: args.len() }))
+    Err(best.unwrap_or(ArgError::Count { given: n }))
 }
 
 /// The outcome of choosing a form with the argument types known (statically or at run time).
@@ -124,14 +130,19 @@ pub enum Selection {
     Args(ArgError),
 }
 
-/// Picks the first form whose arity and parameter types fit; `types[i]` is argument i's type if known.
-pub fn select_typed(b: &Builtin, kws: &[Option<&str>], types: &[Option<crate::value::Type>]) -> Selection {
+/// Picks the first form whose arity and parameter types fit; `ty(i)` is argument i's type if known.
+pub fn select_typed<'k>(
+    b: &Builtin,
+    n: usize,
+    kw: &dyn Fn(usize) -> Option<&'k str>,
+    ty: &dyn Fn(usize) -> Option<crate::value::Type>,
+) -> Selection {
     let mut mismatch = None;
     for (fi, form) in b.forms.iter().enumerate() {
-        let Ok(slots) = match_form(form, kws) else {
+        let Ok(slots) = match_form(form, n, kw) else {
             continue;
         };
-        let bad = slots.iter().enumerate().find(|(ai, pi)| types[*ai].is_some_and(|t| !form[**pi].ty.accepts(t)));
+        let bad = slots.iter().enumerate().find(|(ai, pi)| ty(*ai).is_some_and(|t| !form[**pi].ty.accepts(t)));
         match bad {
             None => return Selection::Form(fi, slots),
             Some((ai, pi)) => {
@@ -144,7 +155,7 @@ pub fn select_typed(b: &Builtin, kws: &[Option<&str>], types: &[Option<crate::va
     if let Some(m) = mismatch {
         return m;
     }
-    match select_form(b, kws) {
+    match select_form(b, n, kw) {
         Ok((fi, slots)) => Selection::Form(fi, slots),
         Err(e) => Selection::Args(e),
     }
@@ -240,7 +251,7 @@ pub struct Call<'a> {
     /// Warnings to report after the call.
     pub warnings: &'a mut Vec<Diag>,
     /// The folder of the script making the call (for file arguments).
-    pub dir: Option<std::path::PathBuf>,
+    pub dir: Option<Rc<std::path::Path>>,
 }
 
 impl Call<'_> {
@@ -478,7 +489,15 @@ impl Call<'_> {
 
     /// Argument `i` as a joint vector of the robot's length.
     pub fn joints(&self, i: usize, robot: &crate::robots::RobotValue) -> Result<Vec<f64>, Diag> {
-        let v = self.vector(i)?;
+        self.joints_ref(i, robot).map(<[f64]>::to_vec)
+    }
+
+    /// Argument `i` as a joint vector of the robot's length, borrowed (no copy).
+    pub fn joints_ref(&self, i: usize, robot: &crate::robots::RobotValue) -> Result<&[f64], Diag> {
+        let v = match self.value(i)? {
+            Value::Vector(v) => v,
+            other => return Err(self.type_error(i, other)),
+        };
         let n = robot.robot.n();
         if v.len() != n {
             return Err(self
@@ -493,7 +512,7 @@ impl Call<'_> {
                     (1..=n).map(|k| format!("q{k}")).collect::<Vec<_>>().join(", ")
                 )));
         }
-        Ok(v.iter().copied().collect())
+        Ok(v.as_slice())
     }
 
     /// Argument `i` as one of the given strings (`default` when left out).

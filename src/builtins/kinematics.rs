@@ -20,7 +20,7 @@ fn pose_value(p: crate::engine::model::chain::Iso) -> Value {
 
 fn fk_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = c.robot(0)?;
-    let q = c.joints(1, &r)?;
+    let q = c.joints_ref(1, &r)?;
     if c.has(2) {
         let k = c.int(2, 0)?;
         if k > r.robot.n() {
@@ -31,9 +31,9 @@ fn fk_fn(c: &mut Call) -> Result<Value, Diag> {
                 "no such frame",
             ));
         }
-        return Ok(pose_value(fk::frame(&r.robot, &q, k).map_err(|e| c.error(e_code(), format!("{e:?}"), ""))?));
+        return Ok(pose_value(fk::frame(&r.robot, q, k).map_err(|e| c.error(e_code(), format!("{e:?}"), ""))?));
     }
-    Ok(pose_value(fk::fk_unchecked(&r.robot, &q)))
+    Ok(pose_value(fk::fk_unchecked(&r.robot, q)))
 }
 
 fn e_code() -> &'static str {

@@ -5,3 +5,4 @@ pub mod dual_quaternion;
 pub mod euler;
 pub mod quaternion;
 pub mod rotation;
+pub mod trig;

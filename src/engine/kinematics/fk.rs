@@ -1,7 +1,7 @@
 //! Forward kinematics: the tool pose and every link frame, in the world frame (lecture 2, "Direkte
 //! Kinematik"): ⁰Tₙ = base · A₁(q₁) ⋯ Aₙ(qₙ), then · tool.
 
-use super::super::model::chain::{apply_motion, Iso, Robot, RobotError};
+use super::super::model::chain::{apply_motion, Fixed, Iso, JointKind, Robot, RobotError};
 
 /// The tool pose base·A₁⋯Aₙ·tool. `q` has one entry per joint (rad or m).
 pub fn fk(robot: &Robot, q: &[f64]) -> Result<Iso, RobotError> {
@@ -12,15 +12,92 @@ pub fn fk(robot: &Robot, q: &[f64]) -> Result<Iso, RobotError> {
 /// [`fk`] without the size check, for hot loops that checked once.
 #[inline]
 pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
-    let mut t = *robot.fixed_before(0);
-    for (i, j) in robot.joints.iter().enumerate() {
-        apply_motion(&mut t, j.kind, &j.axis, robot.is_z(i), q[i] + j.offset);
-        t *= if i + 1 < robot.n() { robot.fixed_before(i + 1) } else { robot.fixed_after_last() };
+    // The pose lives in twelve local scalars so that it stays in registers across the joints.
+    let t = robot.first();
+    let m = t.rotation.matrix();
+    let mut r =
+        [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]];
+    let mut p = [t.translation.x, t.translation.y, t.translation.z];
+    let n = robot.n();
+    if n > 16 {
+        return fk_frames_product(robot, q);
     }
-    if robot.n() == 0 {
-        return *robot.fixed_before(0);
+    // all sines and cosines first: independent of the chain, so they overlap and vectorise
+    let (mut angles, mut sines, mut cosines) = ([0.0; 16], [0.0; 16], [0.0; 16]);
+    for ((a, step), x) in angles.iter_mut().zip(robot.steps()).zip(q) {
+        *a = x + step.offset;
+    }
+    crate::engine::spatial::trig::sin_cos_many(&angles[..n], &mut sines[..n], &mut cosines[..n]);
+    for (i, step) in robot.steps().iter().enumerate() {
+        let angle = angles[i];
+        match (step.kind, step.z) {
+            (JointKind::Revolute, true) => {
+                let (s, c) = (sines[i], cosines[i]);
+                for row in r.iter_mut() {
+                    let (a, b) = (row[0], row[1]);
+                    row[0] = c * a + s * b;
+                    row[1] = c * b - s * a;
+                }
+            }
+            (JointKind::Prismatic, true) => {
+                for (k, row) in r.iter().enumerate() {
+                    p[k] += row[2] * angle;
+                }
+            }
+            _ => {
+                let mut iso = to_iso(&r, &p);
+                apply_motion(&mut iso, step.kind, &step.axis, false, angle);
+                (r, p) = from_iso(&iso);
+            }
+        }
+        match &step.after {
+            Fixed::Dh { ca, sa, a, d } => {
+                for k in 0..3 {
+                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
+                    p[k] += a * x0 + d * z0;
+                    r[k][1] = ca * y0 + sa * z0;
+                    r[k][2] = ca * z0 - sa * y0;
+                }
+            }
+            Fixed::General(f) => {
+                let fm = f.rotation.matrix();
+                let fp = f.translation.vector;
+                let old = r;
+                for k in 0..3 {
+                    p[k] += old[k][0] * fp.x + old[k][1] * fp.y + old[k][2] * fp.z;
+                    for c in 0..3 {
+                        r[k][c] = old[k][0] * fm[(0, c)] + old[k][1] * fm[(1, c)] + old[k][2] * fm[(2, c)];
+                    }
+                }
+            }
+        }
+    }
+    to_iso(&r, &p)
+}
+
+/// FK by plain pose products, for chains longer than the scratch arrays.
+fn fk_frames_product(robot: &Robot, q: &[f64]) -> Iso {
+    let mut t = *robot.first();
+    for (step, x) in robot.steps().iter().zip(q) {
+        apply_motion(&mut t, step.kind, &step.axis, step.z, x + step.offset);
+        step.after.apply(&mut t);
     }
     t
+}
+
+#[inline(always)]
+fn to_iso(r: &[[f64; 3]; 3], p: &[f64; 3]) -> Iso {
+    let m = nalgebra::Matrix3::new(r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2]);
+    Iso::from_parts(nalgebra::Translation3::new(p[0], p[1], p[2]), nalgebra::Rotation3::from_matrix_unchecked(m))
+}
+
+#[inline(always)]
+fn from_iso(t: &Iso) -> ([[f64; 3]; 3], [f64; 3]) {
+    let m = t.rotation.matrix();
+    (
+        [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]],
+        [t.translation.x, t.translation.y, t.translation.z],
+    )
 }
 
 /// Frames 0..=n in the world frame: frame 0 is the base, frame i follows link i (without the tool).
@@ -31,7 +108,7 @@ pub fn frames(robot: &Robot, q: &[f64]) -> Result<Vec<Iso>, RobotError> {
     let mut t = robot.base;
     for (i, j) in robot.joints.iter().enumerate() {
         t *= j.pre;
-        apply_motion(&mut t, j.kind, &j.axis, robot.is_z(i), q[i] + j.offset);
+        apply_motion(&mut t, j.kind, &j.axis, robot.steps()[i].z, q[i] + j.offset);
         t *= j.post;
         out.push(t);
     }

@@ -72,14 +72,14 @@ pub enum Structure {
 
 fn screws(robot: &Robot) -> (Vec<Screw>, Vec<f64>, Iso) {
     let q_ref: Vec<f64> = robot.joints.iter().map(|j| -j.offset).collect();
-    let mut t = *robot.fixed_before(0);
+    let mut t = *robot.first();
     let mut out = Vec::with_capacity(robot.n());
-    for (i, j) in robot.joints.iter().enumerate() {
-        out.push(Screw { kind: j.kind, omega: t.rotation * j.axis.into_inner(), point: t.translation.vector });
+    for step in robot.steps() {
+        out.push(Screw { kind: step.kind, omega: t.rotation * step.axis.into_inner(), point: t.translation.vector });
         // at q_ref the motion is the identity
-        t *= if i + 1 < robot.n() { robot.fixed_before(i + 1) } else { robot.fixed_after_last() };
+        step.after.apply(&mut t);
     }
-    let home = if robot.n() == 0 { *robot.fixed_before(0) } else { t };
+    let home = t;
     (out, q_ref, home)
 }
 

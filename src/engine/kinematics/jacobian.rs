@@ -39,14 +39,14 @@ pub fn fk_jacobian_into(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mu
         heap_origins.resize(n, Vector3::zeros());
         (&mut heap_axes[..], &mut heap_origins[..])
     };
-    let mut t = *robot.fixed_before(0);
-    for (i, j) in robot.joints.iter().enumerate() {
-        axes[i] = t.rotation * j.axis.into_inner();
+    let mut t = *robot.first();
+    for (i, step) in robot.steps().iter().enumerate() {
+        axes[i] = if step.z { t.rotation.matrix().column(2).into_owned() } else { t.rotation * step.axis.into_inner() };
         origins[i] = t.translation.vector;
-        apply_motion(&mut t, j.kind, &j.axis, robot.is_z(i), q[i] + j.offset);
-        t *= if i + 1 < n { robot.fixed_before(i + 1) } else { robot.fixed_after_last() };
+        apply_motion(&mut t, step.kind, &step.axis, step.z, q[i] + step.offset);
+        step.after.apply(&mut t);
     }
-    let pose = if n == 0 { *robot.fixed_before(0) } else { t };
+    let pose = t;
     let pe = pose.translation.vector;
     for (i, j) in robot.joints.iter().enumerate() {
         let z = axes[i];

@@ -73,10 +73,71 @@ pub struct Robot {
     pub tool: Iso,
     /// Per link 0..=n: inertial data and collision shapes (empty for a bare DH table).
     pub links: Vec<super::link::Link>,
-    /// fixed[0] = base·Pre₁, fixed[i] = Postᵢ·Preᵢ₊₁, fixed[n] = Postₙ·tool: FK multiplies one per joint.
-    fixed: Vec<Iso>,
-    /// Whether each axis is +z (every DH joint), which has a cheaper motion.
-    z_axis: Vec<bool>,
+    /// base·Pre₁ (base·tool without joints).
+    first: Iso,
+    /// Per joint: its motion and the fixed transform after it (Postᵢ·Preᵢ₊₁, or Postₙ·tool): FK applies
+    /// one motion and one fixed transform per joint.
+    steps: Vec<Step>,
+}
+
+/// A fixed transform between two joint motions, in the cheapest form it has.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Fixed {
+    /// Translation (a, 0, d) then Rx(α): what DH tables of either convention give between revolute joints.
+    Dh {
+        /// cos α
+        ca: f64,
+        /// sin α
+        sa: f64,
+        /// a
+        a: f64,
+        /// d
+        d: f64,
+    },
+    /// Any rigid transform.
+    General(Iso),
+}
+
+impl Fixed {
+    fn of(t: &Iso) -> Fixed {
+        let m = t.rotation.matrix();
+        let v = t.translation.vector;
+        let is_rx = m[(0, 0)] == 1.0 && m[(0, 1)] == 0.0 && m[(0, 2)] == 0.0 && m[(1, 0)] == 0.0 && m[(2, 0)] == 0.0;
+        if is_rx && v.y == 0.0 && (m[(1, 1)] - m[(2, 2)]).abs() < 1e-15 && (m[(2, 1)] + m[(1, 2)]).abs() < 1e-15 {
+            Fixed::Dh { ca: m[(1, 1)], sa: m[(2, 1)], a: v.x, d: v.z }
+        } else {
+            Fixed::General(*t)
+        }
+    }
+
+    /// `t · self`.
+    #[inline(always)]
+    pub(crate) fn apply(&self, t: &mut Iso) {
+        match self {
+            Fixed::Dh { ca, sa, a, d } => {
+                let m = t.rotation.matrix_mut_unchecked();
+                let mut p = t.translation.vector;
+                for r in 0..3 {
+                    let (x, y, z) = (m[(r, 0)], m[(r, 1)], m[(r, 2)]);
+                    p[r] += a * x + d * z;
+                    m[(r, 1)] = ca * y + sa * z;
+                    m[(r, 2)] = -sa * y + ca * z;
+                }
+                t.translation.vector = p;
+            }
+            Fixed::General(f) => *t *= f,
+        }
+    }
+}
+
+/// One joint's motion and what follows it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Step {
+    pub(crate) kind: JointKind,
+    pub(crate) z: bool,
+    pub(crate) axis: Unit<Vector3<f64>>,
+    pub(crate) offset: f64,
+    pub(crate) after: Fixed,
 }
 
 impl Robot {
@@ -90,25 +151,32 @@ impl Robot {
             }
         }
         let links = vec![super::link::Link::default(); joints.len() + 1];
-        let mut r = Robot { name: name.into(), joints, base, tool, links, fixed: Vec::new(), z_axis: Vec::new() };
+        let mut r = Robot { name: name.into(), joints, base, tool, links, first: Iso::identity(), steps: Vec::new() };
         r.precompute();
         Ok(r)
     }
 
     fn precompute(&mut self) {
         let n = self.joints.len();
-        let mut fixed = Vec::with_capacity(n + 1);
         if n == 0 {
-            fixed.push(self.base * self.tool);
-        } else {
-            fixed.push(self.base * self.joints[0].pre);
-            for i in 0..n - 1 {
-                fixed.push(self.joints[i].post * self.joints[i + 1].pre);
-            }
-            fixed.push(self.joints[n - 1].post * self.tool);
+            self.first = self.base * self.tool;
+            self.steps = Vec::new();
+            return;
         }
-        self.fixed = fixed;
-        self.z_axis = self.joints.iter().map(|j| (j.axis.into_inner() - Vector3::z()).norm() < 1e-15).collect();
+        self.first = self.base * self.joints[0].pre;
+        self.steps = (0..n)
+            .map(|i| {
+                let j = &self.joints[i];
+                let after = if i + 1 < n { j.post * self.joints[i + 1].pre } else { j.post * self.tool };
+                Step {
+                    kind: j.kind,
+                    z: (j.axis.into_inner() - Vector3::z()).norm() < 1e-15,
+                    axis: j.axis,
+                    offset: j.offset,
+                    after: Fixed::of(&after),
+                }
+            })
+            .collect();
     }
 
     /// The same chain with another base and tool.
@@ -133,20 +201,14 @@ impl Robot {
         Ok(())
     }
 
-    /// The fixed transform applied after joint i's motion (i in 0..n) up to the next joint's motion, or
-    /// before the first joint (`fixed(0)` is base·Pre₁ when called as `fixed_before(0)`).
-    pub(crate) fn fixed_before(&self, i: usize) -> &Iso {
-        &self.fixed[i]
+    /// base·Pre₁: where FK starts.
+    pub(crate) fn first(&self) -> &Iso {
+        &self.first
     }
 
-    /// The fixed transform after the last joint: Postₙ·tool.
-    pub(crate) fn fixed_after_last(&self) -> &Iso {
-        &self.fixed[self.n()]
-    }
-
-    /// Whether joint i moves about or along +z.
-    pub(crate) fn is_z(&self, i: usize) -> bool {
-        self.z_axis[i]
+    /// The motion and following fixed transform of every joint.
+    pub(crate) fn steps(&self) -> &[Step] {
+        &self.steps
     }
 
     /// Whether q is within every known limit (with a small tolerance).
@@ -160,7 +222,7 @@ impl Robot {
 pub(crate) fn apply_motion(t: &mut Iso, kind: JointKind, axis: &Unit<Vector3<f64>>, is_z: bool, q: f64) {
     match (kind, is_z) {
         (JointKind::Revolute, true) => {
-            let (s, c) = q.sin_cos();
+            let (s, c) = crate::engine::spatial::trig::sin_cos(q);
             let m = t.rotation.matrix_mut_unchecked();
             for r in 0..3 {
                 let (x, y) = (m[(r, 0)], m[(r, 1)]);

@@ -1,0 +1,103 @@
+//! Criterion benchmarks of the kinematics engine on stdlib robots: FK, FK + Jacobian, IK. Before the
+//! timings it prints the IK statistics the issue asks for: success rate and median time over 1000 random
+//! reachable targets with the joint limits on (Puma 560 and Panda).
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::Matrix6xX;
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+use robo::engine::kinematics::jacobian::{fk_jacobian_into, JacobianFrame};
+use robo::engine::kinematics::{fk, ik};
+use robo::engine::model::Robot;
+use robo::output::{Format, Output};
+use robo::session::Session;
+use robo::value::Value;
+
+fn robot(name: &str) -> Robot {
+    let out = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(std::io::sink()), false);
+    let mut s = Session::new(out);
+    s.run_source("<bench>", &format!("use \"robots/{name}\"\n"), None);
+    match s.interp.lookup(&std::rc::Rc::from(name)) {
+        Some(Value::Robot(r)) => r.robot.clone(),
+        _ => panic!("no robot {name}"),
+    }
+}
+
+fn random_q(r: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
+    r.joints
+        .iter()
+        .map(|j| {
+            let (lo, hi) = j.limits.unwrap_or((-3.0, 3.0));
+            rng.random_range(lo..=hi)
+        })
+        .collect()
+}
+
+fn ik_statistics(name: &str) {
+    let r = robot(name);
+    let mut rng = ChaCha8Rng::seed_from_u64(42);
+    let opts = ik::Options::default();
+    let mut ws = ik::Workspace::new(r.n());
+    let mut times = Vec::with_capacity(1000);
+    let mut ok = 0;
+    let mut attempts = 0;
+    for _ in 0..1000 {
+        let target = ik::Target::Pose(fk::fk(&r, &random_q(&r, &mut rng)).unwrap());
+        let start = Instant::now();
+        let result = ik::solve_with(&r, &target, &opts, &mut ws);
+        times.push(start.elapsed().as_secs_f64());
+        if let Ok(sol) = result {
+            attempts += sol.attempts;
+            if r.within_limits(&sol.q) && sol.position_error <= 1e-10 && sol.rotation_error <= 1e-10 {
+                ok += 1;
+            }
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    println!(
+        "ik {name}: {ok}/1000 solved within limits to 1e-10 m/rad ({:.1} %), median {:.1} µs, p90 {:.1} µs, mean starts {:.2}",
+        ok as f64 / 10.0,
+        times[500] * 1e6,
+        times[900] * 1e6,
+        attempts as f64 / ok.max(1) as f64
+    );
+}
+
+fn benches(c: &mut Criterion) {
+    ik_statistics("puma560");
+    ik_statistics("panda");
+    for name in ["puma560", "ur5", "panda"] {
+        let r = robot(name);
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let qs: Vec<Vec<f64>> = (0..64).map(|_| random_q(&r, &mut rng)).collect();
+        let mut k = 0;
+        c.bench_function(&format!("fk {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                black_box(fk::fk_unchecked(&r, black_box(&qs[k])))
+            })
+        });
+        let mut jac = Matrix6xX::zeros(r.n());
+        c.bench_function(&format!("fk+jacobian {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                black_box(fk_jacobian_into(&r, black_box(&qs[k]), JacobianFrame::World, &mut jac));
+            })
+        });
+        let targets: Vec<ik::Target> = qs.iter().map(|q| ik::Target::Pose(fk::fk(&r, q).unwrap())).collect();
+        let opts = ik::Options::default();
+        let mut ws = ik::Workspace::new(r.n());
+        c.bench_function(&format!("ik {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                black_box(ik::solve_with(&r, &targets[k], &opts, &mut ws).ok())
+            })
+        });
+    }
+}
+
+criterion_group!(kinematics, benches);
+criterion_main!(kinematics);
