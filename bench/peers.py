@@ -1,0 +1,136 @@
+#!/usr/bin/env python3
+"""Runs the peers (Pinocchio, Robotics Toolbox) on the same robots in the same run as robo and prints ratios.
+
+Needs `pip install pin roboticstoolbox-python` (not a dependency of `cargo test`). robo's per-call figures come
+from criterion (`cargo bench --bench kinematics`, run first by this script unless --no-bench), its whole-process
+figure from timing `robo run bench/fk_100k.robo`.
+
+    python3 bench/peers.py [--no-bench]
+"""
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def per_call_ns(fn, n=20000, repeat=5):
+    best = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        for _ in range(n):
+            fn()
+        best.append((time.perf_counter() - t) / n * 1e9)
+    return statistics.median(best)
+
+
+def criterion_ns(name):
+    path = os.path.join(ROOT, "target", "criterion", name, "new", "estimates.json")
+    with open(path) as f:
+        return json.load(f)["median"]["point_estimate"]
+
+
+def main():
+    ik_stats = {}
+    if "--no-bench" not in sys.argv:
+        out = subprocess.run(["cargo", "bench", "--bench", "kinematics", "--", "--warm-up-time", "1", "--measurement-time", "3"],
+                             cwd=ROOT, check=True, capture_output=True, text=True).stdout
+        for line in out.splitlines():
+            if line.startswith("ik ") and "median" in line:
+                print(line)
+                name = line.split()[1].rstrip(":")
+                ik_stats[name] = float(line.split("median ")[1].split(" ")[0])
+    subprocess.run(["cargo", "build", "--release", "--quiet"], cwd=ROOT, check=True)
+    rows = []
+
+    import numpy as np
+    import pinocchio as pin
+    model = pin.buildModelFromUrdf(os.path.join(ROOT, "examples", "ur5.urdf"))
+    data = model.createData()
+    ee = model.getFrameId("tool0")
+    rng = np.random.default_rng(1)
+    qs = [pin.randomConfiguration(model) for _ in range(64)]
+    k = [0]
+
+    def fk():
+        k[0] = (k[0] + 1) & 63
+        pin.forwardKinematics(model, data, qs[k[0]])
+
+    def fkj():
+        k[0] = (k[0] + 1) & 63
+        pin.computeFrameJacobian(model, data, qs[k[0]], ee, pin.LOCAL_WORLD_ALIGNED)
+
+    def empty():
+        k[0] = (k[0] + 1) & 63
+
+    overhead = per_call_ns(empty)
+    pin_fk = per_call_ns(fk) - overhead
+    pin_fkj = per_call_ns(fkj) - overhead
+    rows.append(("FK ur5 (ns/call)", criterion_ns("fk ur5"), pin_fk, "Pinocchio forwardKinematics"))
+    rows.append(("FK + Jacobian ur5 (ns/call)", criterion_ns("fk+jacobian ur5"), pin_fkj, "Pinocchio computeFrameJacobian"))
+
+    # cross-check: the same URDF gives the same tool pose in both
+    q = qs[3]
+    pin.framesForwardKinematics(model, data, q)
+    pin_T = data.oMf[ee].homogeneous
+    script = "let a = urdf(\"ur5.urdf\")\nfk(a, %s)\n" % json.dumps(list(map(float, q)))
+    tmp = os.path.join(ROOT, "examples", ".peer_check.robo")
+    with open(tmp, "w") as f:
+        f.write(script)
+    out = subprocess.run([os.path.join(ROOT, "target", "release", "robo"), "run", tmp, "--format", "json"],
+                         capture_output=True, text=True, check=True).stdout
+    os.remove(tmp)
+    robo_T = np.array(json.loads(out.splitlines()[-1])["value"])
+    print(f"same URDF, same q: max |T_robo - T_pinocchio| = {np.abs(robo_T - pin_T).max():.2e}")
+
+    # whole process: 100k FK calls from a script vs from Python
+    def run_robo():
+        t = time.perf_counter()
+        subprocess.run([os.path.join(ROOT, "target", "release", "robo"), "run", os.path.join(ROOT, "bench", "fk_100k.robo")],
+                       check=True, stdout=subprocess.DEVNULL)
+        return time.perf_counter() - t
+
+    py = ("import pinocchio as pin, numpy as np\n"
+          f"m = pin.buildModelFromUrdf({os.path.join(ROOT, 'examples', 'ur5.urdf')!r}); d = m.createData()\n"
+          "q = pin.randomConfiguration(m)\nx = 0.0\n"
+          "for i in range(100000):\n    pin.forwardKinematics(m, d, q); x += d.oMi[6].translation[0]\n")
+
+    def run_pin():
+        t = time.perf_counter()
+        subprocess.run([sys.executable, "-c", py], check=True)
+        return time.perf_counter() - t
+
+    robo_proc = statistics.median(run_robo() for _ in range(5))
+    pin_proc = statistics.median(run_pin() for _ in range(3))
+    rows.append(("100k FK calls, whole process (s)", robo_proc, pin_proc, "Python loop over Pinocchio"))
+
+    # IK: the Robotics Toolbox's C++ LM on Panda (ETS.ik_LM, the call behind its published 97 µs), 200 random reachable targets, joint limits on
+    import roboticstoolbox as rtb
+    panda = rtb.models.Panda()
+    ets = panda.ets()
+    rng = np.random.default_rng(42)
+    times, success, close = [], 0, 0
+    for _ in range(200):
+        q = np.array([rng.uniform(lo, hi) for lo, hi in panda.qlim.T])
+        T = ets.eval(q)
+        t = time.perf_counter()
+        sol = ets.ik_LM(T, joint_limits=True)
+        times.append(time.perf_counter() - t)
+        if sol.success:
+            success += 1
+            if np.abs(ets.eval(sol.q) - T).max() < 1e-6:
+                close += 1
+    if "panda" in ik_stats:
+        rows.append(("IK panda median (µs)", ik_stats["panda"], statistics.median(times) * 1e6,
+                     f"RTB C++ ETS.ik_LM: {success}/200 'success' (tol on a squared error), {close}/200 within 1e-6"))
+
+    print(f"{'figure':36} {'robo':>12} {'peer':>12} {'peer/robo':>10}  peer")
+    for name, r, p, who in rows:
+        print(f"{name:36} {r:12.4g} {p:12.4g} {p / r:10.2f}  {who}")
+
+
+if __name__ == "__main__":
+    main()
