@@ -2,6 +2,7 @@
 //! Kinematik"): ⁰Tₙ = base · A₁(q₁) ⋯ Aₙ(qₙ), then · tool.
 
 use super::super::model::chain::{apply_motion, Fixed, Iso, JointKind, Robot, RobotError};
+use crate::engine::spatial::trig::{has_fma, sin_cos_with, Arith, Fused, Plain};
 
 /// The tool pose base·A₁⋯Aₙ·tool. `q` has one entry per joint (rad or m).
 pub fn fk(robot: &Robot, q: &[f64]) -> Result<Iso, RobotError> {
@@ -12,36 +13,48 @@ pub fn fk(robot: &Robot, q: &[f64]) -> Result<Iso, RobotError> {
 /// [`fk`] without the size check, for hot loops that checked once.
 #[inline]
 pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
-    // The pose lives in twelve local scalars so that it stays in registers across the joints.
+    #[cfg(target_arch = "x86_64")]
+    if has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        return unsafe { fk_fused(robot, q) };
+    }
+    fk_body::<Plain>(robot, q, &mut |_, _, _| {})
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2")]
+unsafe fn fk_fused(robot: &Robot, q: &[f64]) -> Iso {
+    fk_body::<Fused>(robot, q, &mut |_, _, _| {})
+}
+
+/// The FK loop, with the pose in twelve local scalars so that it stays in registers across the joints.
+/// `joint(i, r, p)` sees the pose just before joint i moves (its axis and origin), for the Jacobian.
+#[inline(always)]
+pub(crate) fn fk_body<A: Arith>(
+    robot: &Robot,
+    q: &[f64],
+    joint: &mut impl FnMut(usize, &[[f64; 3]; 3], &[f64; 3]),
+) -> Iso {
     let t = robot.first();
     let m = t.rotation.matrix();
     let mut r =
         [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]];
     let mut p = [t.translation.x, t.translation.y, t.translation.z];
-    let n = robot.n();
-    if n > 16 {
-        return fk_frames_product(robot, q);
-    }
-    // all sines and cosines first: independent of the chain, so they overlap and vectorise
-    let (mut angles, mut sines, mut cosines) = ([0.0; 16], [0.0; 16], [0.0; 16]);
-    for ((a, step), x) in angles.iter_mut().zip(robot.steps()).zip(q) {
-        *a = x + step.offset;
-    }
-    crate::engine::spatial::trig::sin_cos_many(&angles[..n], &mut sines[..n], &mut cosines[..n]);
-    for (i, step) in robot.steps().iter().enumerate() {
-        let angle = angles[i];
+    for (i, (step, x)) in robot.steps().iter().zip(q).enumerate() {
+        let angle = x + step.offset;
+        joint(i, &r, &p);
         match (step.kind, step.z) {
             (JointKind::Revolute, true) => {
-                let (s, c) = (sines[i], cosines[i]);
+                let (s, c) = sin_cos_with::<A>(angle);
                 for row in r.iter_mut() {
                     let (a, b) = (row[0], row[1]);
-                    row[0] = c * a + s * b;
-                    row[1] = c * b - s * a;
+                    row[0] = A::madd(c, a, s * b);
+                    row[1] = A::madd(c, b, -(s * a));
                 }
             }
             (JointKind::Prismatic, true) => {
                 for (k, row) in r.iter().enumerate() {
-                    p[k] += row[2] * angle;
+                    p[k] = A::madd(row[2], angle, p[k]);
                 }
             }
             _ => {
@@ -54,9 +67,9 @@ pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
             Fixed::Dh { ca, sa, a, d } => {
                 for k in 0..3 {
                     let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
-                    p[k] += a * x0 + d * z0;
-                    r[k][1] = ca * y0 + sa * z0;
-                    r[k][2] = ca * z0 - sa * y0;
+                    p[k] += A::madd(*a, x0, d * z0);
+                    r[k][1] = A::madd(*ca, y0, sa * z0);
+                    r[k][2] = A::madd(*ca, z0, -(sa * y0));
                 }
             }
             Fixed::General(f) => {
@@ -64,25 +77,16 @@ pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
                 let fp = f.translation.vector;
                 let old = r;
                 for k in 0..3 {
-                    p[k] += old[k][0] * fp.x + old[k][1] * fp.y + old[k][2] * fp.z;
+                    p[k] += A::madd(old[k][0], fp.x, A::madd(old[k][1], fp.y, old[k][2] * fp.z));
                     for c in 0..3 {
-                        r[k][c] = old[k][0] * fm[(0, c)] + old[k][1] * fm[(1, c)] + old[k][2] * fm[(2, c)];
+                        r[k][c] =
+                            A::madd(old[k][0], fm[(0, c)], A::madd(old[k][1], fm[(1, c)], old[k][2] * fm[(2, c)]));
                     }
                 }
             }
         }
     }
     to_iso(&r, &p)
-}
-
-/// FK by plain pose products, for chains longer than the scratch arrays.
-fn fk_frames_product(robot: &Robot, q: &[f64]) -> Iso {
-    let mut t = *robot.first();
-    for (step, x) in robot.steps().iter().zip(q) {
-        apply_motion(&mut t, step.kind, &step.axis, step.z, x + step.offset);
-        step.after.apply(&mut t);
-    }
-    t
 }
 
 #[inline(always)]

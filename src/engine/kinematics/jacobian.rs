@@ -4,7 +4,9 @@
 
 use nalgebra::{Matrix6xX, Vector3};
 
-use super::super::model::chain::{apply_motion, Iso, JointKind, Robot, RobotError};
+use super::super::model::chain::{Iso, JointKind, Robot, RobotError};
+use super::fk::fk_body;
+use crate::engine::spatial::trig::{has_fma, Arith, Fused, Plain};
 
 /// In which frame the Jacobian's rows are expressed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -26,39 +28,51 @@ pub fn fk_jacobian(robot: &Robot, q: &[f64], frame: JacobianFrame) -> Result<(Is
 
 /// [`fk_jacobian`] writing into a caller's 6×n matrix (no allocation; sizes checked by the caller).
 pub fn fk_jacobian_into(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
-    let n = robot.n();
-    // axes and origins of the joints, world frame
-    let mut axes = [Vector3::zeros(); 16];
-    let mut origins = [Vector3::zeros(); 16];
-    let mut heap_axes = Vec::new();
-    let mut heap_origins = Vec::new();
-    let (axes, origins): (&mut [Vector3<f64>], &mut [Vector3<f64>]) = if n <= 16 {
-        (&mut axes[..n], &mut origins[..n])
-    } else {
-        heap_axes.resize(n, Vector3::zeros());
-        heap_origins.resize(n, Vector3::zeros());
-        (&mut heap_axes[..], &mut heap_origins[..])
-    };
-    let mut t = *robot.first();
-    for (i, step) in robot.steps().iter().enumerate() {
-        axes[i] = if step.z { t.rotation.matrix().column(2).into_owned() } else { t.rotation * step.axis.into_inner() };
-        origins[i] = t.translation.vector;
-        apply_motion(&mut t, step.kind, &step.axis, step.z, q[i] + step.offset);
-        step.after.apply(&mut t);
+    #[cfg(target_arch = "x86_64")]
+    if has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        return unsafe { fk_jacobian_fused(robot, q, frame, jac) };
     }
-    let pose = t;
+    fk_jacobian_body::<Plain>(robot, q, frame, jac)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2")]
+unsafe fn fk_jacobian_fused(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
+    fk_jacobian_body::<Fused>(robot, q, frame, jac)
+}
+
+#[inline(always)]
+fn fk_jacobian_body<A: Arith>(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
+    // first pass: the pose, and each joint's axis (into the ω rows) and origin (into the v rows, for now)
+    let pose = fk_body::<A>(robot, q, &mut |i, r, p| {
+        let step = &robot.steps()[i];
+        let z = if step.z {
+            [r[0][2], r[1][2], r[2][2]]
+        } else {
+            let a = step.axis.into_inner();
+            [0, 1, 2].map(|k| A::madd(r[k][0], a.x, A::madd(r[k][1], a.y, r[k][2] * a.z)))
+        };
+        let mut col = jac.column_mut(i);
+        col[0] = p[0];
+        col[1] = p[1];
+        col[2] = p[2];
+        col[3] = z[0];
+        col[4] = z[1];
+        col[5] = z[2];
+    });
     let pe = pose.translation.vector;
     for (i, j) in robot.joints.iter().enumerate() {
-        let z = axes[i];
+        let mut col = jac.column_mut(i);
+        let z = Vector3::new(col[3], col[4], col[5]);
         let (v, w) = match j.kind {
-            JointKind::Revolute => (z.cross(&(pe - origins[i])), z),
+            JointKind::Revolute => (z.cross(&(pe - Vector3::new(col[0], col[1], col[2]))), z),
             JointKind::Prismatic => (z, Vector3::zeros()),
         };
         let (v, w) = match frame {
             JacobianFrame::World => (v, w),
             JacobianFrame::Tool => (pose.rotation.inverse() * v, pose.rotation.inverse() * w),
         };
-        let mut col = jac.column_mut(i);
         col[0] = v.x;
         col[1] = v.y;
         col[2] = v.z;

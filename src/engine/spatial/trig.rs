@@ -27,22 +27,62 @@ const C4: f64 = -2.75573143513906633035e-07;
 const C5: f64 = 2.08757232129817482790e-09;
 const C6: f64 = -1.13596475577881948265e-11;
 
+/// How `a·b + c` is computed: separately rounded, or fused (one rounding) where the CPU has FMA.
+/// Hot kernels are generic over it and compiled twice; callers pick the fused one at run time.
+pub trait Arith {
+    /// a·b + c
+    fn madd(a: f64, b: f64, c: f64) -> f64;
+}
+
+/// a·b + c with two roundings: every x86-64.
+pub struct Plain;
+
+impl Arith for Plain {
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a * b + c
+    }
+}
+
+/// a·b + c fused: only inside functions compiled with the `fma` target feature.
+pub struct Fused;
+
+impl Arith for Fused {
+    #[inline(always)]
+    fn madd(a: f64, b: f64, c: f64) -> f64 {
+        a.mul_add(b, c)
+    }
+}
+
+/// Whether this CPU has FMA and AVX2 (checked once; the standard library caches the answer).
+#[inline]
+pub fn has_fma() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        std::arch::is_x86_feature_detected!("fma") && std::arch::is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// sin on [−π/4, π/4] of x + y (y the tail of the reduction).
 #[inline(always)]
-fn kernel_sin(x: f64, y: f64) -> f64 {
+fn kernel_sin<A: Arith>(x: f64, y: f64) -> f64 {
     let z = x * x;
     let w = z * z;
-    let r = S2 + z * (S3 + z * S4) + z * w * (S5 + z * S6);
+    let r = A::madd(z, A::madd(z, S4, S3), S2) + z * w * A::madd(z, S6, S5);
     let v = z * x;
     x - ((z * (0.5 * y - v * r) - y) - v * S1)
 }
 
 /// cos on [−π/4, π/4] of x + y.
 #[inline(always)]
-fn kernel_cos(x: f64, y: f64) -> f64 {
+fn kernel_cos<A: Arith>(x: f64, y: f64) -> f64 {
     let z = x * x;
     let w = z * z;
-    let r = z * (C1 + z * (C2 + z * C3)) + w * w * (C4 + z * (C5 + z * C6));
+    let r = z * A::madd(z, A::madd(z, C3, C2), C1) + w * w * A::madd(z, A::madd(z, C6, C5), C4);
     let hz = 0.5 * z;
     let w = 1.0 - hz;
     w + (((1.0 - w) - hz) + (z * r - x * y))
@@ -51,9 +91,15 @@ fn kernel_cos(x: f64, y: f64) -> f64 {
 /// (sin x, cos x).
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
+    sin_cos_with::<Plain>(x)
+}
+
+/// (sin x, cos x) with the given arithmetic.
+#[inline(always)]
+pub fn sin_cos_with<A: Arith>(x: f64) -> (f64, f64) {
     let ax = x.abs();
     if ax <= std::f64::consts::FRAC_PI_4 {
-        return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
+        return (kernel_sin::<A>(x, 0.0), kernel_cos::<A>(x, 0.0));
     }
     if ax.is_nan() || ax >= 1048576.0 * FRAC_PI_2 {
         return x.sin_cos();
@@ -65,40 +111,12 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     let w = k * PIO2_1T;
     let y0 = r - w;
     let y1 = (r - y0) - w;
-    let (s, c) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
+    let (s, c) = (kernel_sin::<A>(y0, y1), kernel_cos::<A>(y0, y1));
     match (k as i64) & 3 {
         0 => (s, c),
         1 => (c, -s),
         2 => (-s, -c),
         _ => (-c, s),
-    }
-}
-
-/// sin and cos of every angle in `x` into `s` and `c` (branch-free, so the compiler can vectorise it).
-/// Angles beyond ±2²⁰·π/2 are computed by the standard library.
-#[inline]
-pub fn sin_cos_many(x: &[f64], s: &mut [f64], c: &mut [f64]) {
-    const ROUND: f64 = 6755399441055744.0;
-    for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
-        let k = (xi * INV_PIO2 + ROUND) - ROUND;
-        let r = xi - k * PIO2_1;
-        let w = k * PIO2_1T;
-        let y0 = r - w;
-        let y1 = (r - y0) - w;
-        let (ks, kc) = (kernel_sin(y0, y1), kernel_cos(y0, y1));
-        // quadrant q = k mod 4: (s, c) → (s, c), (c, −s), (−s, −c), (−c, s)
-        let q = (k as i64) & 3; // a conversion, not a libm floor: x86-64 without SSE4.1 has no cheap floor
-        let swap = q & 1 == 1;
-        let neg_s = q >= 2;
-        let neg_c = q == 1 || q == 2;
-        let (a, b) = if swap { (kc, ks) } else { (ks, kc) };
-        *si = if neg_s { -a } else { a };
-        *ci = if neg_c { -b } else { b };
-    }
-    for ((xi, si), ci) in x.iter().zip(s.iter_mut()).zip(c.iter_mut()) {
-        if xi.is_nan() || xi.abs() >= 1048576.0 * FRAC_PI_2 {
-            (*si, *ci) = xi.sin_cos();
-        }
     }
 }
 
