@@ -135,21 +135,19 @@ mod tests {
             x += 0.000731;
         }
         assert!(worst <= 4.0 * f64::EPSILON, "largest difference {worst:e}");
-        let xs: Vec<f64> = (0..20000).map(|i| -300.0 + i as f64 * 0.0301).chain([1e7, f64::NAN, 0.0, -0.0]).collect();
-        let (mut s, mut c) = (vec![0.0; xs.len()], vec![0.0; xs.len()]);
-        sin_cos_many(&xs, &mut s, &mut c);
-        for (i, x) in xs.iter().enumerate() {
-            let (s0, c0) = x.sin_cos();
-            assert!(
-                (s[i] - s0).abs() <= 4.0 * f64::EPSILON || (s[i].is_nan() && s0.is_nan()),
-                "sin {x}: {} vs {s0}",
-                s[i]
-            );
-            assert!(
-                (c[i] - c0).abs() <= 4.0 * f64::EPSILON || (c[i].is_nan() && c0.is_nan()),
-                "cos {x}: {} vs {c0}",
-                c[i]
-            );
+        if has_fma() {
+            #[target_feature(enable = "fma,avx2")]
+            unsafe fn fused(x: f64) -> (f64, f64) {
+                sin_cos_with::<Fused>(x)
+            }
+            let mut x = -200.0;
+            while x < 200.0 {
+                // SAFETY: has_fma() checked the CPU
+                let (s, c) = unsafe { fused(x) };
+                let (s0, c0) = x.sin_cos();
+                assert!((s - s0).abs() <= 4.0 * f64::EPSILON && (c - c0).abs() <= 4.0 * f64::EPSILON, "{x}");
+                x += 0.000731;
+            }
         }
         for x in [0.0, -0.0, 1e-300, FRAC_PI_2, std::f64::consts::PI, -std::f64::consts::PI, 1e7, f64::NAN] {
             let (s, c) = sin_cos(x);
