@@ -5,6 +5,7 @@
 //! and the function list in `docs/language.md` are generated from the same entries.
 
 pub mod args;
+mod dynamics;
 mod kinematics;
 mod linalg;
 mod math;
@@ -232,6 +233,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(spatial::BUILTINS.iter());
         v.extend(kinematics::BUILTINS.iter());
         v.extend(urdf::BUILTINS.iter());
+        v.extend(dynamics::BUILTINS.iter());
         v.extend(plot::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());

@@ -327,6 +327,44 @@ impl Checker {
                         );
                     }
                 }
+                RobotItem::Dynamics { header, rows, span } => {
+                    use crate::robots::dynamics_table;
+                    let header_span = match (header.first(), header.last()) {
+                        (Some(a), Some(b)) => a.span.to(b.span),
+                        _ => *span,
+                    };
+                    match dynamics_table::columns(header, header_span) {
+                        Err(errs) => self.errors.extend(errs),
+                        Ok(cols) => {
+                            for row in rows {
+                                if row.cells.len() != cols.len() {
+                                    self.error(
+                                        Diag::error(
+                                            "robo::dynamics::row_length",
+                                            format!(
+                                                "this row has {} cells, the header {}",
+                                                row.cells.len(),
+                                                cols.len()
+                                            ),
+                                            row.span,
+                                            format!("{} cells", row.cells.len()),
+                                        )
+                                        .with_help("every row has one cell per column of the header"),
+                                    );
+                                    continue;
+                                }
+                                for (col, cell) in cols.iter().zip(&row.cells) {
+                                    let info = self.expr(cell);
+                                    let name = format!("{col:?}").to_lowercase();
+                                    self.expect_dim(cell, info, dynamics_table::column_dim(*col), &name);
+                                }
+                            }
+                        }
+                    }
+                }
+                RobotItem::Gravity(e) | RobotItem::Collision(_, e) => {
+                    self.expr(e);
+                }
                 RobotItem::Config(n, e) => {
                     let info = self.expr(e);
                     if let Some(t) = info.ty.filter(|t| *t != Type::Vector) {

@@ -110,8 +110,12 @@ impl Output {
         self.write_err(&text);
     }
 
-    /// A warning raised while running.
+    /// A warning raised while running. Warnings about the standard library's own files are not shown:
+    /// they are known and curated (the Puma 560's link 1 breaks the triangle inequality, as in the toolbox).
     pub fn warning(&mut self, d: &Diag) {
+        if self.sources.get(d.file()).name.starts_with("stdlib/") {
+            return;
+        }
         self.diag(d);
     }
 

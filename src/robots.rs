@@ -1,6 +1,8 @@
 //! Robots on the language side: reading `robot NAME { dh … }` blocks (checked statically, built when run),
 //! and the robot value with its DH table, configurations and title.
 
+pub mod dynamics_table;
+
 use std::rc::Rc;
 
 use nalgebra::DVector;
@@ -23,6 +25,8 @@ pub struct RobotValue {
     pub dh: Option<DhTable>,
     /// Named configurations (`config qn = […]`).
     pub configs: Vec<(String, DVector<f64>)>,
+    /// `collision radius r`: a capsule of this radius per link, between consecutive frame origins.
+    pub collision_radius: Option<f64>,
 }
 
 /// A DH table with its convention.
@@ -277,7 +281,13 @@ pub fn build_dh(
     tool: Iso,
 ) -> Result<RobotValue, String> {
     let robot = dh::robot_from_dh(name, convention, &rows, base, tool).map_err(|e| format!("{e:?}"))?;
-    Ok(RobotValue { robot, title: None, dh: Some(DhTable { convention, rows }), configs: Vec::new() })
+    Ok(RobotValue {
+        robot,
+        title: None,
+        dh: Some(DhTable { convention, rows }),
+        configs: Vec::new(),
+        collision_radius: None,
+    })
 }
 
 /// The convention named after `dh`, or the error.
@@ -338,8 +348,70 @@ pub fn build(
     let mut tool = value.as_ref().map(|v| v.robot.tool).unwrap_or_else(Iso::identity);
     let mut configs: Vec<(String, DVector<f64>, Span)> = Vec::new();
     let mut table: Option<(Convention, Vec<DhRow>, Span)> = None;
+    #[allow(clippy::type_complexity)]
+    let mut dyn_rows: Vec<(Vec<(dynamics_table::DynColumn, Value, Span)>, Span)> = Vec::new();
+    let mut gravity: Option<nalgebra::Vector3<f64>> = None;
+    let mut collision_radius = value.as_ref().and_then(|v| v.collision_radius);
     for item in &def.items {
         match item {
+            RobotItem::Dynamics { header, rows, span } => {
+                let cols = dynamics_table::columns(header, *span).map_err(|mut e| Stop::from(e.remove(0)))?;
+                for row in rows {
+                    if row.cells.len() != cols.len() {
+                        return Err(Diag::error(
+                            "robo::dynamics::row_length",
+                            format!("this row has {} cells, the header {}", row.cells.len(), cols.len()),
+                            row.span,
+                            format!("{} cells", row.cells.len()),
+                        )
+                        .into());
+                    }
+                    let mut cells = Vec::new();
+                    for (col, cell) in cols.iter().zip(&row.cells) {
+                        cells.push((*col, interp.eval(cell, host)?, cell.span));
+                    }
+                    dyn_rows.push((cells, row.span));
+                }
+            }
+            RobotItem::Gravity(e) => match interp.eval(e, host)? {
+                Value::Vector(g) if g.len() == 3 => gravity = Some(nalgebra::Vector3::new(g[0], g[1], g[2])),
+                other => {
+                    return Err(Diag::error(
+                        "robo::robot::gravity",
+                        format!("gravity is an acceleration [gx, gy, gz] (m/s²), found {}", other.ty().phrase()),
+                        e.span,
+                        "not [gx, gy, gz]",
+                    )
+                    .into())
+                }
+            },
+            RobotItem::Collision(what, e) => {
+                if &*what.name != "radius" {
+                    return Err(Diag::error(
+                        "robo::robot::collision",
+                        format!("unknown collision setting `{}`", what.name),
+                        what.span,
+                        "not a setting",
+                    )
+                    .with_help("write `collision radius 0.05`: a capsule of that radius per link")
+                    .into());
+                }
+                match interp.eval(e, host)? {
+                    Value::Num(r) if r > 0.0 => collision_radius = Some(r),
+                    other => {
+                        return Err(Diag::error(
+                            "robo::robot::collision",
+                            format!(
+                                "the collision radius is a length > 0, found {}",
+                                crate::value::Printer::default().format(&other, false, 0)
+                            ),
+                            e.span,
+                            "not > 0",
+                        )
+                        .into())
+                    }
+                }
+            }
             RobotItem::Base(e) | RobotItem::Tool(e) => {
                 let v = interp.eval(e, host)?;
                 let Value::Pose(p) = v else {
@@ -470,6 +542,18 @@ pub fn build(
         }
     };
     v.title = def.title.clone().or(v.title);
+    v.collision_radius = collision_radius;
+    if !dyn_rows.is_empty() {
+        let (links, warnings) =
+            dynamics_table::links(v.robot.n(), v.robot.links().to_vec(), &dyn_rows).map_err(Stop::from)?;
+        for w in &warnings {
+            host.output().warning(w);
+        }
+        v.robot = v.robot.clone().with_links(links);
+    }
+    if let Some(g) = gravity {
+        v.robot.gravity = g;
+    }
     for (n, q, span) in configs {
         if q.len() != v.robot.n() {
             return Err(Diag::error(

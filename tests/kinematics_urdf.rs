@@ -57,7 +57,7 @@ fn inertials_and_collisions_are_kept() {
     let status = session.run_source("t", "let a = urdf(\"tests/data/three_joint.urdf\")\n", None);
     assert_eq!(status, robo::session::Status::Ok, "{}", err.text());
     let Some(robo::value::Value::Robot(r)) = session.interp.lookup(&std::rc::Rc::from("a")) else { panic!() };
-    let link1 = &r.robot.links[1];
+    let link1 = &r.robot.links()[1];
     let inertial = link1.inertial.as_ref().expect("link 1 has an inertial");
     assert_eq!(inertial.mass, 2.0);
     assert!((inertial.com - nalgebra::Vector3::new(0.0, 0.0, 0.1)).norm() < 1e-15);

@@ -109,6 +109,7 @@ fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
         title: None,
         dh: None,
         configs: vec![("qz".into(), DVector::zeros(n))],
+        collision_radius: None,
     })))
 }
 

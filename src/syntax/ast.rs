@@ -95,6 +95,12 @@ pub enum RobotItem {
     Tool(Expr),
     /// `config name = expr`
     Config(Ident, Expr),
+    /// `dynamics { | link | mass | com | inertia | … | }`: header cells and rows.
+    Dynamics { header: Vec<Expr>, rows: Vec<DhRowSyntax>, span: Span },
+    /// `gravity expr`
+    Gravity(Expr),
+    /// `collision radius expr` (a capsule per link, for planning)
+    Collision(Ident, Expr),
 }
 
 /// One row of a DH table as written.

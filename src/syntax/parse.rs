@@ -108,6 +108,9 @@ fn rule_phrase(rule: &Rule) -> &'static str {
         Rule::tool_item | Rule::ctx_tool => "`tool`",
         Rule::config_item | Rule::ctx_config => "`config`",
         Rule::ctx_from => "`from`",
+        Rule::dynamics_block | Rule::ctx_dynamics => "`dynamics { … }`",
+        Rule::gravity_item | Rule::ctx_gravity => "`gravity`",
+        Rule::collision_item | Rule::ctx_collision => "`collision`",
         _ => "something else",
     }
 }
@@ -427,6 +430,21 @@ impl Builder {
                 }
                 let header = if rows.is_empty() { Vec::new() } else { rows.remove(0).cells };
                 RobotItem::Dh { convention, header, rows, span }
+            }
+            Rule::dynamics_block => {
+                let mut rows: Vec<DhRowSyntax> = Vec::new();
+                for p in inner {
+                    let rspan = self.span(&p);
+                    let cells = p.into_inner().map(|c| self.expr(c.into_inner().next().unwrap())).collect();
+                    rows.push(DhRowSyntax { cells, span: rspan });
+                }
+                let header = if rows.is_empty() { Vec::new() } else { rows.remove(0).cells };
+                RobotItem::Dynamics { header, rows, span }
+            }
+            Rule::gravity_item => RobotItem::Gravity(self.expr(inner.next().unwrap())),
+            Rule::collision_item => {
+                let what = self.ident(inner.next().unwrap());
+                RobotItem::Collision(what, self.expr(inner.next().unwrap()))
             }
             Rule::base_item => RobotItem::Base(self.expr(inner.next().unwrap())),
             Rule::tool_item => RobotItem::Tool(self.expr(inner.next().unwrap())),

@@ -71,13 +71,19 @@ pub struct Robot {
     pub base: Iso,
     /// Frame n → tool.
     pub tool: Iso,
-    /// Per link 0..=n: inertial data and collision shapes (empty for a bare DH table).
-    pub links: Vec<super::link::Link>,
+    /// Per link 0..=n: inertial data, drives and collision shapes (set with `with_links`).
+    links: Vec<super::link::Link>,
+    /// The gravity acceleration in the world frame (m/s²), default [0, 0, −9.81].
+    pub gravity: Vector3<f64>,
     /// base·Pre₁ (base·tool without joints).
     first: Iso,
     /// Per joint: its motion and the fixed transform after it (Postᵢ·Preᵢ₊₁, or Postₙ·tool): FK applies
     /// one motion and one fixed transform per joint.
     steps: Vec<Step>,
+    /// Per joint: body i−1 → joint i before its motion (base·Pre₁, then Postᵢ₋₁·Preᵢ), for dynamics.
+    before: Vec<Iso>,
+    /// Per joint: the mass properties of the body it moves, in its body frame.
+    bodies: Vec<crate::engine::dynamics::Body>,
 }
 
 /// A fixed transform between two joint motions, in the cheapest form it has.
@@ -151,13 +157,37 @@ impl Robot {
             }
         }
         let links = vec![super::link::Link::default(); joints.len() + 1];
-        let mut r = Robot { name: name.into(), joints, base, tool, links, first: Iso::identity(), steps: Vec::new() };
+        let mut r = Robot {
+            name: name.into(),
+            joints,
+            base,
+            tool,
+            links,
+            gravity: Vector3::new(0.0, 0.0, -9.81),
+            first: Iso::identity(),
+            steps: Vec::new(),
+            before: Vec::new(),
+            bodies: Vec::new(),
+        };
         r.precompute();
         Ok(r)
     }
 
     fn precompute(&mut self) {
         let n = self.joints.len();
+        self.links.resize(n + 1, super::link::Link::default());
+        self.before = (0..n)
+            .map(|i| if i == 0 { self.base * self.joints[0].pre } else { self.joints[i - 1].post * self.joints[i].pre })
+            .collect();
+        self.bodies = (0..n)
+            .map(|i| match &self.links[i + 1].inertial {
+                Some(inertial) => {
+                    let b = inertial.transformed(&self.joints[i].post);
+                    crate::engine::dynamics::Body { mass: b.mass, com: b.com, inertia: b.inertia }
+                }
+                None => crate::engine::dynamics::Body::default(),
+            })
+            .collect();
         if n == 0 {
             self.first = self.base * self.tool;
             self.steps = Vec::new();
@@ -177,6 +207,33 @@ impl Robot {
                 }
             })
             .collect();
+    }
+
+    /// The same chain with link data (inertials, drives, collision shapes; one per link 0..=n).
+    pub fn with_links(mut self, links: Vec<super::link::Link>) -> Robot {
+        self.links = links;
+        self.precompute();
+        self
+    }
+
+    /// Link data 0..=n.
+    pub fn links(&self) -> &[super::link::Link] {
+        &self.links
+    }
+
+    /// Body i−1 → joint i before its motion.
+    pub(crate) fn before(&self, i: usize) -> &Iso {
+        &self.before[i]
+    }
+
+    /// The mass properties of the body joint i moves, in its body frame.
+    pub(crate) fn body(&self, i: usize) -> &crate::engine::dynamics::Body {
+        &self.bodies[i]
+    }
+
+    /// Whether any link has mass properties.
+    pub fn has_dynamics(&self) -> bool {
+        self.links.iter().any(|l| l.inertial.is_some())
     }
 
     /// The same chain with another base and tool.

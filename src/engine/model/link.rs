@@ -86,6 +86,48 @@ pub struct Collision {
     pub shape: Shape,
 }
 
+/// The drive of a joint: motor inertia, gear ratio and friction (lecture 4; the Robotics Toolbox's
+/// Jm, G, B, Tc). Each enters the dynamics only when given.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Drive {
+    /// Motor inertia on the motor side (kg·m²): adds G²·Jm·q̈.
+    pub jm: Option<f64>,
+    /// Gear ratio, motor/link (may be negative): scales Jm by G², B by G², Tc by |G|.
+    pub g: Option<f64>,
+    /// Viscous friction on the motor side (N·m·s/rad): adds G²·B·q̇.
+    pub b: Option<f64>,
+    /// Coulomb friction on the motor side for q̇ > 0 and q̇ < 0 (N·m): adds |G|·Tc±.
+    pub tc: Option<(f64, f64)>,
+}
+
+impl Drive {
+    /// The torque the drive adds at joint velocity `qd` and acceleration `qdd` (link side).
+    pub fn torque(&self, qd: f64, qdd: f64) -> f64 {
+        let g = self.g.unwrap_or(1.0);
+        let mut tau = 0.0;
+        if let Some(jm) = self.jm {
+            tau += g * g * jm * qdd;
+        }
+        if let Some(b) = self.b {
+            tau += g * g * b * qd;
+        }
+        if let Some((pos, neg)) = self.tc {
+            if qd > 0.0 {
+                tau += g.abs() * pos;
+            } else if qd < 0.0 {
+                tau += g.abs() * neg;
+            }
+        }
+        tau
+    }
+
+    /// The reflected motor inertia G²·Jm (0 without Jm).
+    pub fn reflected_inertia(&self) -> f64 {
+        let g = self.g.unwrap_or(1.0);
+        self.jm.map(|jm| g * g * jm).unwrap_or(0.0)
+    }
+}
+
 /// Data of one link: frame 0 is the base link, frame i the link moved by joint i.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Link {
@@ -95,4 +137,6 @@ pub struct Link {
     pub inertial: Option<Inertial>,
     /// Collision shapes.
     pub collision: Vec<Collision>,
+    /// The drive of the joint that moves this link (links 1..n).
+    pub drive: Drive,
 }

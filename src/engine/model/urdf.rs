@@ -159,6 +159,7 @@ pub fn robot_from_urdf(
         name: roots[0].clone(),
         inertial: root.as_ref().and_then(inertial),
         collision: root.as_ref().map(|l| collisions(l, resolve)).unwrap_or_default(),
+        ..Link::default()
     }];
     let mut joints: Vec<Joint> = Vec::new();
     let mut pending = Iso::identity(); // fixed transforms since the last movable joint
@@ -218,6 +219,7 @@ pub fn robot_from_urdf(
                     name: j.child.link.clone(),
                     inertial: child.and_then(inertial),
                     collision: child.map(|l| collisions(l, resolve)).unwrap_or_default(),
+                    ..Link::default()
                 });
             }
         }
@@ -225,8 +227,6 @@ pub fn robot_from_urdf(
     if joints.is_empty() {
         return Err(UrdfError::NoJoints);
     }
-    let mut robot =
-        Robot::new(model.name.clone(), joints, Iso::identity(), pending).map_err(|_| UrdfError::NoJoints)?;
-    robot.links = links;
-    Ok(robot)
+    let robot = Robot::new(model.name.clone(), joints, Iso::identity(), pending).map_err(|_| UrdfError::NoJoints)?;
+    Ok(robot.with_links(links))
 }

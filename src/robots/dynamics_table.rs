@@ -1,0 +1,254 @@
+//! The `dynamics { | link | mass | com | inertia | Jm | G | B | Tc | }` table of a robot block: columns,
+//! values, and the physical checks (mass ≥ 0, inertia symmetric and positive semidefinite; a warning when
+//! the principal moments break the triangle inequality, as textbook models often do).
+
+use nalgebra::{Matrix3, Vector3};
+
+use crate::diag::{did_you_mean, Diag};
+use crate::engine::model::link::{Drive, Inertial, Link};
+use crate::syntax::units::Dim;
+use crate::syntax::*;
+use crate::value::{format_number, Value};
+
+/// The columns of a dynamics table.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DynColumn {
+    /// link number 1..n
+    Link,
+    /// kg
+    Mass,
+    /// centre of mass in the link frame (m)
+    Com,
+    /// about the centre of mass, axes of the link frame (kg·m²)
+    Inertia,
+    /// motor inertia
+    Jm,
+    /// gear ratio
+    G,
+    /// viscous friction
+    B,
+    /// Coulomb friction
+    Tc,
+}
+
+const NAMES: &[(&str, DynColumn)] = &[
+    ("link", DynColumn::Link),
+    ("mass", DynColumn::Mass),
+    ("m", DynColumn::Mass),
+    ("com", DynColumn::Com),
+    ("r", DynColumn::Com),
+    ("inertia", DynColumn::Inertia),
+    ("I", DynColumn::Inertia),
+    ("Jm", DynColumn::Jm),
+    ("G", DynColumn::G),
+    ("B", DynColumn::B),
+    ("Tc", DynColumn::Tc),
+];
+
+/// The unit kind of a column's values, for the check pass.
+pub fn column_dim(c: DynColumn) -> Option<Dim> {
+    match c {
+        DynColumn::Mass => Some(Dim::Mass),
+        DynColumn::Com => Some(Dim::Length),
+        _ => None,
+    }
+}
+
+/// Reads the header; `link` and `mass` are required.
+pub fn columns(header: &[Expr], span: Span) -> Result<Vec<DynColumn>, Vec<Diag>> {
+    let mut cols = Vec::new();
+    let mut errors = Vec::new();
+    for cell in header {
+        let name = match &cell.kind {
+            ExprKind::Name(n) => n.to_string(),
+            _ => String::new(),
+        };
+        match NAMES.iter().find(|(n, _)| *n == name) {
+            Some((_, c)) if cols.contains(c) => {
+                errors.push(Diag::error(
+                    "robo::dynamics::column",
+                    format!("the column `{name}` appears twice"),
+                    cell.span,
+                    "again",
+                ));
+            }
+            Some((_, c)) => cols.push(*c),
+            None => {
+                let mut d = Diag::error("robo::dynamics::column", "not a dynamics column", cell.span, "unknown column");
+                d.help = Some(match did_you_mean(&name, NAMES.iter().map(|c| c.0)) {
+                    Some(s) if !name.is_empty() => {
+                        format!("did you mean `{s}`? the columns are link, mass, com, inertia, Jm, G, B, Tc")
+                    }
+                    _ => "the columns are link, mass, com, inertia, and optionally Jm, G, B, Tc".into(),
+                });
+                errors.push(d);
+                cols.push(DynColumn::Tc);
+            }
+        }
+    }
+    if errors.is_empty() {
+        for (needed, name) in [(DynColumn::Link, "link"), (DynColumn::Mass, "mass")] {
+            if !cols.contains(&needed) {
+                errors.push(
+                    Diag::error("robo::dynamics::missing_column", format!("the dynamics table has no `{name}` column"), span, format!("`{name}` missing"))
+                        .with_help("a dynamics table has the columns link and mass, usually com and inertia, and optionally Jm, G, B, Tc"),
+                );
+            }
+        }
+    }
+    if errors.is_empty() {
+        Ok(cols)
+    } else {
+        Err(errors)
+    }
+}
+
+fn number(v: &Value, span: Span, what: &str) -> Result<f64, Diag> {
+    match v {
+        Value::Num(x) => Ok(*x),
+        other => Err(Diag::error(
+            "robo::dynamics::cell",
+            format!("{what} is a number, found {}", other.ty().phrase()),
+            span,
+            "not a number",
+        )),
+    }
+}
+
+/// An inertia cell: a 3×3 matrix, `diag(…)`, or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz].
+fn inertia(v: &Value, span: Span) -> Result<Matrix3<f64>, Diag> {
+    let m = match v {
+        Value::Vector(x) if x.len() == 6 => Matrix3::new(x[0], x[3], x[5], x[3], x[1], x[4], x[5], x[4], x[2]),
+        Value::Vector(x) if x.len() == 3 => Matrix3::from_diagonal(&Vector3::new(x[0], x[1], x[2])),
+        Value::Matrix(x) if x.shape() == (3, 3) => Matrix3::from_fn(|r, c| x[(r, c)]),
+        other => {
+            return Err(Diag::error(
+                "robo::dynamics::inertia",
+                format!(
+                    "an inertia is a 3×3 matrix, diag(Ixx, Iyy, Izz) or [Ixx, Iyy, Izz, Ixy, Iyz, Ixz], found {}",
+                    other.ty().phrase()
+                ),
+                span,
+                "not an inertia",
+            ))
+        }
+    };
+    let scale = m.abs().max().max(1e-12);
+    if (m - m.transpose()).abs().max() > 1e-9 * scale {
+        return Err(Diag::error("robo::dynamics::inertia", "this inertia is not symmetric", span, "Iᵢⱼ ≠ Iⱼᵢ")
+            .with_help(
+                "an inertia tensor is symmetric: give Ixy, Iyz, Ixz once, e.g. [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]",
+            ));
+    }
+    let eig = m.symmetric_eigen().eigenvalues;
+    let min = eig.iter().copied().fold(f64::INFINITY, f64::min);
+    if min < -1e-12 * scale {
+        return Err(Diag::error(
+            "robo::dynamics::inertia",
+            format!("this inertia has a negative principal moment ({})", format_number(min)),
+            span,
+            "not positive semidefinite",
+        )
+        .with_help("the principal moments (eigenvalues) of a physical inertia are ≥ 0"));
+    }
+    Ok(m)
+}
+
+/// Builds the links of an n-joint robot from the evaluated rows: `rows[k]` = (column, value, span) per cell,
+/// with the row's span. Returns the links (index 0 the base, which has no row) and warnings.
+#[allow(clippy::type_complexity)]
+pub fn links(
+    n: usize,
+    mut base: Vec<Link>,
+    rows: &[(Vec<(DynColumn, Value, Span)>, Span)],
+) -> Result<(Vec<Link>, Vec<Diag>), Diag> {
+    base.resize(n + 1, Link::default());
+    let mut warnings = Vec::new();
+    let mut seen = vec![false; n + 1];
+    for (cells, row_span) in rows {
+        let mut link: Option<(usize, Span)> = None;
+        let (mut mass, mut com, mut inertia_m) = (0.0, Vector3::zeros(), Matrix3::zeros());
+        let mut drive = Drive::default();
+        for (col, v, span) in cells {
+            match col {
+                DynColumn::Link => {
+                    let x = number(v, *span, "a link number")?;
+                    if x.fract() != 0.0 || x < 1.0 || x > n as f64 {
+                        return Err(Diag::error(
+                            "robo::dynamics::link",
+                            format!("link {} does not exist: the robot has links 1..{n}", format_number(x)),
+                            *span,
+                            "no such link",
+                        ));
+                    }
+                    link = Some((x as usize, *span));
+                }
+                DynColumn::Mass => {
+                    mass = number(v, *span, "a mass")?;
+                    if mass < 0.0 {
+                        return Err(Diag::error(
+                            "robo::dynamics::mass",
+                            format!("a negative mass ({} kg)", format_number(mass)),
+                            *span,
+                            "mass < 0",
+                        ));
+                    }
+                }
+                DynColumn::Com => match v {
+                    Value::Vector(c) if c.len() == 3 => com = Vector3::new(c[0], c[1], c[2]),
+                    other => {
+                        return Err(Diag::error(
+                            "robo::dynamics::com",
+                            format!("a centre of mass is [x, y, z], found {}", other.ty().phrase()),
+                            *span,
+                            "not [x, y, z]",
+                        ))
+                    }
+                },
+                DynColumn::Inertia => {
+                    inertia_m = inertia(v, *span)?;
+                    let mut p: Vec<f64> = inertia_m.symmetric_eigen().eigenvalues.iter().copied().collect();
+                    p.sort_by(f64::total_cmp);
+                    if p[0] + p[1] < p[2] * (1.0 - 1e-9) {
+                        warnings.push(
+                            Diag::warning(
+                                "robo::dynamics::triangle",
+                                "these principal moments break the triangle inequality (I₁ + I₂ ≥ I₃)",
+                                *span,
+                                "not a physical rigid body",
+                            )
+                            .with_help("textbook models do this (point masses, the Puma 560's link 1); the dynamics still compute"),
+                        );
+                    }
+                }
+                DynColumn::Jm => drive.jm = Some(number(v, *span, "Jm")?),
+                DynColumn::G => drive.g = Some(number(v, *span, "G")?),
+                DynColumn::B => drive.b = Some(number(v, *span, "B")?),
+                DynColumn::Tc => {
+                    drive.tc = Some(match v {
+                        Value::Num(x) => (*x, -*x),
+                        Value::Vector(x) if x.len() == 2 => (x[0], x[1]),
+                        other => {
+                            return Err(Diag::error(
+                                "robo::dynamics::cell",
+                                format!("Tc is a number or [Tc+, Tc-], found {}", other.ty().phrase()),
+                                *span,
+                                "not Tc",
+                            ))
+                        }
+                    })
+                }
+            }
+        }
+        let Some((k, kspan)) = link else {
+            return Err(Diag::error("robo::dynamics::link", "a row without a link number", *row_span, "which link?"));
+        };
+        if seen[k] {
+            return Err(Diag::error("robo::dynamics::link", format!("link {k} is given twice"), kspan, "again"));
+        }
+        seen[k] = true;
+        base[k].inertial = Some(Inertial { mass, com, inertia: inertia_m });
+        base[k].drive = drive;
+    }
+    Ok((base, warnings))
+}
