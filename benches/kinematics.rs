@@ -99,5 +99,49 @@ fn benches(c: &mut Criterion) {
     }
 }
 
-criterion_group!(kinematics, benches);
+fn dynamics_benches(c: &mut Criterion) {
+    use robo::engine::dynamics::{crba::mass_matrix_into, fdyn::fdyn_into, rne::rne_into, RneOptions};
+    let out = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(std::io::sink()), false);
+    let mut s = Session::new(out);
+    s.run_source("<bench>", "let ur5 = urdf(\"examples/ur5.urdf\")\nuse \"robots/puma560\"\n", None);
+    for name in ["ur5", "puma560"] {
+        let r = match s.interp.lookup(&std::rc::Rc::from(name)) {
+            Some(Value::Robot(r)) => r.robot.clone(),
+            _ => panic!(),
+        };
+        let n = r.n();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let qs: Vec<Vec<f64>> = (0..64).map(|_| random_q(&r, &mut rng)).collect();
+        let v: Vec<f64> = (0..n).map(|i| 0.1 * i as f64 - 0.2).collect();
+        let opts = RneOptions { drives: false, ..RneOptions::default() };
+        let mut tau = vec![0.0; n];
+        let mut k = 0;
+        c.bench_function(&format!("rnea {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                rne_into(&r, black_box(&qs[k]), &v, &v, &opts, &mut tau);
+                black_box(tau[0])
+            })
+        });
+        let mut m = vec![0.0; n * n];
+        c.bench_function(&format!("crba {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                mass_matrix_into(&r, black_box(&qs[k]), false, &mut m);
+                black_box(m[0])
+            })
+        });
+        let mut qdd = vec![0.0; n];
+        let mut scratch = vec![0.0; n * n + n];
+        c.bench_function(&format!("fdyn {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                fdyn_into(&r, black_box(&qs[k]), &v, &v, false, None, &mut qdd, &mut scratch).unwrap();
+                black_box(qdd[0])
+            })
+        });
+    }
+}
+
+criterion_group!(kinematics, benches, dynamics_benches);
 criterion_main!(kinematics);

@@ -5,6 +5,7 @@
 //! and the function list in `docs/language.md` are generated from the same entries.
 
 pub mod args;
+pub mod control;
 mod dynamics;
 mod kinematics;
 mod linalg;
@@ -50,6 +51,8 @@ pub enum PTy {
     Numeric,
     /// A robot.
     Robot,
+    /// A controller.
+    Controller,
 }
 
 impl PTy {
@@ -68,6 +71,7 @@ impl PTy {
             PTy::Quat => "a quaternion",
             PTy::Numeric => "a number, vector or matrix",
             PTy::Robot => "a robot",
+            PTy::Controller => "a controller (pid, pd_gravity, computed_torque, cascade)",
         }
     }
 
@@ -84,6 +88,7 @@ impl PTy {
             PTy::Quat => t == Type::Quat,
             PTy::Numeric => matches!(t, Type::Num | Type::Vector | Type::Matrix),
             PTy::Robot => t == Type::Robot,
+            PTy::Controller => t == Type::Controller,
         }
     }
 }
@@ -234,6 +239,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(kinematics::BUILTINS.iter());
         v.extend(urdf::BUILTINS.iter());
         v.extend(dynamics::BUILTINS.iter());
+        v.extend(control::BUILTINS.iter());
         v.extend(plot::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());

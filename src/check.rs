@@ -706,6 +706,15 @@ impl Checker {
                     ]),
                     Some(Type::DualQuat) => Some(&[("real", Some(Type::Quat)), ("dual", Some(Type::Quat))]),
                     Some(Type::Range) => Some(&[("lo", Some(Type::Num)), ("hi", Some(Type::Num))]),
+                    Some(Type::Sim) => Some(&[
+                        ("t", Some(Type::Vector)),
+                        ("q", Some(Type::Matrix)),
+                        ("qd", Some(Type::Matrix)),
+                        ("qdd", Some(Type::Matrix)),
+                        ("tau", Some(Type::Matrix)),
+                        ("duration", Some(Type::Num)),
+                        ("final", Some(Type::Vector)),
+                    ]),
                     Some(Type::Vector) => {
                         Some(&[("x", Some(Type::Num)), ("y", Some(Type::Num)), ("z", Some(Type::Num))])
                     }
@@ -911,7 +920,7 @@ impl Checker {
                             .with_help(format!("defined as {name}({})", params)),
                         );
                     }
-                } else if let Some(t) = info.ty.filter(|t| *t != Type::Func) {
+                } else if let Some(t) = info.ty.filter(|t| !matches!(t, Type::Func | Type::Sim)) {
                     self.not_callable(t, callee.span);
                 }
                 return ExprInfo::default();
@@ -942,7 +951,7 @@ impl Checker {
             return ExprInfo::default();
         }
         let c = self.expr(callee);
-        if let Some(t) = c.ty.filter(|t| *t != Type::Func) {
+        if let Some(t) = c.ty.filter(|t| !matches!(t, Type::Func | Type::Sim)) {
             self.not_callable(t, callee.span);
         }
         ExprInfo::default()

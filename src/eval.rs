@@ -494,6 +494,21 @@ impl Interp {
         match f {
             Value::Builtin(b) => self.call_builtin(b, args, span, host),
             Value::Func(def) => self.call_user(&def, args, span, host),
+            Value::Sim(s) => {
+                let [Arg { name: None, value }] = args else {
+                    return Err(Diag::error("robo::call::arity", "a simulation takes one time: s(t)", span, "").into());
+                };
+                match self.eval(value, host)? {
+                    Value::Num(t) => Ok(Value::vector(nalgebra::DVector::from_vec(s.at(t, &s.record.q)))),
+                    other => Err(Diag::error(
+                        "robo::type::argument",
+                        format!("a simulation is called with a time, found {}", other.ty().phrase()),
+                        value.span,
+                        "not a time",
+                    )
+                    .into()),
+                }
+            }
             other => Err(Diag::error(
                 "robo::type::not_callable",
                 format!("{} cannot be called", other.ty().phrase()),
@@ -546,6 +561,21 @@ impl Interp {
             )
             .into());
         }
+        let mut values = Vec::with_capacity(args.len());
+        for a in args {
+            values.push(self.eval(&a.value, host)?);
+        }
+        self.call_user_values(def, values, span, host)
+    }
+
+    /// Calls a user function with evaluated arguments (arity checked by the caller).
+    fn call_user_values(
+        &mut self,
+        def: &Rc<FnDef>,
+        values: Vec<Value>,
+        span: Span,
+        host: &mut dyn Host,
+    ) -> Flow<Value> {
         let used = self.stack_base.saturating_sub(stack_position());
         if self.depth >= MAX_CALL_DEPTH || used > self.stack_budget {
             return Err(Diag::error(
@@ -556,10 +586,6 @@ impl Interp {
             )
             .with_help("a recursive function needs a case that returns without calling itself")
             .into());
-        }
-        let mut values = Vec::with_capacity(args.len());
-        for a in args {
-            values.push(self.eval(&a.value, host)?);
         }
         let saved_frame = self.frame;
         let mark = self.locals.len();
@@ -573,6 +599,44 @@ impl Interp {
         self.locals.truncate(mark);
         self.frame = saved_frame;
         r
+    }
+
+    /// Calls a function value with evaluated arguments: what builtins use to call back into the script
+    /// (a torque or reference given as a function).
+    pub fn apply(&mut self, f: &Value, values: Vec<Value>, span: Span, host: &mut dyn Host) -> Result<Value, Diag> {
+        match f {
+            Value::Func(def) => {
+                if values.len() != def.params.len() {
+                    return Err(Diag::error(
+                        "robo::call::arity",
+                        format!(
+                            "`{}` is called with {} arguments but takes {}",
+                            def.name.name,
+                            values.len(),
+                            def.params.len()
+                        ),
+                        span,
+                        "",
+                    )
+                    .with_help(format!(
+                        "define it as `fn {}({})`",
+                        def.name.name,
+                        ["t", "q", "qd"][..values.len().min(3)].join(", ")
+                    )));
+                }
+                self.call_user_values(def, values, span, host).map_err(|e| match e {
+                    Stop::Error(d) => *d,
+                    Stop::Closed => Diag::error("robo::io::closed", "the output was closed", span, ""),
+                })
+            }
+            other => Err(Diag::error(
+                "robo::type::not_callable",
+                format!("{} cannot be called here", other.ty().phrase()),
+                span,
+                "not a fn",
+            )
+            .with_help("give a function defined with `fn`")),
+        }
     }
 
     fn call_builtin(&mut self, b: &'static Builtin, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
@@ -605,8 +669,20 @@ impl Interp {
         }
         let mut warnings = Vec::new();
         let dir = self.dir_of(span.file, host);
-        let mut call = Call { builtin: b, span, form, args: call_args, rest, warnings: &mut warnings, dir };
-        let result = (b.func)(&mut call);
+        let result = {
+            let mut apply = |f: &Value, values: Vec<Value>, sp: Span| self.apply(f, values, sp, &mut *host);
+            let mut call = Call {
+                builtin: b,
+                span,
+                form,
+                args: call_args,
+                rest,
+                warnings: &mut warnings,
+                dir,
+                apply: Some(&mut apply),
+            };
+            (b.func)(&mut call)
+        };
         for w in warnings {
             host.output().warning(&w);
         }

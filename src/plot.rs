@@ -255,3 +255,104 @@ fn nice_step(x: f64) -> f64 {
         10.0
     }
 }
+
+/// Stacked panels of time series, one line per joint: e.g. q, q̇ and τ of a simulation.
+pub fn time_series_svg(title: &str, t: &[f64], panels: &[(&str, &Vec<Vec<f64>>)]) -> String {
+    const W: f64 = 720.0;
+    const H: f64 = 200.0;
+    const LEFT: f64 = 70.0;
+    const TOP: f64 = 40.0;
+    let colours = ["#3465a4", "#cc0000", "#4e9a06", "#f57900", "#75507b", "#c4a000", "#555753", "#06989a"];
+    let height = TOP + panels.len() as f64 * (H + 40.0) + 20.0;
+    let mut svg = String::new();
+    let _ = write!(
+        svg,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{height}" viewBox="0 0 {w} {height}" font-family="sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"#,
+        w = W + LEFT + 30.0
+    );
+    let _ = write!(
+        svg,
+        r##"<text x="{:.1}" y="20" text-anchor="middle" font-size="14" fill="#333">{title}</text>"##,
+        LEFT + W / 2.0
+    );
+    let (t0, t1) = (
+        t.first().copied().unwrap_or(0.0),
+        t.last().copied().unwrap_or(1.0).max(t.first().copied().unwrap_or(0.0) + 1e-9),
+    );
+    let joints = panels.first().and_then(|p| p.1.first()).map(|r| r.len()).unwrap_or(0);
+    for (k, (label, rows)) in panels.iter().enumerate() {
+        let y0 = TOP + k as f64 * (H + 40.0);
+        let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+        for r in rows.iter() {
+            for x in r {
+                lo = lo.min(*x);
+                hi = hi.max(*x);
+            }
+        }
+        if !lo.is_finite() || hi - lo < 1e-12 {
+            lo -= 1.0;
+            hi += 1.0;
+        }
+        let pad = 0.05 * (hi - lo);
+        let (lo, hi) = (lo - pad, hi + pad);
+        let map = |ti: f64, v: f64| (LEFT + (ti - t0) / (t1 - t0) * W, y0 + H - (v - lo) / (hi - lo) * H);
+        let _ = write!(svg, r##"<rect x="{LEFT}" y="{y0}" width="{W}" height="{H}" fill="none" stroke="#ccc"/>"##);
+        let _ = write!(svg, r##"<text x="{:.1}" y="{:.1}" fill="#333">{label}</text>"##, LEFT, y0 - 6.0);
+        let step = nice_step((hi - lo) / 4.0);
+        let mut v = (lo / step).ceil() * step;
+        while v <= hi {
+            let (_, y) = map(t0, v);
+            let _ = write!(
+                svg,
+                r##"<line x1="{LEFT}" y1="{y:.1}" x2="{:.1}" y2="{y:.1}" stroke="#eee"/><text x="{:.1}" y="{:.1}" text-anchor="end" fill="#999">{}</text>"##,
+                LEFT + W,
+                LEFT - 4.0,
+                y + 4.0,
+                crate::value::format_number((v / step).round() * step)
+            );
+            v += step;
+        }
+        for j in 0..joints {
+            let pts: Vec<String> = t
+                .iter()
+                .zip(rows.iter())
+                .map(|(ti, r)| {
+                    let (x, y) = map(*ti, r[j]);
+                    format!("{x:.1},{y:.1}")
+                })
+                .collect();
+            let _ = write!(
+                svg,
+                r##"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.5"/>"##,
+                pts.join(" "),
+                colours[j % colours.len()]
+            );
+        }
+    }
+    // time axis and legend
+    let yb = TOP + panels.len() as f64 * (H + 40.0) - 24.0;
+    let step = nice_step((t1 - t0) / 6.0);
+    let mut x = (t0 / step).ceil() * step;
+    while x <= t1 + 1e-12 {
+        let px = LEFT + (x - t0) / (t1 - t0) * W;
+        let _ = write!(
+            svg,
+            r##"<text x="{px:.1}" y="{yb:.1}" text-anchor="middle" fill="#999">{}</text>"##,
+            crate::value::format_number((x / step).round() * step)
+        );
+        x += step;
+    }
+    let _ = write!(svg, r##"<text x="{:.1}" y="{:.1}" fill="#666">t (s) →</text>"##, LEFT + W - 40.0, yb + 16.0);
+    for j in 0..joints {
+        let _ = write!(
+            svg,
+            r##"<text x="{:.1}" y="{:.1}" fill="{}">q{}</text>"##,
+            LEFT + j as f64 * 40.0,
+            yb + 16.0,
+            colours[j % colours.len()],
+            j + 1
+        );
+    }
+    svg.push_str("</svg>");
+    svg
+}

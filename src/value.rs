@@ -43,6 +43,10 @@ pub enum Value {
     Builtin(&'static crate::builtins::Builtin),
     /// A robot: its chain, DH table and named configurations.
     Robot(Rc<crate::robots::RobotValue>),
+    /// A controller: its law, gains, target, limits and sample period.
+    Controller(Rc<crate::builtins::control::ControllerSpec>),
+    /// The result of `simulate`: q, q̇, q̈ and τ over time.
+    Sim(Rc<crate::builtins::control::SimValue>),
 }
 
 /// The static type of a value, as the checker and messages name it.
@@ -74,6 +78,10 @@ pub enum Type {
     Func,
     /// robot
     Robot,
+    /// controller
+    Controller,
+    /// simulation
+    Sim,
 }
 
 impl Type {
@@ -93,6 +101,8 @@ impl Type {
             Type::Range => "range",
             Type::Func => "function",
             Type::Robot => "robot",
+            Type::Controller => "controller",
+            Type::Sim => "simulation",
         }
     }
 
@@ -124,6 +134,8 @@ impl Value {
             Value::Range(..) => Type::Range,
             Value::Func(_) | Value::Builtin(_) => Type::Func,
             Value::Robot(_) => Type::Robot,
+            Value::Controller(_) => Type::Controller,
+            Value::Sim(_) => Type::Sim,
         }
     }
 

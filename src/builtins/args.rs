@@ -236,6 +236,9 @@ pub fn arg_error_diag(b: &Builtin, e: &ArgError, call_span: Span, arg_spans: &[S
     }
 }
 
+/// How a builtin calls a function value of the script: (function, arguments, call site) → result.
+pub type Apply<'a> = dyn FnMut(&Value, Vec<Value>, Span) -> Result<Value, Diag> + 'a;
+
 /// One builtin call being evaluated: its arguments sorted into the chosen form's parameters.
 pub struct Call<'a> {
     /// The builtin.
@@ -252,6 +255,8 @@ pub struct Call<'a> {
     pub warnings: &'a mut Vec<Diag>,
     /// The folder of the script making the call (for file arguments).
     pub dir: Option<Rc<std::path::Path>>,
+    /// Calls a function value of the script (for torques and references given as functions).
+    pub apply: Option<&'a mut Apply<'a>>,
 }
 
 impl Call<'_> {

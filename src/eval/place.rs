@@ -179,6 +179,7 @@ pub fn fields_of(v: &Value) -> &'static [&'static str] {
         Value::Quat(_) => &["w", "x", "y", "z", "v"],
         Value::DualQuat(_) => &["real", "dual"],
         Value::Range(..) => &["lo", "hi"],
+        Value::Sim(_) => crate::builtins::control::SIM_FIELDS,
         Value::Vector(_) => &["x", "y", "z"],
         _ => &[],
     }
@@ -222,6 +223,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::Range(a, _), "lo") => Some(Value::Num(*a)),
         (Value::Range(_, b), "hi") => Some(Value::Num(*b)),
         (Value::Robot(r), _) => robot_field(r, f),
+        (Value::Sim(s), _) => s.field(f),
         (Value::Vector(v), "x" | "y" | "z") => {
             let k = (f.as_bytes()[0] - b'x') as usize;
             if k < v.len() {

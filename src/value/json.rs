@@ -35,6 +35,14 @@ pub fn to_json(value: &Value) -> Json {
             "params": f.params.iter().map(|p| p.name.to_string()).collect::<Vec<_>>(),
         }),
         Value::Builtin(b) => json!({"name": b.name, "builtin": true}),
+        Value::Controller(c) => json!({"controller": c.describe()}),
+        Value::Sim(s) => json!({
+            "t": s.record.t,
+            "q": s.record.q,
+            "qd": s.record.qd,
+            "qdd": s.record.qdd,
+            "tau": s.record.tau,
+        }),
         Value::Robot(r) => {
             let limits: Vec<Json> = r
                 .robot

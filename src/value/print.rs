@@ -111,6 +111,8 @@ impl Printer {
             }
             Value::Builtin(b) => format!("builtin {}", b.name),
             Value::Robot(r) => self.robot(r, indent),
+            Value::Controller(c) => c.describe(),
+            Value::Sim(s) => s.describe(),
         }
     }
 

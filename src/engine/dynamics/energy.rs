@@ -22,8 +22,8 @@ pub fn energy(
     let g = gravity.unwrap_or(robot.gravity);
     let mut t = crate::engine::model::chain::Iso::identity();
     let mut potential = 0.0;
-    for i in 0..robot.n() {
-        t *= body_transform(robot, i, q[i]);
+    for (i, qi) in q.iter().enumerate() {
+        t *= body_transform(robot, i, *qi);
         let b = robot.body(i);
         let c = t.transform_point(&b.com.into()).coords;
         potential -= b.mass * g.dot(&c);

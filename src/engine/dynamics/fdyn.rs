@@ -70,7 +70,7 @@ pub fn cholesky_solve(m: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), Dyna
         for k in 0..j {
             d -= m[at(j, k)] * m[at(j, k)];
         }
-        if !(d > 1e-300) {
+        if d.is_nan() || d <= 1e-300 {
             return Err(DynamicsError::Singular);
         }
         let d = d.sqrt();

@@ -1,0 +1,421 @@
+//! Builtins for control and simulation: `pid`, `pd_gravity`, `computed_torque`, `cascade` make controllers;
+//! `simulate` integrates the dynamics under a torque or a controller and returns a simulation value.
+
+use std::rc::Rc;
+
+use nalgebra::{DMatrix, DVector};
+
+use super::{opt, p, ret, Builtin, Call, PTy};
+use crate::diag::Diag;
+use crate::engine::control::controllers::{Controller, Law, Reference};
+use crate::engine::control::simulate::{self as sim, Method, Record, Torque};
+use crate::value::{format_number, Type, Value};
+
+/// A controller as the script made it (gains may be numbers or per-joint vectors; the target a vector or a
+/// function of time).
+#[derive(Debug)]
+pub struct ControllerSpec {
+    /// The builtin that made it.
+    pub kind: &'static str,
+    /// Gains by name, each a number or a vector.
+    pub gains: Vec<(&'static str, Value)>,
+    /// The target: a vector q, or a function of t returning q.
+    pub target: Value,
+    /// Torque limits, a number or a vector.
+    pub limit: Option<Value>,
+    /// Sample period (s).
+    pub sample: Option<f64>,
+    /// For `cascade`: add the gravity load.
+    pub gravity: bool,
+}
+
+impl ControllerSpec {
+    /// One line for printing.
+    pub fn describe(&self) -> String {
+        let p = crate::value::Printer::default();
+        let mut parts: Vec<String> =
+            self.gains.iter().map(|(n, v)| format!("{n}: {}", p.format(v, false, 0))).collect();
+        parts.push(format!("target: {}", p.format(&self.target, false, 0)));
+        if let Some(l) = &self.limit {
+            parts.push(format!("limit: {}", p.format(l, false, 0)));
+        }
+        if let Some(s) = self.sample {
+            parts.push(format!("sample: {} s", format_number(s)));
+        }
+        format!("{}({})", self.kind, parts.join(", "))
+    }
+}
+
+/// The result of a simulation.
+#[derive(Debug)]
+pub struct SimValue {
+    /// The recorded motion.
+    pub record: Record,
+}
+
+impl SimValue {
+    /// One line for printing.
+    pub fn describe(&self) -> String {
+        let r = &self.record;
+        let n = r.q.first().map(|q| q.len()).unwrap_or(0);
+        let last = r.q.last().cloned().unwrap_or_default();
+        format!(
+            "simulation of {} s, {} steps, {n} joints; final q = [{}]",
+            format_number(*r.t.last().unwrap_or(&0.0)),
+            r.t.len().saturating_sub(1),
+            last.iter().map(|x| format_number(*x)).collect::<Vec<_>>().join(", ")
+        )
+    }
+
+    /// q at time t, linear between steps (clamped to the ends).
+    pub fn at(&self, t: f64, which: &[Vec<f64>]) -> Vec<f64> {
+        let ts = &self.record.t;
+        if ts.is_empty() {
+            return Vec::new();
+        }
+        if t <= ts[0] {
+            return which[0].clone();
+        }
+        let last = ts.len() - 1;
+        if t >= ts[last] {
+            return which[last].clone();
+        }
+        let h = ts[1] - ts[0];
+        let k = (((t - ts[0]) / h).floor() as usize).min(last - 1);
+        let s = (t - ts[k]) / (ts[k + 1] - ts[k]);
+        which[k].iter().zip(&which[k + 1]).map(|(a, b)| a + s * (b - a)).collect()
+    }
+
+    /// A field as a value: t (vector), q, qd, qdd, tau (matrices, one row per time), duration.
+    pub fn field(&self, name: &str) -> Option<Value> {
+        let rows = |m: &[Vec<f64>]| {
+            let n = m.first().map(|r| r.len()).unwrap_or(0);
+            Value::matrix(DMatrix::from_fn(m.len(), n, |i, j| m[i][j]))
+        };
+        Some(match name {
+            "t" => Value::vector(DVector::from_vec(self.record.t.clone())),
+            "q" => rows(&self.record.q),
+            "qd" => rows(&self.record.qd),
+            "qdd" => rows(&self.record.qdd),
+            "tau" => rows(&self.record.tau),
+            "duration" => Value::Num(*self.record.t.last().unwrap_or(&0.0)),
+            "final" => Value::vector(DVector::from_vec(self.record.q.last().cloned().unwrap_or_default())),
+            _ => return None,
+        })
+    }
+}
+
+/// The fields of a simulation, for errors and the checker.
+pub const SIM_FIELDS: &[&str] = &["t", "q", "qd", "qdd", "tau", "duration", "final"];
+
+fn spec(
+    c: &mut Call,
+    kind: &'static str,
+    names: &[&'static str],
+    target: usize,
+    limit: usize,
+    sample: usize,
+) -> Result<Value, Diag> {
+    let mut g = Vec::new();
+    for (i, n) in names.iter().enumerate() {
+        if c.has(i) {
+            let v = c.value(i)?.clone();
+            if !matches!(v, Value::Num(_) | Value::Vector(_)) {
+                return Err(c.type_error(i, &v));
+            }
+            g.push((*n, v));
+        } else {
+            g.push((*n, Value::Num(0.0)));
+        }
+    }
+    let t = c.value(target)?.clone();
+    if !matches!(t, Value::Vector(_) | Value::Func(_)) {
+        return Err(c
+            .error_at(
+                target,
+                "robo::control::target",
+                format!("a target is a joint vector or a function of t, found {}", t.ty().phrase()),
+                "not a target",
+            )
+            .with_help("target: [90deg, 45deg], or target: fn_of_t with `fn fn_of_t(t) = …`"));
+    }
+    let limit = if c.has(limit) { Some(c.value(limit)?.clone()) } else { None };
+    let sample = if c.has(sample) {
+        let s = c.num(sample)?;
+        if s <= 0.0 {
+            return Err(c.error_at(sample, "robo::value::range", "the sample period is a time > 0", "not > 0"));
+        }
+        Some(s)
+    } else {
+        None
+    };
+    let gravity = names.contains(&"kv") && c.has(6) && matches!(c.value(6)?, Value::Bool(true));
+    Ok(Value::Controller(Rc::new(ControllerSpec { kind, gains: g, target: t, limit, sample, gravity })))
+}
+
+fn pid(c: &mut Call) -> Result<Value, Diag> {
+    spec(c, "pid", &["kp", "ki", "kd"], 3, 4, 5)
+}
+fn pd_gravity(c: &mut Call) -> Result<Value, Diag> {
+    spec(c, "pd_gravity", &["kp", "kd"], 2, 3, 4)
+}
+fn computed_torque(c: &mut Call) -> Result<Value, Diag> {
+    spec(c, "computed_torque", &["kp", "kd"], 2, 3, 4)
+}
+fn cascade(c: &mut Call) -> Result<Value, Diag> {
+    spec(c, "cascade", &["kp", "kv", "ki"], 3, 4, 5)
+}
+
+fn gain_of(spec: &ControllerSpec, name: &str, n: usize) -> Result<Vec<f64>, String> {
+    match spec.gains.iter().find(|(k, _)| *k == name).map(|(_, v)| v) {
+        Some(Value::Num(x)) => Ok(vec![*x; n]),
+        Some(Value::Vector(v)) if v.len() == n => Ok(v.iter().copied().collect()),
+        Some(Value::Vector(v)) => Err(format!("`{name}` has {} gains, the robot {n} joints", v.len())),
+        _ => Ok(vec![0.0; n]),
+    }
+}
+
+fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
+    let r = c.robot(0)?;
+    if !r.robot.has_dynamics() {
+        return Err(c
+            .error_at(
+                0,
+                "robo::dynamics::none",
+                format!("`{}` has no mass properties to simulate", r.robot.name),
+                "no dynamics",
+            )
+            .with_help("add a table `dynamics { | link | mass | com | inertia | … }` to the robot"));
+    }
+    let n = r.robot.n();
+    let q0 = c.joints(1, &r)?;
+    let duration = c.num(2)?;
+    let dt = c.num(3)?;
+    if duration.is_nan() || dt.is_nan() || duration <= 0.0 || dt <= 0.0 || dt > duration {
+        return Err(c.error("robo::value::range", "`for:` and `dt:` are times > 0 with dt ≤ for", "bad times"));
+    }
+    if duration / dt > 1e7 {
+        return Err(c.error_at(
+            3,
+            "robo::value::range",
+            format!("{} steps are too many (the limit is 10 million)", format_number((duration / dt).round())),
+            "too small",
+        ));
+    }
+    let qd0 = if c.has(4) { c.joints(4, &r)? } else { vec![0.0; n] };
+    let method = match c.choice(7, &["rk4", "euler"], "rk4")? {
+        "euler" => Method::SemiImplicitEuler,
+        _ => Method::Rk4,
+    };
+    let drives = if c.has(8) { matches!(c.value(8)?, Value::Bool(true)) } else { true };
+    let span = c.span;
+    let opts = sim::Options { duration, dt, method, drives };
+    let robot = r.robot.clone();
+    // the torque source
+    let mut torque = if c.has(6) {
+        let Value::Controller(spec) = c.value(6)?.clone() else { return Err(c.type_error(6, c.value(6)?)) };
+        let law = (|| -> Result<Law, String> {
+            let g = |name| gain_of(&spec, name, n);
+            Ok(match spec.kind {
+                "pid" => Law::Pid { kp: g("kp")?, ki: g("ki")?, kd: g("kd")? },
+                "pd_gravity" => Law::PdGravity { kp: g("kp")?, kd: g("kd")? },
+                "computed_torque" => Law::ComputedTorque { kp: g("kp")?, kd: g("kd")? },
+                _ => Law::Cascade { kpos: g("kp")?, kv: g("kv")?, ki: g("ki")?, gravity: spec.gravity },
+            })
+        })()
+        .map_err(|e| c.error_at(6, "robo::control::gains", e, "gains"))?;
+        let limit = match &spec.limit {
+            None => None,
+            Some(Value::Num(x)) => Some(vec![*x; n]),
+            Some(Value::Vector(v)) if v.len() == n => Some(v.iter().copied().collect()),
+            Some(_) => {
+                return Err(c.error_at(
+                    6,
+                    "robo::control::limit",
+                    format!("a torque limit is a number or one per joint ({n})"),
+                    "bad limit",
+                ))
+            }
+        };
+        let reference = match &spec.target {
+            Value::Vector(v) if v.len() == n => Reference::Fixed(v.iter().copied().collect()),
+            Value::Vector(v) => {
+                return Err(c.error_at(
+                    6,
+                    "robo::control::target",
+                    format!("the target has {} values, the robot {n} joints", v.len()),
+                    "wrong length",
+                ))
+            }
+            Value::Func(_) => {
+                let f = spec.target.clone();
+                let apply = c.apply.take();
+                let Some(apply) = apply else {
+                    return Err(c.error(e_code(), "cannot call back into the script here", ""));
+                };
+                let mut eval_q = move |t: f64| -> Result<Vec<f64>, String> {
+                    match apply(&f, vec![Value::Num(t)], span) {
+                        Ok(Value::Vector(v)) if v.len() == n => Ok(v.iter().copied().collect()),
+                        Ok(other) => {
+                            Err(format!("the target function returned {}, not a vector of {n}", other.ty().phrase()))
+                        }
+                        Err(d) => Err(d.message),
+                    }
+                };
+                // velocities and accelerations of the reference by central differences
+                Reference::Moving(Box::new(move |t: f64| {
+                    let h = 1e-4;
+                    let (a, b, m) = (eval_q(t - h)?, eval_q(t + h)?, eval_q(t)?);
+                    let v = (0..n).map(|i| (b[i] - a[i]) / (2.0 * h)).collect();
+                    let acc = (0..n).map(|i| (b[i] - 2.0 * m[i] + a[i]) / (h * h)).collect();
+                    Ok((m, v, acc))
+                }))
+            }
+            other => return Err(c.type_error(6, other)),
+        };
+        let period = spec.sample;
+        let mut controller = Controller::new(law, reference, limit, period, n);
+        let mut last_t: Option<f64> = None;
+        let robot_c = robot.clone();
+        Torque::Sampled {
+            period,
+            source: Box::new(move |t, q, qd| {
+                let dt_since = last_t.map(|l| t - l).unwrap_or(0.0);
+                last_t = Some(t);
+                controller.torque(&robot_c, t, q, qd, dt_since)
+            }),
+        }
+    } else if c.has(5) {
+        match c.value(5)?.clone() {
+            Value::Vector(v) if v.len() == n => Torque::Constant(v.iter().copied().collect()),
+            Value::Num(x) => Torque::Constant(vec![x; n]),
+            Value::Func(_) => {
+                let f = c.value(5)?.clone();
+                let Some(apply) = c.apply.take() else {
+                    return Err(c.error(e_code(), "cannot call back into the script here", ""));
+                };
+                Torque::Sampled {
+                    period: None,
+                    source: Box::new(move |t, q, qd| {
+                        let args = vec![
+                            Value::Num(t),
+                            Value::vector(DVector::from_column_slice(q)),
+                            Value::vector(DVector::from_column_slice(qd)),
+                        ];
+                        match apply(&f, args, span) {
+                            Ok(Value::Vector(v)) if v.len() == n => Ok(v.iter().copied().collect()),
+                            Ok(other) => Err(format!(
+                                "the torque function returned {}, not a vector of {n}",
+                                other.ty().phrase()
+                            )),
+                            Err(d) => Err(d.message),
+                        }
+                    }),
+                }
+            }
+            other => {
+                return Err(c.error_at(
+                    5,
+                    "robo::control::torque",
+                    format!(
+                        "a torque is a vector of {n}, a number, or a function of (t, q, qd), found {}",
+                        other.ty().phrase()
+                    ),
+                    "not a torque",
+                ))
+            }
+        }
+    } else {
+        Torque::Constant(vec![0.0; n])
+    };
+    let record = sim::simulate(&robot, &q0, &qd0, &mut torque, &opts).map_err(|(t, e)| {
+        Diag::error(
+            "robo::simulate::failed",
+            format!("the simulation stopped at t = {} s: {e}", format_number(t)),
+            span,
+            "here",
+        )
+    })?;
+    Ok(Value::Sim(Rc::new(SimValue { record })))
+}
+
+fn e_code() -> &'static str {
+    "robo::control"
+}
+
+const TARGET: super::Param = p("target", PTy::Any, "the joint target: a vector, or a function of t giving one");
+const LIMIT: super::Param = opt("limit", PTy::Any, "torque limit |τ| ≤ limit, a number or one per joint");
+const SAMPLE: super::Param =
+    opt("sample", PTy::Num, "the controller's sample period (s); default: every integration step");
+
+/// The control builtins.
+pub static BUILTINS: &[Builtin] = &[
+    Builtin {
+        name: "pid",
+        family: "control",
+        forms: &[&[opt("kp", PTy::Any, "proportional gain(s)"), opt("ki", PTy::Any, "integral gain(s)"), opt("kd", PTy::Any, "derivative gain(s)"), TARGET, LIMIT, SAMPLE]],
+        returns: ret(Type::Controller),
+        summary: "A PID controller per joint, τ = Kp e + Ki ∫e dt + Kd ė with e = q_target − q; the integrator holds while the torque saturates at `limit` (anti-windup). Gains are numbers or one per joint.",
+        example: "pid(kp: 100, ki: 1, kd: 20, target: [90deg, 45deg])",
+        reference: "lecture 5, PID-Regler",
+        func: pid,
+    },
+    Builtin {
+        name: "pd_gravity",
+        family: "control",
+        forms: &[&[opt("kp", PTy::Any, "proportional gain(s)"), opt("kd", PTy::Any, "derivative gain(s)"), TARGET, LIMIT, SAMPLE]],
+        returns: ret(Type::Controller),
+        summary: "PD control with gravity compensation, τ = Kp e + Kd ė + g(q): no steady-state error under gravity.",
+        example: "pd_gravity(kp: 100, kd: 20, target: [90deg, 45deg])",
+        reference: "lecture 5",
+        func: pd_gravity,
+    },
+    Builtin {
+        name: "computed_torque",
+        family: "control",
+        forms: &[&[opt("kp", PTy::Any, "proportional gain(s)"), opt("kd", PTy::Any, "derivative gain(s)"), TARGET, LIMIT, SAMPLE]],
+        returns: ret(Type::Controller),
+        summary: "Computed-torque control, τ = M(q)(q̈_d + Kd ė + Kp e) + C(q, q̇)q̇ + g(q): the error obeys ë + Kd ė + Kp e = 0 when the model is exact.",
+        example: "computed_torque(kp: 100, kd: 20, target: [90deg, 45deg])",
+        reference: "lecture 5; inverse dynamics control",
+        func: computed_torque,
+    },
+    Builtin {
+        name: "cascade",
+        family: "control",
+        forms: &[&[
+            opt("kp", PTy::Any, "position-loop gain(s) (1/s)"),
+            opt("kv", PTy::Any, "velocity-loop proportional gain(s)"),
+            opt("ki", PTy::Any, "velocity-loop integral gain(s)"),
+            TARGET,
+            LIMIT,
+            SAMPLE,
+            opt("gravity", PTy::Any, "true: add the gravity load g(q)"),
+        ]],
+        returns: ret(Type::Controller),
+        summary: "A cascade as the lecture draws it: a position P loop gives the velocity set-point q̇_set = q̇_d + Kp e, a velocity PI loop the torque τ = Kv (q̇_set − q̇) + Ki ∫(q̇_set − q̇) dt.",
+        example: "cascade(kp: 10, kv: 50, ki: 5, target: [90deg, 45deg])",
+        reference: "lecture 5, Kaskadenregelung",
+        func: cascade,
+    },
+    Builtin {
+        name: "simulate",
+        family: "control",
+        forms: &[&[
+            p("robot", PTy::Robot, "a robot with a dynamics table"),
+            p("from", PTy::Vector, "the start configuration q₀"),
+            p("for", PTy::Num, "the duration (s)"),
+            p("dt", PTy::Num, "the integration step (s)"),
+            opt("qd0", PTy::Vector, "the start velocities (default 0)"),
+            opt("torque", PTy::Any, "a constant torque (vector or number), or a function (t, q, qd) giving one"),
+            opt("control", PTy::Controller, "a controller (pid, pd_gravity, computed_torque, cascade)"),
+            opt("method", PTy::Str, "\"rk4\" (default) or \"euler\" (semi-implicit)"),
+            opt("drives", PTy::Any, "true (default): motor inertia and friction where given"),
+        ]],
+        returns: ret(Type::Sim),
+        summary: "Integrates the forward dynamics from q₀ under a torque or a controller (sampled at its own period, zero-order hold): a simulation with fields t, q, qd, qdd, tau (one row per step), duration and final; s(t) interpolates q; plot(s, \"file.svg\") draws q, q̇ and τ over time.",
+        example: "use \"robots/puma560\"; simulate(puma560, from: puma560.qn, for: 0.1s, dt: 1ms)",
+        reference: "lecture 5; Runge–Kutta",
+        func: simulate_fn,
+    },
+];
