@@ -527,7 +527,7 @@ impl Checker {
                 self.error(
                     Diag::error(
                         "robo::unit::mismatch",
-                        format!("the {column} column holds {}s, found {}", exp, found.phrase()),
+                        format!("the {column} column holds {}, found {}", plural(exp), found.phrase()),
                         e.span,
                         format!("this is {}", found.phrase()),
                     )

@@ -45,3 +45,4 @@ stage!(check, "cases/check/**/*.robo");
 stage!(eval, "cases/eval/**/*.robo");
 stage!(spatial, "cases/spatial/**/*.robo");
 stage!(robot, "cases/robot/**/*.robo");
+stage!(dynamics, "cases/dynamics/**/*.robo");

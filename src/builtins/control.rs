@@ -170,7 +170,7 @@ fn gain_of(spec: &ControllerSpec, name: &str, n: usize) -> Result<Vec<f64>, Stri
     match spec.gains.iter().find(|(k, _)| *k == name).map(|(_, v)| v) {
         Some(Value::Num(x)) => Ok(vec![*x; n]),
         Some(Value::Vector(v)) if v.len() == n => Ok(v.iter().copied().collect()),
-        Some(Value::Vector(v)) => Err(format!("`{name}` has {} gains, the robot {n} joints", v.len())),
+        Some(Value::Vector(v)) => Err(format!("`{name}` has {} gains, the robot has {n} joints", v.len())),
         _ => Ok(vec![0.0; n]),
     }
 }
@@ -243,7 +243,7 @@ fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
                 return Err(c.error_at(
                     6,
                     "robo::control::target",
-                    format!("the target has {} values, the robot {n} joints", v.len()),
+                    format!("the target has {} values, the robot has {n} joints", v.len()),
                     "wrong length",
                 ))
             }

@@ -176,7 +176,11 @@ pub fn links(
                     if x.fract() != 0.0 || x < 1.0 || x > n as f64 {
                         return Err(Diag::error(
                             "robo::dynamics::link",
-                            format!("link {} does not exist: the robot has links 1..{n}", format_number(x)),
+                            if n == 1 {
+                                format!("link {} does not exist: the robot has one link, 1", format_number(x))
+                            } else {
+                                format!("link {} does not exist: the robot has links 1..{n}", format_number(x))
+                            },
                             *span,
                             "no such link",
                         ));
