@@ -86,6 +86,40 @@ def main():
     robo_T = np.array(json.loads(out.splitlines()[-1])["value"])
     print(f"same URDF, same q: max |T_robo - T_pinocchio| = {np.abs(robo_T - pin_T).max():.2e}")
 
+    # dynamics on the same URDF: equality, then timings
+    q, v, a = qs[5], np.linspace(-0.3, 0.4, model.nv), np.linspace(0.5, -0.2, model.nv)
+    tau_pin = pin.rnea(model, data, q, v, a)
+    M_pin = pin.crba(model, data, q)
+    M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
+    qdd_pin = pin.aba(model, data, q, v, tau_pin * 0.5)
+    lst = lambda x: json.dumps(list(map(float, x)))
+    script = (f"let a = urdf(\"ur5.urdf\")\nrne(a, {lst(q)}, {lst(v)}, {lst(a)})\nmass_matrix(a, {lst(q)})\n"
+              f"fdyn(a, {lst(q)}, {lst(v)}, {lst(tau_pin * 0.5)})\n")
+    with open(tmp, "w") as f:
+        f.write(script)
+    out = subprocess.run([os.path.join(ROOT, "target", "release", "robo"), "run", tmp, "--format", "json"],
+                         capture_output=True, text=True, check=True).stdout.splitlines()
+    os.remove(tmp)
+    tau_r, M_r, qdd_r = (np.array(json.loads(line)["value"]) for line in out)
+    print(f"same URDF: max |tau_robo - rnea| = {np.abs(tau_r - tau_pin).max():.2e}, "
+          f"max |M_robo - crba| = {np.abs(M_r - M_pin).max():.2e}, max |qdd_robo - aba| = {np.abs(qdd_r - qdd_pin).max():.2e}")
+
+    def rnea():
+        k[0] = (k[0] + 1) & 63
+        pin.rnea(model, data, qs[k[0]], v, a)
+
+    def crba():
+        k[0] = (k[0] + 1) & 63
+        pin.crba(model, data, qs[k[0]])
+
+    def aba():
+        k[0] = (k[0] + 1) & 63
+        pin.aba(model, data, qs[k[0]], v, a)
+
+    rows.append(("RNEA ur5 (ns/call)", criterion_ns("rnea ur5"), per_call_ns(rnea) - overhead, "Pinocchio rnea"))
+    rows.append(("mass matrix ur5 (ns/call)", criterion_ns("crba ur5"), per_call_ns(crba) - overhead, "Pinocchio crba"))
+    rows.append(("forward dynamics ur5 (ns/call)", criterion_ns("fdyn ur5"), per_call_ns(aba) - overhead, "Pinocchio aba"))
+
     # whole process: 100k FK calls from a script vs from Python
     def run_robo():
         t = time.perf_counter()

@@ -727,7 +727,12 @@ impl Checker {
                     Some(fields) => match fields.iter().find(|(f, _)| *f == &*name.name) {
                         Some((_, ty)) => ExprInfo {
                             ty: *ty,
-                            dim: if *ty == Some(Type::Vector) && &*name.name != "v" { Some(Dim::Length) } else { None },
+                            // a pose's translation is a length; other fields carry no unit the checker knows
+                            dim: if t.ty == Some(Type::Pose) && matches!(&*name.name, "p" | "t") {
+                                Some(Dim::Length)
+                            } else {
+                                None
+                            },
                         },
                         None => {
                             let ty = t.ty.unwrap_or(Type::Num);

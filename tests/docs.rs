@@ -84,12 +84,15 @@ fn every_builtin_example_runs_and_every_builtin_is_documented() {
 #[test]
 fn every_example_file_runs() {
     let dir = common::root().join("examples");
+    // examples may write plots into the current folder: run them in a scratch one
+    let scratch = std::env::temp_dir().join(format!("robo-examples-{}", std::process::id()));
+    std::fs::create_dir_all(&scratch).unwrap();
     let mut n = 0;
     for entry in std::fs::read_dir(&dir).unwrap().flatten() {
         let p = entry.path();
         if p.extension().is_some_and(|e| e == "robo") {
             n += 1;
-            let out = Command::new(env!("CARGO_BIN_EXE_robo")).arg("run").arg(&p).output().unwrap();
+            let out = Command::new(env!("CARGO_BIN_EXE_robo")).arg("run").arg(&p).current_dir(&scratch).output().unwrap();
             assert!(out.status.success(), "{} failed:\n{}", p.display(), String::from_utf8_lossy(&out.stderr));
         }
     }

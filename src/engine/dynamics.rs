@@ -52,15 +52,9 @@ pub enum DynamicsError {
 /// The transform from body i−1 (the world for i = 0) to body i at joint value q.
 #[inline]
 pub(crate) fn body_transform(robot: &Robot, i: usize, q: f64) -> Iso {
-    let j = &robot.joints[i];
+    let step = &robot.steps()[i];
     let mut t = *robot.before(i);
-    crate::engine::model::chain::apply_motion(
-        &mut t,
-        j.kind,
-        &j.axis,
-        (j.axis.into_inner() - Vector3::z()).norm() < 1e-15,
-        q + j.offset,
-    );
+    crate::engine::model::chain::apply_motion(&mut t, step.kind, &step.axis, step.z, q + step.offset);
     t
 }
 
