@@ -92,7 +92,8 @@ fn every_example_file_runs() {
         let p = entry.path();
         if p.extension().is_some_and(|e| e == "robo") {
             n += 1;
-            let out = Command::new(env!("CARGO_BIN_EXE_robo")).arg("run").arg(&p).current_dir(&scratch).output().unwrap();
+            let out =
+                Command::new(env!("CARGO_BIN_EXE_robo")).arg("run").arg(&p).current_dir(&scratch).output().unwrap();
             assert!(out.status.success(), "{} failed:\n{}", p.display(), String::from_utf8_lossy(&out.stderr));
         }
     }
