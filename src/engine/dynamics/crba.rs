@@ -48,7 +48,11 @@ fn crba_world(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [J
     let mut t = crate::engine::model::chain::Iso::identity();
     for i in 0..n {
         let step = &robot.steps()[i];
-        t *= robot.before(i);
+        if i == 0 {
+            t = *robot.first();
+        } else {
+            robot.steps()[i - 1].after.apply(&mut t);
+        }
         let r = t.rotation.matrix();
         let axis = if step.z { r.column(2).into_owned() } else { r * step.axis.into_inner() };
         let origin = t.translation.vector;
