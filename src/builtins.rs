@@ -200,6 +200,19 @@ impl Builtin {
             .collect()
     }
 
+    /// Every parameter of every form, each name once, in order of first appearance.
+    pub fn params(&self) -> Vec<&'static Param> {
+        let mut seen: Vec<&'static Param> = Vec::new();
+        for form in self.forms {
+            for p in *form {
+                if !seen.iter().any(|s| s.name == p.name) {
+                    seen.push(p);
+                }
+            }
+        }
+        seen
+    }
+
     /// The doc entry as plain text (for `:help` and docs/language.md).
     pub fn help_text(&self) -> String {
         let mut out = String::new();
@@ -210,17 +223,10 @@ impl Builtin {
         out.push_str("  ");
         out.push_str(self.summary);
         out.push('\n');
-        let mut seen = Vec::new();
-        for form in self.forms {
-            for p in *form {
-                if seen.contains(&p.name) {
-                    continue;
-                }
-                seen.push(p.name);
-                let unit = p.dim.map(|d| format!(" ({d})")).unwrap_or_default();
-                let optional = if p.optional { ", optional" } else { "" };
-                out.push_str(&format!("  {}: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
-            }
+        for p in self.params() {
+            let unit = p.dim.map(|d| format!(" ({d})")).unwrap_or_default();
+            let optional = if p.optional { ", optional" } else { "" };
+            out.push_str(&format!("  {}: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
         }
         out.push_str(&format!("  example: {}\n", self.example));
         if !self.reference.is_empty() {
@@ -275,17 +281,10 @@ pub fn markdown_reference() -> String {
         }
         let sigs: Vec<String> = b.signatures().iter().map(|s| format!("`{s}`")).collect();
         out.push_str(&format!("**{}** — {}\n\n", sigs.join(" · "), b.summary));
-        let mut seen = Vec::new();
-        for form in b.forms {
-            for p in *form {
-                if seen.contains(&p.name) {
-                    continue;
-                }
-                seen.push(p.name);
-                let unit = p.dim.map(|d| format!(", {d}")).unwrap_or_default();
-                let optional = if p.optional { ", optional" } else { "" };
-                out.push_str(&format!("- `{}`: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
-            }
+        for p in b.params() {
+            let unit = p.dim.map(|d| format!(", {d}")).unwrap_or_default();
+            let optional = if p.optional { ", optional" } else { "" };
+            out.push_str(&format!("- `{}`: {}{}{} — {}\n", p.name, p.ty.phrase(), unit, optional, p.doc));
         }
         out.push_str(&format!("- example: `{}`\n", b.example));
         if !b.reference.is_empty() {

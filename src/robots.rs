@@ -86,60 +86,93 @@ const COLUMN_NAMES: &[(&str, Column)] = &[
 /// The fields every robot has (configurations come on top).
 pub const ROBOT_FIELDS: &[&str] = &["n", "limits", "base", "tool", "name", "title", "modified", "structure"];
 
-/// Reads the header row into columns; errors for unknown, repeated or missing columns.
-pub fn header_columns(header: &[Expr], span: Span) -> Result<Vec<Column>, Vec<Diag>> {
-    let mut cols = Vec::new();
+/// What a table header reader needs to know: its column names, the required ones, and its words.
+pub struct TableHeader<C: 'static> {
+    /// Every accepted name and its column.
+    pub names: &'static [(&'static str, C)],
+    /// The required columns and the name to say.
+    pub required: &'static [(C, &'static str)],
+    /// "DH" or "dynamics", for messages.
+    pub table: &'static str,
+    /// Codes for an unknown or repeated column, and for a missing one.
+    pub codes: (&'static str, &'static str),
+    /// "the columns are …" for help.
+    pub columns_help: &'static str,
+    /// Help for a missing column.
+    pub missing_help: &'static str,
+}
+
+/// Reads a header row into columns; errors for unknown, repeated or missing columns.
+pub fn read_header<C: Copy + PartialEq>(
+    spec: &TableHeader<C>,
+    header: &[Expr],
+    span: Span,
+) -> Result<Vec<C>, Vec<Diag>> {
+    let mut cols: Vec<Option<C>> = Vec::new();
     let mut errors = Vec::new();
     for cell in header {
         let name = match &cell.kind {
             ExprKind::Name(n) => n.to_string(),
             _ => String::new(),
         };
-        match COLUMN_NAMES.iter().find(|(n, _)| *n == name) {
+        match spec.names.iter().find(|(n, _)| *n == name) {
             Some((_, c)) => {
-                if cols.contains(c) {
+                if cols.contains(&Some(*c)) {
                     errors.push(Diag::error(
-                        "robo::dh::column",
+                        spec.codes.0,
                         format!("the column `{name}` appears twice"),
                         cell.span,
                         "again",
                     ));
                 }
-                cols.push(*c);
+                cols.push(Some(*c));
             }
             None => {
-                let mut d = Diag::error("robo::dh::column", "not a DH column", cell.span, "unknown column");
-                d.help = Some(match did_you_mean(&name, COLUMN_NAMES.iter().map(|c| c.0)) {
-                    Some(s) if !name.is_empty() => {
-                        format!("did you mean `{s}`? the columns are theta, d, a, alpha and limits")
-                    }
-                    _ => "the header names the columns: theta (θ), d, a, alpha (α) and optionally limits".into(),
+                let mut d =
+                    Diag::error(spec.codes.0, format!("not a {} column", spec.table), cell.span, "unknown column");
+                d.help = Some(match did_you_mean(&name, spec.names.iter().map(|c| c.0)) {
+                    Some(s) if !name.is_empty() => format!("did you mean `{s}`? {}", spec.columns_help),
+                    _ => spec.columns_help.to_string(),
                 });
                 errors.push(d);
-                cols.push(Column::Limits);
+                cols.push(None);
             }
         }
     }
     if errors.is_empty() {
-        for (needed, name) in [(Column::Theta, "theta"), (Column::D, "d"), (Column::A, "a"), (Column::Alpha, "alpha")] {
-            if !cols.contains(&needed) {
+        for (needed, name) in spec.required {
+            if !cols.contains(&Some(*needed)) {
                 errors.push(
                     Diag::error(
-                        "robo::dh::missing_column",
-                        format!("the DH table has no `{name}` column"),
+                        spec.codes.1,
+                        format!("the {} table has no `{name}` column", spec.table),
                         span,
                         format!("`{name}` missing"),
                     )
-                    .with_help("a DH table needs the columns theta, d, a and alpha (in any order), and may add limits"),
+                    .with_help(spec.missing_help),
                 );
             }
         }
     }
     if errors.is_empty() {
-        Ok(cols)
+        Ok(cols.into_iter().flatten().collect())
     } else {
         Err(errors)
     }
+}
+
+const DH_HEADER: TableHeader<Column> = TableHeader {
+    names: COLUMN_NAMES,
+    required: &[(Column::Theta, "theta"), (Column::D, "d"), (Column::A, "a"), (Column::Alpha, "alpha")],
+    table: "DH",
+    codes: ("robo::dh::column", "robo::dh::missing_column"),
+    columns_help: "the columns are theta (θ), d, a, alpha (α) and optionally limits",
+    missing_help: "a DH table needs the columns theta, d, a and alpha (in any order), and may add limits",
+};
+
+/// Reads a DH header row into columns.
+pub fn header_columns(header: &[Expr], span: Span) -> Result<Vec<Column>, Vec<Diag>> {
+    read_header(&DH_HEADER, header, span)
 }
 
 /// A joint variable in a θ or d cell: `q1`, `q2 + 90deg`, `-90deg + q3`, `q4 - 0.1`.

@@ -11,24 +11,11 @@ use robo::engine::dynamics::{self, RneOptions};
 use robo::engine::model::Robot;
 use serde_json::Value as Json;
 
-fn reference() -> Json {
-    serde_json::from_str(&std::fs::read_to_string(common::root().join("tests/data/rtb-1.5-reference.json")).unwrap())
-        .unwrap()
-}
-
-fn flatten(v: &Json, out: &mut Vec<f64>) {
-    match v {
-        Json::Number(n) => out.push(n.as_f64().unwrap()),
-        Json::Array(items) => items.iter().for_each(|i| flatten(i, out)),
-        other => panic!("unexpected {other}"),
-    }
-}
-
 fn agree(expr: &str, expected: &Json, tol: f64) {
     let got = common::eval_json(&format!("use \"robots/puma560\"\nlet qd = [0.1, -0.2, 0.3, -0.4, 0.5, -0.6]\nlet qdd = [0.6, 0.5, 0.4, 0.3, 0.2, 0.1]\nlet z = [0, 0, 0, 0, 0, 0]\n{expr}\n"));
     let (mut a, mut b) = (Vec::new(), Vec::new());
-    flatten(&got, &mut a);
-    flatten(expected, &mut b);
+    common::flatten(&got, &mut a);
+    common::flatten(expected, &mut b);
     assert_eq!(a.len(), b.len(), "{expr}");
     for (i, (x, y)) in a.iter().zip(&b).enumerate() {
         assert!((x - y).abs() <= tol, "`{expr}` entry {i}: {x} vs reference {y}");
@@ -37,7 +24,7 @@ fn agree(expr: &str, expected: &Json, tol: f64) {
 
 #[test]
 fn puma560_matches_the_robotics_toolbox() {
-    let r = reference();
+    let r = common::rtb_reference();
     let p = &r["puma560"];
     assert_eq!(p["qd_test"], serde_json::json!([0.1, -0.2, 0.3, -0.4, 0.5, -0.6]));
     assert_eq!(p["qdd_test"], serde_json::json!([0.6, 0.5, 0.4, 0.3, 0.2, 0.1]));

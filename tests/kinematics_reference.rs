@@ -5,26 +5,12 @@ mod common;
 
 use serde_json::Value as Json;
 
-fn reference() -> Json {
-    let text = std::fs::read_to_string(common::root().join("tests/data/rtb-1.5-reference.json")).unwrap();
-    serde_json::from_str(&text).unwrap()
-}
-
-fn flatten(v: &Json, out: &mut Vec<f64>) {
-    match v {
-        Json::Number(n) => out.push(n.as_f64().unwrap()),
-        Json::Array(items) => items.iter().for_each(|i| flatten(i, out)),
-        Json::Object(o) if o.contains_key("value") => flatten(&o["value"], out),
-        other => panic!("unexpected {other}"),
-    }
-}
-
 fn agree(prelude: &str, expr: &str, expected: &Json, tol: f64) {
     let script = format!("{prelude}\n{expr}\n");
     let got = common::eval_json(&script);
     let (mut a, mut b) = (Vec::new(), Vec::new());
-    flatten(&got, &mut a);
-    flatten(expected, &mut b);
+    common::flatten(&got, &mut a);
+    common::flatten(expected, &mut b);
     assert_eq!(a.len(), b.len(), "`{expr}`: {got} vs {expected}");
     for (i, (x, y)) in a.iter().zip(&b).enumerate() {
         assert!((x - y).abs() <= tol, "`{expr}` entry {i}: {x} vs reference {y} (diff {:e})", (x - y).abs());
@@ -35,7 +21,7 @@ const PUMA: &str = "use \"robots/puma560\"";
 
 #[test]
 fn puma560_configurations_match() {
-    let r = reference();
+    let r = common::rtb_reference();
     let configs = &r["puma560"]["configs"];
     for name in ["qz", "qr", "qn", "qs"] {
         agree(PUMA, &format!("puma560.{name}"), &configs[name], 1e-15);
@@ -44,7 +30,7 @@ fn puma560_configurations_match() {
 
 #[test]
 fn puma560_fkine_jacobians_manipulability() {
-    let r = reference();
+    let r = common::rtb_reference();
     for config in ["qz", "qr", "qn"] {
         let at = &r["puma560"]["at"][config];
         let q = format!("puma560.{config}");
@@ -64,7 +50,7 @@ fn puma560_fkine_jacobians_manipulability() {
 
 #[test]
 fn puma560_all_eight_analytic_branches() {
-    let r = reference();
+    let r = common::rtb_reference();
     let branches = r["puma560"]["ikine_a_of_fkine_qn"].as_object().unwrap();
     assert_eq!(branches.len(), 8);
     let got = common::eval_json(&format!("{PUMA}\nik_all(puma560, fk(puma560, puma560.qn))\n"));
@@ -85,7 +71,7 @@ fn puma560_all_eight_analytic_branches() {
 
 #[test]
 fn stanford_arm() {
-    let r = reference();
+    let r = common::rtb_reference();
     let s = &r["stanford"];
     let pre = "use \"robots/stanford\"";
     let q = Json::Array(s["q"].as_array().unwrap().clone()).to_string();
@@ -96,7 +82,7 @@ fn stanford_arm() {
 
 #[test]
 fn panda_modified_dh_with_and_without_tool() {
-    let r = reference();
+    let r = common::rtb_reference();
     let p = &r["panda_mdh"];
     let pre = "use \"robots/panda\"\nrobot flange from panda { tool trans(0, 0, 0) }";
     agree(pre, "panda.qr", &p["qr"], 1e-15);
@@ -110,7 +96,7 @@ fn panda_modified_dh_with_and_without_tool() {
 #[test]
 fn lm_reference_target_is_reached() {
     // RTB's ikine_LM result is 1e-4 m off (its tol bounds a squared error); robo reaches the target itself.
-    let r = reference();
+    let r = common::rtb_reference();
     let t = r["ikine_LM"]["target"].to_string();
     let script = format!(
         "{PUMA}\nlet T = pose({t})\nlet q = ik(puma560, T, q0: puma560.qn)\ncheck fk(puma560, q) ≈ T tol 1e-9\n"

@@ -5,27 +5,12 @@ mod common;
 
 use serde_json::Value as Json;
 
-fn reference() -> Json {
-    let text = std::fs::read_to_string(common::root().join("tests/data/rtb-1.5-reference.json")).unwrap();
-    serde_json::from_str(&text).unwrap()
-}
-
-fn flatten(v: &Json, out: &mut Vec<f64>) {
-    match v {
-        Json::Number(n) => out.push(n.as_f64().unwrap()),
-        Json::Array(items) => items.iter().for_each(|i| flatten(i, out)),
-        Json::Object(o) if o.contains_key("value") => flatten(&o["value"], out),
-        Json::Object(o) => ["real", "dual"].iter().for_each(|k| flatten(&o[*k], out)),
-        other => panic!("unexpected {other}"),
-    }
-}
-
 /// Evaluates `expr` and compares every number with the reference to `tol`.
 fn agree(expr: &str, expected: &Json, tol: f64) {
     let got = common::eval_json(expr);
     let (mut a, mut b) = (Vec::new(), Vec::new());
-    flatten(&got, &mut a);
-    flatten(expected, &mut b);
+    common::flatten(&got, &mut a);
+    common::flatten(expected, &mut b);
     assert_eq!(a.len(), b.len(), "`{expr}`: {got} vs {expected}");
     for (i, (x, y)) in a.iter().zip(&b).enumerate() {
         assert!((x - y).abs() <= tol, "`{expr}` entry {i}: {x} vs reference {y}");
@@ -38,7 +23,7 @@ fn matrix_literal(v: &Json) -> String {
 
 #[test]
 fn rotations_and_euler() {
-    let r = reference();
+    let r = common::rtb_reference();
     let sm = &r["spatialmath"];
     agree("rotx(0.3)", &sm["rotx_0.3"], 1e-15);
     agree("euler(\"zyz\", 0.1, 0.2, 0.3)", &sm["eul2r_zyz_0.1_0.2_0.3"], 1e-15);
@@ -55,14 +40,14 @@ fn rotations_and_euler() {
 
 #[test]
 fn pose_inverse() {
-    let r = reference();
+    let r = common::rtb_reference();
     let t = &r["spatialmath"]["trinv"];
     agree(&format!("inv(pose({}))", matrix_literal(&t["T"])), &t["inv"], 1e-14);
 }
 
 #[test]
 fn quaternions() {
-    let r = reference();
+    let r = common::rtb_reference();
     let sm = &r["spatialmath"];
     agree("quat(rotx(0.3))", &sm["uq_Rx0.3"], 1e-15);
     agree("quat(rpy(0.1, 0.2, 0.3))", &sm["uq_RPY_0.1_0.2_0.3"], 1e-15);
@@ -74,7 +59,7 @@ fn quaternions() {
 
 #[test]
 fn dual_quaternions() {
-    let r = reference();
+    let r = common::rtb_reference();
     let sm = &r["spatialmath"];
     let t = matrix_literal(&sm["trinv"]["T"]);
     let v = sm["unit_dual_quaternion_of_T"]["vec"].as_array().unwrap().clone();

@@ -4,7 +4,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-use crate::diag::{did_you_mean, Diag};
+use crate::diag::Diag;
 use crate::engine::model::link::{Drive, Inertial, Link};
 use crate::syntax::units::Dim;
 use crate::syntax::*;
@@ -54,53 +54,19 @@ pub fn column_dim(c: DynColumn) -> Option<Dim> {
     }
 }
 
+const HEADER: super::TableHeader<DynColumn> = super::TableHeader {
+    names: NAMES,
+    required: &[(DynColumn::Link, "link"), (DynColumn::Mass, "mass")],
+    table: "dynamics",
+    codes: ("robo::dynamics::column", "robo::dynamics::missing_column"),
+    columns_help: "the columns are link, mass, com, inertia, Jm, G, B, Tc",
+    missing_help:
+        "a dynamics table has the columns link and mass, usually com and inertia, and optionally Jm, G, B, Tc",
+};
+
 /// Reads the header; `link` and `mass` are required.
 pub fn columns(header: &[Expr], span: Span) -> Result<Vec<DynColumn>, Vec<Diag>> {
-    let mut cols = Vec::new();
-    let mut errors = Vec::new();
-    for cell in header {
-        let name = match &cell.kind {
-            ExprKind::Name(n) => n.to_string(),
-            _ => String::new(),
-        };
-        match NAMES.iter().find(|(n, _)| *n == name) {
-            Some((_, c)) if cols.contains(c) => {
-                errors.push(Diag::error(
-                    "robo::dynamics::column",
-                    format!("the column `{name}` appears twice"),
-                    cell.span,
-                    "again",
-                ));
-            }
-            Some((_, c)) => cols.push(*c),
-            None => {
-                let mut d = Diag::error("robo::dynamics::column", "not a dynamics column", cell.span, "unknown column");
-                d.help = Some(match did_you_mean(&name, NAMES.iter().map(|c| c.0)) {
-                    Some(s) if !name.is_empty() => {
-                        format!("did you mean `{s}`? the columns are link, mass, com, inertia, Jm, G, B, Tc")
-                    }
-                    _ => "the columns are link, mass, com, inertia, and optionally Jm, G, B, Tc".into(),
-                });
-                errors.push(d);
-                cols.push(DynColumn::Tc);
-            }
-        }
-    }
-    if errors.is_empty() {
-        for (needed, name) in [(DynColumn::Link, "link"), (DynColumn::Mass, "mass")] {
-            if !cols.contains(&needed) {
-                errors.push(
-                    Diag::error("robo::dynamics::missing_column", format!("the dynamics table has no `{name}` column"), span, format!("`{name}` missing"))
-                        .with_help("a dynamics table has the columns link and mass, usually com and inertia, and optionally Jm, G, B, Tc"),
-                );
-            }
-        }
-    }
-    if errors.is_empty() {
-        Ok(cols)
-    } else {
-        Err(errors)
-    }
+    super::read_header(&HEADER, header, span)
 }
 
 fn number(v: &Value, span: Span, what: &str) -> Result<f64, Diag> {

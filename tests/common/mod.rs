@@ -71,3 +71,20 @@ pub fn eval_json(expr: &str) -> serde_json::Value {
 pub fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
+
+/// Every number in a JSON value (arrays, `{"value": …}` list items, dual quaternion parts), in order.
+pub fn flatten(v: &serde_json::Value, out: &mut Vec<f64>) {
+    use serde_json::Value as Json;
+    match v {
+        Json::Number(n) => out.push(n.as_f64().unwrap()),
+        Json::Array(items) => items.iter().for_each(|i| flatten(i, out)),
+        Json::Object(o) if o.contains_key("value") => flatten(&o["value"], out),
+        Json::Object(o) => ["real", "dual"].iter().for_each(|k| flatten(&o[*k], out)),
+        other => panic!("unexpected {other}"),
+    }
+}
+
+/// The reference values of the Robotics Toolbox (a copy of shared/reference/rtb-1.5-reference.json).
+pub fn rtb_reference() -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(root().join("tests/data/rtb-1.5-reference.json")).unwrap()).unwrap()
+}
