@@ -11,6 +11,7 @@ pub mod crba;
 pub mod energy;
 pub mod fdyn;
 pub mod rne;
+mod small;
 
 pub use coriolis::coriolis;
 pub use crba::mass_matrix;

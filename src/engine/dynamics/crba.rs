@@ -2,10 +2,12 @@
 //! Dynamics Algorithms", §6.2; lecture 4): each body's composite inertia (itself and everything beyond it)
 //! times its joint's motion gives one column, carried back to the joints before it.
 
-use nalgebra::{DMatrix, Matrix3, Vector3};
+use nalgebra::DMatrix;
 
+use super::small::{add, body_rt, cross, dot, mul, rows, scale, v3, M3, V3};
 use super::{check, DynamicsError};
 use crate::engine::model::{JointKind, Robot};
+use crate::engine::spatial::trig::{Arith, Fused, Plain};
 
 /// M(q), n×n, symmetric positive (semi-)definite. Includes the drives' reflected inertia G²·Jm when
 /// `drives` is set and they are given.
@@ -35,54 +37,100 @@ pub fn mass_matrix_into(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64]) {
 
 #[derive(Clone, Copy, Default)]
 struct Joint {
-    axis: Vector3<f64>,
-    origin: Vector3<f64>,
+    axis: V3,
+    origin: V3,
     mass: f64,
-    h: Vector3<f64>,
-    inertia_o: Matrix3<f64>,
+    h: V3,
+    inertia_o: M3,
 }
 
 fn crba_world(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint]) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::engine::spatial::trig::has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        return unsafe { crba_fused(robot, q, drives, m, js) };
+    }
+    crba_body::<Plain>(robot, q, drives, m, js)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2")]
+unsafe fn crba_fused(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint]) {
+    crba_body::<Fused>(robot, q, drives, m, js)
+}
+
+#[inline(always)]
+fn crba_body<A: Arith>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint]) {
     let n = robot.n();
-    // forward: joint axes and origins, and each body's inertia about the world origin
-    let mut t = crate::engine::model::chain::Iso::identity();
+    // forward: world poses of the joints and bodies, each body's inertia about the world origin
+    let (mut r, mut p): (M3, V3) = ([[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], [0.0; 3]);
     for i in 0..n {
+        // t · before(i) · motion(q): the body frame in the world, from the parent's
+        let (rb, pb) = body_rt::<A>(robot, i, q[i]);
         let step = &robot.steps()[i];
-        if i == 0 {
-            t = *robot.first();
-        } else {
-            robot.steps()[i - 1].after.apply(&mut t);
+        // the joint axis and origin (before the motion): before(i) in the world
+        let before = robot.before(i);
+        let b_r = rows(before.rotation.matrix());
+        let a_local =
+            if step.z { [b_r[0][2], b_r[1][2], b_r[2][2]] } else { mul::<A>(&b_r, v3(&step.axis.into_inner())) };
+        let axis = mul::<A>(&r, a_local);
+        let origin = add(p, mul::<A>(&r, v3(&before.translation.vector)));
+        // compose the body frame
+        let pn = add(p, mul::<A>(&r, pb));
+        let mut rn = [[0.0; 3]; 3];
+        for row in 0..3 {
+            for col in 0..3 {
+                rn[row][col] = A::madd(r[row][0], rb[0][col], A::madd(r[row][1], rb[1][col], r[row][2] * rb[2][col]));
+            }
         }
-        let r = t.rotation.matrix();
-        let axis = if step.z { r.column(2).into_owned() } else { r * step.axis.into_inner() };
-        let origin = t.translation.vector;
-        crate::engine::model::chain::apply_motion(&mut t, step.kind, &step.axis, step.z, q[i] + step.offset);
+        r = rn;
+        p = pn;
         let b = robot.body(i);
-        let r = t.rotation.matrix();
-        let c = t.translation.vector + r * b.com;
-        let ic = r * b.inertia * r.transpose();
-        let inertia_o = ic + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass;
-        js[i] = Joint { axis, origin, mass: b.mass, h: c * b.mass, inertia_o };
+        let c = add(p, mul::<A>(&r, v3(&b.com)));
+        let ib = rows(&b.inertia);
+        // R I Rᵀ, then the parallel-axis term to the world origin
+        let mut ri = [[0.0; 3]; 3];
+        for row in 0..3 {
+            for col in 0..3 {
+                ri[row][col] = A::madd(r[row][0], ib[0][col], A::madd(r[row][1], ib[1][col], r[row][2] * ib[2][col]));
+            }
+        }
+        let c2 = dot::<A>(c, c);
+        let mut io = [[0.0; 3]; 3];
+        for row in 0..3 {
+            for col in row..3 {
+                let ric = A::madd(ri[row][0], r[col][0], A::madd(ri[row][1], r[col][1], ri[row][2] * r[col][2]));
+                let shift = if row == col { c2 - c[row] * c[col] } else { -c[row] * c[col] };
+                let v = A::madd(b.mass, shift, ric);
+                io[row][col] = v;
+                io[col][row] = v;
+            }
+        }
+        js[i] = Joint { axis, origin, mass: b.mass, h: scale(c, b.mass), inertia_o: io };
     }
     // backward: composites as sums, one column each
-    let (mut cm, mut ch, mut ci) = (0.0, Vector3::zeros(), Matrix3::zeros());
+    let (mut cm, mut ch, mut ci): (f64, V3, M3) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
     for i in (0..n).rev() {
         cm += js[i].mass;
-        ch += js[i].h;
-        ci += js[i].inertia_o;
+        ch = add(ch, js[i].h);
+        for (row, jrow) in ci.iter_mut().zip(&js[i].inertia_o) {
+            for (x, y) in row.iter_mut().zip(jrow) {
+                *x += y;
+            }
+        }
         let (a, o) = (js[i].axis, js[i].origin);
-        // the twist of joint i's unit motion, at the world origin: (ω, v_O)
+        // the twist of joint i's unit motion at the world origin: (ω, v_O)
         let (w, v) = match robot.joints[i].kind {
-            JointKind::Revolute => (a, o.cross(&a)),
-            JointKind::Prismatic => (Vector3::zeros(), a),
+            JointKind::Revolute => (a, cross::<A>(o, a)),
+            JointKind::Prismatic => ([0.0; 3], a),
         };
-        let p = v * cm + w.cross(&ch);
-        let l = ci * w + ch.cross(&v);
+        let pm = add(scale(v, cm), cross::<A>(w, ch));
+        let l = add(mul::<A>(&ci, w), cross::<A>(ch, v));
         for j in 0..=i {
             let (aj, oj) = (js[j].axis, js[j].origin);
             let value = match robot.joints[j].kind {
-                JointKind::Revolute => aj.dot(&(l - oj.cross(&p))),
-                JointKind::Prismatic => aj.dot(&p),
+                JointKind::Revolute => dot::<A>(aj, add(l, scale(cross::<A>(oj, pm), -1.0))),
+                JointKind::Prismatic => dot::<A>(aj, pm),
             };
             m[i * n + j] = value;
             m[j * n + i] = value;

@@ -4,8 +4,10 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::{body_transform, check, DynamicsError};
+use super::small::{add, axpy, body_rt, cross, dot, mul, rows, scale, tmul, v3, M3, V3};
+use super::{check, DynamicsError};
 use crate::engine::model::{JointKind, Robot};
+use crate::engine::spatial::trig::{Arith, Fused, Plain};
 
 /// Options of one inverse dynamics evaluation.
 #[derive(Clone, Copy, Debug)]
@@ -49,47 +51,82 @@ pub fn rne_into(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOpt
 
 #[derive(Clone, Copy, Default)]
 struct State {
-    rot: nalgebra::Matrix3<f64>, // body i−1 → body i rotation (columns: body i axes in i−1)
-    pos: Vector3<f64>,           // origin of body i in body i−1
-    force: Vector3<f64>,         // inertial force of body i (body frame)
-    moment: Vector3<f64>,        // inertial moment about its origin
+    rot: M3,    // body i−1 → body i rotation (columns: body i axes in i−1)
+    pos: V3,    // origin of body i in body i−1
+    force: V3,  // inertial force of body i (body frame)
+    moment: V3, // inertial moment about its origin
 }
 
 fn rne_impl(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOptions, tau: &mut [f64], st: &mut [State]) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::engine::spatial::trig::has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        return unsafe { rne_fused(robot, q, qd, qdd, opts, tau, st) };
+    }
+    rne_body::<Plain>(robot, q, qd, qdd, opts, tau, st)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2")]
+unsafe fn rne_fused(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    opts: &RneOptions,
+    tau: &mut [f64],
+    st: &mut [State],
+) {
+    rne_body::<Fused>(robot, q, qd, qdd, opts, tau, st)
+}
+
+#[inline(always)]
+fn rne_body<A: Arith>(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    qdd: &[f64],
+    opts: &RneOptions,
+    tau: &mut [f64],
+    st: &mut [State],
+) {
     let n = robot.n();
     let g = opts.gravity.unwrap_or(robot.gravity);
     // body 0's parent is the world: start with ω = 0 and the base accelerating upwards against gravity
-    let mut w = Vector3::zeros();
-    let mut wd = Vector3::zeros();
-    let mut vd = -g;
+    let mut w: V3 = [0.0; 3];
+    let mut wd: V3 = [0.0; 3];
+    let mut vd: V3 = [-g.x, -g.y, -g.z];
     for i in 0..n {
-        let t = body_transform(robot, i, q[i]);
-        let r = *t.rotation.matrix();
-        let p = t.translation.vector;
-        let rt = r.transpose();
-        let a = robot.joints[i].axis.into_inner();
+        let (r, p) = body_rt::<A>(robot, i, q[i]);
+        let a = v3(&robot.joints[i].axis.into_inner());
         // acceleration of body i's origin from the parent's motion
-        let vd_parent = vd + wd.cross(&p) + w.cross(&w.cross(&p));
-        let w_in = rt * w;
+        let vd_parent = add(add(vd, cross::<A>(wd, p)), cross::<A>(w, cross::<A>(w, p)));
+        let w_in = tmul::<A>(&r, w);
         let (wi, wdi, vdi) = match robot.joints[i].kind {
             JointKind::Revolute => {
-                let wi = w_in + a * qd[i];
-                (wi, rt * wd + w_in.cross(&(a * qd[i])) + a * qdd[i], rt * vd_parent)
+                let wi = axpy::<A>(w_in, qd[i], a);
+                let wdi = axpy::<A>(add(tmul::<A>(&r, wd), cross::<A>(w_in, scale(a, qd[i]))), qdd[i], a);
+                (wi, wdi, tmul::<A>(&r, vd_parent))
             }
-            JointKind::Prismatic => (w_in, rt * wd, rt * vd_parent + w_in.cross(&(a * qd[i])) * 2.0 + a * qdd[i]),
+            JointKind::Prismatic => {
+                let vdi =
+                    axpy::<A>(add(tmul::<A>(&r, vd_parent), scale(cross::<A>(w_in, scale(a, qd[i])), 2.0)), qdd[i], a);
+                (w_in, tmul::<A>(&r, wd), vdi)
+            }
         };
         let body = robot.body(i);
-        let c = body.com;
-        let ac = vdi + wdi.cross(&c) + wi.cross(&wi.cross(&c));
-        let f = ac * body.mass;
-        let nm = body.inertia * wdi + wi.cross(&(body.inertia * wi));
-        st[i] = State { rot: r, pos: p, force: f, moment: nm + c.cross(&f) };
+        let c = v3(&body.com);
+        let inertia = rows(&body.inertia);
+        let ac = add(add(vdi, cross::<A>(wdi, c)), cross::<A>(wi, cross::<A>(wi, c)));
+        let f = scale(ac, body.mass);
+        let nm = add(mul::<A>(&inertia, wdi), cross::<A>(wi, mul::<A>(&inertia, wi)));
+        st[i] = State { rot: r, pos: p, force: f, moment: add(nm, cross::<A>(c, f)) };
         w = wi;
         wd = wdi;
         vd = vdi;
     }
     // backward: the wrench each body passes to its parent, in its own frame
-    let (mut f, mut m) = (Vector3::zeros(), Vector3::zeros());
+    let (mut f, mut m): (V3, V3) = ([0.0; 3], [0.0; 3]);
     if let Some(wr) = opts.wrench {
         // the tool pushes on its surroundings with W, so the chain carries W at the tool point
         let pose = crate::engine::kinematics::fk::fk_unchecked(robot, q);
@@ -100,23 +137,23 @@ fn rne_impl(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOptions
         let force = rinv * Vector3::new(wr[0], wr[1], wr[2]);
         let moment = rinv * Vector3::new(wr[3], wr[4], wr[5]);
         let tool_point = rinv * (pose.translation.vector - last.translation.vector);
-        f = force;
-        m = moment + tool_point.cross(&force);
+        f = v3(&force);
+        m = v3(&(moment + tool_point.cross(&force)));
     }
     for i in (0..n).rev() {
-        let s = &st[i];
         if i + 1 < n {
             let child = &st[i + 1];
-            let fc = child.rot * f;
-            m = child.rot * m + child.pos.cross(&fc);
+            let fc = mul::<A>(&child.rot, f);
+            m = add(mul::<A>(&child.rot, m), cross::<A>(child.pos, fc));
             f = fc;
         }
-        f += s.force;
-        m += s.moment;
-        let a = robot.joints[i].axis.into_inner();
+        let s = &st[i];
+        f = add(f, s.force);
+        m = add(m, s.moment);
+        let a = v3(&robot.joints[i].axis.into_inner());
         tau[i] = match robot.joints[i].kind {
-            JointKind::Revolute => m.dot(&a),
-            JointKind::Prismatic => f.dot(&a),
+            JointKind::Revolute => dot::<A>(m, a),
+            JointKind::Prismatic => dot::<A>(f, a),
         };
         if opts.drives {
             tau[i] += robot.links()[i + 1].drive.torque(qd[i], qdd[i]);
