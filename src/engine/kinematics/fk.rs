@@ -35,6 +35,18 @@ pub(crate) fn fk_body<A: Arith>(
     q: &[f64],
     joint: &mut impl FnMut(usize, &[[f64; 3]; 3], &[f64; 3]),
 ) -> Iso {
+    fk_walk::<A>(robot, q, joint, &mut |_, _, _| {})
+}
+
+/// The FK loop with two observers: `joint(i, r, p)` sees joint i's frame before its motion (its axis and
+/// origin), `body(i, r, p)` the body it moves, just after the motion (for the dynamics).
+#[inline(always)]
+pub(crate) fn fk_walk<A: Arith>(
+    robot: &Robot,
+    q: &[f64],
+    joint: &mut impl FnMut(usize, &[[f64; 3]; 3], &[f64; 3]),
+    body: &mut impl FnMut(usize, &[[f64; 3]; 3], &[f64; 3]),
+) -> Iso {
     let t = robot.first();
     let m = t.rotation.matrix();
     let mut r =
@@ -63,6 +75,7 @@ pub(crate) fn fk_body<A: Arith>(
                 (r, p) = from_iso(&iso);
             }
         }
+        body(i, &r, &p);
         match &step.after {
             Fixed::Dh { ca, sa, a, d } => {
                 for k in 0..3 {
