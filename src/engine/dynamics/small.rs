@@ -65,31 +65,10 @@ pub(crate) fn v3(v: &nalgebra::Vector3<f64>) -> V3 {
 /// on arrays for the common joints (about or along z), through the general chain code otherwise.
 #[inline(always)]
 pub(crate) fn body_rt<A: Arith>(robot: &crate::engine::model::Robot, i: usize, q: f64) -> (M3, V3) {
-    use crate::engine::model::JointKind;
     let step = &robot.steps()[i];
     let before = robot.before(i);
     let mut r = rows(before.rotation.matrix());
     let mut p = v3(&before.translation.vector);
-    let x = q + step.offset;
-    match (step.kind, step.z) {
-        (JointKind::Revolute, true) => {
-            let (s, c) = crate::engine::spatial::trig::sin_cos_with::<A>(x);
-            for row in r.iter_mut() {
-                let (a, b) = (row[0], row[1]);
-                row[0] = A::madd(c, a, s * b);
-                row[1] = A::madd(c, b, -(s * a));
-            }
-        }
-        (JointKind::Prismatic, true) => {
-            for (k, row) in r.iter().enumerate() {
-                p[k] = A::madd(row[2], x, p[k]);
-            }
-        }
-        _ => {
-            let t = super::body_transform(robot, i, q);
-            r = rows(t.rotation.matrix());
-            p = v3(&t.translation.vector);
-        }
-    }
+    crate::engine::kinematics::fk::move_rows::<A>(&mut r, &mut p, step.kind, step.z, &step.axis, q + step.offset);
     (r, p)
 }

@@ -55,26 +55,7 @@ pub(crate) fn fk_walk<A: Arith>(
     for (i, (step, x)) in robot.steps().iter().zip(q).enumerate() {
         let angle = x + step.offset;
         joint(i, &r, &p);
-        match (step.kind, step.z) {
-            (JointKind::Revolute, true) => {
-                let (s, c) = sin_cos_with::<A>(angle);
-                for row in r.iter_mut() {
-                    let (a, b) = (row[0], row[1]);
-                    row[0] = A::madd(c, a, s * b);
-                    row[1] = A::madd(c, b, -(s * a));
-                }
-            }
-            (JointKind::Prismatic, true) => {
-                for (k, row) in r.iter().enumerate() {
-                    p[k] = A::madd(row[2], angle, p[k]);
-                }
-            }
-            _ => {
-                let mut iso = to_iso(&r, &p);
-                apply_motion(&mut iso, step.kind, &step.axis, false, angle);
-                (r, p) = from_iso(&iso);
-            }
-        }
+        move_rows::<A>(&mut r, &mut p, step.kind, step.z, &step.axis, angle);
         body(i, &r, &p);
         match &step.after {
             Fixed::Dh { ca, sa, a, d } => {
@@ -100,6 +81,39 @@ pub(crate) fn fk_walk<A: Arith>(
         }
     }
     to_iso(&r, &p)
+}
+
+/// Applies a joint motion (rotation about or translation along its axis by `x`) on the right of the pose
+/// (r, p), on arrays for axes along z, through the general code otherwise.
+#[inline(always)]
+pub(crate) fn move_rows<A: Arith>(
+    r: &mut [[f64; 3]; 3],
+    p: &mut [f64; 3],
+    kind: JointKind,
+    z: bool,
+    axis: &nalgebra::Unit<nalgebra::Vector3<f64>>,
+    x: f64,
+) {
+    match (kind, z) {
+        (JointKind::Revolute, true) => {
+            let (s, c) = sin_cos_with::<A>(x);
+            for row in r.iter_mut() {
+                let (a, b) = (row[0], row[1]);
+                row[0] = A::madd(c, a, s * b);
+                row[1] = A::madd(c, b, -(s * a));
+            }
+        }
+        (JointKind::Prismatic, true) => {
+            for (k, row) in r.iter().enumerate() {
+                p[k] = A::madd(row[2], x, p[k]);
+            }
+        }
+        _ => {
+            let mut iso = to_iso(r, p);
+            apply_motion(&mut iso, kind, axis, false, x);
+            (*r, *p) = from_iso(&iso);
+        }
+    }
 }
 
 #[inline(always)]
