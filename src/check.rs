@@ -21,6 +21,8 @@ struct Info {
     params: Option<String>,
     /// For robots: the names of their configurations.
     configs: Option<Rc<Vec<String>>>,
+    /// For robots from a DH table: whether every joint is revolute (joint vectors are then angles).
+    revolute: Option<bool>,
 }
 
 /// What the checker knows about an expression.
@@ -114,7 +116,10 @@ impl Checker {
         match stmt {
             Stmt::Let { name, value, .. } => {
                 let info = self.expr(value);
-                self.define(&name.name, Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None });
+                self.define(
+                    &name.name,
+                    Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None, revolute: None },
+                );
             }
             Stmt::Assign { name, value, .. } => {
                 let info = self.expr(value);
@@ -130,11 +135,11 @@ impl Checker {
                     );
                     self.define(
                         &name.name,
-                        Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None },
+                        Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None, revolute: None },
                     );
                 } else {
                     // the type may change on assignment; forget what was known
-                    let merged = Info { ty: None, dim: None, arity: None, params: None, configs: None };
+                    let merged = Info { ty: None, dim: None, arity: None, params: None, configs: None, revolute: None };
                     self.assign_info(&name.name, merged);
                 }
             }
@@ -168,6 +173,7 @@ impl Checker {
                         arity: Some(def.params.len()),
                         params: Some(params),
                         configs: None,
+                        revolute: None,
                     },
                 );
                 let saved = std::mem::take(&mut self.scopes);
@@ -178,12 +184,22 @@ impl Checker {
             Stmt::For { var, iter, body, .. } => {
                 let it = self.expr(iter);
                 let elem = match it.ty {
-                    Some(Type::Range) | Some(Type::Vector) => {
-                        Info { ty: Some(Type::Num), dim: it.dim, arity: None, params: None, configs: None }
-                    }
-                    Some(Type::Matrix) => {
-                        Info { ty: Some(Type::Vector), dim: it.dim, arity: None, params: None, configs: None }
-                    }
+                    Some(Type::Range) | Some(Type::Vector) => Info {
+                        ty: Some(Type::Num),
+                        dim: it.dim,
+                        arity: None,
+                        params: None,
+                        configs: None,
+                        revolute: None,
+                    },
+                    Some(Type::Matrix) => Info {
+                        ty: Some(Type::Vector),
+                        dim: it.dim,
+                        arity: None,
+                        params: None,
+                        configs: None,
+                        revolute: None,
+                    },
                     Some(Type::List) | None => Info::default(),
                     Some(t) => {
                         self.error(
@@ -291,9 +307,11 @@ impl Checker {
             ));
         }
         let mut configs: Vec<String> = Vec::new();
+        let (mut revolute_table, mut all_revolute, mut inherited_revolute) = (false, true, None);
         if let Some(from) = &def.from {
             match self.lookup(&from.name).cloned() {
                 Some(info) if info.ty == Some(Type::Robot) || info.ty.is_none() => {
+                    inherited_revolute = info.revolute;
                     if let Some(c) = &info.configs {
                         configs.extend(c.iter().cloned());
                     }
@@ -408,6 +426,7 @@ impl Checker {
                     };
                     let mut joints = 0;
                     let mut row_errors = false;
+                    revolute_table = true;
                     for row in rows {
                         let scope = self.clone();
                         let bound = |n: &str| scope.lookup(n).is_some() || builtins::constant(n).is_some();
@@ -421,6 +440,9 @@ impl Checker {
                         };
                         if shape.joint.is_some() {
                             joints += 1;
+                        }
+                        if shape.joint == Some(crate::engine::model::JointKind::Prismatic) {
+                            all_revolute = false;
                         }
                         for (col, cell) in &shape.constants {
                             let info = self.expr(cell);
@@ -518,7 +540,11 @@ impl Checker {
                 ),
             );
         }
-        self.define(&def.name.name, Info { ty: Some(Type::Robot), configs: Some(Rc::new(configs)), ..Info::default() });
+        let revolute = if revolute_table { Some(all_revolute) } else { inherited_revolute };
+        self.define(
+            &def.name.name,
+            Info { ty: Some(Type::Robot), configs: Some(Rc::new(configs)), revolute, ..Info::default() },
+        );
     }
 
     fn expect_dim(&mut self, e: &Expr, info: ExprInfo, expected: Option<Dim>, column: &str) {
@@ -791,7 +817,10 @@ impl Checker {
             "name" | "title" | "structure" => Some(Type::Str),
             "modified" => Some(Type::Robot),
             _ => match &info.configs {
-                Some(c) if c.iter().any(|x| x == f) => Some(Type::Vector),
+                Some(c) if c.iter().any(|x| x == f) => {
+                    let dim = if info.revolute == Some(true) { Some(Dim::Angle) } else { None };
+                    return ExprInfo { ty: Some(Type::Vector), dim };
+                }
                 Some(c) => {
                     let mut names: Vec<String> = crate::robots::ROBOT_FIELDS.iter().map(|s| s.to_string()).collect();
                     names.extend(c.iter().cloned());
@@ -822,7 +851,10 @@ impl Checker {
         for s in &b.stmts {
             if let Stmt::Let { name, value, .. } = s {
                 let info = self.expr(value);
-                self.define(&name.name, Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None });
+                self.define(
+                    &name.name,
+                    Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None, revolute: None },
+                );
             }
         }
         let v = self.expr(&b.value);
@@ -945,7 +977,15 @@ impl Checker {
                     }
                     args::Selection::Args(err) => self.error(args::arg_error_diag(b, &err, span, &spans, &kws)),
                 }
-                let dim = if b.returns.angle { Some(Dim::Angle) } else { None };
+                let mut dim = if b.returns.angle { Some(Dim::Angle) } else { None };
+                // joint values of an all-revolute robot are angles: printed in degrees under `set angles deg`
+                if matches!(b.name, "ik" | "ik_all") {
+                    if let Some(ExprKind::Name(r)) = args.first().map(|a| &a.value.kind) {
+                        if self.lookup(r).and_then(|i| i.revolute) == Some(true) {
+                            dim = Some(Dim::Angle);
+                        }
+                    }
+                }
                 return ExprInfo { ty: b.returns.ty, dim };
             }
             if builtins::constant(name).is_some() {
