@@ -428,8 +428,7 @@ impl Checker {
                     let mut row_errors = false;
                     revolute_table = true;
                     for row in rows {
-                        let scope = self.clone();
-                        let bound = |n: &str| scope.lookup(n).is_some() || builtins::constant(n).is_some();
+                        let bound = |n: &str| self.lookup(n).is_some() || builtins::constant(n).is_some();
                         let shape = match robots::row_shape(&cols, row, &bound) {
                             Ok(s) => s,
                             Err(errs) => {

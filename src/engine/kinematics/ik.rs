@@ -190,13 +190,12 @@ fn default_start(robot: &Robot) -> Vec<f64> {
 pub struct Workspace {
     jac: Matrix6xX<f64>,
     q: Vec<f64>,
-    best: Vec<f64>,
 }
 
 impl Workspace {
     /// Scratch for a robot of `n` joints.
     pub fn new(n: usize) -> Self {
-        Workspace { jac: Matrix6xX::zeros(n), q: vec![0.0; n], best: vec![0.0; n] }
+        Workspace { jac: Matrix6xX::zeros(n), q: vec![0.0; n] }
     }
 }
 
@@ -254,7 +253,6 @@ pub fn solve_with(robot: &Robot, target: &Target, opts: &Options, ws: &mut Works
         let score = outcome.position_error + outcome.rotation_error;
         if best.is_none_or(|b| score < b.0) {
             best = Some((score, outcome.position_error, outcome.rotation_error, outcome.singular, outcome.at_limits));
-            ws.best.copy_from_slice(&ws.q);
         }
     }
     let (_, p, r, singular, at_limits) = best.unwrap_or((0.0, f64::INFINITY, f64::INFINITY, false, false));
