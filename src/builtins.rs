@@ -12,6 +12,7 @@ mod linalg;
 mod math;
 mod plot;
 mod spatial;
+pub mod trajectory;
 mod urdf;
 
 use std::collections::HashMap;
@@ -53,6 +54,8 @@ pub enum PTy {
     Robot,
     /// A controller.
     Controller,
+    /// A trajectory.
+    Trajectory,
 }
 
 impl PTy {
@@ -72,6 +75,7 @@ impl PTy {
             PTy::Numeric => "a number, vector or matrix",
             PTy::Robot => "a robot",
             PTy::Controller => "a controller (pid, pd_gravity, computed_torque, cascade)",
+            PTy::Trajectory => "a trajectory (ptp, spline, lin, circ, bezier, sequence)",
         }
     }
 
@@ -89,6 +93,7 @@ impl PTy {
             PTy::Numeric => matches!(t, Type::Num | Type::Vector | Type::Matrix),
             PTy::Robot => t == Type::Robot,
             PTy::Controller => t == Type::Controller,
+            PTy::Trajectory => t == Type::Trajectory,
         }
     }
 }
@@ -123,6 +128,11 @@ pub const fn pd(name: &'static str, ty: PTy, dim: Dim, doc: &'static str) -> Par
 /// An optional parameter.
 pub const fn opt(name: &'static str, ty: PTy, doc: &'static str) -> Param {
     Param { name, ty, dim: None, optional: true, variadic: false, doc }
+}
+
+/// An optional parameter with a unit kind.
+pub const fn optd(name: &'static str, ty: PTy, dim: Dim, doc: &'static str) -> Param {
+    Param { name, ty, dim: Some(dim), optional: true, variadic: false, doc }
 }
 
 /// A variadic parameter (one or more).
@@ -246,6 +256,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(urdf::BUILTINS.iter());
         v.extend(dynamics::BUILTINS.iter());
         v.extend(control::BUILTINS.iter());
+        v.extend(trajectory::BUILTINS.iter());
         v.extend(plot::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());

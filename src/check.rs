@@ -458,6 +458,23 @@ impl Checker {
                                 self.expect_dim(off, info, robots::column_dim(col), col_name(col));
                             }
                         }
+                        for (col, cell) in &shape.rates {
+                            if matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
+                                continue;
+                            }
+                            let info = self.expr(cell);
+                            if let Some(t) = info.ty.filter(|t| *t != Type::Num) {
+                                self.error(
+                                    Diag::error(
+                                        "robo::dh::rate",
+                                        format!("{} is a number per joint, found {}", col_name(*col), t.phrase()),
+                                        cell.span,
+                                        "not a number",
+                                    )
+                                    .with_help("in rad/s (rad/s²) for revolute joints, m/s (m/s²) for prismatic ones"),
+                                );
+                            }
+                        }
                         if let Some(cell) = shape.limits {
                             if matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
                                 continue;
@@ -740,6 +757,20 @@ impl Checker {
                         ("duration", Some(Type::Num)),
                         ("final", Some(Type::Vector)),
                     ]),
+                    Some(Type::Trajectory) => Some(&[
+                        ("duration", Some(Type::Num)),
+                        ("segments", Some(Type::List)),
+                        ("start", None),
+                        ("end", None),
+                        ("kind", Some(Type::Str)),
+                        ("n", Some(Type::Num)),
+                        ("velocity", Some(Type::Func)),
+                        ("acceleration", Some(Type::Func)),
+                        ("pose", Some(Type::Func)),
+                        ("phases", Some(Type::Matrix)),
+                        ("points", Some(Type::List)),
+                        ("times", Some(Type::Vector)),
+                    ]),
                     Some(Type::Vector) => {
                         Some(&[("x", Some(Type::Num)), ("y", Some(Type::Num)), ("z", Some(Type::Num))])
                     }
@@ -812,6 +843,7 @@ impl Checker {
         let ty = match f {
             "n" => Some(Type::Num),
             "limits" => Some(Type::Matrix),
+            "vmax" | "amax" => Some(Type::Vector),
             "base" | "tool" => Some(Type::Pose),
             "name" | "title" | "structure" => Some(Type::Str),
             "modified" => Some(Type::Robot),
@@ -956,7 +988,7 @@ impl Checker {
                             .with_help(format!("defined as {name}({})", params)),
                         );
                     }
-                } else if let Some(t) = info.ty.filter(|t| !matches!(t, Type::Func | Type::Sim)) {
+                } else if let Some(t) = info.ty.filter(|t| !matches!(t, Type::Func | Type::Sim | Type::Trajectory)) {
                     self.not_callable(t, callee.span);
                 }
                 return ExprInfo::default();
@@ -995,7 +1027,7 @@ impl Checker {
             return ExprInfo::default();
         }
         let c = self.expr(callee);
-        if let Some(t) = c.ty.filter(|t| !matches!(t, Type::Func | Type::Sim)) {
+        if let Some(t) = c.ty.filter(|t| !matches!(t, Type::Func | Type::Sim | Type::Trajectory)) {
             self.not_callable(t, callee.span);
         }
         ExprInfo::default()
@@ -1078,6 +1110,8 @@ fn col_name(c: crate::robots::Column) -> &'static str {
         Column::A => "a",
         Column::Alpha => "alpha",
         Column::Limits => "limits",
+        Column::Vmax => "vmax",
+        Column::Amax => "amax",
     }
 }
 

@@ -9,3 +9,4 @@ pub mod kinematics;
 pub mod linalg;
 pub mod model;
 pub mod spatial;
+pub mod trajectory;

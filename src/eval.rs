@@ -509,6 +509,14 @@ impl Interp {
                     .into()),
                 }
             }
+            Value::Trajectory(m) => {
+                let t = self.time_arg(args, span, "a trajectory", host)?;
+                Ok(m.at(t, None, span)?)
+            }
+            Value::Method(m, which) => {
+                let t = self.time_arg(args, span, "a trajectory's method", host)?;
+                Ok(m.at(t, Some(which), span)?)
+            }
             other => Err(Diag::error(
                 "robo::type::not_callable",
                 format!("{} cannot be called", other.ty().phrase()),
@@ -520,6 +528,25 @@ impl Interp {
             } else {
                 "only functions take arguments"
             })
+            .into()),
+        }
+    }
+
+    /// The one time argument of `m(t)` or `m.velocity(t)`.
+    fn time_arg(&mut self, args: &[Arg], span: Span, what: &str, host: &mut dyn Host) -> Flow<f64> {
+        let [Arg { name: None, value }] = args else {
+            return Err(Diag::error("robo::call::arity", format!("{what} takes one time: m(t)"), span, "")
+                .with_help("for example m(0.5s)")
+                .into());
+        };
+        match self.eval(value, host)? {
+            Value::Num(t) => Ok(t),
+            other => Err(Diag::error(
+                "robo::type::argument",
+                format!("{what} is called with a time, found {}", other.ty().phrase()),
+                value.span,
+                "not a time",
+            )
             .into()),
         }
     }

@@ -258,12 +258,27 @@ fn nice_step(x: f64) -> f64 {
 
 /// Stacked panels of time series, one line per joint: e.g. q, q̇ and τ of a simulation.
 pub fn time_series_svg(title: &str, t: &[f64], panels: &[(&str, &Vec<Vec<f64>>)]) -> String {
+    time_series_with_path_svg(title, t, panels, None)
+}
+
+/// Side length of one tool-path view.
+const PATH_VIEW: f64 = 330.0;
+
+/// [`time_series_svg`] with, for Cartesian moves, the tool path below: a top view (x–y) and a side view (x–z),
+/// start marked by a circle, end by a square.
+pub fn time_series_with_path_svg(
+    title: &str,
+    t: &[f64],
+    panels: &[(&str, &Vec<Vec<f64>>)],
+    path: Option<&[[f64; 3]]>,
+) -> String {
     const W: f64 = 720.0;
     const H: f64 = 200.0;
     const LEFT: f64 = 70.0;
     const TOP: f64 = 40.0;
     let colours = ["#3465a4", "#cc0000", "#4e9a06", "#f57900", "#75507b", "#c4a000", "#555753", "#06989a"];
-    let height = TOP + panels.len() as f64 * (H + 40.0) + 20.0;
+    let series_height = TOP + panels.len() as f64 * (H + 40.0) + 20.0;
+    let height = series_height + if path.is_some() { PATH_VIEW + 60.0 } else { 0.0 };
     let mut svg = String::new();
     let _ = write!(
         svg,
@@ -353,6 +368,53 @@ pub fn time_series_svg(title: &str, t: &[f64], panels: &[(&str, &Vec<Vec<f64>>)]
             j + 1
         );
     }
+    if let Some(points) = path {
+        for (k, (a, b, name)) in [(0usize, 1usize, "top view (x–y)"), (0, 2, "side view (x–z)")].into_iter().enumerate()
+        {
+            path_view(&mut svg, points, a, b, LEFT + k as f64 * (PATH_VIEW + 60.0), series_height + 30.0, name);
+        }
+    }
     svg.push_str("</svg>");
     svg
+}
+
+/// One projection of a tool path into a square box, equal scales on both axes.
+fn path_view(svg: &mut String, points: &[[f64; 3]], a: usize, b: usize, x0: f64, y0: f64, name: &str) {
+    let axis = ["x", "y", "z"];
+    let (mut lo_a, mut hi_a, mut lo_b, mut hi_b) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for p in points {
+        lo_a = lo_a.min(p[a]);
+        hi_a = hi_a.max(p[a]);
+        lo_b = lo_b.min(p[b]);
+        hi_b = hi_b.max(p[b]);
+    }
+    let span = (hi_a - lo_a).max(hi_b - lo_b).max(1e-6) * 1.15;
+    let (ca, cb) = (0.5 * (lo_a + hi_a), 0.5 * (lo_b + hi_b));
+    let map = |p: &[f64; 3]| (x0 + PATH_VIEW * (0.5 + (p[a] - ca) / span), y0 + PATH_VIEW * (0.5 - (p[b] - cb) / span));
+    let _ = write!(
+        svg,
+        r##"<rect x="{x0}" y="{y0}" width="{PATH_VIEW}" height="{PATH_VIEW}" fill="none" stroke="#ccc"/>"##
+    );
+    let _ = write!(
+        svg,
+        r##"<text x="{x0:.1}" y="{:.1}" fill="#333">tool path, {name}: {} → right, {} ↑, width {} m</text>"##,
+        y0 - 6.0,
+        axis[a],
+        axis[b],
+        crate::value::format_number(span)
+    );
+    let pts: Vec<String> = points
+        .iter()
+        .map(|p| {
+            let (x, y) = map(p);
+            format!("{x:.1},{y:.1}")
+        })
+        .collect();
+    let _ = write!(svg, r##"<polyline points="{}" fill="none" stroke="#3465a4" stroke-width="2"/>"##, pts.join(" "));
+    if let (Some(first), Some(last)) = (points.first(), points.last()) {
+        let (x, y) = map(first);
+        let _ = write!(svg, r##"<circle cx="{x:.1}" cy="{y:.1}" r="4" fill="#4e9a06"/>"##);
+        let (x, y) = map(last);
+        let _ = write!(svg, r##"<rect x="{:.1}" y="{:.1}" width="8" height="8" fill="#cc0000"/>"##, x - 4.0, y - 4.0);
+    }
 }

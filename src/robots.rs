@@ -70,6 +70,10 @@ pub enum Column {
     Alpha,
     /// limits of the joint variable
     Limits,
+    /// velocity limit of the joint
+    Vmax,
+    /// acceleration limit of the joint
+    Amax,
 }
 
 const COLUMN_NAMES: &[(&str, Column)] = &[
@@ -81,10 +85,13 @@ const COLUMN_NAMES: &[(&str, Column)] = &[
     ("α", Column::Alpha),
     ("limits", Column::Limits),
     ("qlim", Column::Limits),
+    ("vmax", Column::Vmax),
+    ("amax", Column::Amax),
 ];
 
 /// The fields every robot has (configurations come on top).
-pub const ROBOT_FIELDS: &[&str] = &["n", "limits", "base", "tool", "name", "title", "modified", "structure"];
+pub const ROBOT_FIELDS: &[&str] =
+    &["n", "limits", "vmax", "amax", "base", "tool", "name", "title", "modified", "structure"];
 
 /// What a table header reader needs to know: its column names, the required ones, and its words.
 pub struct TableHeader<C: 'static> {
@@ -166,7 +173,7 @@ const DH_HEADER: TableHeader<Column> = TableHeader {
     required: &[(Column::Theta, "theta"), (Column::D, "d"), (Column::A, "a"), (Column::Alpha, "alpha")],
     table: "DH",
     codes: ("robo::dh::column", "robo::dh::missing_column"),
-    columns_help: "the columns are theta (θ), d, a, alpha (α) and optionally limits",
+    columns_help: "the columns are theta (θ), d, a, alpha (α) and optionally limits, vmax and amax",
     missing_help: "a DH table needs the columns theta, d, a and alpha (in any order), and may add limits",
 };
 
@@ -220,7 +227,7 @@ pub fn column_dim(c: Column) -> Option<Dim> {
     match c {
         Column::Theta | Column::Alpha => Some(Dim::Angle),
         Column::D | Column::A => Some(Dim::Length),
-        Column::Limits => None,
+        Column::Limits | Column::Vmax | Column::Amax => None,
     }
 }
 
@@ -234,6 +241,8 @@ pub struct RowShape<'a> {
     pub constants: Vec<(Column, &'a Expr)>,
     /// The limits cell.
     pub limits: Option<&'a Expr>,
+    /// The velocity and acceleration limit cells.
+    pub rates: Vec<(Column, &'a Expr)>,
 }
 
 /// Classifies a row's cells; errors for a variable outside θ/d, two variables, limits on a fixed row.
@@ -252,10 +261,11 @@ pub fn row_shape<'a>(
         )
         .with_help("every row has one cell per column of the header")]);
     }
-    let mut shape = RowShape { joint: None, variable: None, constants: Vec::new(), limits: None };
+    let mut shape = RowShape { joint: None, variable: None, constants: Vec::new(), limits: None, rates: Vec::new() };
     for (col, cell) in cols.iter().zip(&row.cells) {
         match col {
             Column::Limits => shape.limits = Some(cell),
+            Column::Vmax | Column::Amax => shape.rates.push((*col, cell)),
             Column::Theta | Column::D => match variable_of(cell, bound) {
                 Some(v) => {
                     if let Some(first) = &shape.variable {
@@ -492,6 +502,8 @@ pub fn build(
                         joint: shape.joint,
                         name: format!("q{}", k + 1),
                         limits: None,
+                        vmax: None,
+                        amax: None,
                     };
                     for (col, cell) in &shape.constants {
                         let x = number(interp, cell, host)?;
@@ -500,7 +512,7 @@ pub fn build(
                             Column::D => r.d = x,
                             Column::A => r.a = x,
                             Column::Alpha => r.alpha = x,
-                            Column::Limits => {}
+                            Column::Limits | Column::Vmax | Column::Amax => {}
                         }
                     }
                     if let Some(var) = &shape.variable {
@@ -512,6 +524,31 @@ pub fn build(
                         match shape.joint {
                             Some(JointKind::Revolute) => r.theta = offset,
                             _ => r.d = offset,
+                        }
+                    }
+                    for (col, cell) in &shape.rates {
+                        if matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
+                            continue;
+                        }
+                        let x = number(interp, cell, host)?;
+                        if !(x > 0.0 && x.is_finite()) {
+                            return Err(Diag::error(
+                                "robo::dh::rate",
+                                format!(
+                                    "a {} limit must be positive, found {}",
+                                    col_word(*col),
+                                    crate::value::format_number(x)
+                                ),
+                                cell.span,
+                                "not positive",
+                            )
+                            .with_help("write `none` where a joint has no such limit")
+                            .into());
+                        }
+                        if *col == Column::Vmax {
+                            r.vmax = Some(x);
+                        } else {
+                            r.amax = Some(x);
                         }
                     }
                     if let Some(cell) = shape.limits {
@@ -618,5 +655,13 @@ fn number(interp: &mut crate::eval::Interp, e: &Expr, host: &mut dyn crate::eval
             "not a number",
         )
         .into()),
+    }
+}
+
+fn col_word(c: Column) -> &'static str {
+    if c == Column::Vmax {
+        "velocity"
+    } else {
+        "acceleration"
     }
 }

@@ -47,6 +47,12 @@ pub enum Value {
     Controller(Rc<crate::builtins::control::ControllerSpec>),
     /// The result of `simulate`: q, q̇, q̈ and τ over time.
     Sim(Rc<crate::builtins::control::SimValue>),
+    /// A trajectory: a PTP move, spline, Bézier curve, Cartesian move or a sequence of moves.
+    Trajectory(Rc<crate::builtins::trajectory::TrajValue>),
+    /// `m.velocity`, `m.acceleration` or `m.pose` of a trajectory: called with a time.
+    Method(Rc<crate::builtins::trajectory::TrajValue>, crate::builtins::trajectory::Which),
+    /// A table of named columns (what `sample` returns).
+    Table(Rc<crate::builtins::trajectory::Table>),
 }
 
 /// The static type of a value, as the checker and messages name it.
@@ -82,6 +88,10 @@ pub enum Type {
     Controller,
     /// simulation
     Sim,
+    /// trajectory
+    Trajectory,
+    /// table
+    Table,
 }
 
 impl Type {
@@ -103,6 +113,8 @@ impl Type {
             Type::Robot => "robot",
             Type::Controller => "controller",
             Type::Sim => "simulation",
+            Type::Trajectory => "trajectory",
+            Type::Table => "table",
         }
     }
 
@@ -132,10 +144,12 @@ impl Value {
             Value::DualQuat(_) => Type::DualQuat,
             Value::List(_) => Type::List,
             Value::Range(..) => Type::Range,
-            Value::Func(_) | Value::Builtin(_) => Type::Func,
+            Value::Func(_) | Value::Builtin(_) | Value::Method(..) => Type::Func,
             Value::Robot(_) => Type::Robot,
             Value::Controller(_) => Type::Controller,
             Value::Sim(_) => Type::Sim,
+            Value::Trajectory(_) => Type::Trajectory,
+            Value::Table(_) => Type::Table,
         }
     }
 

@@ -26,12 +26,54 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
                 &s.record.t,
                 &[("q (rad or m)", &s.record.q), ("q̇ (rad/s or m/s)", &s.record.qd), ("τ (N·m or N)", &s.record.tau)],
             ),
+            Value::Trajectory(m) => trajectory_svg(c, m)?,
             other => return Err(c.type_error(0, other)),
         }
     };
     std::fs::write(&*file, svg)
         .map_err(|e| c.error_at(file_arg, "robo::plot::write", format!("cannot write `{file}`: {e}"), "here"))?;
     Ok(Value::Str(file))
+}
+
+/// q, q̇ and q̈ over time, and the tool path for moves of a robot.
+fn trajectory_svg(c: &Call, m: &crate::builtins::trajectory::TrajValue) -> Result<String, Diag> {
+    let duration = m.traj.duration();
+    let samples = 600;
+    let times: Vec<f64> = (0..=samples).map(|k| duration * k as f64 / samples as f64).collect();
+    let cols = m.traj.sample_at(&times).map_err(|(t, _)| {
+        c.error("robo::trajectory::follow", format!("the move cannot be followed at t = {t} s"), "here")
+    })?;
+    let n = m.traj.dof();
+    let rows = |k: usize| -> Vec<Vec<f64>> {
+        (0..times.len()).map(|r| (0..n).map(|i| cols[k * n + i][r]).collect()).collect()
+    };
+    let (q, qd, qdd) = (rows(0), rows(1), rows(2));
+    let path: Option<Vec<[f64; 3]>> = match (&m.traj, &m.robot) {
+        (crate::engine::trajectory::Trajectory::Cartesian(cart), _) => Some(
+            times
+                .iter()
+                .map(|&t| {
+                    let p = cart.path.eval(t).pose.translation.vector;
+                    [p.x, p.y, p.z]
+                })
+                .collect(),
+        ),
+        (_, Some(r)) => Some(
+            q.iter()
+                .map(|qi| {
+                    let p = crate::engine::kinematics::fk::fk_unchecked(&r.robot, qi).translation.vector;
+                    [p.x, p.y, p.z]
+                })
+                .collect(),
+        ),
+        _ => None,
+    };
+    Ok(crate::plot::time_series_with_path_svg(
+        &m.describe(),
+        &times,
+        &[("q (rad or m)", &q), ("q̇ (rad/s or m/s)", &qd), ("q̈ (rad/s² or m/s²)", &qdd)],
+        path.as_deref(),
+    ))
 }
 
 fn e_code() -> &'static str {
@@ -48,10 +90,10 @@ pub static BUILTINS: &[Builtin] = &[Builtin {
             p("q", PTy::Vector, "joint values"),
             p("file", PTy::Str, "the SVG file to write, relative to the current folder"),
         ],
-        &[p("value", PTy::Any, "a simulation"), p("file", PTy::Str, "the SVG file to write, relative to the current folder")],
+        &[p("value", PTy::Any, "a simulation or a trajectory"), p("file", PTy::Str, "the SVG file to write, relative to the current folder")],
     ],
     returns: ret(Type::Str),
-    summary: "Draws into an SVG file: plot(robot, q, file) the arm at q as a stick figure with its joints and frames (x red, y green, z blue), one x–y view with the velocity manipulability ellipse for planar arms, top and side views for spatial ones; plot(simulation, file) q, q̇ and τ of every joint over time. Returns the file name.",
+    summary: "Draws into an SVG file: plot(robot, q, file) the arm at q as a stick figure with its joints and frames (x red, y green, z blue), one x–y view with the velocity manipulability ellipse for planar arms, top and side views for spatial ones; plot(simulation, file) q, q̇ and τ of every joint over time; plot(trajectory, file) q, q̇ and q̈ per joint over time, and for moves of a robot the tool path in a top and a side view. Returns the file name.",
     example: "use \"robots/planar2\"; plot(planar2, [30deg, 45deg], \"target/doc-example-arm.svg\")",
     reference: "",
     func: plot_fn,

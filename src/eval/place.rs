@@ -130,6 +130,14 @@ pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -
                 Value::list(pos.iter().map(|k| items[*k].clone()).collect())
             })
         }
+        (Value::Table(t), [i]) => {
+            let (pos, single) = select(i, t.rows(), "the rows of a table")?;
+            Ok(if single {
+                Value::vector(DVector::from_iterator(t.cols.len(), t.cols.iter().map(|c| c[pos[0]])))
+            } else {
+                Value::matrix(DMatrix::from_fn(pos.len(), t.cols.len(), |r, c| t.cols[c][pos[r]]))
+            })
+        }
         (Value::Str(s), [i]) => {
             let chars: Vec<char> = s.chars().collect();
             let (pos, _) = select(i, chars.len(), "a string")?;
@@ -180,6 +188,7 @@ pub fn fields_of(v: &Value) -> &'static [&'static str] {
         Value::DualQuat(_) => &["real", "dual"],
         Value::Range(..) => &["lo", "hi"],
         Value::Sim(_) => crate::builtins::control::SIM_FIELDS,
+        Value::Trajectory(_) => crate::builtins::trajectory::TRAJ_FIELDS,
         Value::Vector(_) => &["x", "y", "z"],
         _ => &[],
     }
@@ -202,6 +211,14 @@ fn robot_field(r: &Rc<crate::robots::RobotValue>, f: &str) -> Option<Value> {
                 hi
             }
         })),
+        "vmax" => Value::vector(DVector::from_iterator(
+            robot.n(),
+            robot.joints.iter().map(|j| j.vmax.unwrap_or(f64::INFINITY)),
+        )),
+        "amax" => Value::vector(DVector::from_iterator(
+            robot.n(),
+            robot.joints.iter().map(|j| j.amax.unwrap_or(f64::INFINITY)),
+        )),
         "modified" => Value::Robot(Rc::new(r.other_convention()?)),
         other => Value::vector(r.configs.iter().find(|(n, _)| n == other)?.1.clone()),
     })
@@ -224,6 +241,8 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::Range(_, b), "hi") => Some(Value::Num(*b)),
         (Value::Robot(r), _) => robot_field(r, f),
         (Value::Sim(s), _) => s.field(f),
+        (Value::Trajectory(t), _) => t.field(f),
+        (Value::Table(t), _) => t.field(f),
         (Value::Vector(v), "x" | "y" | "z") => {
             let k = (f.as_bytes()[0] - b'x') as usize;
             if k < v.len() {

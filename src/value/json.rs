@@ -43,6 +43,17 @@ pub fn to_json(value: &Value) -> Json {
             "qdd": s.record.qdd,
             "tau": s.record.tau,
         }),
+        Value::Trajectory(t) => json!({
+            "kind": t.kind,
+            "duration": num(t.traj.duration()),
+            "n": t.traj.dof(),
+            "describe": t.describe(),
+        }),
+        Value::Method(t, w) => json!({"method": w.name(), "of": t.kind}),
+        Value::Table(t) => json!({
+            "columns": t.names,
+            "data": (0..t.rows()).map(|r| t.cols.iter().map(|c| num(c[r])).collect::<Vec<_>>()).collect::<Vec<_>>(),
+        }),
         Value::Robot(r) => {
             let limits: Vec<Json> = r
                 .robot

@@ -113,6 +113,9 @@ impl Printer {
             Value::Robot(r) => self.robot(r, indent),
             Value::Controller(c) => c.describe(),
             Value::Sim(s) => s.describe(),
+            Value::Trajectory(t) => t.describe(),
+            Value::Method(t, w) => format!("{} of {}", w.name(), t.describe()),
+            Value::Table(t) => t.describe(),
         }
     }
 

@@ -34,6 +34,10 @@ pub struct Joint {
     pub offset: f64,
     /// Lower and upper limit of q (rad or m), if known.
     pub limits: Option<(f64, f64)>,
+    /// Velocity limit |q̇| (rad/s or m/s), if known.
+    pub vmax: Option<f64>,
+    /// Acceleration limit |q̈| (rad/s² or m/s²), if known.
+    pub amax: Option<f64>,
 }
 
 /// Why a chain cannot be built or used.

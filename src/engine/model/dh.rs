@@ -34,6 +34,10 @@ pub struct DhRow {
     pub name: String,
     /// Limits of the variable.
     pub limits: Option<(f64, f64)>,
+    /// Velocity limit (rad/s or m/s).
+    pub vmax: Option<f64>,
+    /// Acceleration limit (rad/s² or m/s²).
+    pub amax: Option<f64>,
 }
 
 fn tz(d: f64) -> Iso {
@@ -110,6 +114,8 @@ pub fn robot_from_dh(name: &str, conv: Convention, rows: &[DhRow], base: Iso, to
             post,
             offset,
             limits: row.limits,
+            vmax: row.vmax,
+            amax: row.amax,
         });
         pending = Iso::identity();
     }

@@ -213,6 +213,9 @@ pub fn robot_from_urdf(
                     post: Iso::identity(),
                     offset: 0.0,
                     limits,
+                    // <limit velocity> is required by the URDF schema; urdf-rs gives 0 when it is missing
+                    vmax: (j.limit.velocity > 0.0 && j.limit.velocity.is_finite()).then_some(j.limit.velocity),
+                    amax: None,
                 });
                 pending = Iso::identity();
                 links.push(Link {

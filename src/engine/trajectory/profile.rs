@@ -1,0 +1,322 @@
+//! One-dimensional velocity profiles of a point-to-point move: the ramp profile (Rampenprofil, constant
+//! acceleration) and the sine profile (Sinoidenprofil, a = a_m·sin²), each as three phases: a ramp from the
+//! start velocity to the cruise velocity, the cruise, and a ramp to the end velocity.
+//!
+//! The sine ramp covers the same distance as a constant-acceleration ramp with half its peak acceleration:
+//! a sine ramp from v₀ to v_c takes 2·|v_c − v₀|/a_m. Every formula below is the trapezoid's with
+//! a = a_m / [`Shape::ramp_factor`], which keeps the two shapes in one code path.
+
+use std::f64::consts::PI;
+
+/// The shape of the ramps.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    /// Constant acceleration on the ramps (trapezoidal velocity).
+    Trapezoid,
+    /// a(t) = a_m·sin²(π t / t_ramp): continuous acceleration, no jerk impulses.
+    Sine,
+}
+
+impl Shape {
+    /// Ramp time per unit of velocity change, in units of 1/a_m.
+    pub fn ramp_factor(self) -> f64 {
+        match self {
+            Shape::Trapezoid => 1.0,
+            Shape::Sine => 2.0,
+        }
+    }
+
+    /// The name used in scripts.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Trapezoid => "trapezoid",
+            Shape::Sine => "sine",
+        }
+    }
+}
+
+/// Why a profile cannot be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ProfileError {
+    /// A limit that is not positive and finite.
+    BadLimit,
+    /// A start or end velocity above the velocity limit, or against the direction of the move.
+    BadBoundary,
+    /// The distance is too short to change from the start to the end velocity at this acceleration.
+    TooShort {
+        /// the shortest distance that works
+        needed: f64,
+    },
+    /// The duration is shorter than the fastest move.
+    DurationTooShort {
+        /// the fastest duration
+        minimum: f64,
+    },
+    /// With these boundary velocities the move cannot be slowed down to last this long.
+    DurationTooLong {
+        /// the longest duration that works
+        maximum: f64,
+    },
+}
+
+/// A 1-D move over `distance` (signed), in three phases of lengths `t1` (ramp), `t2` (cruise), `t3` (ramp).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Profile {
+    /// Ramp shape.
+    pub shape: Shape,
+    /// +1 or −1: the direction of the move.
+    pub sign: f64,
+    /// |distance|.
+    pub distance: f64,
+    /// Start velocity along the direction (≥ 0).
+    pub v0: f64,
+    /// Cruise velocity along the direction (≥ 0).
+    pub vc: f64,
+    /// End velocity along the direction (≥ 0).
+    pub v1: f64,
+    /// Duration of the first ramp.
+    pub t1: f64,
+    /// Duration of the cruise.
+    pub t2: f64,
+    /// Duration of the last ramp.
+    pub t3: f64,
+}
+
+/// Position, velocity and acceleration relative to the start of a ramp from `va` to `vb` lasting `tr`.
+#[inline]
+fn ramp(shape: Shape, va: f64, vb: f64, tr: f64, t: f64) -> (f64, f64, f64) {
+    if tr <= 0.0 {
+        return (0.0, vb, 0.0);
+    }
+    let dv = vb - va;
+    match shape {
+        Shape::Trapezoid => {
+            let a = dv / tr;
+            (t * (va + 0.5 * a * t), va + a * t, a)
+        }
+        Shape::Sine => {
+            let x = t / tr;
+            let (s, c) = crate::engine::spatial::trig::sin_cos(2.0 * PI * x);
+            let pos = va * t + dv * (0.5 * t * x - tr * (1.0 - c) / (4.0 * PI * PI));
+            (pos, va + dv * (x - s / (2.0 * PI)), dv / tr * (1.0 - c))
+        }
+    }
+}
+
+impl Profile {
+    /// A move that stays where it is.
+    pub fn rest(shape: Shape) -> Profile {
+        Profile { shape, sign: 1.0, distance: 0.0, v0: 0.0, vc: 0.0, v1: 0.0, t1: 0.0, t2: 0.0, t3: 0.0 }
+    }
+
+    fn check(vmax: f64, amax: f64) -> Result<(), ProfileError> {
+        if !(vmax > 0.0 && vmax.is_finite() && amax > 0.0 && amax.is_finite()) {
+            return Err(ProfileError::BadLimit);
+        }
+        Ok(())
+    }
+
+    fn oriented(d: f64, v0: f64, v1: f64) -> Result<(f64, f64, f64, f64), ProfileError> {
+        let sign = if d < 0.0 { -1.0 } else { 1.0 };
+        let (v0, v1) = (v0 * sign, v1 * sign);
+        if v0 < 0.0 || v1 < 0.0 {
+            return Err(ProfileError::BadBoundary);
+        }
+        Ok((sign, d.abs(), v0, v1))
+    }
+
+    fn build(shape: Shape, sign: f64, distance: f64, (v0, vc, v1): (f64, f64, f64), a: f64, t2: f64) -> Profile {
+        let t1 = (vc - v0).abs() / a;
+        let t3 = (vc - v1).abs() / a;
+        Profile { shape, sign, distance, v0, vc, v1, t1, t2: t2.max(0.0), t3 }
+    }
+
+    /// The fastest move over `d` within |v| ≤ vmax and |a| ≤ amax, from velocity `v0` to `v1` (signed, in the
+    /// direction of the move). Reaches vmax if the distance allows, else the triangular profile.
+    pub fn fastest(shape: Shape, d: f64, vmax: f64, amax: f64, v0: f64, v1: f64) -> Result<Profile, ProfileError> {
+        Self::check(vmax, amax)?;
+        let (sign, dist, v0, v1) = Self::oriented(d, v0, v1)?;
+        if v0 > vmax * (1.0 + 1e-12) || v1 > vmax * (1.0 + 1e-12) {
+            return Err(ProfileError::BadBoundary);
+        }
+        let a = amax / shape.ramp_factor();
+        let ramps = (2.0 * vmax * vmax - v0 * v0 - v1 * v1) / (2.0 * a);
+        if ramps <= dist {
+            let t2 = (dist - ramps) / vmax;
+            return Ok(Self::build(shape, sign, dist, (v0, vmax, v1), a, t2));
+        }
+        // triangular: the peak velocity that covers exactly the distance
+        let vc2 = a * dist + 0.5 * (v0 * v0 + v1 * v1);
+        let vc = vc2.sqrt();
+        if vc < v0.max(v1) * (1.0 - 1e-12) {
+            let needed = (v0 * v0 - v1 * v1).abs() / (2.0 * a);
+            return Err(ProfileError::TooShort { needed });
+        }
+        Ok(Self::build(shape, sign, dist, (v0, vc.max(v0).max(v1), v1), a, 0.0))
+    }
+
+    /// A move over `d` lasting exactly `duration`, ramping at `amax` and cruising slower (synchronous PTP).
+    pub fn with_duration(
+        shape: Shape,
+        d: f64,
+        duration: f64,
+        vmax: f64,
+        amax: f64,
+        v0: f64,
+        v1: f64,
+    ) -> Result<Profile, ProfileError> {
+        let fastest = Self::fastest(shape, d, vmax, amax, v0, v1)?;
+        let minimum = fastest.duration();
+        if duration < minimum * (1.0 - 1e-12) {
+            return Err(ProfileError::DurationTooShort { minimum });
+        }
+        let (sign, dist, v0, v1) = Self::oriented(d, v0, v1)?;
+        let a = amax / shape.ramp_factor();
+        let duration = duration.max(minimum);
+        // vc² − (v0 + v1 + aT)·vc + a·d + (v0² + v1²)/2 = 0, the smaller root
+        let b = v0 + v1 + a * duration;
+        let c = a * dist + 0.5 * (v0 * v0 + v1 * v1);
+        let disc = (b * b - 4.0 * c).max(0.0);
+        let vc = 0.5 * (b - disc.sqrt());
+        let floor = v0.max(v1);
+        if vc < floor * (1.0 - 1e-12) {
+            // the slowest accelerate–cruise–decelerate move cruises at max(v0, v1)
+            let vc = floor;
+            let t1 = (vc - v0) / a;
+            let t3 = (vc - v1) / a;
+            let maximum = if vc > 0.0 {
+                t1 + t3 + (dist - (2.0 * vc * vc - v0 * v0 - v1 * v1) / (2.0 * a)) / vc
+            } else {
+                f64::INFINITY
+            };
+            return Err(ProfileError::DurationTooLong { maximum });
+        }
+        let vc = vc.max(floor);
+        let t1 = (vc - v0) / a;
+        let t3 = (vc - v1) / a;
+        Ok(Self::build(shape, sign, dist, (v0, vc, v1), a, duration - t1 - t3))
+    }
+
+    /// A rest-to-rest move over `d` with ramps of length `tb` and total `duration` (fully synchronous PTP).
+    pub fn with_phases(shape: Shape, d: f64, tb: f64, duration: f64) -> Profile {
+        let sign = if d < 0.0 { -1.0 } else { 1.0 };
+        let dist = d.abs();
+        let cruise = duration - tb;
+        let vc = if cruise > 0.0 { dist / cruise } else { 0.0 };
+        Profile {
+            shape,
+            sign,
+            distance: dist,
+            v0: 0.0,
+            vc,
+            v1: 0.0,
+            t1: tb,
+            t2: (duration - 2.0 * tb).max(0.0),
+            t3: tb,
+        }
+    }
+
+    /// The duration of the move.
+    pub fn duration(&self) -> f64 {
+        self.t1 + self.t2 + self.t3
+    }
+
+    /// The peak |acceleration|.
+    pub fn peak_acceleration(&self) -> f64 {
+        let f = self.shape.ramp_factor();
+        let a1 = if self.t1 > 0.0 { f * (self.vc - self.v0).abs() / self.t1 } else { 0.0 };
+        let a3 = if self.t3 > 0.0 { f * (self.vc - self.v1).abs() / self.t3 } else { 0.0 };
+        a1.max(a3)
+    }
+
+    /// The peak |velocity|.
+    pub fn peak_velocity(&self) -> f64 {
+        self.vc.max(self.v0).max(self.v1)
+    }
+
+    /// Distance, velocity and acceleration at time t (clamped to [0, duration]; the ends keep v0 and v1).
+    #[inline]
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        let (s, v, a) = if t <= 0.0 {
+            (0.0, self.v0, 0.0)
+        } else if t < self.t1 {
+            ramp(self.shape, self.v0, self.vc, self.t1, t)
+        } else {
+            let d1 = 0.5 * (self.v0 + self.vc) * self.t1;
+            let t = t - self.t1;
+            if t < self.t2 {
+                (d1 + self.vc * t, self.vc, 0.0)
+            } else {
+                let d2 = d1 + self.vc * self.t2;
+                let t = t - self.t2;
+                if t < self.t3 {
+                    let (s, v, a) = ramp(self.shape, self.vc, self.v1, self.t3, t);
+                    (d2 + s, v, a)
+                } else {
+                    (self.distance, self.v1, 0.0)
+                }
+            }
+        };
+        (self.sign * s, self.sign * v, self.sign * a)
+    }
+}
+
+/// Fully synchronous rest-to-rest timing: the common ramp time `tb` and duration `T` of the fastest move in
+/// which every axis ramps for tb, cruises, and brakes for tb, within its own limits. Axis i needs
+/// T − tb ≥ dᵢ/vᵢ and (T − tb)·tb ≥ f·dᵢ/aᵢ (f the ramp factor); with u = T − tb the best is
+/// u = max(maxᵢ dᵢ/vᵢ, √K), tb = K/u, K = maxᵢ f·dᵢ/aᵢ. With one axis this is its own fastest profile.
+/// With `duration` given, the same constraints at that T (the shortest ramps, i.e. the largest u).
+pub fn full_sync_phases(
+    shape: Shape,
+    d: &[f64],
+    vmax: &[f64],
+    amax: &[f64],
+    duration: Option<f64>,
+) -> Result<(f64, f64), ProfileError> {
+    let f = shape.ramp_factor();
+    let mut c: f64 = 0.0;
+    let mut k: f64 = 0.0;
+    for i in 0..d.len() {
+        Profile::check(vmax[i], amax[i])?;
+        c = c.max(d[i].abs() / vmax[i]);
+        k = k.max(f * d[i].abs() / amax[i]);
+    }
+    let u = c.max(k.sqrt());
+    let tb = if u > 0.0 { k / u } else { 0.0 };
+    let fastest = u + tb;
+    match duration {
+        None => Ok((tb, fastest)),
+        Some(t) if t < fastest * (1.0 - 1e-12) => Err(ProfileError::DurationTooShort { minimum: fastest }),
+        Some(t) => {
+            let t = t.max(fastest);
+            let u = 0.5 * (t + (t * t - 4.0 * k).max(0.0).sqrt());
+            Ok((t - u, t))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sine_ramp_integrates_its_velocity() {
+        let p = Profile::fastest(Shape::Sine, 1.0, 1.0, 2.0, 0.0, 0.0).unwrap();
+        let n = 20000;
+        let h = p.duration() / n as f64;
+        let mut s = 0.0;
+        for k in 0..n {
+            s += h * p.eval((k as f64 + 0.5) * h).1;
+        }
+        assert!((s - 1.0).abs() < 1e-7, "{s}");
+        assert!((p.peak_acceleration() - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn boundary_velocities_are_kept() {
+        let p = Profile::fastest(Shape::Trapezoid, 2.0, 1.0, 1.0, 0.5, 0.25).unwrap();
+        assert_eq!(p.eval(0.0).1, 0.5);
+        assert_eq!(p.eval(p.duration()).1, 0.25);
+        assert!((p.eval(p.duration()).0 - 2.0).abs() < 1e-12);
+    }
+}
