@@ -11,18 +11,6 @@ use robo::engine::kinematics::ik_analytic::{self, Analytic, Goal};
 use robo::engine::kinematics::jacobian::JacobianFrame;
 use robo::engine::kinematics::{fk, ik, jacobian};
 use robo::engine::model::Robot;
-use robo::value::Value;
-
-/// Builds a stdlib robot through the language and returns its engine chain.
-fn stdlib_robot(name: &str) -> Robot {
-    let (mut session, _, err) = common::session(robo::output::Format::Text);
-    let status = session.run_source("<robot>", &format!("use \"robots/{name}\"\n"), None);
-    assert_eq!(status, robo::session::Status::Ok, "{}", err.text());
-    match session.interp.lookup(&std::rc::Rc::from(name)) {
-        Some(Value::Robot(r)) => r.robot.clone(),
-        other => panic!("{name}: {other:?}"),
-    }
-}
 
 const ROBOTS: &[&str] = &["planar2", "planar3", "scara", "puma560", "stanford", "panda", "ur5"];
 
@@ -46,7 +34,7 @@ fn log_so3(r: &Matrix3<f64>) -> Vector3<f64> {
 fn jacobian_equals_finite_differences_of_fk() {
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     for name in ROBOTS {
-        let robot = stdlib_robot(name);
+        let robot = common::stdlib_robot(name);
         for _ in 0..20 {
             let q = random_q(&robot, &mut rng);
             let j = jacobian::jacobian(&robot, &q, JacobianFrame::World).unwrap();
@@ -94,7 +82,7 @@ fn jacobian_equals_finite_differences_of_fk() {
 fn fk_of_numeric_ik_reaches_random_reachable_targets() {
     let mut rng = ChaCha8Rng::seed_from_u64(2);
     for name in ["puma560", "stanford", "panda", "ur5"] {
-        let robot = stdlib_robot(name);
+        let robot = common::stdlib_robot(name);
         let mut solved = 0;
         let trials = 100;
         for _ in 0..trials {
@@ -115,7 +103,7 @@ fn fk_of_numeric_ik_reaches_random_reachable_targets() {
 
 #[test]
 fn every_method_converges_on_puma() {
-    let robot = stdlib_robot("puma560");
+    let robot = common::stdlib_robot("puma560");
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for method in [ik::Method::Gradient, ik::Method::Pinv, ik::Method::Dls] {
         let mut tested = 0;
@@ -153,7 +141,7 @@ fn every_method_converges_on_puma() {
 fn closed_form_ik_reproduces_the_target_on_every_branch() {
     let mut rng = ChaCha8Rng::seed_from_u64(4);
     for name in ["puma560", "stanford", "planar2", "planar3"] {
-        let robot = stdlib_robot(name);
+        let robot = common::stdlib_robot(name);
         for _ in 0..50 {
             let q_true = random_q(&robot, &mut rng);
             let target = fk::fk(&robot, &q_true).unwrap();
@@ -188,7 +176,7 @@ fn closed_form_ik_reproduces_the_target_on_every_branch() {
 #[test]
 fn planar2_closed_forms_of_the_lecture() {
     // x = l1 c1 + l2 c12, y = l1 s1 + l2 s12; manipulability l1 l2 |sin q2|
-    let robot = stdlib_robot("planar2");
+    let robot = common::stdlib_robot("planar2");
     let (l1, l2) = (1.0, 0.8);
     for (q1, q2) in [(0.3, 0.7), (-1.0, 2.0), (2.5, -0.4)] {
         let t = fk::fk(&robot, &[q1, q2]).unwrap();

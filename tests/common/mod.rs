@@ -88,3 +88,14 @@ pub fn flatten(v: &serde_json::Value, out: &mut Vec<f64>) {
 pub fn rtb_reference() -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(root().join("tests/data/rtb-1.5-reference.json")).unwrap()).unwrap()
 }
+
+/// Builds a stdlib robot through the language and returns its engine chain.
+pub fn stdlib_robot(name: &str) -> robo::engine::model::Robot {
+    let (mut session, _, err) = session(robo::output::Format::Text);
+    let status = session.run_source("<robot>", &format!("use \"robots/{name}\"\n"), None);
+    assert_eq!(status, robo::session::Status::Ok, "{}", err.text());
+    match session.interp.lookup(&std::rc::Rc::from(name)) {
+        Some(robo::value::Value::Robot(r)) => r.robot.clone(),
+        other => panic!("{name}: {other:?}"),
+    }
+}

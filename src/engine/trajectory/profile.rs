@@ -234,12 +234,12 @@ impl Profile {
         self.vc.max(self.v0).max(self.v1)
     }
 
-    /// Distance, velocity and acceleration at time t (clamped to [0, duration]; the ends keep v0 and v1).
+    /// Distance, velocity and acceleration at time t, clamped to [0, duration]. At the two ends the
+    /// acceleration is the one-sided value inside the move (as the Robotics Toolbox reports it).
     #[inline]
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
-        let (s, v, a) = if t <= 0.0 {
-            (0.0, self.v0, 0.0)
-        } else if t < self.t1 {
+        let t = t.clamp(0.0, self.duration());
+        let (s, v, a) = if t < self.t1 {
             ramp(self.shape, self.v0, self.vc, self.t1, t)
         } else {
             let d1 = 0.5 * (self.v0 + self.vc) * self.t1;
@@ -248,13 +248,9 @@ impl Profile {
                 (d1 + self.vc * t, self.vc, 0.0)
             } else {
                 let d2 = d1 + self.vc * self.t2;
-                let t = t - self.t2;
-                if t < self.t3 {
-                    let (s, v, a) = ramp(self.shape, self.vc, self.v1, self.t3, t);
-                    (d2 + s, v, a)
-                } else {
-                    (self.distance, self.v1, 0.0)
-                }
+                let (s, v, a) = ramp(self.shape, self.vc, self.v1, self.t3, (t - self.t2).min(self.t3));
+                let end = t - self.t2 >= self.t3;
+                (if end { self.distance } else { d2 + s }, v, a)
             }
         };
         (self.sign * s, self.sign * v, self.sign * a)
