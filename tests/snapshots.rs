@@ -46,3 +46,4 @@ stage!(eval, "cases/eval/**/*.robo");
 stage!(spatial, "cases/spatial/**/*.robo");
 stage!(robot, "cases/robot/**/*.robo");
 stage!(dynamics, "cases/dynamics/**/*.robo");
+stage!(trajectory, "cases/trajectory/**/*.robo");

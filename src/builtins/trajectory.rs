@@ -89,6 +89,10 @@ fn follow_text(f: &FollowFailure) -> String {
         FollowFailure::Jump { joint, step } => {
             format!("joint {} jumps by {} between two samples (a change of IK branch)", joint + 1, format_number(*step))
         }
+        FollowFailure::Boundary { ratio } => format!(
+            "the arm reaches the boundary of its workspace there (nearly stretched or folded, σ_min/σ_max = {})",
+            format_number(*ratio)
+        ),
         FollowFailure::StartMismatch { position_error, rotation_error } => format!(
             "the start configuration puts the tool {} m and {} rad away from the start of the path",
             format_number(*position_error),
@@ -390,9 +394,7 @@ fn profile_diag(c: &Call, joint: Option<usize>, e: &ProfileError, duration_arg: 
                 format!("the start or end velocity of {who} is above vmax or points against the move"),
                 "here",
             )
-            .with_help(
-                "v0 and v1 go in the direction of the move and stay within vmax; sync \"full\" moves from rest to rest",
-            ),
+            .with_help("v0 and v1 go in the direction of the move and stay within vmax"),
         ProfileError::TooShort { needed } => c
             .error(
                 "robo::trajectory::boundary",
@@ -508,6 +510,17 @@ fn ptp_fn(c: &mut Call) -> Result<Value, Diag> {
                 "not positive",
             ));
         }
+    }
+    if sync == Sync::Full && (c.has(off + 7) || c.has(off + 8)) {
+        let arg = if c.has(off + 7) { off + 7 } else { off + 8 };
+        return Err(c
+            .error_at(
+                arg,
+                "robo::trajectory::boundary",
+                "a fully synchronous move goes from rest to rest",
+                "not with sync \"full\"",
+            )
+            .with_help("drop v0/v1, or use sync: \"time\" (all joints end together) for moves through a velocity"));
     }
     let v0 = if c.has(off + 7) { per_joint(c, off + 7, n)? } else { vec![0.0; n] };
     let v1 = if c.has(off + 8) { per_joint(c, off + 8, n)? } else { vec![0.0; n] };
@@ -634,6 +647,10 @@ fn follow_diag(c: &Call, kind: &str, e: &FollowError) -> Diag {
             format!("the {kind} move passes a singular configuration {at}: {}", follow_text(&e.reason)),
             "move the path away from the singularity (a stretched arm, aligned wrist axes), or use ptp there",
         ),
+        FollowFailure::Boundary { .. } => (
+            format!("the {kind} move leaves the workspace {at}: {}", follow_text(&e.reason)),
+            "shorten the move or bring it closer to the robot's base",
+        ),
         FollowFailure::NoSolution { .. } => (
             format!("the {kind} move cannot be followed {at}: {}", follow_text(&e.reason)),
             "the path leaves the reachable workspace or the joint limits there",
@@ -727,9 +744,9 @@ fn default_samples(duration: f64) -> usize {
     ((duration / 0.005).ceil() as usize + 1).clamp(50, 20_000)
 }
 
-fn position_only(robot: &RobotValue, to: &Place) -> bool {
-    matches!(to, Place::Point(_))
-        || !crate::engine::kinematics::manipulability::task_rows(&robot.robot).iter().any(|&r| r >= 3)
+/// Arms that cannot turn the tool (a planar arm of two joints) follow only the position.
+fn position_only(robot: &RobotValue) -> bool {
+    !crate::engine::kinematics::manipulability::task_rows(&robot.robot).iter().any(|&r| r >= 3)
 }
 
 fn cartesian(c: &mut Call, kind: &'static str) -> Result<Value, Diag> {
@@ -743,7 +760,7 @@ fn cartesian(c: &mut Call, kind: &'static str) -> Result<Value, Diag> {
     let seed_arg = to_arg + 6;
     let (q0, start) = start_of(c, &from, &robot, seed_arg)?;
     let end = target_pose(&to, &start, &robot);
-    let pos_only = position_only(&robot, &to);
+    let pos_only = position_only(&robot);
     let end = if pos_only { Iso::from_parts(end.translation, start.rotation) } else { end };
     let seg = if circ {
         let via = match place(c, 2, &robot, false)? {

@@ -170,7 +170,12 @@ fn syntax_error(e: pest::error::Error<Rule>, text: &str, file: u32) -> Diag {
         expected.push(if *r == Rule::EOI { "the end of the statement" } else { rule_phrase(r) });
     }
     match opening_bracket(text, pos) {
-        Some(('(', _)) if positives.iter().any(continues) => expected.push("`,` or `)`"),
+        Some(('(', at)) if positives.iter().any(continues) => {
+            // after a name (or a call, or an index) the parentheses are a call's arguments, else a group
+            let before = text[..at].trim_end().chars().last();
+            let call = before.is_some_and(|c| c.is_alphanumeric() || matches!(c, '_' | ')' | ']' | '\''));
+            expected.push(if call { "`,` or `)`" } else { "`)`" })
+        }
         Some(('[', _)) if positives.iter().any(continues) => expected.push("`,` or `]`"),
         None if positives.iter().any(continues) && !positives.contains(&Rule::EOI) => {
             expected.push("the end of the statement")
@@ -261,6 +266,15 @@ fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Sp
         };
         if rest.starts_with(';') && open == '[' {
             return help("write a matrix as a list of rows: [[1, 2], [3, 4]]");
+        }
+        let group = open == '('
+            && !text[..at]
+                .trim_end()
+                .chars()
+                .last()
+                .is_some_and(|c| c.is_alphanumeric() || matches!(c, '_' | ')' | ']' | '\''));
+        if rest.starts_with(',') && group {
+            return help("parentheses group one expression; a vector is written [1, 2]");
         }
         if line_of(text, at) < line_of(text, pos) || rest.trim().is_empty() {
             let span = Span { file, start: at as u32, end: at as u32 + 1 };

@@ -303,6 +303,11 @@ pub enum FollowFailure {
         /// by this much (rad or m)
         step: f64,
     },
+    /// IK failed next to a nearly singular configuration: the path runs out of the workspace there.
+    Boundary {
+        /// σ_min / σ_max at the last solved sample
+        ratio: f64,
+    },
     /// The start configuration does not put the tool at the start of the path.
     StartMismatch {
         /// position error (m)
@@ -314,6 +319,8 @@ pub enum FollowFailure {
 
 /// The singular-value ratio below which a configuration counts as singular along a path.
 pub const SINGULAR_RATIO: f64 = 1e-3;
+/// A failed solve next to a configuration with a singular-value ratio below this is a workspace boundary.
+pub const BOUNDARY_RATIO: f64 = 0.05;
 /// The largest joint step between two checked samples before it counts as a branch change (rad or m).
 pub const MAX_STEP: f64 = 0.5;
 
@@ -397,6 +404,8 @@ impl Cartesian {
         }
         let rows = checked_rows(robot, position_only);
         let mut prev = q_start.to_vec();
+        let mut prev_ratio = 1.0;
+        let mut ratios: Vec<f64> = Vec::with_capacity(samples);
         for k in 0..samples {
             let t = duration * k as f64 / (samples - 1) as f64;
             let pose = path.eval(t).pose;
@@ -412,6 +421,9 @@ impl Cartesian {
                 let mut q = solve_near(robot, &pose, position_only, &prev, &mut ws).map_err(|f| {
                     fail(match f {
                         Failure::OutOfReach { beyond } => FollowFailure::OutOfReach { beyond },
+                        Failure::NotConverged { .. } if prev_ratio < BOUNDARY_RATIO => {
+                            FollowFailure::Boundary { ratio: prev_ratio }
+                        }
                         Failure::NotConverged { position_error, rotation_error, at_limits, .. } => {
                             FollowFailure::NoSolution { position_error, rotation_error, at_limits }
                         }
@@ -437,7 +449,38 @@ impl Cartesian {
             if ratio < SINGULAR_RATIO {
                 return Err(fail(FollowFailure::Singular { ratio }));
             }
+            // a dip of the ratio between samples: look for its minimum between the neighbours
+            if k >= 2 && prev_ratio < BOUNDARY_RATIO && prev_ratio <= ratio && prev_ratio <= ratios[k - 2] {
+                let (lo, hi) = (grid_t[k - 2], t);
+                let at = |tt: f64| -> Option<(f64, f64)> {
+                    let pose = path.eval(tt).pose;
+                    let mut seed = grid_q[k - 1].clone();
+                    let w: f64 = (tt - grid_t[k - 1]) / (hi - lo) * 2.0;
+                    let other = if w >= 0.0 { &q } else { &grid_q[k - 2] };
+                    for (s, o) in seed.iter_mut().zip(other) {
+                        *s += w.abs() * (o - *s);
+                    }
+                    let mut ws = Workspace::new(robot.n());
+                    let sol = solve_near(robot, &pose, position_only, &seed, &mut ws).ok()?;
+                    let mut jac = Matrix6xX::zeros(robot.n());
+                    fk_jacobian_into(robot, &sol, JacobianFrame::World, &mut jac);
+                    Some((tt, singular_ratio(&jac, &rows)))
+                };
+                if let Some((tt, r)) = golden_min(lo, hi, &at) {
+                    if r < SINGULAR_RATIO {
+                        let pose = path.eval(tt).pose;
+                        return Err(FollowError {
+                            t: tt,
+                            fraction: if duration > 0.0 { tt / duration } else { 0.0 },
+                            position: pose.translation.vector,
+                            reason: FollowFailure::Singular { ratio: r },
+                        });
+                    }
+                }
+            }
+            ratios.push(ratio);
             prev.clone_from(&q);
+            prev_ratio = ratio;
             grid_t.push(t);
             grid_q.push(q);
         }
@@ -515,6 +558,31 @@ impl Cartesian {
         qdd.copy_from_slice(a.as_slice());
         Ok(())
     }
+}
+
+/// The minimum of a unimodal function on [lo, hi] by golden-section search (40 steps); `None` if a solve fails.
+fn golden_min(lo: f64, hi: f64, f: &dyn Fn(f64) -> Option<(f64, f64)>) -> Option<(f64, f64)> {
+    let g = 0.5 * (5f64.sqrt() - 1.0);
+    let (mut a, mut b) = (lo, hi);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (f(c)?.1, f(d)?.1);
+    for _ in 0..40 {
+        if fc < fd {
+            b = d;
+            d = c;
+            fd = fc;
+            c = b - g * (b - a);
+            fc = f(c)?.1;
+        } else {
+            a = c;
+            c = d;
+            fc = fd;
+            d = a + g * (b - a);
+            fd = f(d)?.1;
+        }
+    }
+    f(0.5 * (a + b))
 }
 
 fn solve_near(
