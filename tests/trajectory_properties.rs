@@ -117,12 +117,9 @@ fn every_sample_is_within_its_limits_and_continuous() {
         let times: Vec<f64> = (0..=2000).map(|k| te * k as f64 / 2000.0).collect();
         let cols = traj.sample_at(&times).unwrap();
         for i in 0..n {
-            for k in 0..times.len() {
-                assert!(cols[n + i][k].abs() <= vmax[i] * (1.0 + 1e-9) + 1e-12, "case {case} joint {i}: velocity");
-                assert!(
-                    cols[2 * n + i][k].abs() <= amax[i] * (1.0 + 1e-9) + 1e-12,
-                    "case {case} joint {i}: acceleration"
-                );
+            for (v, a) in cols[n + i].iter().zip(&cols[2 * n + i]) {
+                assert!(v.abs() <= vmax[i] * (1.0 + 1e-9) + 1e-12, "case {case} joint {i}: velocity");
+                assert!(a.abs() <= amax[i] * (1.0 + 1e-9) + 1e-12, "case {case} joint {i}: acceleration");
             }
             assert!((cols[i][0] - from[i]).abs() < 1e-12 && (cols[i][times.len() - 1] - to[i]).abs() < 1e-12);
             // position and velocity continuous at the phase borders
