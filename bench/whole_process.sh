@@ -5,7 +5,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release --quiet
 robo=target/release/robo
-scripts=(bench/small.robo bench/loop_1e6.robo examples/tour.robo)
+scripts=(bench/small.robo bench/loop_1e6.robo examples/tour.robo bench/ptp_1e6.robo bench/lin_100.robo)
 if command -v hyperfine >/dev/null; then
   for s in "${scripts[@]}"; do
     hyperfine --warmup 3 --runs 20 -N "$robo run $s" --export-json /dev/null 2>/dev/null | grep -E "Time|Range" | sed "s|^|$s: |"

@@ -15,6 +15,8 @@ pub use profile::{Profile, ProfileError, Shape};
 pub use ptp::{Ptp, PtpError, PtpSpec, Sync};
 pub use spline::{Ends, Spline, SplineError};
 
+use rayon::prelude::*;
+
 use crate::engine::kinematics::ik::Workspace;
 
 /// A motion: joint values (or points, for splines and curves) as a function of time, with derivatives.
@@ -142,23 +144,37 @@ impl Trajectory {
     pub fn sample_at(&self, times: &[f64]) -> Result<Vec<Vec<f64>>, (f64, FollowFailure)> {
         let n = self.dof();
         let m = times.len();
-        let mut cols = vec![vec![0.0; m]; 3 * n];
-        match self {
-            Trajectory::Ptp(p) => {
-                // column by column: one profile's phases stay in cache and the loop has no inner dispatch
-                let (qs, rest) = cols.split_at_mut(n);
-                let (qds, qdds) = rest.split_at_mut(n);
-                for (i, prof) in p.profiles.iter().enumerate() {
-                    let from = p.from[i];
-                    let (qc, qdc, qddc) = (&mut qs[i], &mut qds[i], &mut qdds[i]);
-                    for (k, &t) in times.iter().enumerate() {
-                        let (s, v, a) = prof.eval(t);
-                        qc[k] = from + s;
-                        qdc[k] = v;
-                        qddc[k] = a;
+        if let Trajectory::Ptp(p) = self {
+            // column by column, phase by phase (sorted times), the joints in parallel: at a million samples
+            // the cost is writing fresh memory, which two cores do faster than one
+            let sorted = times.windows(2).all(|w| w[0] <= w[1]);
+            let per_joint: Vec<[Vec<f64>; 3]> = p
+                .profiles
+                .par_iter()
+                .zip(p.from.par_iter())
+                .map(|(prof, &from)| {
+                    let (mut q, mut qd, mut qdd) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+                    if sorted {
+                        prof.sample_sorted(from, times, &mut q, &mut qd, &mut qdd);
+                    } else {
+                        for (k, &t) in times.iter().enumerate() {
+                            let (s, v, a) = prof.eval(t);
+                            (q[k], qd[k], qdd[k]) = (from + s, v, a);
+                        }
                     }
-                }
+                    [q, qd, qdd]
+                })
+                .collect();
+            let mut cols: Vec<Vec<f64>> = vec![Vec::new(); 3 * n];
+            for (i, [q, qd, qdd]) in per_joint.into_iter().enumerate() {
+                cols[i] = q;
+                cols[n + i] = qd;
+                cols[2 * n + i] = qdd;
             }
+            return Ok(cols);
+        }
+        let mut cols: Vec<Vec<f64>> = (0..3 * n).map(|_| vec![0.0; m]).collect();
+        match self {
             Trajectory::Cartesian(c) => {
                 let mut ws = Workspace::new(n);
                 let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);

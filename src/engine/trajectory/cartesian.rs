@@ -540,9 +540,22 @@ impl Cartesian {
         fk_jacobian_into(&self.robot, q, JacobianFrame::World, &mut jac);
         let rows: &[usize] = if self.position_only { &[0, 1, 2] } else { &[0, 1, 2, 3, 4, 5] };
         let jr = DMatrix::from_fn(rows.len(), n, |r, c| jac[(rows[r], c)]);
-        let pinv = jr.clone().pseudo_inverse(1e-12).map_err(|_| FollowFailure::Singular { ratio: 0.0 })?;
+        // a square Jacobian is solved by LU; a redundant or planar one by its pseudoinverse (least norm)
+        let lu = (jr.nrows() == n).then(|| jr.clone().lu());
+        let pinv = if lu.is_none() {
+            Some(jr.clone().pseudo_inverse(1e-12).map_err(|_| FollowFailure::Singular { ratio: 0.0 })?)
+        } else {
+            None
+        };
+        let solve = |b: DVector<f64>| -> Result<DVector<f64>, FollowFailure> {
+            match (&lu, &pinv) {
+                (Some(lu), _) => lu.solve(&b).ok_or(FollowFailure::Singular { ratio: 0.0 }),
+                (None, Some(p)) => Ok(p * b),
+                (None, None) => Err(FollowFailure::Singular { ratio: 0.0 }),
+            }
+        };
         let twist = DVector::from_fn(rows.len(), |r, _| pt.twist[rows[r]]);
-        let v = &pinv * twist;
+        let v = solve(twist)?;
         qd.copy_from_slice(v.as_slice());
         // J̇ q̇ by a central difference of J(q ± h q̇) q̇
         let h = 1e-6 / v.amax().max(1e-12);
@@ -554,7 +567,7 @@ impl Cartesian {
         fk_jacobian_into(&self.robot, &qm, JacobianFrame::World, &mut jm);
         let bias = (jp - jm) * &v / (2.0 * h);
         let rhs = DVector::from_fn(rows.len(), |r, _| pt.accel[rows[r]] - bias[rows[r]]);
-        let a = pinv * rhs;
+        let a = solve(rhs)?;
         qdd.copy_from_slice(a.as_slice());
         Ok(())
     }

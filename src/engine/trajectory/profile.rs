@@ -257,6 +257,123 @@ impl Profile {
     }
 }
 
+impl Profile {
+    /// `base + s(t)`, `v(t)`, `a(t)` at every time of `times`, which must be sorted: each phase is one tight
+    /// loop over its run of times (no per-sample phase test; the trapezoid's loops vectorise).
+    pub fn sample_sorted(&self, base: f64, times: &[f64], q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
+        let (t1, t12, te) = (self.t1, self.t1 + self.t2, self.duration());
+        let k0 = times.partition_point(|&t| t <= 0.0);
+        let k1 = times.partition_point(|&t| t < t1).max(k0);
+        let k2 = times.partition_point(|&t| t < t12).max(k1);
+        let k3 = times.partition_point(|&t| t < te).max(k2);
+        let sg = self.sign;
+        let fill = |range: std::ops::Range<usize>, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64], t: f64| {
+            let (s, v, a) = self.eval(t);
+            q[range.clone()].fill(base + s);
+            qd[range.clone()].fill(v);
+            qdd[range].fill(a);
+        };
+        fill(0..k0, q, qd, qdd, 0.0);
+        let d1 = 0.5 * (self.v0 + self.vc) * self.t1;
+        let d2 = d1 + self.vc * self.t2;
+        match self.shape {
+            Shape::Trapezoid => {
+                let a1 = if t1 > 0.0 { (self.vc - self.v0) / t1 } else { 0.0 };
+                let a3 = if self.t3 > 0.0 { (self.v1 - self.vc) / self.t3 } else { 0.0 };
+                let (v0, vc) = (self.v0, self.vc);
+                for k in k0..k1 {
+                    let t = times[k];
+                    q[k] = base + sg * (t * (v0 + 0.5 * a1 * t));
+                    qd[k] = sg * (v0 + a1 * t);
+                    qdd[k] = sg * a1;
+                }
+                for k in k1..k2 {
+                    q[k] = base + sg * (d1 + vc * (times[k] - t1));
+                    qd[k] = sg * vc;
+                    qdd[k] = 0.0;
+                }
+                for k in k2..k3 {
+                    let t = times[k] - t12;
+                    q[k] = base + sg * (d2 + t * (vc + 0.5 * a3 * t));
+                    qd[k] = sg * (vc + a3 * t);
+                    qdd[k] = sg * a3;
+                }
+            }
+            Shape::Sine => {
+                let out = (&mut *q, &mut *qd, &mut *qdd);
+                let (q, qd, qdd) = out;
+                sine_run(
+                    self.v0,
+                    self.vc,
+                    t1,
+                    0.0,
+                    base,
+                    sg,
+                    0.0,
+                    &times[k0..k1],
+                    (&mut q[k0..k1], &mut qd[k0..k1], &mut qdd[k0..k1]),
+                );
+                for k in k1..k2 {
+                    q[k] = base + sg * (d1 + self.vc * (times[k] - t1));
+                    qd[k] = sg * self.vc;
+                    qdd[k] = 0.0;
+                }
+                sine_run(
+                    self.vc,
+                    self.v1,
+                    self.t3,
+                    t12,
+                    base,
+                    sg,
+                    d2,
+                    &times[k2..k3],
+                    (&mut q[k2..k3], &mut qd[k2..k3], &mut qdd[k2..k3]),
+                );
+            }
+        }
+        fill(k3..times.len(), q, qd, qdd, te);
+    }
+}
+
+/// A sine ramp from `va` to `vb` over `tr`, starting at time `t0` at distance `d0`, at the given times. On an
+/// even time grid sin and cos of 2πτ/t_r advance by one rotation per sample (recomputed every 256 samples,
+/// so the rounding stays below 1e-13).
+#[allow(clippy::too_many_arguments)]
+fn sine_run(
+    va: f64,
+    vb: f64,
+    tr: f64,
+    t0: f64,
+    base: f64,
+    sg: f64,
+    d0: f64,
+    times: &[f64],
+    (q, qd, qdd): (&mut [f64], &mut [f64], &mut [f64]),
+) {
+    if times.is_empty() || tr <= 0.0 {
+        return;
+    }
+    use crate::engine::spatial::trig::sin_cos;
+    let dv = vb - va;
+    let w = 2.0 * PI / tr;
+    let dt = if times.len() > 1 { (times[times.len() - 1] - times[0]) / (times.len() - 1) as f64 } else { 0.0 };
+    let even = times.len() > 2 && times.windows(2).all(|p| ((p[1] - p[0]) - dt).abs() <= 1e-9 * dt.abs().max(1e-300));
+    let (sd, cd) = sin_cos(w * dt);
+    let (mut sn, mut cs) = (0.0, 1.0);
+    for k in 0..times.len() {
+        let t = times[k] - t0;
+        if !even || k % 256 == 0 {
+            (sn, cs) = sin_cos(w * t);
+        } else {
+            (sn, cs) = (sn * cd + cs * sd, cs * cd - sn * sd);
+        }
+        let x = t / tr;
+        q[k] = base + sg * (d0 + va * t + dv * (0.5 * t * x - tr * (1.0 - cs) / (4.0 * PI * PI)));
+        qd[k] = sg * (va + dv * (x - sn / (2.0 * PI)));
+        qdd[k] = sg * (dv / tr * (1.0 - cs));
+    }
+}
+
 /// Fully synchronous rest-to-rest timing: the common ramp time `tb` and duration `T` of the fastest move in
 /// which every axis ramps for tb, cruises, and brakes for tb, within its own limits. Axis i needs
 /// T − tb ≥ dᵢ/vᵢ and (T − tb)·tb ≥ f·dᵢ/aᵢ (f the ramp factor); with u = T − tb the best is
@@ -306,6 +423,22 @@ mod tests {
         }
         assert!((s - 1.0).abs() < 1e-7, "{s}");
         assert!((p.peak_acceleration() - 2.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn sorted_sampling_equals_evaluation() {
+        for shape in [Shape::Trapezoid, Shape::Sine] {
+            let p = Profile::fastest(shape, -2.5, 1.3, 2.1, -0.2, -0.4).unwrap();
+            let n = 100_001;
+            let times: Vec<f64> = (0..n).map(|k| -0.1 + (p.duration() + 0.2) * k as f64 / (n - 1) as f64).collect();
+            let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            p.sample_sorted(1.0, &times, &mut q, &mut qd, &mut qdd);
+            for k in 0..n {
+                let (s, v, a) = p.eval(times[k]);
+                assert!((q[k] - 1.0 - s).abs() < 1e-12, "{shape:?} q at {}", times[k]);
+                assert!((qd[k] - v).abs() < 1e-12 && (qdd[k] - a).abs() < 1e-11, "{shape:?} at {}", times[k]);
+            }
+        }
     }
 
     #[test]
