@@ -268,6 +268,8 @@ pub fn equal(a: &Value, b: &Value) -> bool {
         (Vector(x), Vector(y)) => x == y,
         (Quat(x), Quat(y)) => x == y,
         (List(x), List(y)) => x.len() == y.len() && x.iter().zip(y.iter()).all(|(p, q)| equal(p, q)),
+        // `[]` is an empty vector; an empty list (no violations, no solutions) equals it
+        (List(x), Vector(y)) | (Vector(y), List(x)) => x.is_empty() && y.is_empty(),
         (Range(a1, b1), Range(a2, b2)) => a1 == a2 && b1 == b2,
         _ => match (a.as_dmatrix(), b.as_dmatrix()) {
             (Some(x), Some(y)) => x == y,
