@@ -131,6 +131,26 @@ const TOKENS: &[&str] = &[
     "plot",
     "manipulability",
     "singular",
+    "ptp",
+    "spline",
+    "bezier",
+    "lin",
+    "sample",
+    "sequence",
+    "split",
+    "check_limits",
+    "vmax:",
+    "amax:",
+    "sync:",
+    "\"full\"",
+    "to:",
+    "zone:",
+    "duration:",
+    "times:",
+    "n:",
+    "m",
+    "m(0.5)",
+    "m.velocity",
 ];
 
 fn run_guarded(text: &str) {
@@ -167,6 +187,7 @@ fn mutated_valid_scripts_never_panic() {
         include_str!("lang/spatial.robo"),
         include_str!("lang/linalg.robo"),
         include_str!("lang/language.robo"),
+        include_str!("lang/trajectories.robo"),
     ];
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     for _ in 0..400 {

@@ -268,6 +268,16 @@ impl Call<'_> {
     pub fn type_error(&self, i: usize, found: &Value) -> Diag {
         let p = self.param(i);
         let span = self.arg_span(i);
+        if p.ty == super::PTy::Any {
+            // the parameter's doc line says what it takes
+            return Diag::error(
+                "robo::type::argument",
+                format!("`{}` cannot take {} for `{}`", self.builtin.name, found.ty().phrase(), p.name),
+                span,
+                format!("this is {}", found.ty().phrase()),
+            )
+            .with_help(format!("`{}`: {}", p.name, p.doc));
+        }
         Diag::error(
             "robo::type::argument",
             format!(

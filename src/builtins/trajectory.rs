@@ -399,7 +399,7 @@ fn profile_diag(c: &Call, joint: Option<usize>, e: &ProfileError, duration_arg: 
             .error(
                 "robo::trajectory::boundary",
                 format!(
-                    "{who} cannot change between its start and end velocity in so short a move: it needs {}",
+                    "{who} cannot change from its start to its end velocity within the move: at amax that takes a distance of {}",
                     format_number(*needed)
                 ),
                 "here",
@@ -476,12 +476,10 @@ fn ptp_fn(c: &mut Call) -> Result<Value, Diag> {
     if let Some(r) = &robot {
         for (i, arg) in [(off, &from), (off + 1, &to)] {
             if arg.len() != r.robot.n() {
-                return Err(c.joints(i, r).expect_err("size mismatch"));
+                c.joints(i, r)?;
             }
         }
-        if let Some(j) =
-            (0..n).find(|&j| !r.robot.within_limits(&from) && !limit_ok(r, j, from[j]) || !limit_ok(r, j, to[j]))
-        {
+        if let Some(j) = (0..n).find(|&j| !limit_ok(r, j, from[j]) || !limit_ok(r, j, to[j])) {
             c.warn(
                 "robo::trajectory::joint_limits",
                 format!("the move starts or ends outside the limits of joint {} of `{}`", j + 1, r.robot.name),
@@ -795,6 +793,14 @@ fn cartesian(c: &mut Call, kind: &'static str) -> Result<Value, Diag> {
     })?;
     let path = PosePath::single(seg);
     let samples = if c.has(samples_arg) { c.int(samples_arg, 2)? } else { default_samples(path.duration()) };
+    if samples > 1_000_000 {
+        return Err(c.error_at(
+            samples_arg,
+            "robo::trajectory::samples",
+            "at most 1,000,000 samples are solved along a move",
+            "too many",
+        ));
+    }
     let m = Cartesian::new(&robot.robot, path, pos_only, &q0, samples).map_err(|e| follow_diag(c, kind, &e))?;
     Ok(Value::Trajectory(Rc::new(TrajValue {
         traj: Trajectory::Cartesian(Box::new(m)),
@@ -873,6 +879,14 @@ fn split_fn(c: &mut Call) -> Result<Value, Diag> {
 fn bernstein_fn(c: &mut Call) -> Result<Value, Diag> {
     let i = c.int(0, 0)?;
     let n = c.int(1, 0)?;
+    if n > 1000 {
+        return Err(c.error_at(
+            1,
+            "robo::value::range",
+            format!("Bernstein polynomials up to degree 1000, found {n}"),
+            "too high",
+        ));
+    }
     if i > n {
         return Err(c.error_at(
             0,
@@ -929,7 +943,7 @@ fn sequence_fn(c: &mut Call) -> Result<Value, Diag> {
                     0,
                     "robo::value::size",
                     format!(
-                        "move {} has {} coordinates, move 1 has {}",
+                        "move {} has {} coordinate(s), move 1 has {}",
                         k + 1,
                         parts[k].traj.dof(),
                         parts[0].traj.dof()
@@ -1031,8 +1045,18 @@ fn sample_times(
     times_arg: Option<usize>,
     default_n: usize,
 ) -> Result<Vec<f64>, Diag> {
+    const MAX: usize = 50_000_000;
     if let Some(ta) = times_arg.filter(|&i| c.has(i)) {
-        return Ok(c.vector(ta)?.as_slice().to_vec());
+        let t = c.vector(ta)?;
+        if let Some(k) = t.iter().position(|x| !x.is_finite()) {
+            return Err(c.error_at(
+                ta,
+                "robo::value::nan",
+                format!("sample time {} is not a finite number", k + 1),
+                "not finite",
+            ));
+        }
+        return Ok(t.as_slice().to_vec());
     }
     let n = if c.has(dt_arg) {
         let dt = c.num(dt_arg)?;
@@ -1040,7 +1064,7 @@ fn sample_times(
             return Err(c.error_at(dt_arg, "robo::trajectory::dt", "the sample step must be positive", "not positive"));
         }
         let steps = (duration / dt * (1.0 - 1e-12)).ceil();
-        if steps > 50_000_000.0 {
+        if steps >= MAX as f64 {
             return Err(c
                 .error_at(
                     dt_arg,
@@ -1053,7 +1077,16 @@ fn sample_times(
         let steps = steps.max(0.0) as usize;
         return Ok((0..=steps).map(|k| (k as f64 * dt).min(duration)).collect());
     } else if let Some(na) = n_arg.filter(|&i| c.has(i)) {
-        c.int(na, 2)?
+        let n = c.int(na, 2)?;
+        if n > MAX {
+            return Err(c.error_at(
+                na,
+                "robo::trajectory::dt",
+                format!("{n} samples are too many (at most 50,000,000)"),
+                "too many",
+            ));
+        }
+        n
     } else {
         default_n
     };
