@@ -197,3 +197,44 @@ fn help_command() {
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("did you mean `slerp`?"));
 }
+
+#[test]
+fn tables_write_csv_and_print_as_json() {
+    let d = temp_dir("csv");
+    write(
+        &d,
+        "t.robo",
+        "let m = ptp(from: [0, 0], to: [1, 2], vmax: 1, amax: 2, sync: \"full\")\nlet tab = sample(m, n: 5)\nwrite_csv(tab, \"move.csv\")\ntab\n\
+         robot arm {\n  dh standard {\n    | theta | d | a | alpha |\n    | q1 | 0 | 1m | 0 |\n  }\n  dynamics {\n    | link | mass | com | inertia |\n    | 1 | 1kg | [-0.5, 0, 0] | diag(0, 0.1, 0.1) |\n  }\n}\n\
+         let s = simulate(arm, from: [0], for: 0.1s, dt: 1ms, torque: 1)\nsample(s, dt: 50ms)\n",
+    );
+    let out = robo(&["run", "t.robo", "--format", "json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8_lossy(&out.stdout).lines().map(|l| serde_json::from_str(l).expect("JSON")).collect();
+    let tab = &lines[lines.len() - 2]["value"];
+    assert_eq!(tab["columns"], serde_json::json!(["t", "q1", "q2", "qd1", "qd2", "qdd1", "qdd2"]));
+    let data = tab["data"].as_array().unwrap();
+    assert_eq!(data.len(), 5);
+    assert_eq!(data[4][1], serde_json::json!(1.0));
+    assert_eq!(data[4][2], serde_json::json!(2.0));
+    // the CSV holds the same numbers, exactly
+    let csv = std::fs::read_to_string(d.join("move.csv")).unwrap();
+    let rows: Vec<Vec<String>> = csv.lines().map(|l| l.split(',').map(str::to_string).collect()).collect();
+    assert_eq!(rows[0].join(","), "t,q1,q2,qd1,qd2,qdd1,qdd2");
+    assert_eq!(rows.len(), 6);
+    for (r, row) in rows[1..].iter().enumerate() {
+        for (c, cell) in row.iter().enumerate() {
+            assert_eq!(cell.parse::<f64>().unwrap(), data[r][c].as_f64().unwrap(), "row {r} column {c}");
+        }
+    }
+    // a simulation samples into t, q, qd, qdd, tau; with τ = 1 on a free link the start accelerates at 1/I
+    let sim = &lines[lines.len() - 1]["value"];
+    assert_eq!(sim["columns"], serde_json::json!(["t", "q1", "qd1", "qdd1", "tau1"]));
+    let data = sim["data"].as_array().unwrap();
+    assert_eq!(data.len(), 3);
+    let inertia = 0.1 + 1.0 * 0.5 * 0.5;
+    let qdd0 = data[0][3].as_f64().unwrap();
+    assert!((qdd0 - 1.0 / inertia).abs() < 1e-9, "{qdd0}");
+    assert_eq!(data[2][4], serde_json::json!(1.0));
+}

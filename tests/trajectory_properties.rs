@@ -310,3 +310,47 @@ fn blends_stay_in_their_zone_with_a_continuous_velocity() {
     }
     assert!(min_dist > 1e-3, "the blend cuts the corner");
 }
+
+#[test]
+fn circ_runs_on_the_circle_through_its_three_points() {
+    use robo::engine::model::chain::Iso;
+    use robo::engine::trajectory::{PathLimits, Segment};
+    let (a, b, c) = (Vector3::new(0.5, 0.1, 0.3), Vector3::new(0.6, 0.25, 0.35), Vector3::new(0.45, 0.4, 0.3));
+    let r0 = nalgebra::Rotation3::from_euler_angles(0.1, 0.2, 0.3);
+    let r1 = nalgebra::Rotation3::from_euler_angles(-0.2, 0.4, 0.1);
+    let from = Iso::from_parts(a.into(), r0);
+    let to = Iso::from_parts(c.into(), r1);
+    let lim = PathLimits { v: 0.3, a: 1.0, w: f64::INFINITY, dw: f64::INFINITY };
+    let seg = Segment::arc(&from, &b, &to, &lim).unwrap();
+    // the circumcentre is equidistant from the three points
+    let n = 2000;
+    let pts: Vec<Vector3<f64>> =
+        (0..=n).map(|k| seg.eval(seg.duration() * k as f64 / n as f64).pose.translation.vector).collect();
+    let normal = (b - a).cross(&(c - a)).normalize();
+    let mut nearest_via = f64::INFINITY;
+    // centre from three samples of the path: it must be the same for all
+    let centre = {
+        let (u, v) = (b - a, c - a);
+        let w = u.cross(&v);
+        a + (v.cross(&w) * u.norm_squared() + w.cross(&u) * v.norm_squared()) / (2.0 * w.norm_squared())
+    };
+    let radius = (a - centre).norm();
+    for p in &pts {
+        assert!(((p - centre).norm() - radius).abs() < 1e-12, "off the circle");
+        assert!((p - a).dot(&normal).abs() < 1e-12, "off the plane");
+        nearest_via = nearest_via.min((p - b).norm());
+    }
+    assert!(nearest_via < radius * 2.0 * PI / n as f64, "does not pass the via point: {nearest_via}");
+    assert!((pts[0] - a).norm() < 1e-15 && (pts[n] - c).norm() < 1e-12);
+    // the speed along the arc keeps to v, and the velocity is the derivative of the position
+    for k in 1..n {
+        let t = seg.duration() * k as f64 / n as f64;
+        let pt = seg.eval(t);
+        assert!(pt.twist.fixed_rows::<3>(0).norm() <= 0.3 * (1.0 + 1e-9));
+        let h = 1e-6;
+        let fd = (seg.eval(t + h).pose.translation.vector - seg.eval(t - h).pose.translation.vector) / (2.0 * h);
+        assert!((fd - pt.twist.fixed_rows::<3>(0)).norm() < 1e-8);
+    }
+    // orientation: SLERP from start to end
+    assert!(seg.end().rotation.angle_to(&r1) < 1e-12);
+}
