@@ -131,6 +131,18 @@ fn dynamics_benches(c: &mut Criterion) {
                 black_box(m[0])
             })
         });
+        mass_matrix_into(&r, &qs[0], false, &mut m);
+        let m0 = m.clone();
+        let mut work = m.clone();
+        let mut rhs = v.clone();
+        c.bench_function(&format!("cholesky solve {name}"), |b| {
+            b.iter(|| {
+                work.copy_from_slice(&m0);
+                rhs.copy_from_slice(&v);
+                robo::engine::dynamics::fdyn::cholesky_solve(black_box(&mut work), n, &mut rhs).unwrap();
+                black_box(rhs[0])
+            })
+        });
         let mut qdd = vec![0.0; n];
         let mut scratch = vec![0.0; n * n + n];
         c.bench_function(&format!("fdyn {name}"), |b| {

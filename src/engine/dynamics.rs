@@ -32,6 +32,8 @@ pub(crate) struct Body {
     pub(crate) com: Vector3<f64>,
     /// inertia about the centre of mass (kg·m²)
     pub(crate) inertia: Matrix3<f64>,
+    /// The inertia is diagonal in the body frame (a cheaper rotation to the world frame).
+    pub(crate) diagonal: bool,
 }
 
 /// Why dynamics cannot be computed.

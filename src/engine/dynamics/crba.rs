@@ -4,7 +4,7 @@
 
 use nalgebra::DMatrix;
 
-use super::small::{add, cross, dot, mul, rows, scale, v3, M3, V3};
+use super::small::{add, axpy, cross, dot, mul, rows, scale, v3, with_scratch, M3, V3};
 use super::{check, DynamicsError};
 use crate::engine::kinematics::fk::fk_walk;
 use crate::engine::model::{JointKind, Robot};
@@ -20,105 +20,171 @@ pub fn mass_matrix(robot: &Robot, q: &[f64], drives: bool) -> Result<DMatrix<f64
     Ok(m)
 }
 
-/// [`mass_matrix`] into a column-major n×n slice (no allocation for up to 16 joints).
+/// [`mass_matrix`] into a column-major n×n slice (no allocation after the first call on a thread).
 ///
 /// Everything is expressed in the world frame: each body's spatial inertia about the world origin,
 /// (m, h = m·c, I_O = I_c + m(|c|²·1 − c cᵀ)), so that composite bodies are plain sums; the momentum of
 /// composite i under joint i's unit motion, projected on joint j's axis about its origin, is M_ij.
 pub fn mass_matrix_into(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64]) {
-    const MAX: usize = 16;
+    with_scratch(&SCRATCH, robot.n(), |js| crba_world(robot, q, drives, m, js, None));
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Vec<Joint>> = const { std::cell::RefCell::new(Vec::new()) };
+    static FORCES: std::cell::RefCell<Vec<[V3; 2]>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// M(q) and the bias b(q, q̇) = C(q, q̇)q̇ + g(q) (+ the drives' friction) in one pass over the chain, for
+/// forward dynamics: the bias is Newton–Euler in world-origin Plücker coordinates on the same kinematics
+/// and the same world inertias as the mass matrix (Featherstone §5.3): V_i = V_{i−1} + S_i q̇_i,
+/// A_i = A_{i−1} + V_i × S_i q̇_i from A_0 = (0, −g), f_i = I_i A_i + V_i ×* I_i V_i, b_i = S_iᵀ Σ_{k≥i} f_k.
+pub(crate) fn mass_matrix_and_bias_into(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    gravity: nalgebra::Vector3<f64>,
+    drives: bool,
+    m: &mut [f64],
+    bias: &mut [f64],
+) {
     let n = robot.n();
-    if n > MAX {
-        let mut heap = vec![Joint::default(); n];
-        return crba_world(robot, q, drives, m, &mut heap);
-    }
-    let mut joints = [Joint::default(); MAX];
-    crba_world(robot, q, drives, m, &mut joints[..n]);
+    with_scratch(&FORCES, n, |forces| {
+        let b = Some(Bias { qd, gravity: v3(&gravity), out: bias, forces });
+        with_scratch(&SCRATCH, n, |js| crba_world(robot, q, drives, m, js, b))
+    });
+}
+
+/// What the bias needs: joint velocities, gravity, and where to write it.
+struct Bias<'a> {
+    qd: &'a [f64],
+    gravity: V3,
+    out: &'a mut [f64],
+    /// Per body the spatial force f_i = I_i A_i + V_i ×* I_i V_i (moment about the origin, force).
+    forces: &'a mut [[V3; 2]],
 }
 
 #[derive(Clone, Copy, Default)]
 struct Joint {
-    axis: V3,
-    origin: V3,
+    /// The joint's unit motion as a twist at the world origin (Plücker): (ω, v_O) = (a, o × a) for a
+    /// revolute joint, (0, a) for a prismatic one.
+    w: V3,
+    v: V3,
     mass: f64,
     h: V3,
     inertia_o: M3,
 }
 
-fn crba_world(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint]) {
+fn crba_world(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], bias: Option<Bias>) {
     #[cfg(target_arch = "x86_64")]
     if crate::engine::spatial::trig::has_fma() {
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        return unsafe { crba_fused(robot, q, drives, m, js) };
+        return unsafe { crba_fused(robot, q, drives, m, js, bias) };
     }
-    crba_body::<Plain>(robot, q, drives, m, js)
+    match bias {
+        Some(b) => crba_body::<Plain, true>(robot, q, drives, m, js, Some(b)),
+        None => crba_body::<Plain, false>(robot, q, drives, m, js, None),
+    }
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2")]
-unsafe fn crba_fused(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint]) {
-    crba_body::<Fused>(robot, q, drives, m, js)
+unsafe fn crba_fused(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], bias: Option<Bias>) {
+    match bias {
+        Some(b) => crba_body::<Fused, true>(robot, q, drives, m, js, Some(b)),
+        None => crba_body::<Fused, false>(robot, q, drives, m, js, None),
+    }
 }
 
 #[inline(always)]
-fn crba_body<A: Arith>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint]) {
+fn crba_body<A: Arith, const BIAS: bool>(
+    robot: &Robot,
+    q: &[f64],
+    drives: bool,
+    m: &mut [f64],
+    js: &mut [Joint],
+    mut bias: Option<Bias>,
+) {
     let n = robot.n();
     // forward, on the FK loop: each joint's axis and origin, and each body's inertia about the world origin
-    let joint_frame = std::cell::Cell::new(([0.0; 3], [0.0; 3]));
-    fk_walk::<A>(
-        robot,
-        q,
-        &mut |i, r, p| {
-            let step = &robot.steps()[i];
-            let axis = if step.z { [r[0][2], r[1][2], r[2][2]] } else { mul::<A>(r, v3(&step.axis.into_inner())) };
-            joint_frame.set((axis, *p));
-        },
-        &mut |i, r, p| {
-            let (axis, origin) = joint_frame.get();
-            let b = robot.body(i);
-            let c = add(*p, mul::<A>(r, v3(&b.com)));
-            let inertia_o = inertia_about_origin::<A>(r, &b.inertia, b.mass, c);
-            js[i] = Joint { axis, origin, mass: b.mass, h: scale(c, b.mass), inertia_o };
-        },
-    );
+    // the bias's running spatial velocity (vw, vv) and acceleration (aw, av) at the world origin
+    let (mut vw, mut vv, mut aw) = ([0.0; 3], [0.0; 3], [0.0; 3]);
+    let mut av = bias.as_ref().map(|b| scale(b.gravity, -1.0)).unwrap_or([0.0; 3]);
+    let qd = bias.as_ref().map(|b| b.qd).filter(|_| BIAS);
+    let mut forces = bias.as_mut().map(|b| &mut *b.forces).filter(|_| BIAS);
+    fk_walk::<A>(robot, q, &mut |_, _, _| {}, &mut |i, r, p| {
+        // a joint's motion leaves its own axis, and a rotation its origin, where they were: both can be
+        // read off the moved frame
+        let step = &robot.steps()[i];
+        let axis = if step.z { [r[0][2], r[1][2], r[2][2]] } else { mul::<A>(r, v3(&step.axis.into_inner())) };
+        let origin = *p;
+        let b = robot.body(i);
+        let c = add(*p, mul::<A>(r, v3(&b.com)));
+        let inertia_o = inertia_about_origin::<A>(r, &b.inertia, b.diagonal, b.mass, c);
+        let (w, v) = match robot.joints[i].kind {
+            JointKind::Revolute => (axis, cross::<A>(origin, axis)),
+            JointKind::Prismatic => ([0.0; 3], axis),
+        };
+        let h = scale(c, b.mass);
+        if let (Some(qd), Some(forces)) = (qd, forces.as_mut()) {
+            let x = qd[i];
+            let (sw, sv) = (scale(w, x), scale(v, x));
+            let (pw, pv) = (vw, vv);
+            vw = add(vw, sw);
+            vv = add(vv, sv);
+            // A_i = A_{i−1} + V_{i−1} × S q̇ (the same as with V_i: S q̇ × S q̇ = 0)
+            aw = add(aw, cross::<A>(pw, sw));
+            av = add(av, add(cross::<A>(pw, sv), cross::<A>(pv, sw)));
+            // momentum I V and I A: (I_O ω + h × v, m v + ω × h)
+            let l = add(mul::<A>(&inertia_o, vw), cross::<A>(h, vv));
+            let pm = axpy::<A>(cross::<A>(vw, h), b.mass, vv);
+            let la = add(mul::<A>(&inertia_o, aw), cross::<A>(h, av));
+            let pa = axpy::<A>(cross::<A>(aw, h), b.mass, av);
+            // f = I A + V ×* (I V), with (ω, v) ×* (n, f) = (ω × n + v × f, ω × f)
+            forces[i] = [add(la, add(cross::<A>(vw, l), cross::<A>(vv, pm))), add(pa, cross::<A>(vw, pm))];
+        }
+        js[i] = Joint { w, v, mass: b.mass, h, inertia_o };
+    });
     // backward: composites as sums, one column each
     let (mut cm, mut ch, mut ci): (f64, V3, M3) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
+    let (mut fcm, mut fcf): (V3, V3) = ([0.0; 3], [0.0; 3]);
     for i in (0..n).rev() {
         cm += js[i].mass;
         ch = add(ch, js[i].h);
-        for (row, jrow) in ci.iter_mut().zip(&js[i].inertia_o) {
-            for (x, y) in row.iter_mut().zip(jrow) {
-                *x += y;
-            }
-        }
-        let (a, o) = (js[i].axis, js[i].origin);
-        // the twist of joint i's unit motion at the world origin: (ω, v_O)
-        let (w, v) = match robot.joints[i].kind {
-            JointKind::Revolute => (a, cross::<A>(o, a)),
-            JointKind::Prismatic => ([0.0; 3], a),
-        };
+        let io = &js[i].inertia_o;
+        ci = [add(ci[0], io[0]), add(ci[1], io[1]), add(ci[2], io[2])];
+        // the momentum (l about the origin, p) of composite i moving with joint i's unit twist (ω, v)
+        let (w, v) = (js[i].w, js[i].v);
         let pm = add(scale(v, cm), cross::<A>(w, ch));
         let l = add(mul::<A>(&ci, w), cross::<A>(ch, v));
-        for j in 0..=i {
-            let (aj, oj) = (js[j].axis, js[j].origin);
-            let value = match robot.joints[j].kind {
-                JointKind::Revolute => dot::<A>(aj, add(l, scale(cross::<A>(oj, pm), -1.0))),
-                JointKind::Prismatic => dot::<A>(aj, pm),
-            };
-            m[i * n + j] = value;
-            m[j * n + i] = value;
+        // M_ij = S_jᵀ·h: the power of that momentum on joint j's unit twist (row i, j ≤ i; mirrored below)
+        let row = &mut m[i * n..i * n + i + 1];
+        for (out, jj) in row.iter_mut().zip(&js[..=i]) {
+            *out = A::madd(jj.w[0], l[0], A::madd(jj.w[1], l[1], A::madd(jj.w[2], l[2], dot::<A>(jj.v, pm))));
         }
         if drives {
             m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();
+        }
+        if let Some(b) = bias.as_mut().filter(|_| BIAS) {
+            fcm = add(fcm, b.forces[i][0]);
+            fcf = add(fcf, b.forces[i][1]);
+            b.out[i] = dot::<A>(w, fcm) + dot::<A>(v, fcf);
+            if drives {
+                b.out[i] += robot.links()[i + 1].drive.torque(b.qd[i], 0.0);
+            }
+        }
+    }
+    // the lower triangle from the upper one
+    for i in 0..n {
+        for j in 0..i {
+            m[j * n + i] = m[i * n + j];
         }
     }
 }
 
 /// A body's inertia about the world origin: R·I·Rᵀ (as Σₖ dₖ rₖ rₖᵀ for a diagonal I) plus m(|c|²·1 − c cᵀ).
 #[inline(always)]
-fn inertia_about_origin<A: Arith>(r: &M3, ib: &nalgebra::Matrix3<f64>, mass: f64, c: V3) -> M3 {
+fn inertia_about_origin<A: Arith>(r: &M3, ib: &nalgebra::Matrix3<f64>, diagonal: bool, mass: f64, c: V3) -> M3 {
     let c2 = dot::<A>(c, c);
-    let diagonal = ib[(0, 1)] == 0.0 && ib[(0, 2)] == 0.0 && ib[(1, 2)] == 0.0;
     let mut ri = [[0.0; 3]; 3];
     if diagonal {
         let d = [ib[(0, 0)], ib[(1, 1)], ib[(2, 2)]];

@@ -4,7 +4,7 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::small::{add, axpy, body_rt, cross, dot, mul, rows, scale, tmul, v3, M3, V3};
+use super::small::{add, axpy, body_rt, cross, dot, mul, rows, scale, tmul, v3, with_scratch, M3, V3};
 use super::{check, DynamicsError};
 use crate::engine::model::{JointKind, Robot};
 use crate::engine::spatial::trig::{Arith, Fused, Plain};
@@ -37,16 +37,13 @@ pub fn rne(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOptions)
     Ok(tau)
 }
 
-/// [`rne`] into a caller's slice (sizes checked by the caller; no allocation for up to 16 joints).
+/// [`rne`] into a caller's slice (sizes checked by the caller; no allocation after the first call on a thread).
 pub fn rne_into(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOptions, tau: &mut [f64]) {
-    const MAX: usize = 16;
-    let n = robot.n();
-    if n > MAX {
-        let mut heap = vec![State::default(); n];
-        return rne_impl(robot, q, qd, qdd, opts, tau, &mut heap);
-    }
-    let mut states = [State::default(); MAX];
-    rne_impl(robot, q, qd, qdd, opts, tau, &mut states[..n]);
+    with_scratch(&SCRATCH, robot.n(), |st| rne_impl(robot, q, qd, qdd, opts, tau, st));
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Vec<State>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
 #[derive(Clone, Copy, Default)]

@@ -72,3 +72,30 @@ pub(crate) fn body_rt<A: Arith>(robot: &crate::engine::model::Robot, i: usize, q
     crate::engine::kinematics::fk::move_rows::<A>(&mut r, &mut p, step.kind, step.z, &step.axis, q + step.offset);
     (r, p)
 }
+
+/// Runs `f` on a scratch slice of `n` values from a per-thread buffer: no allocation after the first call and,
+/// unlike a fresh stack array, no zeroing per call (a 16-joint array of kernel state is kilobytes, and clearing
+/// it cost the mass matrix half its time). The kernels write every entry before they read it. A nested use of
+/// the same buffer gets a fresh one.
+pub(crate) fn with_scratch<T: Copy + Default + 'static, R>(
+    key: &'static std::thread::LocalKey<std::cell::RefCell<Vec<T>>>,
+    n: usize,
+    f: impl FnOnce(&mut [T]) -> R,
+) -> R {
+    let mut f = Some(f);
+    let done = key.with(|cell| {
+        let mut buf = cell.try_borrow_mut().ok()?;
+        if buf.len() < n {
+            buf.resize(n, T::default());
+        }
+        let f = f.take()?;
+        Some(f(&mut buf[..n]))
+    });
+    match done {
+        Some(r) => r,
+        None => {
+            let mut fresh = vec![T::default(); n];
+            (f.take().expect("scratch closure not yet run"))(&mut fresh)
+        }
+    }
+}

@@ -187,7 +187,9 @@ impl Robot {
             .map(|i| match &self.links[i + 1].inertial {
                 Some(inertial) => {
                     let b = inertial.transformed(&self.joints[i].post);
-                    crate::engine::dynamics::Body { mass: b.mass, com: b.com, inertia: b.inertia }
+                    let i = b.inertia;
+                    let diagonal = i[(0, 1)] == 0.0 && i[(0, 2)] == 0.0 && i[(1, 2)] == 0.0;
+                    crate::engine::dynamics::Body { mass: b.mass, com: b.com, inertia: b.inertia, diagonal }
                 }
                 None => crate::engine::dynamics::Body::default(),
             })
