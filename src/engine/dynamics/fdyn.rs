@@ -137,11 +137,13 @@ fn cholesky_fixed<const N: usize>(m: &mut [f64], b: &mut [f64]) -> Result<(), Dy
     let mut d = [0.0; N];
     let mut inv = [0.0; N];
     for j in 0..N {
-        // l[k][i] for k < j holds L_ik·d_k until column k is finished; here w_k = L_jk d_k
-        for k in 0..j {
-            let w = l[k][j] * d[k];
-            for i in j..N {
-                l[j][i] -= l[k][i] * w;
+        // column j −= Σ_{k<j} L_jk d_k · column k (rows j and below)
+        let (done, rest) = l.split_at_mut(j);
+        let col = &mut rest[0];
+        for (colk, dk) in done.iter().zip(&d) {
+            let w = colk[j] * dk;
+            for (x, y) in col[j..].iter_mut().zip(&colk[j..]) {
+                *x -= y * w;
             }
         }
         let dj = l[j][j];
@@ -151,8 +153,8 @@ fn cholesky_fixed<const N: usize>(m: &mut [f64], b: &mut [f64]) -> Result<(), Dy
         let r = 1.0 / dj;
         d[j] = dj;
         inv[j] = r;
-        for i in j + 1..N {
-            l[j][i] *= r;
+        for x in &mut l[j][j + 1..] {
+            *x *= r;
         }
     }
     let mut x = [0.0; N];
