@@ -71,7 +71,7 @@ struct Joint {
     v: V3,
     mass: f64,
     h: V3,
-    inertia_o: M3,
+    inertia_o: Sym,
 }
 
 fn crba_world(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], bias: Option<Bias>) {
@@ -135,9 +135,9 @@ fn crba_body<A: Arith, const BIAS: bool>(
             aw = add(aw, cross::<A>(pw, sw));
             av = add(av, add(cross::<A>(pw, sv), cross::<A>(pv, sw)));
             // momentum I V and I A: (I_O ω + h × v, m v + ω × h)
-            let l = add(mul::<A>(&inertia_o, vw), cross::<A>(h, vv));
+            let l = add(sym_mul::<A>(&inertia_o, vw), cross::<A>(h, vv));
             let pm = axpy::<A>(cross::<A>(vw, h), b.mass, vv);
-            let la = add(mul::<A>(&inertia_o, aw), cross::<A>(h, av));
+            let la = add(sym_mul::<A>(&inertia_o, aw), cross::<A>(h, av));
             let pa = axpy::<A>(cross::<A>(aw, h), b.mass, av);
             // f = I A + V ×* (I V), with (ω, v) ×* (n, f) = (ω × n + v × f, ω × f)
             forces[i] = [add(la, add(cross::<A>(vw, l), cross::<A>(vv, pm))), add(pa, cross::<A>(vw, pm))];
@@ -145,21 +145,22 @@ fn crba_body<A: Arith, const BIAS: bool>(
         js[i] = Joint { w, v, mass: b.mass, h, inertia_o };
     });
     // backward: composites as sums, one column each
-    let (mut cm, mut ch, mut ci): (f64, V3, M3) = (0.0, [0.0; 3], [[0.0; 3]; 3]);
+    let (mut cm, mut ch, mut ci): (f64, V3, Sym) = (0.0, [0.0; 3], [0.0; 6]);
     let (mut fcm, mut fcf): (V3, V3) = ([0.0; 3], [0.0; 3]);
     for i in (0..n).rev() {
         cm += js[i].mass;
         ch = add(ch, js[i].h);
         let io = &js[i].inertia_o;
-        ci = [add(ci[0], io[0]), add(ci[1], io[1]), add(ci[2], io[2])];
+        ci = [ci[0] + io[0], ci[1] + io[1], ci[2] + io[2], ci[3] + io[3], ci[4] + io[4], ci[5] + io[5]];
         // the momentum (l about the origin, p) of composite i moving with joint i's unit twist (ω, v)
         let (w, v) = (js[i].w, js[i].v);
         let pm = add(scale(v, cm), cross::<A>(w, ch));
-        let l = add(mul::<A>(&ci, w), cross::<A>(ch, v));
+        let l = add(sym_mul::<A>(&ci, w), cross::<A>(ch, v));
         // M_ij = S_jᵀ·h: the power of that momentum on joint j's unit twist (row i, j ≤ i; mirrored below)
-        let row = &mut m[i * n..i * n + i + 1];
-        for (out, jj) in row.iter_mut().zip(&js[..=i]) {
-            *out = A::madd(jj.w[0], l[0], A::madd(jj.w[1], l[1], A::madd(jj.w[2], l[2], dot::<A>(jj.v, pm))));
+        for (j, jj) in js[..=i].iter().enumerate() {
+            let value = A::madd(jj.w[0], l[0], A::madd(jj.w[1], l[1], A::madd(jj.w[2], l[2], dot::<A>(jj.v, pm))));
+            m[i * n + j] = value;
+            m[j * n + i] = value;
         }
         if drives {
             m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();
@@ -173,17 +174,11 @@ fn crba_body<A: Arith, const BIAS: bool>(
             }
         }
     }
-    // the lower triangle from the upper one
-    for i in 0..n {
-        for j in 0..i {
-            m[j * n + i] = m[i * n + j];
-        }
-    }
 }
 
 /// A body's inertia about the world origin: R·I·Rᵀ (as Σₖ dₖ rₖ rₖᵀ for a diagonal I) plus m(|c|²·1 − c cᵀ).
 #[inline(always)]
-fn inertia_about_origin<A: Arith>(r: &M3, ib: &nalgebra::Matrix3<f64>, diagonal: bool, mass: f64, c: V3) -> M3 {
+fn inertia_about_origin<A: Arith>(r: &M3, ib: &nalgebra::Matrix3<f64>, diagonal: bool, mass: f64, c: V3) -> Sym {
     let c2 = dot::<A>(c, c);
     let mut ri = [[0.0; 3]; 3];
     if diagonal {
@@ -200,15 +195,23 @@ fn inertia_about_origin<A: Arith>(r: &M3, ib: &nalgebra::Matrix3<f64>, diagonal:
             }
         }
     }
-    let mut io = [[0.0; 3]; 3];
-    for row in 0..3 {
-        for col in row..3 {
-            let ric = A::madd(ri[row][0], r[col][0], A::madd(ri[row][1], r[col][1], ri[row][2] * r[col][2]));
-            let shift = if row == col { c2 - c[row] * c[col] } else { -c[row] * c[col] };
-            let v = A::madd(mass, shift, ric);
-            io[row][col] = v;
-            io[col][row] = v;
-        }
-    }
-    io
+    let e = |row: usize, col: usize| {
+        let ric = A::madd(ri[row][0], r[col][0], A::madd(ri[row][1], r[col][1], ri[row][2] * r[col][2]));
+        let shift = if row == col { c2 - c[row] * c[col] } else { -c[row] * c[col] };
+        A::madd(mass, shift, ric)
+    };
+    [e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)]
+}
+
+/// A symmetric 3×3 matrix as (xx, yy, zz, xy, xz, yz).
+type Sym = [f64; 6];
+
+/// S·v for a symmetric S.
+#[inline(always)]
+fn sym_mul<A: Arith>(s: &Sym, v: V3) -> V3 {
+    [
+        A::madd(s[0], v[0], A::madd(s[3], v[1], s[4] * v[2])),
+        A::madd(s[3], v[0], A::madd(s[1], v[1], s[5] * v[2])),
+        A::madd(s[4], v[0], A::madd(s[5], v[1], s[2] * v[2])),
+    ]
 }
