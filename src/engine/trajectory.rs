@@ -148,23 +148,24 @@ impl Trajectory {
             // column by column, phase by phase (sorted times), the joints in parallel: at a million samples
             // the cost is writing fresh memory, which two cores do faster than one
             let sorted = times.windows(2).all(|w| w[0] <= w[1]);
-            let per_joint: Vec<[Vec<f64>; 3]> = p
-                .profiles
-                .par_iter()
-                .zip(p.from.par_iter())
-                .map(|(prof, &from)| {
-                    let (mut q, mut qd, mut qdd) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
-                    if sorted {
-                        prof.sample_sorted(from, times, &mut q, &mut qd, &mut qdd);
-                    } else {
-                        for (k, &t) in times.iter().enumerate() {
-                            let (s, v, a) = prof.eval(t);
-                            (q[k], qd[k], qdd[k]) = (from + s, v, a);
-                        }
+            let joint = |(prof, &from): (&Profile, &f64)| {
+                let (mut q, mut qd, mut qdd) = (vec![0.0; m], vec![0.0; m], vec![0.0; m]);
+                if sorted {
+                    prof.sample_sorted(from, times, &mut q, &mut qd, &mut qdd);
+                } else {
+                    for (k, &t) in times.iter().enumerate() {
+                        let (s, v, a) = prof.eval(t);
+                        (q[k], qd[k], qdd[k]) = (from + s, v, a);
                     }
-                    [q, qd, qdd]
-                })
-                .collect();
+                }
+                [q, qd, qdd]
+            };
+            // threads pay off only for long samples (starting the pool costs about as much as 10⁵ samples)
+            let per_joint: Vec<[Vec<f64>; 3]> = if m * n >= 200_000 {
+                p.profiles.par_iter().zip(p.from.par_iter()).map(joint).collect()
+            } else {
+                p.profiles.iter().zip(p.from.iter()).map(joint).collect()
+            };
             let mut cols: Vec<Vec<f64>> = vec![Vec::new(); 3 * n];
             for (i, [q, qd, qdd]) in per_joint.into_iter().enumerate() {
                 cols[i] = q;
