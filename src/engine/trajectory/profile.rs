@@ -360,6 +360,13 @@ fn sine_run(
     let even = times.len() > 2 && times.windows(2).all(|p| ((p[1] - p[0]) - dt).abs() <= 1e-9 * dt.abs().max(1e-300));
     let (sd, cd) = sin_cos(w * dt);
     let (mut sn, mut cs) = (0.0, 1.0);
+    // the ramp's constants, so the loop has no division: s = v_a t + Δv (t²/(2t_r) − t_r(1 − cos)/(4π²)),
+    // v = v_a + Δv (t/t_r − sin/(2π)), a = Δv/t_r (1 − cos)
+    let rate = dv / tr;
+    let half_rate = 0.5 * rate;
+    let pos_amp = dv * tr / (4.0 * PI * PI);
+    let vel_amp = dv / (2.0 * PI);
+    let acc_amp = sg * rate;
     for k in 0..times.len() {
         let t = times[k] - t0;
         if !even || k % 256 == 0 {
@@ -367,10 +374,10 @@ fn sine_run(
         } else {
             (sn, cs) = (sn * cd + cs * sd, cs * cd - sn * sd);
         }
-        let x = t / tr;
-        q[k] = base + sg * (d0 + va * t + dv * (0.5 * t * x - tr * (1.0 - cs) / (4.0 * PI * PI)));
-        qd[k] = sg * (va + dv * (x - sn / (2.0 * PI)));
-        qdd[k] = sg * (dv / tr * (1.0 - cs));
+        let one_c = 1.0 - cs;
+        q[k] = base + sg * (d0 + t * (va + half_rate * t) - pos_amp * one_c);
+        qd[k] = sg * (va + rate * t - vel_amp * sn);
+        qdd[k] = acc_amp * one_c;
     }
 }
 
