@@ -369,8 +369,15 @@ pub fn time_series_with_path_svg(
         );
     }
     if let Some(points) = path {
-        for (k, (a, b, name)) in [(0usize, 1usize, "top view (x–y)"), (0, 2, "side view (x–z)")].into_iter().enumerate()
-        {
+        // a path in one horizontal plane (a planar arm) needs only the top view
+        let (zlo, zhi) =
+            points.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p[2]), hi.max(p[2])));
+        let views: &[(usize, usize, &str)] = if zhi - zlo < 1e-9 {
+            &[(0, 1, "top view (x–y)")]
+        } else {
+            &[(0, 1, "top view (x–y)"), (0, 2, "side view (x–z)")]
+        };
+        for (k, &(a, b, name)) in views.iter().enumerate() {
             path_view(&mut svg, points, a, b, LEFT + k as f64 * (PATH_VIEW + 60.0), series_height + 30.0, name);
         }
     }

@@ -354,3 +354,27 @@ fn circ_runs_on_the_circle_through_its_three_points() {
     // orientation: SLERP from start to end
     assert!(seg.end().rotation.angle_to(&r1) < 1e-12);
 }
+
+#[test]
+fn plots_show_the_profiles_and_the_tool_path_of_robot_moves() {
+    let dir = std::env::temp_dir().join(format!("robo-traj-plots-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (a, b) = (dir.join("free.svg"), dir.join("lin.svg"));
+    common::run_ok(&format!(
+        "use \"robots/puma560\"\nlet T0 = fk(puma560, puma560.qn)\nplot(ptp(from: [0, 0], to: [1, 2], vmax: 1, amax: 2), \"{}\")\nplot(lin(puma560, from: puma560.qn, to: trans(0, 0.1, 0.1) * T0, v: 0.2, a: 1), \"{}\")\n",
+        a.display(),
+        b.display()
+    ));
+    let (free, lin) = (std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
+    for svg in [&free, &lin] {
+        assert!(svg.starts_with("<svg") && svg.ends_with("</svg>"));
+        for panel in ["q (rad or m)", "q̇ (rad/s or m/s)", "q̈ (rad/s² or m/s²)"] {
+            assert!(svg.contains(panel), "missing panel {panel}");
+        }
+    }
+    assert!(!free.contains("tool path"), "a move without a robot has no tool path");
+    // a spatial path: the top and the side view
+    assert!(lin.contains("tool path, top view") && lin.contains("tool path, side view"));
+    assert_eq!(lin.matches("<polyline").count(), 6 * 3 + 2, "one line per joint and panel, one per view");
+    std::fs::remove_dir_all(&dir).ok();
+}
