@@ -116,9 +116,10 @@ impl Checker {
         match stmt {
             Stmt::Let { name, value, .. } => {
                 let info = self.expr(value);
+                let revolute = self.moves_revolute_robot(value);
                 self.define(
                     &name.name,
-                    Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None, revolute: None },
+                    Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None, revolute },
                 );
             }
             Stmt::Assign { name, value, .. } => {
@@ -729,6 +730,12 @@ impl Checker {
                         if info.ty == Some(Type::Robot) {
                             return self.robot_field(info, name, target.span);
                         }
+                        if info.ty == Some(Type::Trajectory)
+                            && info.revolute == Some(true)
+                            && matches!(&*name.name, "start" | "end")
+                        {
+                            return ExprInfo { ty: None, dim: Some(Dim::Angle) };
+                        }
                     }
                 }
                 let t = self.expr(target);
@@ -991,6 +998,10 @@ impl Checker {
                 } else if let Some(t) = info.ty.filter(|t| !matches!(t, Type::Func | Type::Sim | Type::Trajectory)) {
                     self.not_callable(t, callee.span);
                 }
+                // the joint values of a move of an all-revolute robot are angles (degrees under `set angles deg`)
+                if info.ty == Some(Type::Trajectory) && info.revolute == Some(true) {
+                    return ExprInfo { ty: None, dim: Some(Dim::Angle) };
+                }
                 return ExprInfo::default();
             }
             if let Some(b) = builtins::lookup(name) {
@@ -1031,6 +1042,33 @@ impl Checker {
             self.not_callable(t, callee.span);
         }
         ExprInfo::default()
+    }
+
+    /// Whether `value` makes a move of an all-revolute robot: `ptp`, `lin` or `circ` of one, or a sequence of
+    /// such moves (bound names). Its joint values are then angles.
+    fn moves_revolute_robot(&self, value: &Expr) -> Option<bool> {
+        let ExprKind::Call { callee, args, .. } = &value.kind else {
+            return None;
+        };
+        let ExprKind::Name(f) = &callee.kind else {
+            return None;
+        };
+        if self.lookup(f).is_some() {
+            return None;
+        }
+        let first = args.iter().find(|a| a.name.as_ref().is_none_or(|n| matches!(&*n.name, "robot" | "moves")))?;
+        match (&**f, &first.value.kind) {
+            ("ptp" | "lin" | "circ", ExprKind::Name(r)) => {
+                self.lookup(r).filter(|i| i.ty == Some(Type::Robot))?.revolute
+            }
+            ("sequence", ExprKind::List(items)) => {
+                let all = items.iter().all(|e| {
+                    matches!(&e.kind, ExprKind::Name(m) if self.lookup(m).is_some_and(|i| i.ty == Some(Type::Trajectory) && i.revolute == Some(true)))
+                });
+                all.then_some(true)
+            }
+            _ => None,
+        }
     }
 
     fn not_callable(&mut self, t: Type, span: Span) {
