@@ -2,8 +2,10 @@
 """Runs the peers (Pinocchio, Robotics Toolbox) on the same robots in the same run as robo and prints ratios.
 
 Needs `pip install pin roboticstoolbox-python` (not a dependency of `cargo test`). robo's per-call figures come
-from criterion (`cargo bench --bench kinematics`, run first by this script unless --no-bench), its whole-process
-figure from timing `robo run bench/fk_100k.robo`.
+from criterion (`cargo bench --bench kinematics` and `--bench trajectory`, run first by this script unless
+--no-bench), its whole-process figure from timing `robo run bench/fk_100k.robo`. Figures: FK, FK + Jacobian, RNEA,
+CRBA, ABA against Pinocchio on examples/ur5.urdf (with equality checks), IK against the Robotics Toolbox's C++
+LM, a 1e6-sample PTP against RTB's mtraj, a 100-sample LIN with IK against RTB's ctraj + ik_LM.
 
     python3 bench/peers.py [--no-bench]
 """
@@ -38,6 +40,8 @@ def main():
     if "--no-bench" not in sys.argv:
         out = subprocess.run(["cargo", "bench", "--bench", "kinematics", "--", "--warm-up-time", "1", "--measurement-time", "3"],
                              cwd=ROOT, check=True, capture_output=True, text=True).stdout
+        subprocess.run(["cargo", "bench", "--bench", "trajectory", "--", "--warm-up-time", "1", "--measurement-time", "5"],
+                       cwd=ROOT, check=True, capture_output=True)
         for line in out.splitlines():
             if line.startswith("ik ") and "median" in line:
                 print(line)
@@ -160,6 +164,37 @@ def main():
     if "panda" in ik_stats:
         rows.append(("IK panda median (µs)", ik_stats["panda"], statistics.median(times) * 1e6,
                      f"RTB C++ ETS.ik_LM: {success}/200 'success' (tol on a squared error), {close}/200 within 1e-6"))
+
+    # trajectories: a 6-joint trapezoidal PTP sampled at 1e6 points (q, qd, qdd), and a 100-pose Cartesian line on
+    # the Puma 560 solved by IK pose by pose from the previous solution (RTB: ctraj, then the C++ ETS.ik_LM)
+    from roboticstoolbox.tools import trajectory as rtraj
+    t = np.linspace(0, 2.5, 1_000_000)
+    q0, q1 = np.zeros(6), np.array([1, -0.5, 2, 0.3, -1.2, 0.8])
+    best = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        tr = rtraj.mtraj(rtraj.trapezoidal, q0, q1, t)
+        best.append(time.perf_counter() - t0)
+    assert tr.q.shape == (1_000_000, 6)
+    rows.append(("PTP 6 joints x 1e6 samples (ms)", criterion_ns("ptp/sample 6 joints x 1e6, trapezoid") / 1e6,
+                 min(best) * 1e3, "RTB mtraj(trapezoidal) (numpy)"))
+    puma = rtb.models.DH.Puma560()
+    pets = puma.ets()
+    import spatialmath as sm
+    T0 = pets.eval(puma.qn)
+    T1 = (sm.SE3.Trans(0.1, 0.2, 0.3) * sm.SE3(T0) * sm.SE3.Rz(0.5)).A
+    best = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        poses = rtb.ctraj(sm.SE3(T0), sm.SE3(T1), 100)
+        qprev, ok = np.array(puma.qn, dtype=float), 0
+        for T in poses:
+            sol = pets.ik_LM(T.A, q0=qprev, joint_limits=True)
+            ok += bool(sol.success)
+            qprev = sol.q
+        best.append(time.perf_counter() - t0)
+    rows.append(("LIN puma560, 100 samples with IK (ms)", criterion_ns("lin/puma560 lin, 100 samples_ build (IK + checks)") / 1e6,
+                 min(best) * 1e3, f"RTB ctraj + C++ ETS.ik_LM per pose ({ok}/100 'success')"))
 
     print(f"{'figure':36} {'robo':>12} {'peer':>12} {'peer/robo':>10}  peer")
     for name, r, p, who in rows:
