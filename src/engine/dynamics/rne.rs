@@ -95,19 +95,22 @@ fn rne_body<A: Arith>(
     let mut vd: V3 = [-g.x, -g.y, -g.z];
     for i in 0..n {
         let (r, p) = body_rt::<A>(robot, i, q[i]);
+        let z = robot.steps()[i].z;
         let a = v3(&robot.joints[i].axis.into_inner());
         // acceleration of body i's origin from the parent's motion
         let vd_parent = add(add(vd, cross::<A>(wd, p)), cross::<A>(w, cross::<A>(w, p)));
         let w_in = tmul::<A>(&r, w);
+        // w × (a·q̇) and x + s·a, short for the usual axis a = z
+        let cross_axis = |w: V3, s: f64| if z { [w[1] * s, -(w[0] * s), 0.0] } else { cross::<A>(w, scale(a, s)) };
+        let along = |x: V3, s: f64| if z { [x[0], x[1], x[2] + s] } else { axpy::<A>(x, s, a) };
         let (wi, wdi, vdi) = match robot.joints[i].kind {
             JointKind::Revolute => {
-                let wi = axpy::<A>(w_in, qd[i], a);
-                let wdi = axpy::<A>(add(tmul::<A>(&r, wd), cross::<A>(w_in, scale(a, qd[i]))), qdd[i], a);
+                let wi = along(w_in, qd[i]);
+                let wdi = along(add(tmul::<A>(&r, wd), cross_axis(w_in, qd[i])), qdd[i]);
                 (wi, wdi, tmul::<A>(&r, vd_parent))
             }
             JointKind::Prismatic => {
-                let vdi =
-                    axpy::<A>(add(tmul::<A>(&r, vd_parent), scale(cross::<A>(w_in, scale(a, qd[i])), 2.0)), qdd[i], a);
+                let vdi = along(add(tmul::<A>(&r, vd_parent), scale(cross_axis(w_in, qd[i]), 2.0)), qdd[i]);
                 (w_in, tmul::<A>(&r, wd), vdi)
             }
         };
@@ -147,10 +150,16 @@ fn rne_body<A: Arith>(
         let s = &st[i];
         f = add(f, s.force);
         m = add(m, s.moment);
-        let a = v3(&robot.joints[i].axis.into_inner());
+        let along = |x: V3| {
+            if robot.steps()[i].z {
+                x[2]
+            } else {
+                dot::<A>(x, v3(&robot.joints[i].axis.into_inner()))
+            }
+        };
         tau[i] = match robot.joints[i].kind {
-            JointKind::Revolute => dot::<A>(m, a),
-            JointKind::Prismatic => dot::<A>(f, a),
+            JointKind::Revolute => along(m),
+            JointKind::Prismatic => along(f),
         };
         if opts.drives {
             tau[i] += robot.links()[i + 1].drive.torque(qd[i], qdd[i]);
