@@ -139,6 +139,12 @@ fn durations_that_cannot_be_met_are_errors_and_longer_ones_are_met() {
     let mut s = spec(vec![0.0], vec![1.0], vec![1.0], vec![1.0], Shape::Trapezoid, Sync::Time);
     s.duration = Some(1.5); // the fastest is 2 s
     assert!(Ptp::new(&s).is_err());
+    // with sync none a duration is a bound: met as fast as possible, or refused
+    s.sync = Sync::None;
+    s.duration = Some(3.0);
+    assert!((Ptp::new(&s).unwrap().duration() - 2.0).abs() < 1e-12);
+    s.duration = Some(1.5);
+    assert!(Ptp::new(&s).is_err());
     for sync in [Sync::Time, Sync::Full] {
         s.sync = sync;
         s.duration = Some(3.0);
