@@ -238,3 +238,19 @@ fn tables_write_csv_and_print_as_json() {
     assert!((qdd0 - 1.0 / inertia).abs() < 1e-9, "{qdd0}");
     assert_eq!(data[2][4], serde_json::json!(1.0));
 }
+
+#[test]
+fn trajectories_and_their_methods_print_as_json() {
+    let d = temp_dir("traj-json");
+    write(&d, "m.robo", "let m = ptp(from: 0, to: 1, vmax: 1, amax: 2)\nm\nm.velocity\n");
+    let out = robo(&["run", "m.robo", "--format", "json"], &d);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8_lossy(&out.stdout).lines().map(|l| serde_json::from_str(l).expect("JSON")).collect();
+    assert_eq!(lines[0]["type"], "trajectory");
+    assert_eq!(lines[0]["value"]["kind"], "ptp");
+    // d = 1, v = 1, a = 2: t_e = d/v + v/a
+    assert_eq!(lines[0]["value"]["duration"], serde_json::json!(1.5));
+    assert_eq!(lines[1]["type"], "function");
+    assert_eq!(lines[1]["value"], serde_json::json!({"method": "velocity", "of": "ptp"}));
+}
