@@ -26,7 +26,7 @@ pub fn mass_matrix(robot: &Robot, q: &[f64], drives: bool) -> Result<DMatrix<f64
 /// (m, h = m·c, I_O = I_c + m(|c|²·1 − c cᵀ)), so that composite bodies are plain sums; the momentum of
 /// composite i under joint i's unit motion, projected on joint j's axis about its origin, is M_ij.
 pub fn mass_matrix_into(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64]) {
-    with_scratch(&SCRATCH, robot.n(), |js| crba_world(robot, q, drives, m, js, None));
+    with_scratch(&SCRATCH, robot.n(), |js| crba_world(robot, q, drives, m, js, &mut MassOnly));
 }
 
 thread_local! {
@@ -49,18 +49,81 @@ pub(crate) fn mass_matrix_and_bias_into(
 ) {
     let n = robot.n();
     with_scratch(&FORCES, n, |forces| {
-        let b = Some(Bias { qd, gravity: v3(&gravity), out: bias, forces });
-        with_scratch(&SCRATCH, n, |js| crba_world(robot, q, drives, m, js, b))
+        let mut b = Bias {
+            qd,
+            out: bias,
+            forces,
+            vw: [0.0; 3],
+            vv: [0.0; 3],
+            aw: [0.0; 3],
+            av: scale(v3(&gravity), -1.0),
+            fcm: [0.0; 3],
+            fcf: [0.0; 3],
+        };
+        with_scratch(&SCRATCH, n, |js| crba_world(robot, q, drives, m, js, &mut b))
     });
 }
 
-/// What the bias needs: joint velocities, gravity, and where to write it.
+/// What a pass computes besides the mass matrix, per body on the way out and per joint on the way back.
+trait Extra {
+    fn body<A: Arith>(&mut self, i: usize, w: V3, v: V3, inertia_o: &Sym, h: V3, mass: f64);
+    fn back<A: Arith>(&mut self, i: usize, w: V3, v: V3, robot: &Robot, drives: bool);
+}
+
+/// The mass matrix alone.
+struct MassOnly;
+
+impl Extra for MassOnly {
+    #[inline(always)]
+    fn body<A: Arith>(&mut self, _: usize, _: V3, _: V3, _: &Sym, _: V3, _: f64) {}
+    #[inline(always)]
+    fn back<A: Arith>(&mut self, _: usize, _: V3, _: V3, _: &Robot, _: bool) {}
+}
+
+/// The bias: joint velocities, where to write it, and the running spatial velocity (vw, vv), acceleration
+/// (aw, av) and composite force (fcm, fcf) at the world origin.
 struct Bias<'a> {
     qd: &'a [f64],
-    gravity: V3,
     out: &'a mut [f64],
     /// Per body the spatial force f_i = I_i A_i + V_i ×* I_i V_i (moment about the origin, force).
     forces: &'a mut [[V3; 2]],
+    vw: V3,
+    vv: V3,
+    aw: V3,
+    av: V3,
+    fcm: V3,
+    fcf: V3,
+}
+
+impl Extra for Bias<'_> {
+    #[inline(always)]
+    fn body<A: Arith>(&mut self, i: usize, w: V3, v: V3, inertia_o: &Sym, h: V3, mass: f64) {
+        let x = self.qd[i];
+        let (sw, sv) = (scale(w, x), scale(v, x));
+        let (pw, pv) = (self.vw, self.vv);
+        let (vw, vv) = (add(pw, sw), add(pv, sv));
+        // A_i = A_{i−1} + V_{i−1} × S q̇ (the same as with V_i: S q̇ × S q̇ = 0)
+        let aw = add(self.aw, cross::<A>(pw, sw));
+        let av = add(self.av, add(cross::<A>(pw, sv), cross::<A>(pv, sw)));
+        // momentum I V and I A: (I_O ω + h × v, m v + ω × h)
+        let l = add(sym_mul::<A>(inertia_o, vw), cross::<A>(h, vv));
+        let pm = axpy::<A>(cross::<A>(vw, h), mass, vv);
+        let la = add(sym_mul::<A>(inertia_o, aw), cross::<A>(h, av));
+        let pa = axpy::<A>(cross::<A>(aw, h), mass, av);
+        // f = I A + V ×* (I V), with (ω, v) ×* (n, f) = (ω × n + v × f, ω × f)
+        self.forces[i] = [add(la, add(cross::<A>(vw, l), cross::<A>(vv, pm))), add(pa, cross::<A>(vw, pm))];
+        (self.vw, self.vv, self.aw, self.av) = (vw, vv, aw, av);
+    }
+
+    #[inline(always)]
+    fn back<A: Arith>(&mut self, i: usize, w: V3, v: V3, robot: &Robot, drives: bool) {
+        self.fcm = add(self.fcm, self.forces[i][0]);
+        self.fcf = add(self.fcf, self.forces[i][1]);
+        self.out[i] = dot::<A>(w, self.fcm) + dot::<A>(v, self.fcf);
+        if drives {
+            self.out[i] += robot.links()[i + 1].drive.torque(self.qd[i], 0.0);
+        }
+    }
 }
 
 #[derive(Clone, Copy, Default)]
@@ -74,43 +137,32 @@ struct Joint {
     inertia_o: Sym,
 }
 
-fn crba_world(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], bias: Option<Bias>) {
+fn crba_world<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], extra: &mut E) {
     #[cfg(target_arch = "x86_64")]
     if crate::engine::spatial::trig::has_fma() {
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        return unsafe { crba_fused(robot, q, drives, m, js, bias) };
+        return unsafe { crba_fused(robot, q, drives, m, js, extra) };
     }
-    match bias {
-        Some(b) => crba_body::<Plain, true>(robot, q, drives, m, js, Some(b)),
-        None => crba_body::<Plain, false>(robot, q, drives, m, js, None),
-    }
+    crba_body::<Plain, E>(robot, q, drives, m, js, extra)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2")]
-unsafe fn crba_fused(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], bias: Option<Bias>) {
-    match bias {
-        Some(b) => crba_body::<Fused, true>(robot, q, drives, m, js, Some(b)),
-        None => crba_body::<Fused, false>(robot, q, drives, m, js, None),
-    }
+unsafe fn crba_fused<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], extra: &mut E) {
+    crba_body::<Fused, E>(robot, q, drives, m, js, extra)
 }
 
 #[inline(always)]
-fn crba_body<A: Arith, const BIAS: bool>(
+fn crba_body<A: Arith, E: Extra>(
     robot: &Robot,
     q: &[f64],
     drives: bool,
     m: &mut [f64],
     js: &mut [Joint],
-    mut bias: Option<Bias>,
+    extra: &mut E,
 ) {
     let n = robot.n();
     // forward, on the FK loop: each joint's axis and origin, and each body's inertia about the world origin
-    // the bias's running spatial velocity (vw, vv) and acceleration (aw, av) at the world origin
-    let (mut vw, mut vv, mut aw) = ([0.0; 3], [0.0; 3], [0.0; 3]);
-    let mut av = bias.as_ref().map(|b| scale(b.gravity, -1.0)).unwrap_or([0.0; 3]);
-    let qd = bias.as_ref().map(|b| b.qd).filter(|_| BIAS);
-    let mut forces = bias.as_mut().map(|b| &mut *b.forces).filter(|_| BIAS);
     fk_walk::<A>(robot, q, &mut |_, _, _| {}, &mut |i, r, p| {
         // a joint's motion leaves its own axis, and a rotation its origin, where they were: both can be
         // read off the moved frame
@@ -120,33 +172,16 @@ fn crba_body<A: Arith, const BIAS: bool>(
         let b = robot.body(i);
         let c = add(*p, mul::<A>(r, v3(&b.com)));
         let inertia_o = inertia_about_origin::<A>(r, &b.inertia, b.diagonal, b.mass, c);
-        let (w, v) = match robot.joints[i].kind {
+        let (w, v) = match step.kind {
             JointKind::Revolute => (axis, cross::<A>(origin, axis)),
             JointKind::Prismatic => ([0.0; 3], axis),
         };
         let h = scale(c, b.mass);
-        if let (Some(qd), Some(forces)) = (qd, forces.as_mut()) {
-            let x = qd[i];
-            let (sw, sv) = (scale(w, x), scale(v, x));
-            let (pw, pv) = (vw, vv);
-            vw = add(vw, sw);
-            vv = add(vv, sv);
-            // A_i = A_{i−1} + V_{i−1} × S q̇ (the same as with V_i: S q̇ × S q̇ = 0)
-            aw = add(aw, cross::<A>(pw, sw));
-            av = add(av, add(cross::<A>(pw, sv), cross::<A>(pv, sw)));
-            // momentum I V and I A: (I_O ω + h × v, m v + ω × h)
-            let l = add(sym_mul::<A>(&inertia_o, vw), cross::<A>(h, vv));
-            let pm = axpy::<A>(cross::<A>(vw, h), b.mass, vv);
-            let la = add(sym_mul::<A>(&inertia_o, aw), cross::<A>(h, av));
-            let pa = axpy::<A>(cross::<A>(aw, h), b.mass, av);
-            // f = I A + V ×* (I V), with (ω, v) ×* (n, f) = (ω × n + v × f, ω × f)
-            forces[i] = [add(la, add(cross::<A>(vw, l), cross::<A>(vv, pm))), add(pa, cross::<A>(vw, pm))];
-        }
+        extra.body::<A>(i, w, v, &inertia_o, h, b.mass);
         js[i] = Joint { w, v, mass: b.mass, h, inertia_o };
     });
     // backward: composites as sums, one column each
     let (mut cm, mut ch, mut ci): (f64, V3, Sym) = (0.0, [0.0; 3], [0.0; 6]);
-    let (mut fcm, mut fcf): (V3, V3) = ([0.0; 3], [0.0; 3]);
     for i in (0..n).rev() {
         cm += js[i].mass;
         ch = add(ch, js[i].h);
@@ -156,7 +191,7 @@ fn crba_body<A: Arith, const BIAS: bool>(
         let (w, v) = (js[i].w, js[i].v);
         let pm = add(scale(v, cm), cross::<A>(w, ch));
         let l = add(sym_mul::<A>(&ci, w), cross::<A>(ch, v));
-        // M_ij = S_jᵀ·h: the power of that momentum on joint j's unit twist (row i, j ≤ i; mirrored below)
+        // M_ij = S_jᵀ·h: the power of that momentum on joint j's unit twist
         for (j, jj) in js[..=i].iter().enumerate() {
             let value = A::madd(jj.w[0], l[0], A::madd(jj.w[1], l[1], A::madd(jj.w[2], l[2], dot::<A>(jj.v, pm))));
             m[i * n + j] = value;
@@ -165,14 +200,7 @@ fn crba_body<A: Arith, const BIAS: bool>(
         if drives {
             m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();
         }
-        if let Some(b) = bias.as_mut().filter(|_| BIAS) {
-            fcm = add(fcm, b.forces[i][0]);
-            fcf = add(fcf, b.forces[i][1]);
-            b.out[i] = dot::<A>(w, fcm) + dot::<A>(v, fcf);
-            if drives {
-                b.out[i] += robot.links()[i + 1].drive.torque(b.qd[i], 0.0);
-            }
-        }
+        extra.back::<A>(i, w, v, robot, drives);
     }
 }
 
