@@ -40,9 +40,7 @@ fn trajectory_svg(c: &Call, m: &crate::builtins::trajectory::TrajValue) -> Resul
     let duration = m.traj.duration();
     let samples = 600;
     let times: Vec<f64> = (0..=samples).map(|k| duration * k as f64 / samples as f64).collect();
-    let cols = m.traj.sample_at(&times).map_err(|(t, _)| {
-        c.error("robo::trajectory::follow", format!("the move cannot be followed at t = {t} s"), "here")
-    })?;
+    let cols = m.traj.sample_at(&times).map_err(|(t, e)| m.eval_err(t, e, c.span))?;
     let n = m.traj.dof();
     let rows = |k: usize| -> Vec<Vec<f64>> {
         (0..times.len()).map(|r| (0..n).map(|i| cols[k * n + i][r]).collect()).collect()

@@ -102,6 +102,11 @@ fn follow_text(f: &FollowFailure) -> String {
 }
 
 impl TrajValue {
+    /// A single move (not a sequence) as a value.
+    fn value(traj: Trajectory, kind: &'static str, robot: Option<Rc<RobotValue>>, scalar: bool) -> Value {
+        Value::Trajectory(Rc::new(TrajValue { traj, kind, robot, scalar, parts: Vec::new() }))
+    }
+
     /// One line for printing.
     pub fn describe(&self) -> String {
         let t = &self.traj;
@@ -136,7 +141,8 @@ impl TrajValue {
         }
     }
 
-    fn eval_err(&self, t: f64, e: FollowFailure, span: crate::syntax::Span) -> Diag {
+    /// The error for a move that cannot be evaluated at t.
+    pub(crate) fn eval_err(&self, t: f64, e: FollowFailure, span: crate::syntax::Span) -> Diag {
         Diag::error(
             "robo::trajectory::follow",
             format!("the {} move cannot be followed at t = {} s: {}", self.kind, format_number(t), follow_text(&e)),
@@ -524,13 +530,7 @@ fn ptp_fn(c: &mut Call) -> Result<Value, Diag> {
     let v1 = if c.has(off + 8) { per_joint(c, off + 8, n)? } else { vec![0.0; n] };
     let spec = PtpSpec { from, to, vmax, amax, v0, v1, shape, sync, duration };
     let m = Ptp::new(&spec).map_err(|e| profile_diag(c, e.joint, &e.error, off + 6))?;
-    Ok(Value::Trajectory(Rc::new(TrajValue {
-        traj: Trajectory::Ptp(m),
-        kind: "ptp",
-        robot,
-        scalar: s1 && s2,
-        parts: Vec::new(),
-    })))
+    Ok(TrajValue::value(Trajectory::Ptp(m), "ptp", robot, s1 && s2))
 }
 
 fn limit_ok(r: &RobotValue, j: usize, x: f64) -> bool {
@@ -585,13 +585,7 @@ fn spline_fn(c: &mut Call) -> Result<Value, Diag> {
         }
         SplineError::Ragged(k) => c.error_at(0, "robo::value::size", format!("point {} has another size", k + 1), ""),
     })?;
-    Ok(Value::Trajectory(Rc::new(TrajValue {
-        traj: Trajectory::Spline(s),
-        kind: "spline",
-        robot: None,
-        scalar,
-        parts: Vec::new(),
-    })))
+    Ok(TrajValue::value(Trajectory::Spline(s), "spline", None, scalar))
 }
 
 /// A pose argument (a pose, a 4×4 matrix) or a joint vector (then its FK pose and the configuration).
@@ -704,30 +698,25 @@ fn cart_limits(c: &Call, v: usize) -> Result<PathLimits, Diag> {
 
 /// The start configuration and pose of a Cartesian move.
 fn start_of(c: &Call, from: &Place, robot: &RobotValue, seed: usize) -> Result<(Vec<f64>, Iso), Diag> {
-    match from {
-        Place::Joints(q) => Ok((q.clone(), fk::fk_unchecked(&robot.robot, q))),
-        Place::Pose(_) | Place::Point(_) => {
-            let target = match from {
-                Place::Pose(p) => ik::Target::Pose(*p),
-                Place::Point(p) => ik::Target::Position(*p),
-                Place::Joints(_) => unreachable!("handled above"),
-            };
-            let mut opts = ik::Options::default();
-            if c.has(seed) {
-                opts.q0 = Some(c.joints(seed, robot)?);
-            }
-            let sol = ik::solve(&robot.robot, &target, &opts).map_err(|_| {
-                c.error("robo::trajectory::unreachable", "the start of the move has no IK solution", "this move")
-                    .with_help("give `from:` as joint values")
-            })?;
-            let pose = fk::fk_unchecked(&robot.robot, &sol.q);
-            let pose = match from {
-                Place::Pose(p) => *p,
-                _ => pose,
-            };
-            Ok((sol.q, pose))
-        }
+    let target = match from {
+        Place::Joints(q) => return Ok((q.clone(), fk::fk_unchecked(&robot.robot, q))),
+        Place::Pose(p) => ik::Target::Pose(*p),
+        Place::Point(p) => ik::Target::Position(*p),
+    };
+    let mut opts = ik::Options::default();
+    if c.has(seed) {
+        opts.q0 = Some(c.joints(seed, robot)?);
     }
+    let sol = ik::solve(&robot.robot, &target, &opts).map_err(|_| {
+        c.error("robo::trajectory::unreachable", "the start of the move has no IK solution", "this move")
+            .with_help("give `from:` as joint values")
+    })?;
+    // a pose is the start as given; a point starts with the orientation the solution has there
+    let pose = match from {
+        Place::Pose(p) => *p,
+        _ => fk::fk_unchecked(&robot.robot, &sol.q),
+    };
+    Ok((sol.q, pose))
 }
 
 fn target_pose(to: &Place, start: &Iso, robot: &RobotValue) -> Iso {
@@ -802,13 +791,7 @@ fn cartesian(c: &mut Call, kind: &'static str) -> Result<Value, Diag> {
         ));
     }
     let m = Cartesian::new(&robot.robot, path, pos_only, &q0, samples).map_err(|e| follow_diag(c, kind, &e))?;
-    Ok(Value::Trajectory(Rc::new(TrajValue {
-        traj: Trajectory::Cartesian(Box::new(m)),
-        kind,
-        robot: Some(robot),
-        scalar: false,
-        parts: Vec::new(),
-    })))
+    Ok(TrajValue::value(Trajectory::Cartesian(Box::new(m)), kind, Some(robot), false))
 }
 
 fn lin_fn(c: &mut Call) -> Result<Value, Diag> {
@@ -828,13 +811,7 @@ fn bezier_fn(c: &mut Call) -> Result<Value, Diag> {
     if !(duration > 0.0 && duration.is_finite()) {
         return Err(c.error_at(1, "robo::trajectory::duration", "a duration must be positive", "not positive"));
     }
-    Ok(Value::Trajectory(Rc::new(TrajValue {
-        traj: Trajectory::bezier(Bezier { points: pts }, duration),
-        kind: "bezier",
-        robot: None,
-        scalar,
-        parts: Vec::new(),
-    })))
+    Ok(TrajValue::value(Trajectory::bezier(Bezier { points: pts }, duration), "bezier", None, scalar))
 }
 
 fn trajectory_arg(c: &Call, i: usize) -> Result<Rc<TrajValue>, Diag> {
@@ -864,15 +841,7 @@ fn split_fn(c: &mut Call) -> Result<Value, Diag> {
         ));
     }
     let (l, r) = curve.split(u);
-    let half = |curve: Bezier, d: f64| {
-        Value::Trajectory(Rc::new(TrajValue {
-            traj: Trajectory::bezier(curve, d),
-            kind: "bezier",
-            robot: None,
-            scalar: b.scalar,
-            parts: Vec::new(),
-        }))
-    };
+    let half = |curve: Bezier, d: f64| TrajValue::value(Trajectory::bezier(curve, d), "bezier", None, b.scalar);
     Ok(Value::list(vec![half(l, duration * u), half(r, duration * (1.0 - u))]))
 }
 
@@ -931,15 +900,15 @@ fn sequence_fn(c: &mut Call) -> Result<Value, Diag> {
         blend_cartesian(c, &parts, zone)?
     } else {
         let moves: Vec<Trajectory> = parts.iter().map(|p| p.traj.clone()).collect();
-        Trajectory::Sequence(Sequence::new(moves, zone).map_err(|(k, e, f)| {
-            match (e, f) {
-                (_, Some(f)) => c.error_at(
+        Trajectory::Sequence(Sequence::new(moves, zone).map_err(|(k, e)| {
+            match e {
+                traj::SequenceError::Follow(f) => c.error_at(
                     0,
                     "robo::trajectory::follow",
                     format!("move {} cannot be followed: {}", k + 1, follow_text(&f)),
                     "here",
                 ),
-                (traj::SequenceError::Dof(_), None) => c.error_at(
+                traj::SequenceError::Dof => c.error_at(
                     0,
                     "robo::value::size",
                     format!(
@@ -950,7 +919,7 @@ fn sequence_fn(c: &mut Call) -> Result<Value, Diag> {
                     ),
                     "moves of different sizes",
                 ),
-                (traj::SequenceError::Gap(_, gap), None) => c
+                traj::SequenceError::Gap(gap) => c
                     .error_at(
                         0,
                         "robo::trajectory::gap",

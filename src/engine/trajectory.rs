@@ -58,10 +58,12 @@ pub struct Sequence {
 /// Why a sequence cannot be built.
 #[derive(Clone, Debug, PartialEq)]
 pub enum SequenceError {
-    /// Moves of different sizes, at this index.
-    Dof(usize),
-    /// Move k does not start where move k − 1 ends: the largest difference.
-    Gap(usize, f64),
+    /// A move of another size than the first.
+    Dof,
+    /// Move k does not start where move k − 1 ends: the distance between the two.
+    Gap(f64),
+    /// A move's start or end cannot be evaluated (a Cartesian move whose IK fails there).
+    Follow(FollowFailure),
 }
 
 impl Trajectory {
@@ -258,7 +260,8 @@ pub fn blend_overlap(
 impl Sequence {
     /// The moves one after the other, each starting when the previous one is within `zone` (joint-space
     /// distance, 0: stop at each corner) of its end.
-    pub fn new(parts: Vec<Trajectory>, zone: f64) -> Result<Sequence, (usize, SequenceError, Option<FollowFailure>)> {
+    /// On failure, the index of the move at fault and why.
+    pub fn new(parts: Vec<Trajectory>, zone: f64) -> Result<Sequence, (usize, SequenceError)> {
         let n = parts[0].dof();
         let mut starts = Vec::with_capacity(parts.len());
         let mut corners = Vec::with_capacity(parts.len());
@@ -266,14 +269,14 @@ impl Sequence {
         let mut prev_end: Option<Vec<f64>> = None;
         for (k, part) in parts.iter().enumerate() {
             if part.dof() != n {
-                return Err((k, SequenceError::Dof(k), None));
+                return Err((k, SequenceError::Dof));
             }
-            let start = part.start().map_err(|e| (k, SequenceError::Gap(k, 0.0), Some(e)))?;
+            let start = part.start().map_err(|e| (k, SequenceError::Follow(e)))?;
             let mut begin = end_time;
             if let Some(prev) = &prev_end {
                 let gap = distance(prev, &start);
                 if gap > 1e-6 * (1.0 + prev.iter().map(|x| x.abs()).fold(0.0, f64::max)) {
-                    return Err((k, SequenceError::Gap(k, gap), None));
+                    return Err((k, SequenceError::Gap(gap)));
                 }
                 let last = &parts[k - 1];
                 let (d1, d2) = (last.duration(), part.duration());
@@ -289,7 +292,7 @@ impl Sequence {
                 begin = end_time - overlap;
             }
             end_time = begin + part.duration();
-            prev_end = Some(part.end().map_err(|e| (k, SequenceError::Gap(k, 0.0), Some(e)))?);
+            prev_end = Some(part.end().map_err(|e| (k, SequenceError::Follow(e)))?);
             starts.push(begin);
             corners.push(start);
         }

@@ -317,6 +317,23 @@ pub enum FollowFailure {
     },
 }
 
+impl From<Failure> for FollowFailure {
+    fn from(f: Failure) -> Self {
+        match f {
+            Failure::OutOfReach { beyond } => FollowFailure::OutOfReach { beyond },
+            Failure::NotConverged { position_error, rotation_error, at_limits, .. } => {
+                FollowFailure::NoSolution { position_error, rotation_error, at_limits }
+            }
+            // the seed always has the robot's size; kept total rather than panicking
+            Failure::BadStart { .. } => FollowFailure::NoSolution {
+                position_error: f64::INFINITY,
+                rotation_error: f64::INFINITY,
+                at_limits: false,
+            },
+        }
+    }
+}
+
 /// The singular-value ratio below which a configuration counts as singular along a path.
 pub const SINGULAR_RATIO: f64 = 1e-3;
 /// A failed solve next to a configuration with a singular-value ratio below this is a workspace boundary.
@@ -420,18 +437,10 @@ impl Cartesian {
             } else {
                 let mut q = solve_near(robot, &pose, position_only, &prev, &mut ws).map_err(|f| {
                     fail(match f {
-                        Failure::OutOfReach { beyond } => FollowFailure::OutOfReach { beyond },
                         Failure::NotConverged { .. } if prev_ratio < BOUNDARY_RATIO => {
                             FollowFailure::Boundary { ratio: prev_ratio }
                         }
-                        Failure::NotConverged { position_error, rotation_error, at_limits, .. } => {
-                            FollowFailure::NoSolution { position_error, rotation_error, at_limits }
-                        }
-                        Failure::BadStart { .. } => FollowFailure::NoSolution {
-                            position_error: f64::INFINITY,
-                            rotation_error: f64::INFINITY,
-                            at_limits: false,
-                        },
+                        f => f.into(),
                     })
                 })?;
                 unwrap_near(robot, &mut q, &prev);
@@ -524,15 +533,7 @@ impl Cartesian {
     ) -> Result<(), FollowFailure> {
         let t = t.clamp(0.0, self.duration());
         let pt = self.path.eval(t);
-        let mut sol = solve_near(&self.robot, &pt.pose, self.position_only, seed, ws).map_err(|f| match f {
-            Failure::OutOfReach { beyond } => FollowFailure::OutOfReach { beyond },
-            Failure::NotConverged { position_error, rotation_error, at_limits, .. } => {
-                FollowFailure::NoSolution { position_error, rotation_error, at_limits }
-            }
-            Failure::BadStart { .. } => {
-                FollowFailure::NoSolution { position_error: f64::INFINITY, rotation_error: 0.0, at_limits: false }
-            }
-        })?;
+        let mut sol = solve_near(&self.robot, &pt.pose, self.position_only, seed, ws).map_err(FollowFailure::from)?;
         unwrap_near(&self.robot, &mut sol, seed);
         q.copy_from_slice(&sol);
         let n = self.dof();

@@ -104,11 +104,6 @@ fn ramp(shape: Shape, va: f64, vb: f64, tr: f64, t: f64) -> (f64, f64, f64) {
 }
 
 impl Profile {
-    /// A move that stays where it is.
-    pub fn rest(shape: Shape) -> Profile {
-        Profile { shape, sign: 1.0, distance: 0.0, v0: 0.0, vc: 0.0, v1: 0.0, t1: 0.0, t2: 0.0, t3: 0.0 }
-    }
-
     fn check(vmax: f64, amax: f64) -> Result<(), ProfileError> {
         if !(vmax > 0.0 && vmax.is_finite() && amax > 0.0 && amax.is_finite()) {
             return Err(ProfileError::BadLimit);

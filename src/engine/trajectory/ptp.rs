@@ -76,30 +76,24 @@ impl Ptp {
         let n = spec.from.len();
         let d: Vec<f64> = (0..n).map(|i| spec.to[i] - spec.from[i]).collect();
         let at = |joint: usize| move |error| PtpError { joint: Some(joint), error };
+        let too_short = |joint: usize, minimum: f64| PtpError {
+            joint: Some(joint),
+            error: ProfileError::DurationTooShort { minimum },
+        };
         let rest = spec.v0.iter().chain(&spec.v1).all(|v| *v == 0.0);
         let fastest = |i: usize| {
-            Profile::fastest(spec.shape, d[i], spec.vmax[i], spec.amax[i], spec.v0[i], spec.v1[i])
-                .map_err(|error| PtpError { joint: Some(i), error })
+            Profile::fastest(spec.shape, d[i], spec.vmax[i], spec.amax[i], spec.v0[i], spec.v1[i]).map_err(at(i))
         };
         let profiles = match spec.sync {
             Sync::None => {
+                // every joint as fast as it can; a duration is only a bound each must meet
+                let out: Vec<Profile> = (0..n).map(fastest).collect::<Result<_, _>>()?;
                 if let Some(t) = spec.duration {
-                    // every joint on its own, none slower than needed: the duration is an upper bound check
-                    let mut out = Vec::with_capacity(n);
-                    for i in 0..n {
-                        let p = fastest(i)?;
-                        if p.duration() > t * (1.0 + 1e-12) {
-                            return Err(PtpError {
-                                joint: Some(i),
-                                error: ProfileError::DurationTooShort { minimum: p.duration() },
-                            });
-                        }
-                        out.push(p);
+                    if let Some((i, p)) = out.iter().enumerate().find(|(_, p)| p.duration() > t * (1.0 + 1e-12)) {
+                        return Err(too_short(i, p.duration()));
                     }
-                    out
-                } else {
-                    (0..n).map(fastest).collect::<Result<_, _>>()?
                 }
+                out
             }
             Sync::Time => {
                 let mut te: f64 = 0.0;
@@ -113,10 +107,7 @@ impl Ptp {
                 }
                 if let Some(t) = spec.duration {
                     if t < te * (1.0 - 1e-12) {
-                        return Err(PtpError {
-                            joint: Some(slowest),
-                            error: ProfileError::DurationTooShort { minimum: te },
-                        });
+                        return Err(too_short(slowest, te));
                     }
                     te = te.max(t);
                 }
