@@ -133,13 +133,11 @@ fn dynamics_benches(c: &mut Criterion) {
         });
         mass_matrix_into(&r, &qs[0], false, &mut m);
         let m0 = m.clone();
-        let mut work = m.clone();
         let mut rhs = v.clone();
         c.bench_function(&format!("cholesky solve {name}"), |b| {
             b.iter(|| {
-                work.copy_from_slice(&m0);
                 rhs.copy_from_slice(&v);
-                robo::engine::dynamics::fdyn::cholesky_solve(black_box(&mut work), n, &mut rhs).unwrap();
+                robo::engine::dynamics::fdyn::cholesky_solve(black_box(&m0), n, &mut rhs).unwrap();
                 black_box(rhs[0])
             })
         });

@@ -59,77 +59,33 @@ pub fn fdyn_into(
     cholesky_solve(m, n, qdd)
 }
 
-/// Solves M x = b in place for a symmetric positive definite M (column-major), overwriting M's lower
-/// triangle with its Cholesky factor L (M = L Lᵀ). The reciprocals of L's diagonal are kept, so the whole
-/// solve takes n square roots and n divisions: their latency, not the multiply–adds, bounds a 6×6 solve.
-pub fn cholesky_solve(m: &mut [f64], n: usize, b: &mut [f64]) -> Result<(), DynamicsError> {
-    // the common sizes with the size known at compile time: fully unrolled, in registers
+/// Solves M x = b in place (b becomes x) for a symmetric positive definite M, column-major n×n, as
+/// M = L D Lᵀ with a unit lower L: no square roots and one division per column, whose latency is what
+/// bounds a 6×6 solve. Up to 8 joints on fixed-size arrays (unrolled, in registers); beyond, nalgebra's
+/// Cholesky. M is not changed.
+pub fn cholesky_solve(m: &[f64], n: usize, b: &mut [f64]) -> Result<(), DynamicsError> {
     match n {
-        1 => return cholesky_fixed::<1>(m, b),
-        2 => return cholesky_fixed::<2>(m, b),
-        3 => return cholesky_fixed::<3>(m, b),
-        4 => return cholesky_fixed::<4>(m, b),
-        5 => return cholesky_fixed::<5>(m, b),
-        6 => return cholesky_fixed::<6>(m, b),
-        7 => return cholesky_fixed::<7>(m, b),
-        _ => {}
-    }
-    const MAX: usize = 16;
-    let mut inv_stack = [0.0; MAX];
-    let mut inv_heap = Vec::new();
-    let inv: &mut [f64] = if n <= MAX {
-        &mut inv_stack[..n]
-    } else {
-        inv_heap.resize(n, 0.0);
-        &mut inv_heap
-    };
-    assert!(m.len() >= n * n && b.len() >= n, "cholesky_solve: sizes");
-    for j in 0..n {
-        let (done, rest) = m.split_at_mut(j * n);
-        let col_j = &mut rest[..n];
-        // column j of L: m[i][j] −= Σₖ L[i][k] L[j][k] for k < j, for i ≥ j
-        for k in 0..j {
-            let col_k = &done[k * n..(k + 1) * n];
-            let ljk = col_k[j];
-            for i in j..n {
-                col_j[i] -= col_k[i] * ljk;
-            }
-        }
-        let d = col_j[j];
-        if d.is_nan() || d <= 1e-300 {
-            return Err(DynamicsError::Singular);
-        }
-        let d = d.sqrt();
-        let r = 1.0 / d;
-        col_j[j] = d;
-        inv[j] = r;
-        for x in &mut col_j[j + 1..n] {
-            *x *= r;
+        0 => Ok(()),
+        1 => ldlt_fixed::<1>(m, b),
+        2 => ldlt_fixed::<2>(m, b),
+        3 => ldlt_fixed::<3>(m, b),
+        4 => ldlt_fixed::<4>(m, b),
+        5 => ldlt_fixed::<5>(m, b),
+        6 => ldlt_fixed::<6>(m, b),
+        7 => ldlt_fixed::<7>(m, b),
+        8 => ldlt_fixed::<8>(m, b),
+        _ => {
+            let mm = nalgebra::DMatrix::from_column_slice(n, n, &m[..n * n]);
+            let chol = mm.cholesky().ok_or(DynamicsError::Singular)?;
+            let x = chol.solve(&nalgebra::DVector::from_column_slice(&b[..n]));
+            b[..n].copy_from_slice(x.as_slice());
+            Ok(())
         }
     }
-    // L y = b, then Lᵀ x = y
-    for i in 0..n {
-        let yi = b[i] * inv[i];
-        b[i] = yi;
-        let col = &m[i * n..(i + 1) * n];
-        for k in i + 1..n {
-            b[k] -= col[k] * yi;
-        }
-    }
-    for i in (0..n).rev() {
-        let col = &m[i * n..(i + 1) * n];
-        let mut s = b[i];
-        for k in i + 1..n {
-            s -= col[k] * b[k];
-        }
-        b[i] = s * inv[i];
-    }
-    Ok(())
 }
 
-/// [`cholesky_solve`] for an N×N matrix, on arrays, as M = L D Lᵀ with a unit lower L: no square roots, one
-/// division per column. M's lower triangle is left holding L (unit diagonal implied) with D on the diagonal.
-fn cholesky_fixed<const N: usize>(m: &mut [f64], b: &mut [f64]) -> Result<(), DynamicsError> {
+/// [`cholesky_solve`] for an N×N matrix, on arrays.
+fn ldlt_fixed<const N: usize>(m: &[f64], b: &mut [f64]) -> Result<(), DynamicsError> {
     let mut l = [[0.0; N]; N]; // l[col][row]
     for (c, col) in l.iter_mut().enumerate() {
         col.copy_from_slice(&m[c * N..(c + 1) * N]);
@@ -175,10 +131,31 @@ fn cholesky_fixed<const N: usize>(m: &mut [f64], b: &mut [f64]) -> Result<(), Dy
         }
         x[i] = s;
     }
-    for (c, col) in l.iter_mut().enumerate() {
-        col[c] = d[c];
-        m[c * N..(c + 1) * N].copy_from_slice(col);
-    }
     b[..N].copy_from_slice(&x);
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::cholesky_solve;
+
+    /// M = AᵀA + I is symmetric positive definite; the solve must leave a residual M x − b at round-off, for
+    /// the fixed sizes and for the general path beyond them.
+    #[test]
+    fn solves_spd_systems_of_every_size() {
+        for n in 1..=12 {
+            let a = nalgebra::DMatrix::from_fn(n, n, |i, j| ((i * 7 + j * 3) % 11) as f64 / 11.0 - 0.4);
+            let m = a.transpose() * &a + nalgebra::DMatrix::identity(n, n);
+            let b: Vec<f64> = (0..n).map(|i| (i as f64 * 0.7).sin()).collect();
+            let mut x = b.clone();
+            cholesky_solve(m.as_slice(), n, &mut x).unwrap();
+            let r = &m * nalgebra::DVector::from_column_slice(&x) - nalgebra::DVector::from_column_slice(&b);
+            assert!(r.amax() < 1e-13, "n = {n}: residual {}", r.amax());
+        }
+        // not positive definite: an error, not a NaN
+        let m = [1.0, 2.0, 2.0, 1.0];
+        assert!(cholesky_solve(&m, 2, &mut [1.0, 1.0]).is_err());
+        let m: Vec<f64> = (0..100).map(|k| if k % 11 == 0 { -1.0 } else { 0.0 }).collect();
+        assert!(cholesky_solve(&m, 10, &mut [1.0; 10]).is_err());
+    }
 }
