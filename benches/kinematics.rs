@@ -2,6 +2,8 @@
 //! timings it prints the IK statistics the issue asks for: success rate and median time over 1000 random
 //! reachable targets with the joint limits on (Puma 560 and Panda).
 
+mod common;
+
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -12,19 +14,6 @@ use rand::{RngExt, SeedableRng};
 use robo::engine::kinematics::jacobian::{fk_jacobian_into, JacobianFrame};
 use robo::engine::kinematics::{fk, ik};
 use robo::engine::model::Robot;
-use robo::output::{Format, Output};
-use robo::session::Session;
-use robo::value::Value;
-
-fn robot(name: &str) -> Robot {
-    let out = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(std::io::sink()), false);
-    let mut s = Session::new(out);
-    s.run_source("<bench>", &format!("use \"robots/{name}\"\n"), None);
-    match s.interp.lookup(&std::rc::Rc::from(name)) {
-        Some(Value::Robot(r)) => r.robot.clone(),
-        _ => panic!("no robot {name}"),
-    }
-}
 
 fn random_q(r: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
     r.joints
@@ -37,7 +26,7 @@ fn random_q(r: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
 }
 
 fn ik_statistics(name: &str) {
-    let r = robot(name);
+    let r = common::robot(name);
     let mut rng = ChaCha8Rng::seed_from_u64(42);
     let opts = ik::Options::default();
     let mut ws = ik::Workspace::new(r.n());
@@ -70,7 +59,7 @@ fn benches(c: &mut Criterion) {
     ik_statistics("puma560");
     ik_statistics("panda");
     for name in ["puma560", "ur5", "panda"] {
-        let r = robot(name);
+        let r = common::robot(name);
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         let qs: Vec<Vec<f64>> = (0..64).map(|_| random_q(&r, &mut rng)).collect();
         let mut k = 0;
@@ -101,14 +90,9 @@ fn benches(c: &mut Criterion) {
 
 fn dynamics_benches(c: &mut Criterion) {
     use robo::engine::dynamics::{crba::mass_matrix_into, fdyn::fdyn_into, rne::rne_into, RneOptions};
-    let out = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(std::io::sink()), false);
-    let mut s = Session::new(out);
-    s.run_source("<bench>", "let ur5 = urdf(\"examples/ur5.urdf\")\nuse \"robots/puma560\"\n", None);
-    for name in ["ur5", "puma560"] {
-        let r = match s.interp.lookup(&std::rc::Rc::from(name)) {
-            Some(Value::Robot(r)) => r.robot.clone(),
-            _ => panic!(),
-        };
+    for (script, name) in [("let ur5 = urdf(\"examples/ur5.urdf\")\n", "ur5"), ("use \"robots/puma560\"\n", "puma560")]
+    {
+        let r = common::robot_from(script, name);
         let n = r.n();
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         let qs: Vec<Vec<f64>> = (0..64).map(|_| random_q(&r, &mut rng)).collect();

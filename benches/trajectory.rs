@@ -2,26 +2,14 @@
 //! sine profiles), and a 100-sample LIN move of the Puma 560 with IK per sample (building it, which solves
 //! and checks every sample, and sampling it again).
 
+mod common;
+
 use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Translation3;
 use robo::engine::kinematics::fk;
-use robo::engine::model::Robot;
 use robo::engine::trajectory::{Cartesian, PathLimits, PosePath, Ptp, PtpSpec, Segment, Shape, Sync, Trajectory};
-use robo::output::{Format, Output};
-use robo::session::Session;
-use robo::value::Value;
-
-fn robot(name: &str) -> Robot {
-    let out = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(std::io::sink()), false);
-    let mut s = Session::new(out);
-    s.run_source("<bench>", &format!("use \"robots/{name}\"\n"), None);
-    match s.interp.lookup(&std::rc::Rc::from(name)) {
-        Some(Value::Robot(r)) => r.robot.clone(),
-        _ => panic!("no robot {name}"),
-    }
-}
 
 fn ptp(shape: Shape) -> Trajectory {
     let spec = PtpSpec {
@@ -54,7 +42,7 @@ fn bench_ptp(c: &mut Criterion) {
 }
 
 fn bench_lin(c: &mut Criterion) {
-    let puma = robot("puma560");
+    let puma = common::robot("puma560");
     let qn = [0.0, std::f64::consts::FRAC_PI_4, -std::f64::consts::PI, 0.0, std::f64::consts::FRAC_PI_4, 0.0];
     let t0 = fk::fk_unchecked(&puma, &qn);
     let t1 =

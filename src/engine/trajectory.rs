@@ -132,14 +132,20 @@ impl Trajectory {
         Ok(q)
     }
 
-    /// Where it starts.
+    /// Where it starts (a Cartesian move: its first checked sample, no new solve).
     pub fn start(&self) -> Result<Vec<f64>, FollowFailure> {
-        self.position(0.0)
+        match self {
+            Trajectory::Cartesian(c) => Ok(c.grid_q[0].clone()),
+            _ => self.position(0.0),
+        }
     }
 
-    /// Where it ends.
+    /// Where it ends (a Cartesian move: its last checked sample).
     pub fn end(&self) -> Result<Vec<f64>, FollowFailure> {
-        self.position(self.duration())
+        match self {
+            Trajectory::Cartesian(c) => Ok(c.grid_q[c.grid_q.len() - 1].clone()),
+            _ => self.position(self.duration()),
+        }
     }
 
     /// Samples at the given times: one column per coordinate of q, then q̇, then q̈.
