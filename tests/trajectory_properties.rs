@@ -384,3 +384,21 @@ fn plots_show_the_profiles_and_the_tool_path_of_robot_moves() {
     assert_eq!(lin.matches("<polyline").count(), 6 * 3 + 2, "one line per joint and panel, one per view");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn angular_limits_pace_a_pure_reorientation() {
+    use robo::engine::model::chain::Iso;
+    use robo::engine::trajectory::{PathLimits, Segment};
+    let from = Iso::identity();
+    let to = Iso::from_parts(nalgebra::Translation3::identity(), nalgebra::Rotation3::from_euler_angles(0.0, 0.0, 1.2));
+    let (w, dw) = (0.5, 2.0);
+    let seg = Segment::line(&from, &to, &PathLimits { v: 1.0, a: 1.0, w, dw }).unwrap();
+    // the trapezoid over the angle: θ/w + w/dw
+    assert!((seg.duration() - (1.2 / w + w / dw)).abs() < 1e-12);
+    for k in 0..=200 {
+        let pt = seg.eval(seg.duration() * k as f64 / 200.0);
+        assert!(pt.twist.fixed_rows::<3>(3).norm() <= w * (1.0 + 1e-12));
+        assert!(pt.accel.fixed_rows::<3>(3).norm() <= dw * (1.0 + 1e-12));
+        assert!(pt.twist.fixed_rows::<3>(0).norm() == 0.0);
+    }
+}
