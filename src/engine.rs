@@ -8,5 +8,7 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;
+#[cfg(target_arch = "x86_64")]
+pub(crate) mod simd;
 pub mod spatial;
 pub mod trajectory;

@@ -4,10 +4,10 @@
 
 use nalgebra::{Vector3, Vector6};
 
-use super::small::{add, axpy, body_rt, cross, dot, mul, rows, scale, tmul, v3, with_scratch, M3, V3};
+use super::small::{add, axpy, cross, mul, scale, tmul, v3, with_scratch, M3, V3};
 use super::{check, DynamicsError};
-use crate::engine::model::{JointKind, Robot};
-use crate::engine::spatial::trig::{Arith, Fused, Plain};
+use crate::engine::model::Robot;
+use crate::engine::spatial::trig::Plain;
 
 /// Options of one inverse dynamics evaluation.
 #[derive(Clone, Copy, Debug)]
@@ -39,107 +39,108 @@ pub fn rne(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOptions)
 
 /// [`rne`] into a caller's slice (sizes checked by the caller; no allocation after the first call on a thread).
 pub fn rne_into(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOptions, tau: &mut [f64]) {
-    with_scratch(&SCRATCH, robot.n(), |st| rne_impl(robot, q, qd, qdd, opts, tau, st));
+    let n = robot.n();
+    let g = opts.gravity.unwrap_or(robot.gravity);
+    let tip = opts.wrench.map(|w| tip_wrench(robot, q, &w)).unwrap_or([[0.0; 3]; 2]);
+    let chain = robot.zbodies();
+    let (q, qd, qdd, tau) = (&q[..n], &qd[..n], &qdd[..n], &mut tau[..n]);
+    #[cfg(target_arch = "x86_64")]
+    if crate::engine::spatial::trig::has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        with_scratch(&WIDE, n, |st| unsafe { wide::rne(chain, robot.offsets4(), q, qd, qdd, v3(&g), &tip, tau, st) });
+    } else {
+        with_scratch(&SCRATCH, n, |st| rne_scalar(chain, q, qd, qdd, v3(&g), &tip, tau, st));
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    with_scratch(&SCRATCH, n, |st| rne_scalar(chain, q, qd, qdd, v3(&g), &tip, tau, st));
+    if opts.drives {
+        for (i, t) in tau.iter_mut().enumerate() {
+            *t += robot.links()[i + 1].drive.torque(qd[i], qdd[i]);
+        }
+    }
 }
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Vec<State>> = const { std::cell::RefCell::new(Vec::new()) };
+    #[cfg(target_arch = "x86_64")]
+    static WIDE: std::cell::RefCell<Vec<wide::State>> = const { std::cell::RefCell::new(Vec::new()) };
 }
 
+/// The wrench the chain carries at the tip for a wrench W the tool exerts on its surroundings (world
+/// frame, moment about the tool point): W itself, in body frame n′, with the moment about its origin.
+fn tip_wrench(robot: &Robot, q: &[f64], wr: &Vector6<f64>) -> [V3; 2] {
+    let n = robot.n();
+    let pose = crate::engine::kinematics::fk::fk_unchecked(robot, q);
+    let last = crate::engine::kinematics::fk::frames(robot, q)
+        .map(|fr| fr[n] * robot.joints[n - 1].post.inverse())
+        .unwrap_or(pose);
+    let to_body = (last.rotation * robot.tip_align()).inverse();
+    let force = to_body * Vector3::new(wr[0], wr[1], wr[2]);
+    let moment = to_body * Vector3::new(wr[3], wr[4], wr[5]);
+    let tool_point = to_body * (pose.translation.vector - last.translation.vector);
+    [v3(&force), v3(&(moment + tool_point.cross(&force)))]
+}
+
+/// What the backward pass needs of body i: its rotation from body i−1 (rows), its origin there, and its
+/// inertial force and moment about its origin, all in its own frame.
 #[derive(Clone, Copy, Default)]
 struct State {
-    rot: M3,    // body i−1 → body i rotation (columns: body i axes in i−1)
-    pos: V3,    // origin of body i in body i−1
-    force: V3,  // inertial force of body i (body frame)
-    moment: V3, // inertial moment about its origin
+    rot: M3,
+    pos: V3,
+    force: V3,
+    moment: V3,
 }
 
-fn rne_impl(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOptions, tau: &mut [f64], st: &mut [State]) {
-    #[cfg(target_arch = "x86_64")]
-    if crate::engine::spatial::trig::has_fma() {
-        // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        return unsafe { rne_fused(robot, q, qd, qdd, opts, tau, st) };
-    }
-    rne_body::<Plain>(robot, q, qd, qdd, opts, tau, st)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma,avx2")]
-unsafe fn rne_fused(
-    robot: &Robot,
+/// Newton–Euler on [`ZBody`](crate::engine::dynamics::ZBody) records, three lanes by hand: the kernel for CPUs
+/// without AVX2 and FMA, and the reference the four-lane kernel is tested against.
+#[allow(clippy::too_many_arguments)]
+fn rne_scalar(
+    chain: &[crate::engine::dynamics::ZBody],
     q: &[f64],
     qd: &[f64],
     qdd: &[f64],
-    opts: &RneOptions,
+    g: V3,
+    tip: &[V3; 2],
     tau: &mut [f64],
     st: &mut [State],
 ) {
-    rne_body::<Fused>(robot, q, qd, qdd, opts, tau, st)
-}
-
-#[inline(always)]
-fn rne_body<A: Arith>(
-    robot: &Robot,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    opts: &RneOptions,
-    tau: &mut [f64],
-    st: &mut [State],
-) {
-    let n = robot.n();
-    let g = opts.gravity.unwrap_or(robot.gravity);
+    type A = Plain;
+    let n = chain.len();
     // body 0's parent is the world: start with ω = 0 and the base accelerating upwards against gravity
-    let mut w: V3 = [0.0; 3];
-    let mut wd: V3 = [0.0; 3];
-    let mut vd: V3 = [-g.x, -g.y, -g.z];
-    for i in 0..n {
-        let (r, p) = body_rt::<A>(robot, i, q[i]);
-        let z = robot.steps()[i].z;
-        let a = v3(&robot.joints[i].axis.into_inner());
+    let (mut w, mut wd, mut vd): (V3, V3, V3) = ([0.0; 3], [0.0; 3], scale(g, -1.0));
+    for (i, b) in chain.iter().enumerate() {
+        let x = q[i] + b.offset;
+        let three = |v: &[f64; 4]| [v[0], v[1], v[2]];
+        let (r, p) = if b.prismatic {
+            (b.rows.map(|row| three(&row)), axpy::<A>(three(&b.pos), x, three(&b.cols[2])))
+        } else {
+            let (s, c) = crate::engine::spatial::trig::sin_cos(x);
+            let r = b.rows.map(|row| [row[0] * c + row[1] * s, row[1] * c - row[0] * s, row[2]]);
+            (r, three(&b.pos))
+        };
         // acceleration of body i's origin from the parent's motion
         let vd_parent = add(add(vd, cross::<A>(wd, p)), cross::<A>(w, cross::<A>(w, p)));
         let w_in = tmul::<A>(&r, w);
-        // w × (a·q̇) and x + s·a, short for the usual axis a = z
-        let cross_axis = |w: V3, s: f64| if z { [w[1] * s, -(w[0] * s), 0.0] } else { cross::<A>(w, scale(a, s)) };
-        let along = |x: V3, s: f64| if z { [x[0], x[1], x[2] + s] } else { axpy::<A>(x, s, a) };
-        let (wi, wdi, vdi) = match robot.joints[i].kind {
-            JointKind::Revolute => {
-                let wi = along(w_in, qd[i]);
-                let wdi = along(add(tmul::<A>(&r, wd), cross_axis(w_in, qd[i])), qdd[i]);
-                (wi, wdi, tmul::<A>(&r, vd_parent))
-            }
-            JointKind::Prismatic => {
-                let vdi = along(add(tmul::<A>(&r, vd_parent), scale(cross_axis(w_in, qd[i]), 2.0)), qdd[i]);
-                (w_in, tmul::<A>(&r, wd), vdi)
-            }
+        // w × z·s
+        let z_cross = |w: V3, s: f64| [w[1] * s, -(w[0] * s), 0.0];
+        let plus_z = |x: V3, s: f64| [x[0], x[1], x[2] + s];
+        let (wi, wdi, vdi) = if b.prismatic {
+            let vdi = plus_z(add(tmul::<A>(&r, vd_parent), z_cross(w_in, 2.0 * qd[i])), qdd[i]);
+            (w_in, tmul::<A>(&r, wd), vdi)
+        } else {
+            let wdi = plus_z(add(tmul::<A>(&r, wd), z_cross(w_in, qd[i])), qdd[i]);
+            (plus_z(w_in, qd[i]), wdi, tmul::<A>(&r, vd_parent))
         };
-        let body = robot.body(i);
-        let c = v3(&body.com);
-        let inertia = rows(&body.inertia);
+        let c = three(&b.com);
+        let inertia = b.inertia.map(|row| three(&row));
         let ac = add(add(vdi, cross::<A>(wdi, c)), cross::<A>(wi, cross::<A>(wi, c)));
-        let f = scale(ac, body.mass);
+        let f = scale(ac, b.mass);
         let nm = add(mul::<A>(&inertia, wdi), cross::<A>(wi, mul::<A>(&inertia, wi)));
         st[i] = State { rot: r, pos: p, force: f, moment: add(nm, cross::<A>(c, f)) };
-        w = wi;
-        wd = wdi;
-        vd = vdi;
+        (w, wd, vd) = (wi, wdi, vdi);
     }
     // backward: the wrench each body passes to its parent, in its own frame
-    let (mut f, mut m): (V3, V3) = ([0.0; 3], [0.0; 3]);
-    if let Some(wr) = opts.wrench {
-        // the tool pushes on its surroundings with W, so the chain carries W at the tool point
-        let pose = crate::engine::kinematics::fk::fk_unchecked(robot, q);
-        let last = crate::engine::kinematics::fk::frames(robot, q)
-            .map(|fr| fr[n] * robot.joints[n - 1].post.inverse())
-            .unwrap_or(pose);
-        let rinv = last.rotation.inverse();
-        let force = rinv * Vector3::new(wr[0], wr[1], wr[2]);
-        let moment = rinv * Vector3::new(wr[3], wr[4], wr[5]);
-        let tool_point = rinv * (pose.translation.vector - last.translation.vector);
-        f = v3(&force);
-        m = v3(&(moment + tool_point.cross(&force)));
-    }
+    let [mut f, mut m] = *tip;
     for i in (0..n).rev() {
         if i + 1 < n {
             let child = &st[i + 1];
@@ -147,22 +148,192 @@ fn rne_body<A: Arith>(
             m = add(mul::<A>(&child.rot, m), cross::<A>(child.pos, fc));
             f = fc;
         }
-        let s = &st[i];
-        f = add(f, s.force);
-        m = add(m, s.moment);
-        let along = |x: V3| {
-            if robot.steps()[i].z {
-                x[2]
-            } else {
-                dot::<A>(x, v3(&robot.joints[i].axis.into_inner()))
+        f = add(f, st[i].force);
+        m = add(m, st[i].moment);
+        tau[i] = if chain[i].prismatic { f[2] } else { m[2] };
+    }
+}
+
+/// The same recursion four lanes wide.
+#[cfg(target_arch = "x86_64")]
+mod wide {
+    use super::V3;
+    use crate::engine::dynamics::ZBody;
+    use crate::engine::simd::{load3, F4};
+
+    /// Body i's rotation from body i−1 (columns), its origin there (and its lanes as y, z, x), its inertial
+    /// force and moment about its origin.
+    #[derive(Clone, Copy, Default)]
+    pub(super) struct State {
+        cols: [F4; 3],
+        pos: F4,
+        pos_yzx: F4,
+        force: F4,
+        moment: F4,
+        /// sin and cos of the joint angle, computed four joints at a time before the recursion
+        sin: f64,
+        cos: f64,
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn rne(
+        chain: &[ZBody],
+        offsets4: &[[f64; 4]],
+        q: &[f64],
+        qd: &[f64],
+        qdd: &[f64],
+        g: V3,
+        tip: &[V3; 2],
+        tau: &mut [f64],
+        st: &mut [State],
+    ) {
+        let n = chain.len();
+        let (st, tau, q, qd, qdd) = (&mut st[..n], &mut tau[..n], &q[..n], &qd[..n], &qdd[..n]);
+        for start in (0..n).step_by(4) {
+            let (s, c) =
+                crate::engine::spatial::trig::sin_cos_joints4(&q[start..n.min(start + 4)], &offsets4[start / 4]);
+            for (k, state) in st[start..].iter_mut().take(4).enumerate() {
+                (state.sin, state.cos) = (s[k], c[k]);
             }
+        }
+        let (mut w, mut wd, mut vd) = (F4::default(), F4::default(), F4::new(-g[0], -g[1], -g[2], 0.0));
+        for (i, b) in chain.iter().enumerate() {
+            let x = q[i] + b.offset;
+            let bc = load3(&b.cols);
+            // rows and columns of R = B·Rz(x) (B for a prismatic joint), and the origin
+            let (rows, cols, p) = if b.prismatic {
+                (load3(&b.rows), bc, bc[2].madd(F4::splat(x), F4::load(&b.pos)))
+            } else {
+                let (s, c) = (st[i].sin, st[i].cos);
+                let (cc, ss) = (F4::new(c, c, 1.0, 0.0), F4::new(s, -s, 0.0, 0.0));
+                let row = |k: usize| F4::load(&b.rows_swapped[k]).madd(ss, F4::load(&b.rows[k]).mul(cc));
+                let (sv, cv) = (F4::splat(s), F4::splat(c));
+                let cols = [bc[1].madd(sv, bc[0].mul(cv)), bc[1].mul(cv).sub(bc[0].mul(sv)), bc[2]];
+                ([row(0), row(1), row(2)], cols, F4::load(&b.pos))
+            };
+            let p_yzx = p.yzx();
+            // acceleration of body i's origin from the parent's motion
+            let vd_parent = vd.add(wd.cross_pre(p, p_yzx)).add(w.cross(w.cross_pre(p, p_yzx)));
+            let w_in = w.times(&rows);
+            let (qd_i, qdd_i) = (qd[i], qdd[i]);
+            let (wi, wdi, vdi) = if b.prismatic {
+                let coriolis = w_in.yx().mul(F4::new(2.0 * qd_i, -2.0 * qd_i, 0.0, 0.0));
+                (w_in, wd.times(&rows), vd_parent.times(&rows).add(coriolis).add(F4::new(0.0, 0.0, qdd_i, 0.0)))
+            } else {
+                // ω̇ = Rᵀω̇ + Rᵀω × z q̇ + z q̈
+                let wdi =
+                    w_in.yx().madd(F4::new(qd_i, -qd_i, 0.0, 0.0), wd.times(&rows).add(F4::new(0.0, 0.0, qdd_i, 0.0)));
+                (w_in.add(F4::new(0.0, 0.0, qd_i, 0.0)), wdi, vd_parent.times(&rows))
+            };
+            let c = F4::load(&b.com);
+            let c_yzx = c.yzx();
+            let inertia = load3(&b.inertia);
+            let ac = vdi.add(wdi.cross_pre(c, c_yzx)).add(wi.cross(wi.cross_pre(c, c_yzx)));
+            let f = ac.mul(F4::splat(b.mass));
+            let moment = wdi.times(&inertia).add(wi.cross(wi.times(&inertia))).add(c.cross(f));
+            st[i] = State { cols, pos: p, pos_yzx: p_yzx, force: f, moment, ..st[i] };
+            (w, wd, vd) = (wi, wdi, vdi);
+        }
+        // backward: the wrench each body passes to its parent, in its own frame
+        let (mut f, mut m) =
+            (F4::new(tip[0][0], tip[0][1], tip[0][2], 0.0), F4::new(tip[1][0], tip[1][1], tip[1][2], 0.0));
+        for i in (0..n).rev() {
+            if i + 1 < n {
+                let child = &st[i + 1];
+                let fc = f.times(&child.cols);
+                // p × fc = −fc × p
+                m = m.times(&child.cols).sub(fc.cross_pre(child.pos, child.pos_yzx));
+                f = fc;
+            }
+            f = f.add(st[i].force);
+            m = m.add(st[i].moment);
+            tau[i] = if chain[i].prismatic { f.z() } else { m.z() };
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use nalgebra::{Matrix3, Rotation3, Translation3, Unit, Vector3};
+    use rand::{RngExt, SeedableRng};
+
+    use super::*;
+    use crate::engine::model::chain::Iso;
+    use crate::engine::model::link::{Inertial, Link};
+    use crate::engine::model::{Joint, JointKind};
+
+    /// A chain of `n` joints with random kinds, axes (z or tilted), offsets, fixed transforms and bodies.
+    fn random_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
+        let iso = |rng: &mut rand::rngs::ChaCha8Rng| {
+            let axis = Unit::new_normalize(Vector3::new(rng.random(), rng.random(), rng.random::<f64>() + 0.1));
+            Iso::from_parts(
+                Translation3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>()),
+                Rotation3::from_axis_angle(&axis, 3.0 * rng.random::<f64>()),
+            )
         };
-        tau[i] = match robot.joints[i].kind {
-            JointKind::Revolute => along(m),
-            JointKind::Prismatic => along(f),
-        };
-        if opts.drives {
-            tau[i] += robot.links()[i + 1].drive.torque(qd[i], qdd[i]);
+        let joints = (0..n)
+            .map(|i| {
+                let axis = match i % 3 {
+                    0 => Vector3::z(),
+                    1 => Vector3::new(rng.random::<f64>() - 0.5, 1.0, rng.random::<f64>() - 0.5),
+                    _ => -Vector3::z(),
+                };
+                Joint {
+                    name: format!("q{i}"),
+                    kind: if rng.random::<f64>() < 0.3 { JointKind::Prismatic } else { JointKind::Revolute },
+                    pre: iso(rng),
+                    axis: Unit::new_normalize(axis),
+                    post: iso(rng),
+                    offset: rng.random::<f64>() - 0.5,
+                    limits: None,
+                    vmax: None,
+                    amax: None,
+                }
+            })
+            .collect();
+        let links = (0..=n)
+            .map(|_| {
+                let a = Matrix3::from_fn(|_, _| rng.random::<f64>() - 0.5);
+                let inertial = Inertial {
+                    mass: 0.5 + rng.random::<f64>(),
+                    com: Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5),
+                    inertia: a * a.transpose() + Matrix3::identity() * 0.01,
+                };
+                Link { inertial: Some(inertial), ..Link::default() }
+            })
+            .collect();
+        let base = iso(rng);
+        let tool = iso(rng);
+        Robot::new("random", joints, base, tool).unwrap().with_links(links)
+    }
+
+    /// The four-lane kernel and the three-lane one (which CPUs without AVX2 run) give the same torques, on
+    /// chains of every length up to 9 (full and partial blocks of four angles), both joint kinds and any axis.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_wide_kernel_equals_the_scalar_one() {
+        if !crate::engine::spatial::trig::has_fma() {
+            return;
+        }
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
+        for n in 1..=9 {
+            for _ in 0..20 {
+                let robot = random_robot(&mut rng, n);
+                let mut v = || (0..n).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect::<Vec<f64>>();
+                let (q, qd, qdd) = (v(), v(), v());
+                let g = [0.3, -1.0, -9.81];
+                let tip = [[1.0, -2.0, 0.5], [0.2, 0.1, -0.3]];
+                let (mut wide_tau, mut scalar_tau) = (vec![0.0; n], vec![0.0; n]);
+                let mut st = vec![wide::State::default(); n];
+                // SAFETY: has_fma() checked the CPU
+                unsafe { wide::rne(robot.zbodies(), robot.offsets4(), &q, &qd, &qdd, g, &tip, &mut wide_tau, &mut st) };
+                let mut st = vec![State::default(); n];
+                rne_scalar(robot.zbodies(), &q, &qd, &qdd, g, &tip, &mut scalar_tau, &mut st);
+                for (a, b) in wide_tau.iter().zip(&scalar_tau) {
+                    assert!((a - b).abs() <= 1e-11 * (1.0 + b.abs()), "n = {n}: {wide_tau:?} vs {scalar_tau:?}");
+                }
+            }
         }
     }
 }

@@ -61,18 +61,6 @@ pub(crate) fn v3(v: &nalgebra::Vector3<f64>) -> V3 {
     [v.x, v.y, v.z]
 }
 
-/// Body i−1 → body i at joint value q as (rotation rows, translation): the fixed part then the joint's motion,
-/// on arrays for the common joints (about or along z), through the general chain code otherwise.
-#[inline(always)]
-pub(crate) fn body_rt<A: Arith>(robot: &crate::engine::model::Robot, i: usize, q: f64) -> (M3, V3) {
-    let step = &robot.steps()[i];
-    let before = robot.before(i);
-    let mut r = rows(before.rotation.matrix());
-    let mut p = v3(&before.translation.vector);
-    crate::engine::kinematics::fk::move_rows::<A>(&mut r, &mut p, step.kind, step.z, &step.axis, q + step.offset);
-    (r, p)
-}
-
 /// Runs `f` on a scratch slice of `n` values from a per-thread buffer: no allocation after the first call and,
 /// unlike a fresh stack array, no zeroing per call (a 16-joint array of kernel state is kilobytes, and clearing
 /// it cost the mass matrix half its time). The kernels write every entry before they read it. A nested use of

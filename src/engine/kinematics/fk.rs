@@ -2,7 +2,7 @@
 //! Kinematik"): ⁰Tₙ = base · A₁(q₁) ⋯ Aₙ(qₙ), then · tool.
 
 use super::super::model::chain::{apply_motion, Fixed, Iso, JointKind, Robot, RobotError};
-use crate::engine::spatial::trig::{has_fma, sin_cos_with, Arith, Fused, Plain};
+use crate::engine::spatial::trig::{has_fma, Arith, Fused, Plain};
 
 /// The tool pose base·A₁⋯Aₙ·tool. `q` has one entry per joint (rad or m).
 pub fn fk(robot: &Robot, q: &[f64]) -> Result<Iso, RobotError> {
@@ -52,10 +52,17 @@ pub(crate) fn fk_walk<A: Arith>(
     let mut r =
         [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]];
     let mut p = [t.translation.x, t.translation.y, t.translation.z];
-    for (i, (step, x)) in robot.steps().iter().zip(q).enumerate() {
-        let angle = x + step.offset;
+    let steps = &robot.steps()[..robot.n().min(q.len())];
+    let q = &q[..steps.len()];
+    let (mut sin, mut cos) = ([0.0; 4], [0.0; 4]);
+    for (i, step) in steps.iter().enumerate() {
+        let k = i % 4;
+        if k == 0 {
+            // sin and cos of the next four joints, ahead of the walk, which they do not depend on
+            (sin, cos) = A::sin_cos_joints(&q[i..q.len().min(i + 4)], &robot.offsets4()[i / 4]);
+        }
         joint(i, &r, &p);
-        move_rows::<A>(&mut r, &mut p, step.kind, step.z, &step.axis, angle);
+        move_rows::<A>(&mut r, &mut p, step.kind, step.z, &step.axis, q[i] + step.offset, (sin[k], cos[k]));
         body(i, &r, &p);
         match &step.after {
             Fixed::Dh { ca, sa, a, d } => {
@@ -83,8 +90,8 @@ pub(crate) fn fk_walk<A: Arith>(
     to_iso(&r, &p)
 }
 
-/// Applies a joint motion (rotation about or translation along its axis by `x`) on the right of the pose
-/// (r, p), on arrays for axes along z, through the general code otherwise.
+/// Applies a joint motion (rotation about or translation along its axis by `x`, with `sc` = (sin x, cos x))
+/// on the right of the pose (r, p), on arrays for axes along z, through the general code otherwise.
 #[inline(always)]
 pub(crate) fn move_rows<A: Arith>(
     r: &mut [[f64; 3]; 3],
@@ -93,10 +100,10 @@ pub(crate) fn move_rows<A: Arith>(
     z: bool,
     axis: &nalgebra::Unit<nalgebra::Vector3<f64>>,
     x: f64,
+    (s, c): (f64, f64),
 ) {
     match (kind, z) {
         (JointKind::Revolute, true) => {
-            let (s, c) = sin_cos_with::<A>(x);
             for row in r.iter_mut() {
                 let (a, b) = (row[0], row[1]);
                 row[0] = A::madd(c, a, s * b);

@@ -88,6 +88,11 @@ pub struct Robot {
     before: Vec<Iso>,
     /// Per joint: the mass properties of the body it moves, in its body frame.
     bodies: Vec<crate::engine::dynamics::Body>,
+    /// The joints and bodies as the Newton–Euler kernels read them, and the last joint's axis alignment.
+    zbodies: Vec<crate::engine::dynamics::ZBody>,
+    tip_align: nalgebra::Rotation3<f64>,
+    /// The joint offsets in blocks of four (the last padded with 0), for sin/cos four joints at a time.
+    offsets4: Vec<[f64; 4]>,
 }
 
 /// A fixed transform between two joint motions, in the cheapest form it has.
@@ -172,6 +177,9 @@ impl Robot {
             steps: Vec::new(),
             before: Vec::new(),
             bodies: Vec::new(),
+            zbodies: Vec::new(),
+            tip_align: nalgebra::Rotation3::identity(),
+            offsets4: Vec::new(),
         };
         r.precompute();
         Ok(r)
@@ -192,6 +200,18 @@ impl Robot {
                     crate::engine::dynamics::Body { mass: b.mass, com: b.com, inertia: b.inertia, diagonal }
                 }
                 None => crate::engine::dynamics::Body::default(),
+            })
+            .collect();
+        (self.zbodies, self.tip_align) = crate::engine::dynamics::z_bodies(&self.before, &self.joints, &self.bodies);
+        self.offsets4 = self
+            .joints
+            .chunks(4)
+            .map(|block| {
+                let mut o = [0.0; 4];
+                for (o, j) in o.iter_mut().zip(block) {
+                    *o = j.offset;
+                }
+                o
             })
             .collect();
         if n == 0 {
@@ -235,6 +255,21 @@ impl Robot {
     /// The mass properties of the body joint i moves, in its body frame.
     pub(crate) fn body(&self, i: usize) -> &crate::engine::dynamics::Body {
         &self.bodies[i]
+    }
+
+    /// The joints and bodies re-expressed about z (see [`crate::engine::dynamics::ZBody`]).
+    pub(crate) fn zbodies(&self) -> &[crate::engine::dynamics::ZBody] {
+        &self.zbodies
+    }
+
+    /// Joint offsets i = 4b..4b+3 as block b.
+    pub(crate) fn offsets4(&self) -> &[[f64; 4]] {
+        &self.offsets4
+    }
+
+    /// The rotation from body frame n to body frame n′ of [`Robot::zbodies`].
+    pub(crate) fn tip_align(&self) -> &nalgebra::Rotation3<f64> {
+        &self.tip_align
     }
 
     /// Whether any link has mass properties.
