@@ -59,6 +59,8 @@ pub(crate) struct ZBody {
     pub(crate) com: [f64; 4],
     /// Inertia about the centre of mass in body i′ (symmetric: rows are columns).
     pub(crate) inertia: [[f64; 4]; 3],
+    /// That inertia is diagonal (a cheaper rotation to the world frame).
+    pub(crate) diagonal: bool,
 }
 
 /// The chain as [`ZBody`] records, from each joint's fixed transform before it, its axis and kind, and its
@@ -96,6 +98,7 @@ pub(crate) fn z_bodies(
             mass: body.mass,
             com: four(a.inverse() * body.com),
             inertia: [0, 1, 2].map(|k| four(inertia.column(k).into_owned())),
+            diagonal: inertia[(0, 1)] == 0.0 && inertia[(0, 2)] == 0.0 && inertia[(1, 2)] == 0.0,
         });
         previous = a;
     }
@@ -133,4 +136,60 @@ pub(crate) fn check(robot: &Robot, what: &'static str, v: &[f64]) -> Result<(), 
         return Err(DynamicsError::Size { what, expected: robot.n(), found: v.len() });
     }
     Ok(())
+}
+
+/// Random chains for testing the kernels against each other.
+#[cfg(test)]
+pub(crate) mod testing {
+    use nalgebra::{Matrix3, Rotation3, Translation3, Unit, Vector3};
+    use rand::RngExt;
+
+    use crate::engine::model::chain::Iso;
+    use crate::engine::model::link::{Inertial, Link};
+    use crate::engine::model::{Joint, JointKind, Robot};
+
+    /// A chain of `n` joints with random kinds, axes (z or tilted), offsets, fixed transforms and bodies.
+    pub(crate) fn random_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
+        let iso = |rng: &mut rand::rngs::ChaCha8Rng| {
+            let axis = Unit::new_normalize(Vector3::new(rng.random(), rng.random(), rng.random::<f64>() + 0.1));
+            Iso::from_parts(
+                Translation3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>()),
+                Rotation3::from_axis_angle(&axis, 3.0 * rng.random::<f64>()),
+            )
+        };
+        let joints = (0..n)
+            .map(|i| {
+                let axis = match i % 3 {
+                    0 => Vector3::z(),
+                    1 => Vector3::new(rng.random::<f64>() - 0.5, 1.0, rng.random::<f64>() - 0.5),
+                    _ => -Vector3::z(),
+                };
+                Joint {
+                    name: format!("q{i}"),
+                    kind: if rng.random::<f64>() < 0.3 { JointKind::Prismatic } else { JointKind::Revolute },
+                    pre: iso(rng),
+                    axis: Unit::new_normalize(axis),
+                    post: iso(rng),
+                    offset: rng.random::<f64>() - 0.5,
+                    limits: None,
+                    vmax: None,
+                    amax: None,
+                }
+            })
+            .collect();
+        let links = (0..=n)
+            .map(|_| {
+                let a = Matrix3::from_fn(|_, _| rng.random::<f64>() - 0.5);
+                let inertial = Inertial {
+                    mass: 0.5 + rng.random::<f64>(),
+                    com: Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5),
+                    inertia: a * a.transpose() + Matrix3::identity() * 0.01,
+                };
+                Link { inertial: Some(inertial), ..Link::default() }
+            })
+            .collect();
+        let base = iso(rng);
+        let tool = iso(rng);
+        Robot::new("random", joints, base, tool).unwrap().with_links(links)
+    }
 }

@@ -101,6 +101,46 @@ impl F4 {
         c[2].madd(z, c[1].madd(y, c[0].mul(x)))
     }
 
+    /// x in every lane, loaded from memory (a load, not a shuffle: kernels keep the lanes they broadcast
+    /// in memory, since shuffles all compete for one execution port).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn bcast(x: &f64) -> F4 {
+        F4(_mm256_broadcast_sd(x))
+    }
+
+    /// self·b − c, lane by lane, rounded once.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn msub(self, b: F4, c: F4) -> F4 {
+        F4(_mm256_fmsub_pd(self.0, b.0, c.0))
+    }
+
+    /// c − self·b, lane by lane, rounded once.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn nmadd(self, b: F4, c: F4) -> F4 {
+        F4(_mm256_fnmadd_pd(self.0, b.0, c.0))
+    }
+
+    /// The lanes into `out`.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn store(self, out: &mut [f64; 4]) {
+        // SAFETY: `out` has room for four f64; the store has no alignment requirement
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) }
+    }
+
+    /// The first `count` lanes (at most four, and at most `out.len()`) into `out`; the rest of `out` is left.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn store_first(self, out: &mut [f64], count: usize) {
+        let count = count.min(4).min(out.len());
+        let mask = _mm256_cmpgt_epi64(_mm256_set1_epi64x(count as i64), _mm256_set_epi64x(3, 2, 1, 0));
+        // SAFETY: only the first `count` lanes are written, and `out` has at least `count` values
+        unsafe { _mm256_maskstore_pd(out.as_mut_ptr(), mask, self.0) }
+    }
+
     /// The z lane.
     #[target_feature(enable = "avx2,fma")]
     #[inline]

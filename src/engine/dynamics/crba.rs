@@ -8,7 +8,7 @@ use super::small::{add, axpy, cross, dot, mul, rows, scale, v3, with_scratch, M3
 use super::{check, DynamicsError};
 use crate::engine::kinematics::fk::fk_walk;
 use crate::engine::model::{JointKind, Robot};
-use crate::engine::spatial::trig::{Arith, Fused, Plain};
+use crate::engine::spatial::trig::{Arith, Plain};
 
 /// M(q), n×n, symmetric positive (semi-)definite. Includes the drives' reflected inertia G²·Jm when
 /// `drives` is set and they are given.
@@ -140,16 +140,180 @@ struct Joint {
 fn crba_world<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], extra: &mut E) {
     #[cfg(target_arch = "x86_64")]
     if crate::engine::spatial::trig::has_fma() {
-        // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        return unsafe { crba_fused(robot, q, drives, m, js, extra) };
+        let n = robot.n();
+        return with_scratch(&WIDE, n, |st| {
+            with_scratch(&TWISTS, n.div_ceil(4), |twists| {
+                // SAFETY: the CPU has FMA and AVX2 (checked just above)
+                unsafe { wide::crba(robot, &q[..n], drives, &mut m[..n * n], st, twists, extra) }
+            })
+        });
     }
     crba_body::<Plain, E>(robot, q, drives, m, js, extra)
 }
 
 #[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "fma,avx2")]
-unsafe fn crba_fused<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], extra: &mut E) {
-    crba_body::<Fused, E>(robot, q, drives, m, js, extra)
+thread_local! {
+    static WIDE: std::cell::RefCell<Vec<wide::Body>> = const { std::cell::RefCell::new(Vec::new()) };
+    static TWISTS: std::cell::RefCell<Vec<[[f64; 4]; 6]>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The same algorithm four lanes wide, on the [`ZBody`](crate::engine::dynamics::ZBody) records. Lanes that
+/// a product needs one at a time are broadcast from memory, not shuffled out of registers (shuffles all
+/// compete for one execution port), and the entries of M come four at a time from the joint twists stored
+/// component by component.
+#[cfg(target_arch = "x86_64")]
+mod wide {
+    use super::{Extra, Sym, V3};
+    use crate::engine::model::Robot;
+    use crate::engine::simd::F4;
+    use crate::engine::spatial::trig::Fused;
+
+    /// What the backward pass needs of one body, and the lanes the forward pass broadcasts.
+    #[derive(Clone, Copy, Default)]
+    pub(super) struct Body {
+        /// the joint's unit twist at the world origin (ω, v_O)
+        w: [f64; 4],
+        v: [f64; 4],
+        /// m·c and the inertia about the world origin (columns), in the world frame
+        h: [f64; 4],
+        inertia_o: [[f64; 4]; 3],
+        mass: f64,
+        /// the body's world rotation (columns) and centre of mass
+        rot: [[f64; 4]; 3],
+        com: [f64; 4],
+        sin: f64,
+        cos: f64,
+    }
+
+    fn three(v: &[f64; 4]) -> V3 {
+        [v[0], v[1], v[2]]
+    }
+
+    /// M(q) into `m` (column-major n×n), `st` and `twists` scratch (n bodies, and ⌈n/4⌉ blocks of four
+    /// joint twists by component: ωx of joints 4b..4b+3, ωy, ωz, vx, vy, vz).
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn crba<E: Extra>(
+        robot: &Robot,
+        q: &[f64],
+        drives: bool,
+        m: &mut [f64],
+        st: &mut [Body],
+        twists: &mut [[[f64; 4]; 6]],
+        extra: &mut E,
+    ) {
+        let chain = robot.zbodies();
+        let n = chain.len();
+        let (st, q) = (&mut st[..n], &q[..n]);
+        for start in (0..n).step_by(4) {
+            let (s, c) = crate::engine::spatial::trig::sin_cos_joints4(
+                &q[start..n.min(start + 4)],
+                &robot.offsets4()[start / 4],
+            );
+            for (k, body) in st[start..].iter_mut().take(4).enumerate() {
+                (body.sin, body.cos) = (s[k], c[k]);
+            }
+        }
+        // forward: the world pose of each joint and body, the joint's twist and the body's world inertia
+        let b = F4::bcast;
+        let (mut c0, mut c1, mut c2) =
+            (F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0));
+        let mut p = F4::default();
+        for (i, z) in chain.iter().enumerate() {
+            p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
+            let col = |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
+            let (n0, n1, n2) = (col(0), col(1), col(2));
+            let (w, v);
+            if z.prismatic {
+                p = n2.madd(F4::splat(q[i] + z.offset), p);
+                (c0, c1, c2) = (n0, n1, n2);
+                (w, v) = (F4::default(), c2);
+            } else {
+                let (sn, cs) = (b(&st[i].sin), b(&st[i].cos));
+                (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
+                (w, v) = (c2, p.cross(c2));
+            }
+            let body = &mut st[i];
+            c0.store(&mut body.rot[0]);
+            c1.store(&mut body.rot[1]);
+            c2.store(&mut body.rot[2]);
+            let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
+            com.store(&mut body.com);
+            // C·I (columns), then (C·I)·Cᵀ column by column with C's entries from memory
+            let ci = if z.diagonal {
+                [c0.mul(b(&z.inertia[0][0])), c1.mul(b(&z.inertia[1][1])), c2.mul(b(&z.inertia[2][2]))]
+            } else {
+                let k =
+                    |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
+                [k(0), k(1), k(2)]
+            };
+            // parallel axis: m(|c|²·1 − c cᵀ); |c|² lands in every lane of cc + cc.yzx + cc.yzx.yzx
+            let cc = com.mul(com);
+            let cc_yzx = cc.yzx();
+            let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(F4::splat(z.mass));
+            let mcom = com.mul(F4::splat(z.mass));
+            let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
+            for (j, unit) in unit.iter().enumerate() {
+                let rotated =
+                    ci[2].madd(b(&body.rot[2][j]), ci[1].madd(b(&body.rot[1][j]), ci[0].mul(b(&body.rot[0][j]))));
+                let column = mc2.madd(*unit, mcom.nmadd(b(&body.com[j]), rotated));
+                column.store(&mut body.inertia_o[j]);
+            }
+            w.store(&mut body.w);
+            v.store(&mut body.v);
+            mcom.store(&mut body.h);
+            body.mass = z.mass;
+            let block = &mut twists[i / 4];
+            for k in 0..3 {
+                block[k][i % 4] = body.w[k];
+                block[3 + k][i % 4] = body.v[k];
+            }
+            let io = &body.inertia_o;
+            let sym: Sym = [io[0][0], io[1][1], io[2][2], io[1][0], io[2][0], io[2][1]];
+            extra.body::<Fused>(i, three(&body.w), three(&body.v), &sym, three(&body.h), z.mass);
+        }
+        // backward: composites as sums; column i's momentum against every joint j ≤ i, four at a time
+        let (mut cm, mut ch) = (0.0, F4::default());
+        let mut cio = [F4::default(); 3];
+        let mut lp = [[0.0; 4]; 2];
+        for i in (0..n).rev() {
+            let body = &st[i];
+            cm += body.mass;
+            ch = ch.add(F4::load(&body.h));
+            for (k, c) in cio.iter_mut().enumerate() {
+                *c = c.add(F4::load(&body.inertia_o[k]));
+            }
+            let (w, v) = (F4::load(&body.w), F4::load(&body.v));
+            let pm = v.mul(F4::splat(cm)).add(w.cross(ch));
+            let l = cio[2].madd(b(&body.w[2]), cio[1].madd(b(&body.w[1]), cio[0].mul(b(&body.w[0])))).add(ch.cross(v));
+            l.store(&mut lp[0]);
+            pm.store(&mut lp[1]);
+            for (jb, block) in twists[..=i / 4].iter().enumerate() {
+                let j0 = 4 * jb;
+                let t = |k: usize| F4::load(&block[k]);
+                let value = t(5).madd(
+                    b(&lp[1][2]),
+                    t(4).madd(
+                        b(&lp[1][1]),
+                        t(3).madd(
+                            b(&lp[1][0]),
+                            t(2).madd(b(&lp[0][2]), t(1).madd(b(&lp[0][1]), t(0).mul(b(&lp[0][0])))),
+                        ),
+                    ),
+                );
+                value.store_first(&mut m[i * n + j0..], i + 1 - j0);
+            }
+            if drives {
+                m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();
+            }
+            extra.back::<Fused>(i, three(&body.w), three(&body.v), robot, drives);
+        }
+        // the upper triangle
+        for i in 0..n {
+            for j in 0..i {
+                m[j * n + i] = m[i * n + j];
+            }
+        }
+    }
 }
 
 #[inline(always)]
@@ -242,4 +406,53 @@ fn sym_mul<A: Arith>(s: &Sym, v: V3) -> V3 {
         A::madd(s[3], v[0], A::madd(s[1], v[1], s[5] * v[2])),
         A::madd(s[4], v[0], A::madd(s[5], v[1], s[2] * v[2])),
     ]
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{RngExt, SeedableRng};
+
+    use super::*;
+    use crate::engine::dynamics::testing::random_robot;
+
+    /// The four-lane mass matrix and bias equal the three-lane ones (which CPUs without AVX2 run), on chains
+    /// of every length up to 9, both joint kinds and any axis.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_wide_kernel_equals_the_scalar_one() {
+        if !crate::engine::spatial::trig::has_fma() {
+            return;
+        }
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(11);
+        for n in 1..=9 {
+            for _ in 0..20 {
+                let robot = random_robot(&mut rng, n);
+                let mut v = || (0..n).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect::<Vec<f64>>();
+                let (q, qd) = (v(), v());
+                let g = nalgebra::Vector3::new(0.3, -1.0, -9.81);
+                // the public entry takes the wide kernel on this CPU
+                let (mut m_wide, mut b_wide) = (vec![0.0; n * n], vec![0.0; n]);
+                mass_matrix_and_bias_into(&robot, &q, &qd, g, true, &mut m_wide, &mut b_wide);
+                let (mut m_scalar, mut b_scalar) = (vec![0.0; n * n], vec![0.0; n]);
+                let mut forces = vec![[[0.0; 3]; 2]; n];
+                let mut bias = Bias {
+                    qd: &qd,
+                    out: &mut b_scalar,
+                    forces: &mut forces,
+                    vw: [0.0; 3],
+                    vv: [0.0; 3],
+                    aw: [0.0; 3],
+                    av: scale(v3(&g), -1.0),
+                    fcm: [0.0; 3],
+                    fcf: [0.0; 3],
+                };
+                let mut js = vec![Joint::default(); n];
+                crba_body::<Plain, _>(&robot, &q, true, &mut m_scalar, &mut js, &mut bias);
+                let close =
+                    |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-11 * (1.0 + y.abs()));
+                assert!(close(&m_wide, &m_scalar), "n = {n}: {m_wide:?} vs {m_scalar:?}");
+                assert!(close(&b_wide, &b_scalar), "n = {n}: {b_wide:?} vs {b_scalar:?}");
+            }
+        }
+    }
 }

@@ -255,58 +255,10 @@ mod wide {
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::{Matrix3, Rotation3, Translation3, Unit, Vector3};
     use rand::{RngExt, SeedableRng};
 
     use super::*;
-    use crate::engine::model::chain::Iso;
-    use crate::engine::model::link::{Inertial, Link};
-    use crate::engine::model::{Joint, JointKind};
-
-    /// A chain of `n` joints with random kinds, axes (z or tilted), offsets, fixed transforms and bodies.
-    fn random_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
-        let iso = |rng: &mut rand::rngs::ChaCha8Rng| {
-            let axis = Unit::new_normalize(Vector3::new(rng.random(), rng.random(), rng.random::<f64>() + 0.1));
-            Iso::from_parts(
-                Translation3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>()),
-                Rotation3::from_axis_angle(&axis, 3.0 * rng.random::<f64>()),
-            )
-        };
-        let joints = (0..n)
-            .map(|i| {
-                let axis = match i % 3 {
-                    0 => Vector3::z(),
-                    1 => Vector3::new(rng.random::<f64>() - 0.5, 1.0, rng.random::<f64>() - 0.5),
-                    _ => -Vector3::z(),
-                };
-                Joint {
-                    name: format!("q{i}"),
-                    kind: if rng.random::<f64>() < 0.3 { JointKind::Prismatic } else { JointKind::Revolute },
-                    pre: iso(rng),
-                    axis: Unit::new_normalize(axis),
-                    post: iso(rng),
-                    offset: rng.random::<f64>() - 0.5,
-                    limits: None,
-                    vmax: None,
-                    amax: None,
-                }
-            })
-            .collect();
-        let links = (0..=n)
-            .map(|_| {
-                let a = Matrix3::from_fn(|_, _| rng.random::<f64>() - 0.5);
-                let inertial = Inertial {
-                    mass: 0.5 + rng.random::<f64>(),
-                    com: Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5),
-                    inertia: a * a.transpose() + Matrix3::identity() * 0.01,
-                };
-                Link { inertial: Some(inertial), ..Link::default() }
-            })
-            .collect();
-        let base = iso(rng);
-        let tool = iso(rng);
-        Robot::new("random", joints, base, tool).unwrap().with_links(links)
-    }
+    use crate::engine::dynamics::testing::random_robot;
 
     /// The four-lane kernel and the three-lane one (which CPUs without AVX2 run) give the same torques, on
     /// chains of every length up to 9 (full and partial blocks of four angles), both joint kinds and any axis.
