@@ -142,14 +142,14 @@ pub(crate) fn check(robot: &Robot, what: &'static str, v: &[f64]) -> Result<(), 
 #[cfg(test)]
 pub(crate) mod testing {
     use nalgebra::{Matrix3, Rotation3, Translation3, Unit, Vector3};
-    use rand::RngExt;
+    use rand::{RngExt, SeedableRng};
 
     use crate::engine::model::chain::Iso;
     use crate::engine::model::link::{Inertial, Link};
     use crate::engine::model::{Joint, JointKind, Robot};
 
     /// A chain of `n` joints with random kinds, axes (z or tilted), offsets, fixed transforms and bodies.
-    pub(crate) fn random_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
+    fn random_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
         let iso = |rng: &mut rand::rngs::ChaCha8Rng| {
             let axis = Unit::new_normalize(Vector3::new(rng.random(), rng.random(), rng.random::<f64>() + 0.1));
             Iso::from_parts(
@@ -191,5 +191,24 @@ pub(crate) mod testing {
         let base = iso(rng);
         let tool = iso(rng);
         Robot::new("random", joints, base, tool).unwrap().with_links(links)
+    }
+
+    /// Runs `check(robot, q, q̇, q̈)` on 20 random chains of each length 1..=9 (full and partial blocks of four
+    /// joints), with joint values in [−2, 2).
+    pub(crate) fn on_random_chains(seed: u64, mut check: impl FnMut(&Robot, &[f64], &[f64], &[f64])) {
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+        for n in 1..=9 {
+            for _ in 0..20 {
+                let robot = random_robot(&mut rng, n);
+                let mut v = || (0..n).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect::<Vec<f64>>();
+                let (q, qd, qdd) = (v(), v(), v());
+                check(&robot, &q, &qd, &qdd);
+            }
+        }
+    }
+
+    /// Equal to round-off, relative to 1 + |b|.
+    pub(crate) fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-11 * (1.0 + y.abs()))
     }
 }

@@ -410,10 +410,8 @@ fn sym_mul<A: Arith>(s: &Sym, v: V3) -> V3 {
 
 #[cfg(test)]
 mod tests {
-    use rand::{RngExt, SeedableRng};
-
     use super::*;
-    use crate::engine::dynamics::testing::random_robot;
+    use crate::engine::dynamics::testing::{close, on_random_chains};
 
     /// The four-lane mass matrix and bias equal the three-lane ones (which CPUs without AVX2 run), on chains
     /// of every length up to 9, both joint kinds and any axis.
@@ -423,36 +421,29 @@ mod tests {
         if !crate::engine::spatial::trig::has_fma() {
             return;
         }
-        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(11);
-        for n in 1..=9 {
-            for _ in 0..20 {
-                let robot = random_robot(&mut rng, n);
-                let mut v = || (0..n).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect::<Vec<f64>>();
-                let (q, qd) = (v(), v());
-                let g = nalgebra::Vector3::new(0.3, -1.0, -9.81);
-                // the public entry takes the wide kernel on this CPU
-                let (mut m_wide, mut b_wide) = (vec![0.0; n * n], vec![0.0; n]);
-                mass_matrix_and_bias_into(&robot, &q, &qd, g, true, &mut m_wide, &mut b_wide);
-                let (mut m_scalar, mut b_scalar) = (vec![0.0; n * n], vec![0.0; n]);
-                let mut forces = vec![[[0.0; 3]; 2]; n];
-                let mut bias = Bias {
-                    qd: &qd,
-                    out: &mut b_scalar,
-                    forces: &mut forces,
-                    vw: [0.0; 3],
-                    vv: [0.0; 3],
-                    aw: [0.0; 3],
-                    av: scale(v3(&g), -1.0),
-                    fcm: [0.0; 3],
-                    fcf: [0.0; 3],
-                };
-                let mut js = vec![Joint::default(); n];
-                crba_body::<Plain, _>(&robot, &q, true, &mut m_scalar, &mut js, &mut bias);
-                let close =
-                    |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= 1e-11 * (1.0 + y.abs()));
-                assert!(close(&m_wide, &m_scalar), "n = {n}: {m_wide:?} vs {m_scalar:?}");
-                assert!(close(&b_wide, &b_scalar), "n = {n}: {b_wide:?} vs {b_scalar:?}");
-            }
-        }
+        on_random_chains(11, |robot, q, qd, _| {
+            let n = q.len();
+            let g = nalgebra::Vector3::new(0.3, -1.0, -9.81);
+            // the public entry takes the wide kernel on this CPU
+            let (mut m_wide, mut b_wide) = (vec![0.0; n * n], vec![0.0; n]);
+            mass_matrix_and_bias_into(robot, q, qd, g, true, &mut m_wide, &mut b_wide);
+            let (mut m_scalar, mut b_scalar) = (vec![0.0; n * n], vec![0.0; n]);
+            let mut forces = vec![[[0.0; 3]; 2]; n];
+            let mut bias = Bias {
+                qd,
+                out: &mut b_scalar,
+                forces: &mut forces,
+                vw: [0.0; 3],
+                vv: [0.0; 3],
+                aw: [0.0; 3],
+                av: scale(v3(&g), -1.0),
+                fcm: [0.0; 3],
+                fcf: [0.0; 3],
+            };
+            let mut js = vec![Joint::default(); n];
+            crba_body::<Plain, _>(robot, q, true, &mut m_scalar, &mut js, &mut bias);
+            assert!(close(&m_wide, &m_scalar), "n = {n}: {m_wide:?} vs {m_scalar:?}");
+            assert!(close(&b_wide, &b_scalar), "n = {n}: {b_wide:?} vs {b_scalar:?}");
+        });
     }
 }

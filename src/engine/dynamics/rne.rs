@@ -255,37 +255,28 @@ mod wide {
 
 #[cfg(test)]
 mod tests {
-    use rand::{RngExt, SeedableRng};
-
     use super::*;
-    use crate::engine::dynamics::testing::random_robot;
+    use crate::engine::dynamics::testing::{close, on_random_chains};
 
     /// The four-lane kernel and the three-lane one (which CPUs without AVX2 run) give the same torques, on
-    /// chains of every length up to 9 (full and partial blocks of four angles), both joint kinds and any axis.
+    /// chains of every length up to 9, both joint kinds and any axis.
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn the_wide_kernel_equals_the_scalar_one() {
         if !crate::engine::spatial::trig::has_fma() {
             return;
         }
-        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(7);
-        for n in 1..=9 {
-            for _ in 0..20 {
-                let robot = random_robot(&mut rng, n);
-                let mut v = || (0..n).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect::<Vec<f64>>();
-                let (q, qd, qdd) = (v(), v(), v());
-                let g = [0.3, -1.0, -9.81];
-                let tip = [[1.0, -2.0, 0.5], [0.2, 0.1, -0.3]];
-                let (mut wide_tau, mut scalar_tau) = (vec![0.0; n], vec![0.0; n]);
-                let mut st = vec![wide::State::default(); n];
-                // SAFETY: has_fma() checked the CPU
-                unsafe { wide::rne(robot.zbodies(), robot.offsets4(), &q, &qd, &qdd, g, &tip, &mut wide_tau, &mut st) };
-                let mut st = vec![State::default(); n];
-                rne_scalar(robot.zbodies(), &q, &qd, &qdd, g, &tip, &mut scalar_tau, &mut st);
-                for (a, b) in wide_tau.iter().zip(&scalar_tau) {
-                    assert!((a - b).abs() <= 1e-11 * (1.0 + b.abs()), "n = {n}: {wide_tau:?} vs {scalar_tau:?}");
-                }
-            }
-        }
+        on_random_chains(7, |robot, q, qd, qdd| {
+            let n = q.len();
+            let g = [0.3, -1.0, -9.81];
+            let tip = [[1.0, -2.0, 0.5], [0.2, 0.1, -0.3]];
+            let (mut wide_tau, mut scalar_tau) = (vec![0.0; n], vec![0.0; n]);
+            let mut st = vec![wide::State::default(); n];
+            // SAFETY: has_fma() checked the CPU
+            unsafe { wide::rne(robot.zbodies(), robot.offsets4(), q, qd, qdd, g, &tip, &mut wide_tau, &mut st) };
+            let mut st = vec![State::default(); n];
+            rne_scalar(robot.zbodies(), q, qd, qdd, g, &tip, &mut scalar_tau, &mut st);
+            assert!(close(&wide_tau, &scalar_tau), "n = {n}: {wide_tau:?} vs {scalar_tau:?}");
+        });
     }
 }
