@@ -49,17 +49,7 @@ pub(crate) fn mass_matrix_and_bias_into(
 ) {
     let n = robot.n();
     with_scratch(&FORCES, n, |forces| {
-        let mut b = Bias {
-            qd,
-            out: bias,
-            forces,
-            vw: [0.0; 3],
-            vv: [0.0; 3],
-            aw: [0.0; 3],
-            av: scale(v3(&gravity), -1.0),
-            fcm: [0.0; 3],
-            fcf: [0.0; 3],
-        };
+        let mut b = Bias::new(qd, gravity, bias, forces);
         with_scratch(&SCRATCH, n, |js| crba_world(robot, q, drives, m, js, &mut b))
     });
 }
@@ -93,6 +83,14 @@ struct Bias<'a> {
     av: V3,
     fcm: V3,
     fcf: V3,
+}
+
+impl<'a> Bias<'a> {
+    /// At rest at the base, which accelerates upwards against gravity.
+    fn new(qd: &'a [f64], gravity: nalgebra::Vector3<f64>, out: &'a mut [f64], forces: &'a mut [[V3; 2]]) -> Self {
+        let zero = [0.0; 3];
+        Bias { qd, out, forces, vw: zero, vv: zero, aw: zero, av: scale(v3(&gravity), -1.0), fcm: zero, fcf: zero }
+    }
 }
 
 impl Extra for Bias<'_> {
@@ -429,17 +427,7 @@ mod tests {
             mass_matrix_and_bias_into(robot, q, qd, g, true, &mut m_wide, &mut b_wide);
             let (mut m_scalar, mut b_scalar) = (vec![0.0; n * n], vec![0.0; n]);
             let mut forces = vec![[[0.0; 3]; 2]; n];
-            let mut bias = Bias {
-                qd,
-                out: &mut b_scalar,
-                forces: &mut forces,
-                vw: [0.0; 3],
-                vv: [0.0; 3],
-                aw: [0.0; 3],
-                av: scale(v3(&g), -1.0),
-                fcm: [0.0; 3],
-                fcf: [0.0; 3],
-            };
+            let mut bias = Bias::new(qd, g, &mut b_scalar, &mut forces);
             let mut js = vec![Joint::default(); n];
             crba_body::<Plain, _>(robot, q, true, &mut m_scalar, &mut js, &mut bias);
             assert!(close(&m_wide, &m_scalar), "n = {n}: {m_wide:?} vs {m_scalar:?}");

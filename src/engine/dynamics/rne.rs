@@ -43,16 +43,17 @@ pub fn rne_into(robot: &Robot, q: &[f64], qd: &[f64], qdd: &[f64], opts: &RneOpt
     let g = opts.gravity.unwrap_or(robot.gravity);
     let tip = opts.wrench.map(|w| tip_wrench(robot, q, &w)).unwrap_or([[0.0; 3]; 2]);
     let chain = robot.zbodies();
-    let (q, qd, qdd, tau) = (&q[..n], &qd[..n], &qdd[..n], &mut tau[..n]);
+    let motion = Motion { q: &q[..n], qd: &qd[..n], qdd: &qdd[..n], gravity: v3(&g), tip };
+    let tau = &mut tau[..n];
     #[cfg(target_arch = "x86_64")]
     if crate::engine::spatial::trig::has_fma() {
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        with_scratch(&WIDE, n, |st| unsafe { wide::rne(chain, robot.offsets4(), q, qd, qdd, v3(&g), &tip, tau, st) });
+        with_scratch(&WIDE, n, |st| unsafe { wide::rne(chain, robot.offsets4(), &motion, tau, st) });
     } else {
-        with_scratch(&SCRATCH, n, |st| rne_scalar(chain, q, qd, qdd, v3(&g), &tip, tau, st));
+        with_scratch(&SCRATCH, n, |st| rne_scalar(chain, &motion, tau, st));
     }
     #[cfg(not(target_arch = "x86_64"))]
-    with_scratch(&SCRATCH, n, |st| rne_scalar(chain, q, qd, qdd, v3(&g), &tip, tau, st));
+    with_scratch(&SCRATCH, n, |st| rne_scalar(chain, &motion, tau, st));
     if opts.drives {
         for (i, t) in tau.iter_mut().enumerate() {
             *t += robot.links()[i + 1].drive.torque(qd[i], qdd[i]);
@@ -64,6 +65,16 @@ thread_local! {
     static SCRATCH: std::cell::RefCell<Vec<State>> = const { std::cell::RefCell::new(Vec::new()) };
     #[cfg(target_arch = "x86_64")]
     static WIDE: std::cell::RefCell<Vec<wide::State>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// What the Newton–Euler kernels are given: the joint positions, velocities and accelerations (one per
+/// record), gravity in the world frame, and the tip wrench [f; m] in body n′.
+struct Motion<'a> {
+    q: &'a [f64],
+    qd: &'a [f64],
+    qdd: &'a [f64],
+    gravity: V3,
+    tip: [V3; 2],
 }
 
 /// The wrench the chain carries at the tip for a wrench W the tool exerts on its surroundings (world
@@ -93,18 +104,9 @@ struct State {
 
 /// Newton–Euler on [`ZBody`](crate::engine::dynamics::ZBody) records, three lanes by hand: the kernel for CPUs
 /// without AVX2 and FMA, and the reference the four-lane kernel is tested against.
-#[allow(clippy::too_many_arguments)]
-fn rne_scalar(
-    chain: &[crate::engine::dynamics::ZBody],
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    g: V3,
-    tip: &[V3; 2],
-    tau: &mut [f64],
-    st: &mut [State],
-) {
+fn rne_scalar(chain: &[crate::engine::dynamics::ZBody], motion: &Motion, tau: &mut [f64], st: &mut [State]) {
     type A = Plain;
+    let Motion { q, qd, qdd, gravity: g, tip } = *motion;
     let n = chain.len();
     // body 0's parent is the world: start with ω = 0 and the base accelerating upwards against gravity
     let (mut w, mut wd, mut vd): (V3, V3, V3) = ([0.0; 3], [0.0; 3], scale(g, -1.0));
@@ -140,7 +142,7 @@ fn rne_scalar(
         (w, wd, vd) = (wi, wdi, vdi);
     }
     // backward: the wrench each body passes to its parent, in its own frame
-    let [mut f, mut m] = *tip;
+    let [mut f, mut m] = tip;
     for i in (0..n).rev() {
         if i + 1 < n {
             let child = &st[i + 1];
@@ -157,7 +159,7 @@ fn rne_scalar(
 /// The same recursion four lanes wide.
 #[cfg(target_arch = "x86_64")]
 mod wide {
-    use super::V3;
+    use super::Motion;
     use crate::engine::dynamics::ZBody;
     use crate::engine::simd::{load3, F4};
 
@@ -175,19 +177,9 @@ mod wide {
         cos: f64,
     }
 
-    #[allow(clippy::too_many_arguments)]
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn rne(
-        chain: &[ZBody],
-        offsets4: &[[f64; 4]],
-        q: &[f64],
-        qd: &[f64],
-        qdd: &[f64],
-        g: V3,
-        tip: &[V3; 2],
-        tau: &mut [f64],
-        st: &mut [State],
-    ) {
+    pub(super) fn rne(chain: &[ZBody], offsets4: &[[f64; 4]], motion: &Motion, tau: &mut [f64], st: &mut [State]) {
+        let Motion { q, qd, qdd, gravity: g, tip } = *motion;
         let n = chain.len();
         let (st, tau, q, qd, qdd) = (&mut st[..n], &mut tau[..n], &q[..n], &qd[..n], &qdd[..n]);
         for start in (0..n).step_by(4) {
@@ -270,12 +262,13 @@ mod tests {
             let n = q.len();
             let g = [0.3, -1.0, -9.81];
             let tip = [[1.0, -2.0, 0.5], [0.2, 0.1, -0.3]];
+            let motion = Motion { q, qd, qdd, gravity: g, tip };
             let (mut wide_tau, mut scalar_tau) = (vec![0.0; n], vec![0.0; n]);
             let mut st = vec![wide::State::default(); n];
             // SAFETY: has_fma() checked the CPU
-            unsafe { wide::rne(robot.zbodies(), robot.offsets4(), q, qd, qdd, g, &tip, &mut wide_tau, &mut st) };
+            unsafe { wide::rne(robot.zbodies(), robot.offsets4(), &motion, &mut wide_tau, &mut st) };
             let mut st = vec![State::default(); n];
-            rne_scalar(robot.zbodies(), q, qd, qdd, g, &tip, &mut scalar_tau, &mut st);
+            rne_scalar(robot.zbodies(), &motion, &mut scalar_tau, &mut st);
             assert!(close(&wide_tau, &scalar_tau), "n = {n}: {wide_tau:?} vs {scalar_tau:?}");
         });
     }
