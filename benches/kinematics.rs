@@ -11,9 +11,9 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Matrix6xX;
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
-use robo::engine::kinematics::jacobian::{fk_jacobian_into, JacobianFrame};
-use robo::engine::kinematics::{fk, ik};
-use robo::engine::model::Robot;
+use robo_engine::kinematics::jacobian::{fk_jacobian_into, JacobianFrame};
+use robo_engine::kinematics::{fk, ik};
+use robo_engine::model::Robot;
 
 fn random_q(r: &Robot, rng: &mut ChaCha8Rng) -> Vec<f64> {
     r.joints
@@ -89,7 +89,7 @@ fn benches(c: &mut Criterion) {
 }
 
 fn dynamics_benches(c: &mut Criterion) {
-    use robo::engine::dynamics::{crba::mass_matrix_into, fdyn::fdyn_into, rne::rne_into, RneOptions};
+    use robo_engine::dynamics::{crba::mass_matrix_into, fdyn::fdyn_into, rne::rne_into, RneOptions};
     for (script, name) in [("let ur5 = urdf(\"examples/ur5.urdf\")\n", "ur5"), ("use \"robots/puma560\"\n", "puma560")]
     {
         let r = common::robot_from(script, name);
@@ -121,7 +121,7 @@ fn dynamics_benches(c: &mut Criterion) {
         c.bench_function(&format!("cholesky solve {name}"), |b| {
             b.iter(|| {
                 rhs.copy_from_slice(&v);
-                robo::engine::dynamics::fdyn::cholesky_solve(black_box(&m0), n, &mut rhs).unwrap();
+                robo_engine::dynamics::fdyn::cholesky_solve(black_box(&m0), n, &mut rhs).unwrap();
                 black_box(rhs[0])
             })
         });

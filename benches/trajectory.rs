@@ -8,8 +8,8 @@ use std::hint::black_box;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::Translation3;
-use robo::engine::kinematics::fk;
-use robo::engine::trajectory::{Cartesian, PathLimits, PosePath, Ptp, PtpSpec, Segment, Shape, Sync, Trajectory};
+use robo_engine::kinematics::fk;
+use robo_engine::trajectory::{Cartesian, PathLimits, PosePath, Ptp, PtpSpec, Segment, Shape, Sync, Trajectory};
 
 fn ptp(shape: Shape) -> Trajectory {
     let spec = PtpSpec {

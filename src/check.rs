@@ -441,7 +441,7 @@ impl Checker {
                         if shape.joint.is_some() {
                             joints += 1;
                         }
-                        if shape.joint == Some(crate::engine::model::JointKind::Prismatic) {
+                        if shape.joint == Some(robo_engine::model::JointKind::Prismatic) {
                             all_revolute = false;
                         }
                         for (col, cell) in &shape.constants {
@@ -451,7 +451,7 @@ impl Checker {
                         if let Some(v) = &shape.variable {
                             if let Some((_, off)) = v.offset {
                                 let info = self.expr(off);
-                                let col = if shape.joint == Some(crate::engine::model::JointKind::Revolute) {
+                                let col = if shape.joint == Some(robo_engine::model::JointKind::Revolute) {
                                     Column::Theta
                                 } else {
                                     Column::D
@@ -493,8 +493,8 @@ impl Checker {
                                 );
                             }
                             let expected = match shape.joint {
-                                Some(crate::engine::model::JointKind::Revolute) => Some(Dim::Angle),
-                                Some(crate::engine::model::JointKind::Prismatic) => Some(Dim::Length),
+                                Some(robo_engine::model::JointKind::Revolute) => Some(Dim::Angle),
+                                Some(robo_engine::model::JointKind::Prismatic) => Some(Dim::Length),
                                 None => None,
                             };
                             if shape.joint.is_none() {

@@ -8,7 +8,6 @@ pub mod builtins;
 pub mod check;
 pub mod cli;
 pub mod diag;
-pub mod engine;
 pub mod eval;
 pub mod output;
 pub mod plot;

@@ -5,10 +5,10 @@ use std::fmt::Write;
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::engine::kinematics::jacobian::{self, JacobianFrame};
-use crate::engine::kinematics::{fk, manipulability};
-use crate::engine::model::chain::Iso;
-use crate::engine::model::Robot;
+use robo_engine::kinematics::jacobian::{self, JacobianFrame};
+use robo_engine::kinematics::{fk, manipulability};
+use robo_engine::model::chain::Iso;
+use robo_engine::model::Robot;
 
 const VIEW: f64 = 420.0;
 const MARGIN: f64 = 40.0;
@@ -110,7 +110,7 @@ fn planar_ellipse(robot: &Robot, q: &[f64]) -> Option<Ellipse> {
     let u = svd.u?;
     let s = svd.singular_values;
     let reach: f64 = s.iter().copied().fold(0.0, f64::max).max(1e-9);
-    let scale = 0.25 * crate::engine::kinematics::ik::reach(robot).min(10.0) / reach;
+    let scale = 0.25 * robo_engine::kinematics::ik::reach(robot).min(10.0) / reach;
     let axes = (0..2).map(|i| ([u[(0, i)], u[(1, i)]], s[i] * scale)).collect::<Vec<_>>();
     let r = axes.iter().map(|a| a.1).fold(0.0, f64::max);
     Some((r, axes))

@@ -8,11 +8,11 @@ use std::rc::Rc;
 use nalgebra::DVector;
 
 use crate::diag::{did_you_mean, Diag};
-use crate::engine::model::chain::Iso;
-use crate::engine::model::dh::{self, Convention, DhRow};
-use crate::engine::model::{JointKind, Robot};
 use crate::syntax::units::Dim;
 use crate::syntax::*;
+use robo_engine::model::chain::Iso;
+use robo_engine::model::dh::{self, Convention, DhRow};
+use robo_engine::model::{JointKind, Robot};
 
 /// A robot value.
 #[derive(Clone, Debug)]

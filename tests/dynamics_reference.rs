@@ -7,8 +7,8 @@ mod common;
 use nalgebra::{DMatrix, DVector};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
-use robo::engine::dynamics::{self, RneOptions};
-use robo::engine::model::Robot;
+use robo_engine::dynamics::{self, RneOptions};
+use robo_engine::model::Robot;
 use serde_json::Value as Json;
 
 fn agree(expr: &str, expected: &Json, tol: f64) {

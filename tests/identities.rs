@@ -5,7 +5,7 @@ mod common;
 
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
-use robo::engine::spatial::{euler, quaternion, rotation};
+use robo_engine::spatial::{euler, quaternion, rotation};
 
 const PI: f64 = std::f64::consts::PI;
 

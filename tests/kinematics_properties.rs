@@ -7,10 +7,10 @@ mod common;
 use nalgebra::{Matrix3, Vector3};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
-use robo::engine::kinematics::ik_analytic::{self, Analytic, Goal};
-use robo::engine::kinematics::jacobian::JacobianFrame;
-use robo::engine::kinematics::{fk, ik, jacobian};
-use robo::engine::model::Robot;
+use robo_engine::kinematics::ik_analytic::{self, Analytic, Goal};
+use robo_engine::kinematics::jacobian::JacobianFrame;
+use robo_engine::kinematics::{fk, ik, jacobian};
+use robo_engine::model::Robot;
 
 const ROBOTS: &[&str] = &["planar2", "planar3", "scara", "puma560", "stanford", "panda", "ur5"];
 
@@ -157,7 +157,7 @@ fn closed_form_ik_reproduces_the_target_on_every_branch() {
                 _ => 2,
             };
             assert_eq!(sols.len(), expected, "{name} at {q_true:?}");
-            let wrap = robo::engine::spatial::euler::wrap;
+            let wrap = robo_engine::spatial::euler::wrap;
             assert!(
                 sols.iter().any(|s| s.iter().zip(&q_true).all(|(a, b)| wrap(a - b).abs() < 1e-7)),
                 "{name}: the generating q is a branch"

@@ -11,7 +11,7 @@ use std::f64::consts::PI;
 use nalgebra::{UnitQuaternion, Vector3};
 use rand::rngs::ChaCha8Rng;
 use rand::{RngExt, SeedableRng};
-use robo::engine::trajectory::{Bezier, Ends, Profile, Ptp, PtpSpec, Sequence, Shape, Spline, Sync, Trajectory};
+use robo_engine::trajectory::{Bezier, Ends, Profile, Ptp, PtpSpec, Sequence, Shape, Spline, Sync, Trajectory};
 
 fn spec(from: Vec<f64>, to: Vec<f64>, vmax: Vec<f64>, amax: Vec<f64>, shape: Shape, sync: Sync) -> PtpSpec {
     let n = from.len();
@@ -247,7 +247,7 @@ fn bezier_in_the_language_equals_the_bernstein_sum() {
 
 #[test]
 fn lin_samples_lie_on_the_line_and_the_slerp_arc() {
-    use robo::engine::kinematics::fk::fk_unchecked;
+    use robo_engine::kinematics::fk::fk_unchecked;
     let out = common::eval_json(
         "use \"robots/puma560\"\nlet T0 = fk(puma560, puma560.qn)\nlet T1 = trans(0.05, 0.2, 0.1) * T0 * roty(0.4)\nlet m = lin(puma560, from: puma560.qn, to: T1, v: 0.3, a: 2)\nsample(m, n: 200).data",
     );
@@ -319,8 +319,8 @@ fn blends_stay_in_their_zone_with_a_continuous_velocity() {
 
 #[test]
 fn circ_runs_on_the_circle_through_its_three_points() {
-    use robo::engine::model::chain::Iso;
-    use robo::engine::trajectory::{PathLimits, Segment};
+    use robo_engine::model::chain::Iso;
+    use robo_engine::trajectory::{PathLimits, Segment};
     let (a, b, c) = (Vector3::new(0.5, 0.1, 0.3), Vector3::new(0.6, 0.25, 0.35), Vector3::new(0.45, 0.4, 0.3));
     let r0 = nalgebra::Rotation3::from_euler_angles(0.1, 0.2, 0.3);
     let r1 = nalgebra::Rotation3::from_euler_angles(-0.2, 0.4, 0.1);
@@ -387,8 +387,8 @@ fn plots_show_the_profiles_and_the_tool_path_of_robot_moves() {
 
 #[test]
 fn angular_limits_pace_a_pure_reorientation() {
-    use robo::engine::model::chain::Iso;
-    use robo::engine::trajectory::{PathLimits, Segment};
+    use robo_engine::model::chain::Iso;
+    use robo_engine::trajectory::{PathLimits, Segment};
     let from = Iso::identity();
     let to = Iso::from_parts(nalgebra::Translation3::identity(), nalgebra::Rotation3::from_euler_angles(0.0, 0.0, 1.2));
     let (w, dw) = (0.5, 2.0);

@@ -1,9 +1,9 @@
 //! Shared by the benchmarks: robots built through the language, as a user gets them.
 
-use robo::engine::model::Robot;
 use robo::output::{Format, Output};
 use robo::session::Session;
 use robo::value::Value;
+use robo_engine::model::Robot;
 
 /// Runs `script` (which defines `name`) and returns that robot's chain.
 pub fn robot_from(script: &str, name: &str) -> Robot {

@@ -8,9 +8,9 @@ use nalgebra::{
 
 use super::{Builtin, Param};
 use crate::diag::{did_you_mean, Diag};
-use crate::engine::spatial::{dual_quaternion, quaternion, rotation};
 use crate::syntax::Span;
 use crate::value::{format_number, Value};
+use robo_engine::spatial::{dual_quaternion, quaternion, rotation};
 
 /// Why arguments fit no form.
 #[derive(Clone, Debug, PartialEq)]

@@ -7,9 +7,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
-use crate::engine::control::controllers::{Controller, Law, Reference};
-use crate::engine::control::simulate::{self as sim, Method, Record, Torque};
 use crate::value::{format_number, Type, Value};
+use robo_engine::control::controllers::{Controller, Law, Reference};
+use robo_engine::control::simulate::{self as sim, Method, Record, Torque};
 
 /// A controller as the script made it (gains may be numbers or per-joint vectors; the target a vector or a
 /// function of time).

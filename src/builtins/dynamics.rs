@@ -5,9 +5,9 @@ use nalgebra::{DVector, Vector3, Vector6};
 
 use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
-use crate::engine::dynamics::{self, DynamicsError, RneOptions};
 use crate::robots::RobotValue;
 use crate::value::{Type, Value};
+use robo_engine::dynamics::{self, DynamicsError, RneOptions};
 
 fn with_dynamics(c: &Call) -> Result<std::rc::Rc<RobotValue>, Diag> {
     let r = c.robot(0)?;

@@ -7,14 +7,14 @@ use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
 use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
-use crate::engine::kinematics::ik_analytic::{self, Analytic, Goal};
-use crate::engine::kinematics::jacobian::JacobianFrame;
-use crate::engine::kinematics::{fk, ik, jacobian, manipulability as manip};
-use crate::engine::model::dh;
 use crate::robots::RobotValue;
 use crate::value::{format_number, Type, Value};
+use robo_engine::kinematics::ik_analytic::{self, Analytic, Goal};
+use robo_engine::kinematics::jacobian::JacobianFrame;
+use robo_engine::kinematics::{fk, ik, jacobian, manipulability as manip};
+use robo_engine::model::dh;
 
-fn pose_value(p: crate::engine::model::chain::Iso) -> Value {
+fn pose_value(p: robo_engine::model::chain::Iso) -> Value {
     Value::Pose(Rc::new(p))
 }
 
@@ -401,10 +401,10 @@ fn ik_all_fn(c: &mut Call) -> Result<Value, Diag> {
 }
 
 fn angle_close(a: f64, b: f64) -> bool {
-    crate::engine::spatial::euler::wrap(a - b).abs() < 1e-6
+    robo_engine::spatial::euler::wrap(a - b).abs() < 1e-6
 }
 
-fn random_start(robot: &crate::engine::model::Robot, seed: u64) -> Vec<f64> {
+fn random_start(robot: &robo_engine::model::Robot, seed: u64) -> Vec<f64> {
     use rand::{RngExt, SeedableRng};
     let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15));
     robot

@@ -6,8 +6,8 @@ use nalgebra::{DMatrix, DVector, IsometryMatrix3, Vector3};
 
 use super::{opt, p, ret, var, Builtin, Call, PTy, RET_ANY};
 use crate::diag::Diag;
-use crate::engine::linalg;
 use crate::value::{format_number, Type, Value};
+use robo_engine::linalg;
 
 fn eye(c: &mut Call) -> Result<Value, Diag> {
     let n = c.int(0, 1)?;
@@ -70,7 +70,7 @@ fn inv(c: &mut Call) -> Result<Value, Diag> {
             }
             Ok(Value::Quat(Rc::new(q.conjugate() / n2)))
         }
-        Value::DualQuat(d) => Ok(super::args::dq_value(crate::engine::spatial::dual_quaternion::conjugate(&d))),
+        Value::DualQuat(d) => Ok(super::args::dq_value(robo_engine::spatial::dual_quaternion::conjugate(&d))),
         Value::Num(x) if x != 0.0 => Ok(Value::Num(1.0 / x)),
         Value::Num(_) => Err(c.error_at(0, "robo::value::singular", "0 has no inverse", "zero")),
         Value::Matrix(_) => {

@@ -47,7 +47,7 @@ fn trajectory_svg(c: &Call, m: &crate::builtins::trajectory::TrajValue) -> Resul
     };
     let (q, qd, qdd) = (rows(0), rows(1), rows(2));
     let path: Option<Vec<[f64; 3]>> = match (&m.traj, &m.robot) {
-        (crate::engine::trajectory::Trajectory::Cartesian(cart), _) => Some(
+        (robo_engine::trajectory::Trajectory::Cartesian(cart), _) => Some(
             times
                 .iter()
                 .map(|&t| {
@@ -59,7 +59,7 @@ fn trajectory_svg(c: &Call, m: &crate::builtins::trajectory::TrajValue) -> Resul
         (_, Some(r)) => Some(
             q.iter()
                 .map(|qi| {
-                    let p = crate::engine::kinematics::fk::fk_unchecked(&r.robot, qi).translation.vector;
+                    let p = robo_engine::kinematics::fk::fk_unchecked(&r.robot, qi).translation.vector;
                     [p.x, p.y, p.z]
                 })
                 .collect(),

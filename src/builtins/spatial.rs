@@ -7,9 +7,9 @@ use nalgebra::{IsometryMatrix3, Quaternion, Translation3, Vector3};
 use super::args::dq_value;
 use super::{opt, p, pd, ret, Builtin, Call, PTy, RET_ANY};
 use crate::diag::Diag;
-use crate::engine::spatial::{axis_angle, dual_quaternion, euler, quaternion, rotation};
 use crate::syntax::units::Dim;
 use crate::value::{Type, Value};
+use robo_engine::spatial::{axis_angle, dual_quaternion, euler, quaternion, rotation};
 
 fn rot_value(r: nalgebra::Rotation3<f64>) -> Value {
     Value::Rotation(Rc::new(r))

@@ -9,15 +9,15 @@ use nalgebra::{DMatrix, DVector, Vector3};
 
 use super::{opt, optd, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
-use crate::engine::kinematics::{fk, ik};
-use crate::engine::model::chain::Iso;
-use crate::engine::trajectory::{
-    self as traj, Bezier, Cartesian, Ends, FollowError, FollowFailure, PathLimits, PosePath, ProfileError, Ptp,
-    PtpSpec, Segment, Sequence, Shape, Spline, SplineError, Sync, Trajectory,
-};
 use crate::robots::RobotValue;
 use crate::syntax::units::Dim;
 use crate::value::{format_number, Type, Value};
+use robo_engine::kinematics::{fk, ik};
+use robo_engine::model::chain::Iso;
+use robo_engine::trajectory::{
+    self as traj, Bezier, Cartesian, Ends, FollowError, FollowFailure, PathLimits, PosePath, ProfileError, Ptp,
+    PtpSpec, Segment, Sequence, Shape, Spline, SplineError, Sync, Trajectory,
+};
 
 /// A trajectory as the script sees it.
 #[derive(Debug)]
@@ -733,7 +733,7 @@ fn default_samples(duration: f64) -> usize {
 
 /// Arms that cannot turn the tool (a planar arm of two joints) follow only the position.
 fn position_only(robot: &RobotValue) -> bool {
-    !crate::engine::kinematics::manipulability::task_rows(&robot.robot).iter().any(|&r| r >= 3)
+    !robo_engine::kinematics::manipulability::task_rows(&robot.robot).iter().any(|&r| r >= 3)
 }
 
 fn cartesian(c: &mut Call, kind: &'static str) -> Result<Value, Diag> {
@@ -1147,7 +1147,7 @@ fn check_limits_fn(c: &mut Call) -> Result<Value, Diag> {
     let cols = m.traj.sample_at(&times).map_err(|(t, e)| m.eval_err(t, e, c.span))?;
     let mut report = Vec::new();
     for i in 0..n {
-        let unit = if robot.robot.joints[i].kind == crate::engine::model::JointKind::Revolute { "rad" } else { "m" };
+        let unit = if robot.robot.joints[i].kind == robo_engine::model::JointKind::Revolute { "rad" } else { "m" };
         let lim = robot.robot.joints[i].limits;
         let (v, a) = (vmax[i], amax[i]);
         let position = move |x: f64| {

@@ -7,9 +7,9 @@ use nalgebra::DVector;
 
 use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::{did_you_mean, Diag};
-use crate::engine::model::urdf::{self, UrdfError};
 use crate::robots::RobotValue;
 use crate::value::{Type, Value};
+use robo_engine::model::urdf::{self, UrdfError};
 
 /// Resolves `package://pkg/rest` against the folders in `ROBO_PACKAGE_PATH` and the URDF's own folder and
 /// its ancestors (no ROS needed); other names are taken relative to the URDF's folder.

@@ -4,9 +4,9 @@ use std::rc::Rc;
 
 use nalgebra::{DMatrix, DVector, Vector3};
 
-use crate::engine::spatial::{dual_quaternion, quaternion};
 use crate::syntax::{BinOp, UnOp};
 use crate::value::{format_number, Value};
+use robo_engine::spatial::{dual_quaternion, quaternion};
 
 /// Why an operation failed: a message and optional help, placed by the caller.
 #[derive(Debug)]

@@ -5,10 +5,10 @@
 use nalgebra::{Matrix3, Vector3};
 
 use crate::diag::Diag;
-use crate::engine::model::link::{Drive, Inertial, Link};
 use crate::syntax::units::Dim;
 use crate::syntax::*;
 use crate::value::{format_number, Value};
+use robo_engine::model::link::{Drive, Inertial, Link};
 
 /// The columns of a dynamics table.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -120,7 +120,7 @@ impl Printer {
     }
 
     fn robot(&self, r: &crate::robots::RobotValue, indent: usize) -> String {
-        use crate::engine::model::dh::Convention;
+        use robo_engine::model::dh::Convention;
         let pad = " ".repeat(indent);
         let mut out = format!("robot {}", r.robot.name);
         if let Some(t) = &r.title {
@@ -148,18 +148,18 @@ impl Printer {
             let mut j = 0;
             for row in &table.rows {
                 let (tag, theta, d) = match row.joint {
-                    Some(crate::engine::model::JointKind::Revolute) => {
+                    Some(robo_engine::model::JointKind::Revolute) => {
                         j += 1;
                         (j.to_string(), with_offset(&row.name, row.theta, self, true), format_number(row.d))
                     }
-                    Some(crate::engine::model::JointKind::Prismatic) => {
+                    Some(robo_engine::model::JointKind::Prismatic) => {
                         j += 1;
                         (j.to_string(), self.angle_or_rad(row.theta), with_offset(&row.name, row.d, self, false))
                     }
                     None => ("-".into(), self.angle_or_rad(row.theta), format_number(row.d)),
                 };
                 let limits = match (row.limits, row.joint) {
-                    (Some((lo, hi)), Some(crate::engine::model::JointKind::Revolute)) => {
+                    (Some((lo, hi)), Some(robo_engine::model::JointKind::Revolute)) => {
                         format!("{}..{}", self.angle_or_rad(lo), self.angle_or_rad(hi))
                     }
                     (Some((lo, hi)), _) => format!("{}..{}", format_number(lo), format_number(hi)),

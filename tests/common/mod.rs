@@ -90,7 +90,7 @@ pub fn rtb_reference() -> serde_json::Value {
 }
 
 /// Builds a stdlib robot through the language and returns its engine chain.
-pub fn stdlib_robot(name: &str) -> robo::engine::model::Robot {
+pub fn stdlib_robot(name: &str) -> robo_engine::model::Robot {
     let (mut session, _, err) = session(robo::output::Format::Text);
     let status = session.run_source("<robot>", &format!("use \"robots/{name}\"\n"), None);
     assert_eq!(status, robo::session::Status::Ok, "{}", err.text());

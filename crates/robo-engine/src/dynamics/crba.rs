@@ -1,0 +1,435 @@
+//! The joint-space mass matrix M(q) by the composite rigid body algorithm (Featherstone, "Rigid Body
+//! Dynamics Algorithms", §6.2; lecture 4): each body's composite inertia (itself and everything beyond it)
+//! times its joint's motion gives one column, carried back to the joints before it.
+
+use nalgebra::DMatrix;
+
+use super::small::{add, axpy, cross, dot, mul, rows, scale, v3, with_scratch, M3, V3};
+use super::{check, DynamicsError};
+use crate::kinematics::fk::fk_walk;
+use crate::model::{JointKind, Robot};
+use crate::spatial::trig::{Arith, Plain};
+
+/// M(q), n×n, symmetric positive (semi-)definite. Includes the drives' reflected inertia G²·Jm when
+/// `drives` is set and they are given.
+pub fn mass_matrix(robot: &Robot, q: &[f64], drives: bool) -> Result<DMatrix<f64>, DynamicsError> {
+    check(robot, "q", q)?;
+    let n = robot.n();
+    let mut m = DMatrix::zeros(n, n);
+    mass_matrix_into(robot, q, drives, m.as_mut_slice());
+    Ok(m)
+}
+
+/// [`mass_matrix`] into a column-major n×n slice (no allocation after the first call on a thread).
+///
+/// Everything is expressed in the world frame: each body's spatial inertia about the world origin,
+/// (m, h = m·c, I_O = I_c + m(|c|²·1 − c cᵀ)), so that composite bodies are plain sums; the momentum of
+/// composite i under joint i's unit motion, projected on joint j's axis about its origin, is M_ij.
+pub fn mass_matrix_into(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64]) {
+    with_scratch(&SCRATCH, robot.n(), |js| crba_world(robot, q, drives, m, js, &mut MassOnly));
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Vec<Joint>> = const { std::cell::RefCell::new(Vec::new()) };
+    static FORCES: std::cell::RefCell<Vec<[V3; 2]>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// M(q) and the bias b(q, q̇) = C(q, q̇)q̇ + g(q) (+ the drives' friction) in one pass over the chain, for
+/// forward dynamics: the bias is Newton–Euler in world-origin Plücker coordinates on the same kinematics
+/// and the same world inertias as the mass matrix (Featherstone §5.3): V_i = V_{i−1} + S_i q̇_i,
+/// A_i = A_{i−1} + V_i × S_i q̇_i from A_0 = (0, −g), f_i = I_i A_i + V_i ×* I_i V_i, b_i = S_iᵀ Σ_{k≥i} f_k.
+pub(crate) fn mass_matrix_and_bias_into(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    gravity: nalgebra::Vector3<f64>,
+    drives: bool,
+    m: &mut [f64],
+    bias: &mut [f64],
+) {
+    let n = robot.n();
+    with_scratch(&FORCES, n, |forces| {
+        let mut b = Bias::new(qd, gravity, bias, forces);
+        with_scratch(&SCRATCH, n, |js| crba_world(robot, q, drives, m, js, &mut b))
+    });
+}
+
+/// What a pass computes besides the mass matrix, per body on the way out and per joint on the way back.
+trait Extra {
+    fn body<A: Arith>(&mut self, i: usize, w: V3, v: V3, inertia_o: &Sym, h: V3, mass: f64);
+    fn back<A: Arith>(&mut self, i: usize, w: V3, v: V3, robot: &Robot, drives: bool);
+}
+
+/// The mass matrix alone.
+struct MassOnly;
+
+impl Extra for MassOnly {
+    #[inline(always)]
+    fn body<A: Arith>(&mut self, _: usize, _: V3, _: V3, _: &Sym, _: V3, _: f64) {}
+    #[inline(always)]
+    fn back<A: Arith>(&mut self, _: usize, _: V3, _: V3, _: &Robot, _: bool) {}
+}
+
+/// The bias: joint velocities, where to write it, and the running spatial velocity (vw, vv), acceleration
+/// (aw, av) and composite force (fcm, fcf) at the world origin.
+struct Bias<'a> {
+    qd: &'a [f64],
+    out: &'a mut [f64],
+    /// Per body the spatial force f_i = I_i A_i + V_i ×* I_i V_i (moment about the origin, force).
+    forces: &'a mut [[V3; 2]],
+    vw: V3,
+    vv: V3,
+    aw: V3,
+    av: V3,
+    fcm: V3,
+    fcf: V3,
+}
+
+impl<'a> Bias<'a> {
+    /// At rest at the base, which accelerates upwards against gravity.
+    fn new(qd: &'a [f64], gravity: nalgebra::Vector3<f64>, out: &'a mut [f64], forces: &'a mut [[V3; 2]]) -> Self {
+        let zero = [0.0; 3];
+        Bias { qd, out, forces, vw: zero, vv: zero, aw: zero, av: scale(v3(&gravity), -1.0), fcm: zero, fcf: zero }
+    }
+}
+
+impl Extra for Bias<'_> {
+    #[inline(always)]
+    fn body<A: Arith>(&mut self, i: usize, w: V3, v: V3, inertia_o: &Sym, h: V3, mass: f64) {
+        let x = self.qd[i];
+        let (sw, sv) = (scale(w, x), scale(v, x));
+        let (pw, pv) = (self.vw, self.vv);
+        let (vw, vv) = (add(pw, sw), add(pv, sv));
+        // A_i = A_{i−1} + V_{i−1} × S q̇ (the same as with V_i: S q̇ × S q̇ = 0)
+        let aw = add(self.aw, cross::<A>(pw, sw));
+        let av = add(self.av, add(cross::<A>(pw, sv), cross::<A>(pv, sw)));
+        // momentum I V and I A: (I_O ω + h × v, m v + ω × h)
+        let l = add(sym_mul::<A>(inertia_o, vw), cross::<A>(h, vv));
+        let pm = axpy::<A>(cross::<A>(vw, h), mass, vv);
+        let la = add(sym_mul::<A>(inertia_o, aw), cross::<A>(h, av));
+        let pa = axpy::<A>(cross::<A>(aw, h), mass, av);
+        // f = I A + V ×* (I V), with (ω, v) ×* (n, f) = (ω × n + v × f, ω × f)
+        self.forces[i] = [add(la, add(cross::<A>(vw, l), cross::<A>(vv, pm))), add(pa, cross::<A>(vw, pm))];
+        (self.vw, self.vv, self.aw, self.av) = (vw, vv, aw, av);
+    }
+
+    #[inline(always)]
+    fn back<A: Arith>(&mut self, i: usize, w: V3, v: V3, robot: &Robot, drives: bool) {
+        self.fcm = add(self.fcm, self.forces[i][0]);
+        self.fcf = add(self.fcf, self.forces[i][1]);
+        self.out[i] = dot::<A>(w, self.fcm) + dot::<A>(v, self.fcf);
+        if drives {
+            self.out[i] += robot.links()[i + 1].drive.torque(self.qd[i], 0.0);
+        }
+    }
+}
+
+#[derive(Clone, Copy, Default)]
+struct Joint {
+    /// The joint's unit motion as a twist at the world origin (Plücker): (ω, v_O) = (a, o × a) for a
+    /// revolute joint, (0, a) for a prismatic one.
+    w: V3,
+    v: V3,
+    mass: f64,
+    h: V3,
+    inertia_o: Sym,
+}
+
+fn crba_world<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], extra: &mut E) {
+    #[cfg(target_arch = "x86_64")]
+    if crate::spatial::trig::has_fma() {
+        let n = robot.n();
+        return with_scratch(&WIDE, n, |st| {
+            with_scratch(&TWISTS, n.div_ceil(4), |twists| {
+                // SAFETY: the CPU has FMA and AVX2 (checked just above)
+                unsafe { wide::crba(robot, &q[..n], drives, &mut m[..n * n], st, twists, extra) }
+            })
+        });
+    }
+    crba_body::<Plain, E>(robot, q, drives, m, js, extra)
+}
+
+#[cfg(target_arch = "x86_64")]
+thread_local! {
+    static WIDE: std::cell::RefCell<Vec<wide::Body>> = const { std::cell::RefCell::new(Vec::new()) };
+    static TWISTS: std::cell::RefCell<Vec<[[f64; 4]; 6]>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The same algorithm four lanes wide, on the [`ZBody`](crate::dynamics::ZBody) records. Lanes that
+/// a product needs one at a time are broadcast from memory, not shuffled out of registers (shuffles all
+/// compete for one execution port), and the entries of M come four at a time from the joint twists stored
+/// component by component.
+#[cfg(target_arch = "x86_64")]
+mod wide {
+    use super::{Extra, Sym, V3};
+    use crate::model::Robot;
+    use crate::simd::F4;
+    use crate::spatial::trig::Fused;
+
+    /// What the backward pass needs of one body, and the lanes the forward pass broadcasts.
+    #[derive(Clone, Copy, Default)]
+    pub(super) struct Body {
+        /// the joint's unit twist at the world origin (ω, v_O)
+        w: [f64; 4],
+        v: [f64; 4],
+        /// m·c and the inertia about the world origin (columns), in the world frame
+        h: [f64; 4],
+        inertia_o: [[f64; 4]; 3],
+        mass: f64,
+        /// the body's world rotation (columns) and centre of mass
+        rot: [[f64; 4]; 3],
+        com: [f64; 4],
+        sin: f64,
+        cos: f64,
+    }
+
+    fn three(v: &[f64; 4]) -> V3 {
+        [v[0], v[1], v[2]]
+    }
+
+    /// M(q) into `m` (column-major n×n), `st` and `twists` scratch (n bodies, and ⌈n/4⌉ blocks of four
+    /// joint twists by component: ωx of joints 4b..4b+3, ωy, ωz, vx, vy, vz).
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn crba<E: Extra>(
+        robot: &Robot,
+        q: &[f64],
+        drives: bool,
+        m: &mut [f64],
+        st: &mut [Body],
+        twists: &mut [[[f64; 4]; 6]],
+        extra: &mut E,
+    ) {
+        let chain = robot.zbodies();
+        let n = chain.len();
+        let (st, q) = (&mut st[..n], &q[..n]);
+        for start in (0..n).step_by(4) {
+            let (s, c) =
+                crate::spatial::trig::sin_cos_joints4(&q[start..n.min(start + 4)], &robot.offsets4()[start / 4]);
+            for (k, body) in st[start..].iter_mut().take(4).enumerate() {
+                (body.sin, body.cos) = (s[k], c[k]);
+            }
+        }
+        // forward: the world pose of each joint and body, the joint's twist and the body's world inertia
+        let b = F4::bcast;
+        let (mut c0, mut c1, mut c2) =
+            (F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0));
+        let mut p = F4::default();
+        for (i, z) in chain.iter().enumerate() {
+            p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
+            let col = |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
+            let (n0, n1, n2) = (col(0), col(1), col(2));
+            let (w, v);
+            if z.prismatic {
+                p = n2.madd(F4::splat(q[i] + z.offset), p);
+                (c0, c1, c2) = (n0, n1, n2);
+                (w, v) = (F4::default(), c2);
+            } else {
+                let (sn, cs) = (b(&st[i].sin), b(&st[i].cos));
+                (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
+                (w, v) = (c2, p.cross(c2));
+            }
+            let body = &mut st[i];
+            c0.store(&mut body.rot[0]);
+            c1.store(&mut body.rot[1]);
+            c2.store(&mut body.rot[2]);
+            let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
+            com.store(&mut body.com);
+            // C·I (columns), then (C·I)·Cᵀ column by column with C's entries from memory
+            let ci = if z.diagonal {
+                [c0.mul(b(&z.inertia[0][0])), c1.mul(b(&z.inertia[1][1])), c2.mul(b(&z.inertia[2][2]))]
+            } else {
+                let k =
+                    |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
+                [k(0), k(1), k(2)]
+            };
+            // parallel axis: m(|c|²·1 − c cᵀ); |c|² lands in every lane of cc + cc.yzx + cc.yzx.yzx
+            let cc = com.mul(com);
+            let cc_yzx = cc.yzx();
+            let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(F4::splat(z.mass));
+            let mcom = com.mul(F4::splat(z.mass));
+            let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
+            for (j, unit) in unit.iter().enumerate() {
+                let rotated =
+                    ci[2].madd(b(&body.rot[2][j]), ci[1].madd(b(&body.rot[1][j]), ci[0].mul(b(&body.rot[0][j]))));
+                let column = mc2.madd(*unit, mcom.nmadd(b(&body.com[j]), rotated));
+                column.store(&mut body.inertia_o[j]);
+            }
+            w.store(&mut body.w);
+            v.store(&mut body.v);
+            mcom.store(&mut body.h);
+            body.mass = z.mass;
+            let block = &mut twists[i / 4];
+            for k in 0..3 {
+                block[k][i % 4] = body.w[k];
+                block[3 + k][i % 4] = body.v[k];
+            }
+            let io = &body.inertia_o;
+            let sym: Sym = [io[0][0], io[1][1], io[2][2], io[1][0], io[2][0], io[2][1]];
+            extra.body::<Fused>(i, three(&body.w), three(&body.v), &sym, three(&body.h), z.mass);
+        }
+        // backward: composites as sums; column i's momentum against every joint j ≤ i, four at a time
+        let (mut cm, mut ch) = (0.0, F4::default());
+        let mut cio = [F4::default(); 3];
+        let mut lp = [[0.0; 4]; 2];
+        for i in (0..n).rev() {
+            let body = &st[i];
+            cm += body.mass;
+            ch = ch.add(F4::load(&body.h));
+            for (k, c) in cio.iter_mut().enumerate() {
+                *c = c.add(F4::load(&body.inertia_o[k]));
+            }
+            let (w, v) = (F4::load(&body.w), F4::load(&body.v));
+            let pm = v.mul(F4::splat(cm)).add(w.cross(ch));
+            let l = cio[2].madd(b(&body.w[2]), cio[1].madd(b(&body.w[1]), cio[0].mul(b(&body.w[0])))).add(ch.cross(v));
+            l.store(&mut lp[0]);
+            pm.store(&mut lp[1]);
+            for (jb, block) in twists[..=i / 4].iter().enumerate() {
+                let j0 = 4 * jb;
+                let t = |k: usize| F4::load(&block[k]);
+                let value = t(5).madd(
+                    b(&lp[1][2]),
+                    t(4).madd(
+                        b(&lp[1][1]),
+                        t(3).madd(
+                            b(&lp[1][0]),
+                            t(2).madd(b(&lp[0][2]), t(1).madd(b(&lp[0][1]), t(0).mul(b(&lp[0][0])))),
+                        ),
+                    ),
+                );
+                value.store_first(&mut m[i * n + j0..], i + 1 - j0);
+            }
+            if drives {
+                m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();
+            }
+            extra.back::<Fused>(i, three(&body.w), three(&body.v), robot, drives);
+        }
+        // the upper triangle
+        for i in 0..n {
+            for j in 0..i {
+                m[j * n + i] = m[i * n + j];
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn crba_body<A: Arith, E: Extra>(
+    robot: &Robot,
+    q: &[f64],
+    drives: bool,
+    m: &mut [f64],
+    js: &mut [Joint],
+    extra: &mut E,
+) {
+    let n = robot.n();
+    // forward, on the FK loop: each joint's axis and origin, and each body's inertia about the world origin
+    fk_walk::<A>(robot, q, &mut |_, _, _| {}, &mut |i, r, p| {
+        // a joint's motion leaves its own axis, and a rotation its origin, where they were: both can be
+        // read off the moved frame
+        let step = &robot.steps()[i];
+        let axis = if step.z { [r[0][2], r[1][2], r[2][2]] } else { mul::<A>(r, v3(&step.axis.into_inner())) };
+        let origin = *p;
+        let b = robot.body(i);
+        let c = add(*p, mul::<A>(r, v3(&b.com)));
+        let inertia_o = inertia_about_origin::<A>(r, &b.inertia, b.diagonal, b.mass, c);
+        let (w, v) = match step.kind {
+            JointKind::Revolute => (axis, cross::<A>(origin, axis)),
+            JointKind::Prismatic => ([0.0; 3], axis),
+        };
+        let h = scale(c, b.mass);
+        extra.body::<A>(i, w, v, &inertia_o, h, b.mass);
+        js[i] = Joint { w, v, mass: b.mass, h, inertia_o };
+    });
+    // backward: composites as sums, one column each
+    let (mut cm, mut ch, mut ci): (f64, V3, Sym) = (0.0, [0.0; 3], [0.0; 6]);
+    for i in (0..n).rev() {
+        cm += js[i].mass;
+        ch = add(ch, js[i].h);
+        let io = &js[i].inertia_o;
+        ci = [ci[0] + io[0], ci[1] + io[1], ci[2] + io[2], ci[3] + io[3], ci[4] + io[4], ci[5] + io[5]];
+        // the momentum (l about the origin, p) of composite i moving with joint i's unit twist (ω, v)
+        let (w, v) = (js[i].w, js[i].v);
+        let pm = add(scale(v, cm), cross::<A>(w, ch));
+        let l = add(sym_mul::<A>(&ci, w), cross::<A>(ch, v));
+        // M_ij = S_jᵀ·h: the power of that momentum on joint j's unit twist
+        for (j, jj) in js[..=i].iter().enumerate() {
+            let value = A::madd(jj.w[0], l[0], A::madd(jj.w[1], l[1], A::madd(jj.w[2], l[2], dot::<A>(jj.v, pm))));
+            m[i * n + j] = value;
+            m[j * n + i] = value;
+        }
+        if drives {
+            m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();
+        }
+        extra.back::<A>(i, w, v, robot, drives);
+    }
+}
+
+/// A body's inertia about the world origin: R·I·Rᵀ (as Σₖ dₖ rₖ rₖᵀ for a diagonal I) plus m(|c|²·1 − c cᵀ).
+#[inline(always)]
+fn inertia_about_origin<A: Arith>(r: &M3, ib: &nalgebra::Matrix3<f64>, diagonal: bool, mass: f64, c: V3) -> Sym {
+    let c2 = dot::<A>(c, c);
+    let mut ri = [[0.0; 3]; 3];
+    if diagonal {
+        let d = [ib[(0, 0)], ib[(1, 1)], ib[(2, 2)]];
+        for row in 0..3 {
+            ri[row] = [r[row][0] * d[0], r[row][1] * d[1], r[row][2] * d[2]];
+        }
+    } else {
+        let ibr = rows(ib);
+        for row in 0..3 {
+            for col in 0..3 {
+                ri[row][col] =
+                    A::madd(r[row][0], ibr[0][col], A::madd(r[row][1], ibr[1][col], r[row][2] * ibr[2][col]));
+            }
+        }
+    }
+    let e = |row: usize, col: usize| {
+        let ric = A::madd(ri[row][0], r[col][0], A::madd(ri[row][1], r[col][1], ri[row][2] * r[col][2]));
+        let shift = if row == col { c2 - c[row] * c[col] } else { -c[row] * c[col] };
+        A::madd(mass, shift, ric)
+    };
+    [e(0, 0), e(1, 1), e(2, 2), e(0, 1), e(0, 2), e(1, 2)]
+}
+
+/// A symmetric 3×3 matrix as (xx, yy, zz, xy, xz, yz).
+type Sym = [f64; 6];
+
+/// S·v for a symmetric S.
+#[inline(always)]
+fn sym_mul<A: Arith>(s: &Sym, v: V3) -> V3 {
+    [
+        A::madd(s[0], v[0], A::madd(s[3], v[1], s[4] * v[2])),
+        A::madd(s[3], v[0], A::madd(s[1], v[1], s[5] * v[2])),
+        A::madd(s[4], v[0], A::madd(s[5], v[1], s[2] * v[2])),
+    ]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dynamics::testing::{close, on_random_chains};
+
+    /// The four-lane mass matrix and bias equal the three-lane ones (which CPUs without AVX2 run), on chains
+    /// of every length up to 9, both joint kinds and any axis.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn the_wide_kernel_equals_the_scalar_one() {
+        if !crate::spatial::trig::has_fma() {
+            return;
+        }
+        on_random_chains(11, |robot, q, qd, _| {
+            let n = q.len();
+            let g = nalgebra::Vector3::new(0.3, -1.0, -9.81);
+            // the public entry takes the wide kernel on this CPU
+            let (mut m_wide, mut b_wide) = (vec![0.0; n * n], vec![0.0; n]);
+            mass_matrix_and_bias_into(robot, q, qd, g, true, &mut m_wide, &mut b_wide);
+            let (mut m_scalar, mut b_scalar) = (vec![0.0; n * n], vec![0.0; n]);
+            let mut forces = vec![[[0.0; 3]; 2]; n];
+            let mut bias = Bias::new(qd, g, &mut b_scalar, &mut forces);
+            let mut js = vec![Joint::default(); n];
+            crba_body::<Plain, _>(robot, q, true, &mut m_scalar, &mut js, &mut bias);
+            assert!(close(&m_wide, &m_scalar), "n = {n}: {m_wide:?} vs {m_scalar:?}");
+            assert!(close(&b_wide, &b_scalar), "n = {n}: {b_wide:?} vs {b_scalar:?}");
+        });
+    }
+}

@@ -1,0 +1,162 @@
+//! Forward kinematics: the tool pose and every link frame, in the world frame (lecture 2, "Direkte
+//! Kinematik"): ⁰Tₙ = base · A₁(q₁) ⋯ Aₙ(qₙ), then · tool.
+
+use super::super::model::chain::{apply_motion, Fixed, Iso, JointKind, Robot, RobotError};
+use crate::spatial::trig::{has_fma, Arith, Fused, Plain};
+
+/// The tool pose base·A₁⋯Aₙ·tool. `q` has one entry per joint (rad or m).
+pub fn fk(robot: &Robot, q: &[f64]) -> Result<Iso, RobotError> {
+    robot.check_q(q)?;
+    Ok(fk_unchecked(robot, q))
+}
+
+/// [`fk`] without the size check, for hot loops that checked once.
+#[inline]
+pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
+    #[cfg(target_arch = "x86_64")]
+    if has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        return unsafe { fk_fused(robot, q) };
+    }
+    fk_body::<Plain>(robot, q, &mut |_, _, _| {})
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2")]
+unsafe fn fk_fused(robot: &Robot, q: &[f64]) -> Iso {
+    fk_body::<Fused>(robot, q, &mut |_, _, _| {})
+}
+
+/// The FK loop, with the pose in twelve local scalars so that it stays in registers across the joints.
+/// `joint(i, r, p)` sees the pose just before joint i moves (its axis and origin), for the Jacobian.
+#[inline(always)]
+pub(crate) fn fk_body<A: Arith>(
+    robot: &Robot,
+    q: &[f64],
+    joint: &mut impl FnMut(usize, &[[f64; 3]; 3], &[f64; 3]),
+) -> Iso {
+    fk_walk::<A>(robot, q, joint, &mut |_, _, _| {})
+}
+
+/// The FK loop with two observers: `joint(i, r, p)` sees joint i's frame before its motion (its axis and
+/// origin), `body(i, r, p)` the body it moves, just after the motion (for the dynamics).
+#[inline(always)]
+pub(crate) fn fk_walk<A: Arith>(
+    robot: &Robot,
+    q: &[f64],
+    joint: &mut impl FnMut(usize, &[[f64; 3]; 3], &[f64; 3]),
+    body: &mut impl FnMut(usize, &[[f64; 3]; 3], &[f64; 3]),
+) -> Iso {
+    let t = robot.first();
+    let m = t.rotation.matrix();
+    let mut r =
+        [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]];
+    let mut p = [t.translation.x, t.translation.y, t.translation.z];
+    let steps = &robot.steps()[..robot.n().min(q.len())];
+    let q = &q[..steps.len()];
+    let (mut sin, mut cos) = ([0.0; 4], [0.0; 4]);
+    for (i, step) in steps.iter().enumerate() {
+        let k = i % 4;
+        if k == 0 {
+            // sin and cos of the next four joints, ahead of the walk, which they do not depend on
+            (sin, cos) = A::sin_cos_joints(&q[i..q.len().min(i + 4)], &robot.offsets4()[i / 4]);
+        }
+        joint(i, &r, &p);
+        move_rows::<A>(&mut r, &mut p, step.kind, step.z, &step.axis, q[i] + step.offset, (sin[k], cos[k]));
+        body(i, &r, &p);
+        match &step.after {
+            Fixed::Dh { ca, sa, a, d } => {
+                for k in 0..3 {
+                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
+                    p[k] += A::madd(*a, x0, d * z0);
+                    r[k][1] = A::madd(*ca, y0, sa * z0);
+                    r[k][2] = A::madd(*ca, z0, -(sa * y0));
+                }
+            }
+            Fixed::General(f) => {
+                let fm = f.rotation.matrix();
+                let fp = f.translation.vector;
+                let old = r;
+                for k in 0..3 {
+                    p[k] += A::madd(old[k][0], fp.x, A::madd(old[k][1], fp.y, old[k][2] * fp.z));
+                    for c in 0..3 {
+                        r[k][c] =
+                            A::madd(old[k][0], fm[(0, c)], A::madd(old[k][1], fm[(1, c)], old[k][2] * fm[(2, c)]));
+                    }
+                }
+            }
+        }
+    }
+    to_iso(&r, &p)
+}
+
+/// Applies a joint motion (rotation about or translation along its axis by `x`, with `sc` = (sin x, cos x))
+/// on the right of the pose (r, p), on arrays for axes along z, through the general code otherwise.
+#[inline(always)]
+pub(crate) fn move_rows<A: Arith>(
+    r: &mut [[f64; 3]; 3],
+    p: &mut [f64; 3],
+    kind: JointKind,
+    z: bool,
+    axis: &nalgebra::Unit<nalgebra::Vector3<f64>>,
+    x: f64,
+    (s, c): (f64, f64),
+) {
+    match (kind, z) {
+        (JointKind::Revolute, true) => {
+            for row in r.iter_mut() {
+                let (a, b) = (row[0], row[1]);
+                row[0] = A::madd(c, a, s * b);
+                row[1] = A::madd(c, b, -(s * a));
+            }
+        }
+        (JointKind::Prismatic, true) => {
+            for (k, row) in r.iter().enumerate() {
+                p[k] = A::madd(row[2], x, p[k]);
+            }
+        }
+        _ => {
+            let mut iso = to_iso(r, p);
+            apply_motion(&mut iso, kind, axis, false, x);
+            (*r, *p) = from_iso(&iso);
+        }
+    }
+}
+
+#[inline(always)]
+fn to_iso(r: &[[f64; 3]; 3], p: &[f64; 3]) -> Iso {
+    let m = nalgebra::Matrix3::new(r[0][0], r[0][1], r[0][2], r[1][0], r[1][1], r[1][2], r[2][0], r[2][1], r[2][2]);
+    Iso::from_parts(nalgebra::Translation3::new(p[0], p[1], p[2]), nalgebra::Rotation3::from_matrix_unchecked(m))
+}
+
+#[inline(always)]
+fn from_iso(t: &Iso) -> ([[f64; 3]; 3], [f64; 3]) {
+    let m = t.rotation.matrix();
+    (
+        [[m[(0, 0)], m[(0, 1)], m[(0, 2)]], [m[(1, 0)], m[(1, 1)], m[(1, 2)]], [m[(2, 0)], m[(2, 1)], m[(2, 2)]]],
+        [t.translation.x, t.translation.y, t.translation.z],
+    )
+}
+
+/// Frames 0..=n in the world frame: frame 0 is the base, frame i follows link i (without the tool).
+pub fn frames(robot: &Robot, q: &[f64]) -> Result<Vec<Iso>, RobotError> {
+    robot.check_q(q)?;
+    let mut out = Vec::with_capacity(robot.n() + 1);
+    out.push(robot.base);
+    let mut t = robot.base;
+    for (i, j) in robot.joints.iter().enumerate() {
+        t *= j.pre;
+        apply_motion(&mut t, j.kind, &j.axis, robot.steps()[i].z, q[i] + j.offset);
+        t *= j.post;
+        out.push(t);
+    }
+    Ok(out)
+}
+
+/// Frame k (0..=n) in the world frame: ⁰Tₖ = base·A₁⋯Aₖ.
+pub fn frame(robot: &Robot, q: &[f64], k: usize) -> Result<Iso, RobotError> {
+    if k > robot.n() {
+        return Err(RobotError::FrameIndex { n: robot.n(), found: k });
+    }
+    Ok(frames(robot, q)?[k])
+}

@@ -1,0 +1,157 @@
+//! Four-lane vectors (AVX2 and FMA) holding 3-vectors as [x, y, z, 0], so that a vector operation of the
+//! dynamics kernels is one instruction instead of three plus the moves between them. Every function needs
+//! the CPU features: they are `#[target_feature]` functions, callable safely only from functions with the
+//! same features, which are entered after [`crate::spatial::trig::has_fma`].
+
+use std::arch::x86_64::*;
+
+/// A 3-vector (or a row or column of a 3×3 matrix) in the lanes x, y, z; the fourth lane is 0.
+#[derive(Clone, Copy)]
+pub(crate) struct F4(__m256d);
+
+impl Default for F4 {
+    fn default() -> F4 {
+        // SAFETY: all-zero bits are the f64 0.0 in every lane
+        F4(unsafe { std::mem::zeroed() })
+    }
+}
+
+impl F4 {
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn load(a: &[f64; 4]) -> F4 {
+        // SAFETY: `a` is four readable f64; the load has no alignment requirement
+        F4(unsafe { _mm256_loadu_pd(a.as_ptr()) })
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn new(x: f64, y: f64, z: f64, w: f64) -> F4 {
+        F4(_mm256_set_pd(w, z, y, x))
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn splat(x: f64) -> F4 {
+        F4(_mm256_set1_pd(x))
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn add(self, b: F4) -> F4 {
+        F4(_mm256_add_pd(self.0, b.0))
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn sub(self, b: F4) -> F4 {
+        F4(_mm256_sub_pd(self.0, b.0))
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn mul(self, b: F4) -> F4 {
+        F4(_mm256_mul_pd(self.0, b.0))
+    }
+
+    /// self·b + c, lane by lane, rounded once.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn madd(self, b: F4, c: F4) -> F4 {
+        F4(_mm256_fmadd_pd(self.0, b.0, c.0))
+    }
+
+    /// The lanes (y, z, x, 0).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn yzx(self) -> F4 {
+        F4(_mm256_permute4x64_pd::<0b11_00_10_01>(self.0))
+    }
+
+    /// The lanes (y, x, ·, ·): what Rz and z× need; the upper two lanes are swapped too, so only use this
+    /// where they are multiplied by 0.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn yx(self) -> F4 {
+        F4(_mm256_permute_pd::<0b0101>(self.0))
+    }
+
+    /// self × b, given b's lanes already as (y, z, x) (`b_yzx = b.yzx()`): constant vectors save a shuffle.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn cross_pre(self, b: F4, b_yzx: F4) -> F4 {
+        // (a·b_yzx − a_yzx·b) has the lanes (c_z, c_x, c_y)
+        F4(_mm256_fmsub_pd(self.0, b_yzx.0, _mm256_mul_pd(self.yzx().0, b.0))).yzx()
+    }
+
+    /// self × b.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn cross(self, b: F4) -> F4 {
+        self.cross_pre(b, b.yzx())
+    }
+
+    /// c0·x + c1·y + c2·z for the columns c of a matrix and self = (x, y, z): the matrix times self.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn times(self, c: &[F4; 3]) -> F4 {
+        let x = F4(_mm256_permute4x64_pd::<0x00>(self.0));
+        let y = F4(_mm256_permute4x64_pd::<0x55>(self.0));
+        let z = F4(_mm256_permute4x64_pd::<0xAA>(self.0));
+        c[2].madd(z, c[1].madd(y, c[0].mul(x)))
+    }
+
+    /// x in every lane, loaded from memory (a load, not a shuffle: kernels keep the lanes they broadcast
+    /// in memory, since shuffles all compete for one execution port).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn bcast(x: &f64) -> F4 {
+        F4(_mm256_broadcast_sd(x))
+    }
+
+    /// self·b − c, lane by lane, rounded once.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn msub(self, b: F4, c: F4) -> F4 {
+        F4(_mm256_fmsub_pd(self.0, b.0, c.0))
+    }
+
+    /// c − self·b, lane by lane, rounded once.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn nmadd(self, b: F4, c: F4) -> F4 {
+        F4(_mm256_fnmadd_pd(self.0, b.0, c.0))
+    }
+
+    /// The lanes into `out`.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn store(self, out: &mut [f64; 4]) {
+        // SAFETY: `out` has room for four f64; the store has no alignment requirement
+        unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) }
+    }
+
+    /// The first `count` lanes (at most four, and at most `out.len()`) into `out`; the rest of `out` is left.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn store_first(self, out: &mut [f64], count: usize) {
+        let count = count.min(4).min(out.len());
+        let mask = _mm256_cmpgt_epi64(_mm256_set1_epi64x(count as i64), _mm256_set_epi64x(3, 2, 1, 0));
+        // SAFETY: only the first `count` lanes are written, and `out` has at least `count` values
+        unsafe { _mm256_maskstore_pd(out.as_mut_ptr(), mask, self.0) }
+    }
+
+    /// The z lane.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn z(self) -> f64 {
+        _mm_cvtsd_f64(_mm256_extractf128_pd::<1>(self.0))
+    }
+}
+
+/// The three columns of a stored matrix.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub(crate) fn load3(m: &[[f64; 4]; 3]) -> [F4; 3] {
+    [F4::load(&m[0]), F4::load(&m[1]), F4::load(&m[2])]
+}
