@@ -23,7 +23,7 @@ pub use urdf::resolve_package;
 
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
-use crate::value::{Type, Value};
+use crate::value::{BuiltinId, Type, Value};
 
 /// What a parameter accepts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -270,16 +270,19 @@ pub fn lookup(name: &str) -> Option<&'static Builtin> {
     MAP.get_or_init(|| all().iter().map(|b| (b.name, *b)).collect()).get(name).copied()
 }
 
-/// Named constants.
-pub fn constant(name: &str) -> Option<f64> {
-    match name {
-        "pi" => Some(std::f64::consts::PI),
-        _ => None,
-    }
+pub use crate::value::{constant, CONSTANTS};
+
+/// The builtin a value refers to.
+pub fn get(id: BuiltinId) -> &'static Builtin {
+    all()[id.index as usize]
 }
 
-/// The names of all constants.
-pub const CONSTANTS: &[&str] = &["pi"];
+/// The identity of a builtin, for `Value::Builtin`.
+pub fn id(b: &'static Builtin) -> BuiltinId {
+    static INDEX: OnceLock<HashMap<&'static str, u16>> = OnceLock::new();
+    let index = INDEX.get_or_init(|| all().iter().enumerate().map(|(i, b)| (b.name, i as u16)).collect())[b.name];
+    BuiltinId { index, name: b.name }
+}
 
 /// The function reference of docs/language.md, generated from the doc entries (a test keeps it current).
 pub fn markdown_reference() -> String {

@@ -860,7 +860,7 @@ impl Checker {
                     return ExprInfo { ty: Some(Type::Vector), dim };
                 }
                 Some(c) => {
-                    let mut names: Vec<String> = crate::robots::ROBOT_FIELDS.iter().map(|s| s.to_string()).collect();
+                    let mut names: Vec<String> = crate::value::ROBOT_FIELDS.iter().map(|s| s.to_string()).collect();
                     names.extend(c.iter().cloned());
                     let mut d = Diag::error(
                         "robo::field::unknown",

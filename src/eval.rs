@@ -82,6 +82,28 @@ pub trait Host {
     fn file_dir(&self, file: u32) -> Option<std::path::PathBuf>;
 }
 
+/// The evaluator as the robot builder sees it: cells evaluated in the current scope.
+struct RobotCells<'a, 'h> {
+    interp: &'a mut Interp,
+    host: &'a mut (dyn Host + 'h),
+}
+
+impl crate::robots::Cells for RobotCells<'_, '_> {
+    type Stop = Stop;
+
+    fn eval(&mut self, e: &Expr) -> Flow<Value> {
+        self.interp.eval(e, self.host)
+    }
+
+    fn lookup(&self, name: &str) -> Option<Value> {
+        self.interp.lookup(&Rc::from(name)).cloned()
+    }
+
+    fn warn(&mut self, d: &Diag) {
+        self.host.output().warning(d);
+    }
+}
+
 impl Default for Interp {
     fn default() -> Self {
         Interp {
@@ -185,7 +207,7 @@ impl Interp {
             }
             Stmt::Fn(def) => self.bind(&def.name.name, Value::Func(def.clone()), top),
             Stmt::Robot(def) => {
-                let r = crate::robots::build(self, def, host)?;
+                let r = crate::robots::build(&mut RobotCells { interp: self, host }, def)?;
                 self.bind(&def.name.name, Value::Robot(Rc::new(r)), top);
             }
             Stmt::For { var, iter, body, .. } => self.for_loop(var, iter, body, host)?,
@@ -478,7 +500,7 @@ impl Interp {
             return Ok(Value::Num(c));
         }
         if let Some(b) = builtins::lookup(name) {
-            return Ok(Value::Builtin(b));
+            return Ok(Value::Builtin(builtins::id(b)));
         }
         Err(Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined").into())
     }
@@ -492,7 +514,7 @@ impl Interp {
             _ => self.eval(callee, host)?,
         };
         match f {
-            Value::Builtin(b) => self.call_builtin(b, args, span, host),
+            Value::Builtin(b) => self.call_builtin(builtins::get(b), args, span, host),
             Value::Func(def) => self.call_user(&def, args, span, host),
             Value::Sim(s) => {
                 let [Arg { name: None, value }] = args else {

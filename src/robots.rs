@@ -10,52 +10,10 @@ use nalgebra::DVector;
 use crate::diag::{did_you_mean, Diag};
 use crate::syntax::units::Dim;
 use crate::syntax::*;
+use crate::value::{DhTable, RobotValue, Value};
 use robo_engine::model::chain::Iso;
 use robo_engine::model::dh::{self, Convention, DhRow};
-use robo_engine::model::{JointKind, Robot};
-
-/// A robot value.
-#[derive(Clone, Debug)]
-pub struct RobotValue {
-    /// The general chain every algorithm runs on.
-    pub robot: Robot,
-    /// The title string of the definition.
-    pub title: Option<String>,
-    /// The DH table it was built from, if any (for `.modified` and `dh_matrix`).
-    pub dh: Option<DhTable>,
-    /// Named configurations (`config qn = […]`).
-    pub configs: Vec<(String, DVector<f64>)>,
-    /// `collision radius r`: a capsule of this radius per link, between consecutive frame origins.
-    pub collision_radius: Option<f64>,
-}
-
-/// A DH table with its convention.
-#[derive(Clone, Debug)]
-pub struct DhTable {
-    /// Standard or modified.
-    pub convention: Convention,
-    /// The rows, fixed rows included.
-    pub rows: Vec<DhRow>,
-}
-
-impl RobotValue {
-    /// The same table read in the other convention (a common student mistake that hints can name).
-    pub fn other_convention(&self) -> Option<RobotValue> {
-        let table = self.dh.as_ref()?;
-        let convention = match table.convention {
-            Convention::Standard => Convention::Modified,
-            Convention::Modified => Convention::Standard,
-        };
-        let robot =
-            dh::robot_from_dh(&self.robot.name, convention, &table.rows, self.robot.base, self.robot.tool).ok()?;
-        Some(RobotValue { robot, dh: Some(DhTable { convention, rows: table.rows.clone() }), ..self.clone() })
-    }
-
-    /// The joint structure as letters, e.g. "RRPRRR".
-    pub fn structure(&self) -> String {
-        self.robot.joints.iter().map(|j| if j.kind == JointKind::Revolute { 'R' } else { 'P' }).collect()
-    }
-}
+use robo_engine::model::JointKind;
 
 /// The columns a DH header may name.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -88,10 +46,6 @@ const COLUMN_NAMES: &[(&str, Column)] = &[
     ("vmax", Column::Vmax),
     ("amax", Column::Amax),
 ];
-
-/// The fields every robot has (configurations come on top).
-pub const ROBOT_FIELDS: &[&str] =
-    &["n", "limits", "vmax", "amax", "base", "tool", "name", "title", "modified", "structure"];
 
 /// What a table header reader needs to know: its column names, the required ones, and its words.
 pub struct TableHeader<C: 'static> {
@@ -201,18 +155,18 @@ pub fn is_variable_name(name: &str, bound: &dyn Fn(&str) -> bool) -> bool {
 /// The joint variable of a cell, if it has one.
 pub fn variable_of<'a>(cell: &'a Expr, bound: &dyn Fn(&str) -> bool) -> Option<Variable<'a>> {
     match &cell.kind {
-        ExprKind::Name(n) if is_variable_name(n, bound) && crate::builtins::constant(n).is_none() => {
+        ExprKind::Name(n) if is_variable_name(n, bound) && crate::value::constant(n).is_none() => {
             Some(Variable { name: n.clone(), span: cell.span, offset: None })
         }
         ExprKind::Binary { op: op @ (BinOp::Add | BinOp::Sub), lhs, rhs, .. } => {
             if let ExprKind::Name(n) = &lhs.kind {
-                if is_variable_name(n, bound) && crate::builtins::constant(n).is_none() {
+                if is_variable_name(n, bound) && crate::value::constant(n).is_none() {
                     let sign = if *op == BinOp::Add { 1.0 } else { -1.0 };
                     return Some(Variable { name: n.clone(), span: lhs.span, offset: Some((sign, rhs)) });
                 }
             }
             if let (ExprKind::Name(n), BinOp::Add) = (&rhs.kind, op) {
-                if is_variable_name(n, bound) && crate::builtins::constant(n).is_none() {
+                if is_variable_name(n, bound) && crate::value::constant(n).is_none() {
                     return Some(Variable { name: n.clone(), span: rhs.span, offset: Some((1.0, lhs)) });
                 }
             }
@@ -350,20 +304,28 @@ pub fn convention_of(conv: &Option<Ident>, span: Span) -> Result<Convention, Dia
     }
 }
 
+/// What building a robot needs from its surroundings: the values of cell expressions and of names, and a
+/// place for warnings. The evaluator provides it; building needs nothing else of it.
+pub trait Cells {
+    /// How evaluation stops (an error, or the evaluator's own reasons).
+    type Stop: From<Diag>;
+    /// The value of a cell or setting.
+    fn eval(&mut self, e: &Expr) -> Result<Value, Self::Stop>;
+    /// The value bound to a name, if any.
+    fn lookup(&self, name: &str) -> Option<Value>;
+    /// Reports a warning found while building.
+    fn warn(&mut self, d: &Diag);
+}
+
 /// Evaluates a robot definition into a robot value (the checker has validated its shape).
-pub fn build(
-    interp: &mut crate::eval::Interp,
-    def: &RobotDef,
-    host: &mut dyn crate::eval::Host,
-) -> crate::eval::Flow<RobotValue> {
-    use crate::eval::Stop;
-    use crate::value::Value;
+pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop> {
+    type Stop = Diag;
     let name = def.name.name.to_string();
     let mut value: Option<RobotValue> = None;
     if let Some(from) = &def.from {
-        match interp.lookup(&from.name) {
+        match cx.lookup(&from.name) {
             Some(Value::Robot(r)) => {
-                let mut v = (**r).clone();
+                let mut v = (*r).clone();
                 v.robot.name = name.clone();
                 value = Some(v);
             }
@@ -411,12 +373,12 @@ pub fn build(
                     }
                     let mut cells = Vec::new();
                     for (col, cell) in cols.iter().zip(&row.cells) {
-                        cells.push((*col, interp.eval(cell, host)?, cell.span));
+                        cells.push((*col, cx.eval(cell)?, cell.span));
                     }
                     dyn_rows.push((cells, row.span));
                 }
             }
-            RobotItem::Gravity(e) => match interp.eval(e, host)? {
+            RobotItem::Gravity(e) => match cx.eval(e)? {
                 Value::Vector(g) if g.len() == 3 => gravity = Some(nalgebra::Vector3::new(g[0], g[1], g[2])),
                 other => {
                     return Err(Diag::error(
@@ -439,7 +401,7 @@ pub fn build(
                     .with_help("write `collision radius 0.05`: a capsule of that radius per link")
                     .into());
                 }
-                match interp.eval(e, host)? {
+                match cx.eval(e)? {
                     Value::Num(r) if r > 0.0 => collision_radius = Some(r),
                     other => {
                         return Err(Diag::error(
@@ -456,7 +418,7 @@ pub fn build(
                 }
             }
             RobotItem::Base(e) | RobotItem::Tool(e) => {
-                let v = interp.eval(e, host)?;
+                let v = cx.eval(e)?;
                 let Value::Pose(p) = v else {
                     return Err(Diag::error(
                         "robo::type::pose",
@@ -474,7 +436,7 @@ pub fn build(
                 }
             }
             RobotItem::Config(n, e) => {
-                let v = interp.eval(e, host)?;
+                let v = cx.eval(e)?;
                 let Value::Vector(q) = v else {
                     return Err(Diag::error(
                         "robo::type::config",
@@ -491,8 +453,7 @@ pub fn build(
                 let cols = header_columns(header, *span).map_err(|mut e| Stop::from(e.remove(0)))?;
                 let mut out = Vec::new();
                 for (k, row) in rows.iter().enumerate() {
-                    let bound =
-                        |n: &str| interp.lookup(&Rc::from(n)).is_some() || crate::builtins::constant(n).is_some();
+                    let bound = |n: &str| cx.lookup(n).is_some() || crate::value::constant(n).is_some();
                     let shape = row_shape(&cols, row, &bound).map_err(|mut e| Stop::from(e.remove(0)))?;
                     let mut r = DhRow {
                         theta: 0.0,
@@ -506,7 +467,7 @@ pub fn build(
                         amax: None,
                     };
                     for (col, cell) in &shape.constants {
-                        let x = number(interp, cell, host)?;
+                        let x = number(cx, cell)?;
                         match col {
                             Column::Theta => r.theta = x,
                             Column::D => r.d = x,
@@ -518,7 +479,7 @@ pub fn build(
                     if let Some(var) = &shape.variable {
                         r.name = var.name.to_string();
                         let offset = match var.offset {
-                            Some((sign, e)) => sign * number(interp, e, host)?,
+                            Some((sign, e)) => sign * number(cx, e)?,
                             None => 0.0,
                         };
                         match shape.joint {
@@ -530,7 +491,7 @@ pub fn build(
                         if matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
                             continue;
                         }
-                        let x = number(interp, cell, host)?;
+                        let x = number(cx, cell)?;
                         if !(x > 0.0 && x.is_finite()) {
                             return Err(Diag::error(
                                 "robo::dh::rate",
@@ -553,7 +514,7 @@ pub fn build(
                     }
                     if let Some(cell) = shape.limits {
                         if !matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
-                            match interp.eval(cell, host)? {
+                            match cx.eval(cell)? {
                                 Value::Range(lo, hi) if lo <= hi => r.limits = Some((lo, hi)),
                                 Value::Range(..) => {
                                     return Err(Diag::error(
@@ -617,7 +578,7 @@ pub fn build(
         let (links, warnings) =
             dynamics_table::links(v.robot.n(), v.robot.links().to_vec(), &dyn_rows).map_err(Stop::from)?;
         for w in &warnings {
-            host.output().warning(w);
+            cx.warn(w);
         }
         v.robot = v.robot.clone().with_links(links);
     }
@@ -645,9 +606,9 @@ pub fn build(
     Ok(v)
 }
 
-fn number(interp: &mut crate::eval::Interp, e: &Expr, host: &mut dyn crate::eval::Host) -> crate::eval::Flow<f64> {
-    match interp.eval(e, host)? {
-        crate::value::Value::Num(x) => Ok(x),
+fn number<C: Cells>(cx: &mut C, e: &Expr) -> Result<f64, C::Stop> {
+    match cx.eval(e)? {
+        Value::Num(x) => Ok(x),
         other => Err(Diag::error(
             "robo::dh::cell",
             format!("a DH cell is a number, found {}", other.ty().phrase()),

@@ -1,14 +1,22 @@
 //! Runtime values of the language: numbers, vectors, matrices, rotations, poses, quaternions, …
 
+mod control;
 mod json;
 mod print;
+mod robot;
+mod table;
+mod trajectory;
 
 use std::rc::Rc;
 
 use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Rotation3};
 
+pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
 pub use json::to_json;
 pub use print::{format_number, Printer};
+pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
+pub use table::Table;
+pub use trajectory::{follow_text, TrajValue, Which, TRAJ_FIELDS};
 
 use crate::syntax::FnDef;
 
@@ -39,21 +47,42 @@ pub enum Value {
     Range(f64, f64),
     /// A user function.
     Func(Rc<FnDef>),
-    /// A builtin function, by name.
-    Builtin(&'static crate::builtins::Builtin),
+    /// A builtin function, by its place in the registry.
+    Builtin(BuiltinId),
     /// A robot: its chain, DH table and named configurations.
-    Robot(Rc<crate::robots::RobotValue>),
+    Robot(Rc<RobotValue>),
     /// A controller: its law, gains, target, limits and sample period.
-    Controller(Rc<crate::builtins::control::ControllerSpec>),
+    Controller(Rc<ControllerSpec>),
     /// The result of `simulate`: q, q̇, q̈ and τ over time.
-    Sim(Rc<crate::builtins::control::SimValue>),
+    Sim(Rc<SimValue>),
     /// A trajectory: a PTP move, spline, Bézier curve, Cartesian move or a sequence of moves.
-    Trajectory(Rc<crate::builtins::trajectory::TrajValue>),
+    Trajectory(Rc<TrajValue>),
     /// `m.velocity`, `m.acceleration` or `m.pose` of a trajectory: called with a time.
-    Method(Rc<crate::builtins::trajectory::TrajValue>, crate::builtins::trajectory::Which),
+    Method(Rc<TrajValue>, Which),
     /// A table of named columns (what `sample` returns).
-    Table(Rc<crate::builtins::trajectory::Table>),
+    Table(Rc<Table>),
 }
+
+/// A builtin function by identity: its index in the registry (`builtins::all()`) and its name. Values refer
+/// to builtins without knowing the registry; the evaluator resolves the index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct BuiltinId {
+    /// The index in `builtins::all()`.
+    pub index: u16,
+    /// Its name, for printing.
+    pub name: &'static str,
+}
+
+/// Named constants.
+pub fn constant(name: &str) -> Option<f64> {
+    match name {
+        "pi" => Some(std::f64::consts::PI),
+        _ => None,
+    }
+}
+
+/// The names of all constants.
+pub const CONSTANTS: &[&str] = &["pi"];
 
 /// The static type of a value, as the checker and messages name it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]

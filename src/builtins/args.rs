@@ -495,7 +495,7 @@ impl Call<'_> {
     }
 
     /// Argument `i` as a robot.
-    pub fn robot(&self, i: usize) -> Result<Rc<crate::robots::RobotValue>, Diag> {
+    pub fn robot(&self, i: usize) -> Result<Rc<crate::value::RobotValue>, Diag> {
         match self.value(i)? {
             Value::Robot(r) => Ok(r.clone()),
             v => Err(self.type_error(i, v)),
@@ -503,12 +503,12 @@ impl Call<'_> {
     }
 
     /// Argument `i` as a joint vector of the robot's length.
-    pub fn joints(&self, i: usize, robot: &crate::robots::RobotValue) -> Result<Vec<f64>, Diag> {
+    pub fn joints(&self, i: usize, robot: &crate::value::RobotValue) -> Result<Vec<f64>, Diag> {
         self.joints_ref(i, robot).map(<[f64]>::to_vec)
     }
 
     /// Argument `i` as a joint vector of the robot's length, borrowed (no copy).
-    pub fn joints_ref(&self, i: usize, robot: &crate::robots::RobotValue) -> Result<&[f64], Diag> {
+    pub fn joints_ref(&self, i: usize, robot: &crate::value::RobotValue) -> Result<&[f64], Diag> {
         let v = match self.value(i)? {
             Value::Vector(v) => v,
             other => return Err(self.type_error(i, other)),

@@ -5,7 +5,7 @@ use nalgebra::{DVector, Vector3, Vector6};
 
 use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
-use crate::robots::RobotValue;
+use crate::value::RobotValue;
 use crate::value::{Type, Value};
 use robo_engine::dynamics::{self, DynamicsError, RneOptions};
 

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector, Vector3, Vector6};
 
 use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
-use crate::robots::RobotValue;
+use crate::value::RobotValue;
 use crate::value::{format_number, Type, Value};
 use robo_engine::kinematics::ik_analytic::{self, Analytic, Goal};
 use robo_engine::kinematics::jacobian::JacobianFrame;

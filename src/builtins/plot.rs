@@ -36,7 +36,7 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
 }
 
 /// q, q̇ and q̈ over time, and the tool path for moves of a robot.
-fn trajectory_svg(c: &Call, m: &crate::builtins::trajectory::TrajValue) -> Result<String, Diag> {
+fn trajectory_svg(c: &Call, m: &crate::value::TrajValue) -> Result<String, Diag> {
     let duration = m.traj.duration();
     let samples = 600;
     let times: Vec<f64> = (0..=samples).map(|k| duration * k as f64 / samples as f64).collect();

@@ -7,7 +7,7 @@ use nalgebra::DVector;
 
 use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::{did_you_mean, Diag};
-use crate::robots::RobotValue;
+use crate::value::RobotValue;
 use crate::value::{Type, Value};
 use robo_engine::model::urdf::{self, UrdfError};
 

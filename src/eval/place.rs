@@ -187,41 +187,11 @@ pub fn fields_of(v: &Value) -> &'static [&'static str] {
         Value::Quat(_) => &["w", "x", "y", "z", "v"],
         Value::DualQuat(_) => &["real", "dual"],
         Value::Range(..) => &["lo", "hi"],
-        Value::Sim(_) => crate::builtins::control::SIM_FIELDS,
-        Value::Trajectory(_) => crate::builtins::trajectory::TRAJ_FIELDS,
+        Value::Sim(_) => crate::value::SIM_FIELDS,
+        Value::Trajectory(_) => crate::value::TRAJ_FIELDS,
         Value::Vector(_) => &["x", "y", "z"],
         _ => &[],
     }
-}
-
-fn robot_field(r: &Rc<crate::robots::RobotValue>, f: &str) -> Option<Value> {
-    let robot = &r.robot;
-    Some(match f {
-        "n" => Value::Num(robot.n() as f64),
-        "name" => Value::Str(Rc::from(robot.name.as_str())),
-        "title" => Value::Str(Rc::from(r.title.clone().unwrap_or_default().as_str())),
-        "structure" => Value::Str(Rc::from(r.structure().as_str())),
-        "base" => Value::Pose(Rc::new(robot.base)),
-        "tool" => Value::Pose(Rc::new(robot.tool)),
-        "limits" => Value::matrix(DMatrix::from_fn(robot.n(), 2, |i, k| {
-            let (lo, hi) = robot.joints[i].limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
-            if k == 0 {
-                lo
-            } else {
-                hi
-            }
-        })),
-        "vmax" => Value::vector(DVector::from_iterator(
-            robot.n(),
-            robot.joints.iter().map(|j| j.vmax.unwrap_or(f64::INFINITY)),
-        )),
-        "amax" => Value::vector(DVector::from_iterator(
-            robot.n(),
-            robot.joints.iter().map(|j| j.amax.unwrap_or(f64::INFINITY)),
-        )),
-        "modified" => Value::Robot(Rc::new(r.other_convention()?)),
-        other => Value::vector(r.configs.iter().find(|(n, _)| n == other)?.1.clone()),
-    })
 }
 
 /// `target.name`.
@@ -239,7 +209,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::DualQuat(d), "dual") => Some(Value::Quat(Rc::new(d.dual))),
         (Value::Range(a, _), "lo") => Some(Value::Num(*a)),
         (Value::Range(_, b), "hi") => Some(Value::Num(*b)),
-        (Value::Robot(r), _) => robot_field(r, f),
+        (Value::Robot(r), _) => r.field(f),
         (Value::Sim(s), _) => s.field(f),
         (Value::Trajectory(t), _) => t.field(f),
         (Value::Table(t), _) => t.field(f),
@@ -255,7 +225,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
     };
     v.ok_or_else(|| {
         if let Value::Robot(r) = target {
-            let mut names: Vec<String> = crate::robots::ROBOT_FIELDS.iter().map(|s| s.to_string()).collect();
+            let mut names: Vec<String> = crate::value::ROBOT_FIELDS.iter().map(|s| s.to_string()).collect();
             names.extend(r.configs.iter().map(|(n, _)| n.clone()));
             let mut d = Diag::error(
                 "robo::field::unknown",

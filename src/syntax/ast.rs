@@ -4,23 +4,7 @@ use std::rc::Rc;
 
 use super::units::Dim;
 
-/// A byte range in one source file.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-pub struct Span {
-    /// Index into the session's `SourceMap`.
-    pub file: u32,
-    /// Start byte.
-    pub start: u32,
-    /// End byte (exclusive).
-    pub end: u32,
-}
-
-impl Span {
-    /// The smallest span covering both.
-    pub fn to(self, other: Span) -> Span {
-        Span { file: self.file, start: self.start.min(other.start), end: self.end.max(other.end) }
-    }
-}
+pub use crate::diag::Span;
 
 /// A name and where it was written.
 #[derive(Clone, Debug)]

@@ -119,7 +119,7 @@ impl Printer {
         }
     }
 
-    fn robot(&self, r: &crate::robots::RobotValue, indent: usize) -> String {
+    fn robot(&self, r: &crate::value::RobotValue, indent: usize) -> String {
         use robo_engine::model::dh::Convention;
         let pad = " ".repeat(indent);
         let mut out = format!("robot {}", r.robot.name);

@@ -1,0 +1,229 @@
+//! The trajectory value: a move as the script sees it (the engine's `Trajectory`, what made it, its robot), its
+//! fields and its evaluation at a time.
+
+use std::rc::Rc;
+
+use nalgebra::{DMatrix, DVector};
+
+use super::{format_number, RobotValue, Value};
+use crate::diag::{Diag, Span};
+use robo_engine::kinematics::fk;
+use robo_engine::trajectory::{FollowFailure, Trajectory};
+
+/// A trajectory as the script sees it.
+#[derive(Debug)]
+pub struct TrajValue {
+    /// The motion.
+    pub traj: Trajectory,
+    /// What made it: "ptp", "spline", "bezier", "lin", "circ", "sequence".
+    pub kind: &'static str,
+    /// The robot it moves, if any.
+    pub robot: Option<Rc<RobotValue>>,
+    /// Values are numbers, not vectors (a move of one coordinate given as numbers).
+    pub scalar: bool,
+    /// The moves of a sequence.
+    pub parts: Vec<Rc<TrajValue>>,
+}
+
+/// What a method field of a trajectory gives when called with a time.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Which {
+    /// q̇(t)
+    Velocity,
+    /// q̈(t)
+    Acceleration,
+    /// The tool pose at t.
+    Pose,
+}
+
+impl Which {
+    /// Its field name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Which::Velocity => "velocity",
+            Which::Acceleration => "acceleration",
+            Which::Pose => "pose",
+        }
+    }
+}
+
+/// The fields of a trajectory, for errors and the checker.
+pub const TRAJ_FIELDS: &[&str] = &[
+    "duration",
+    "segments",
+    "start",
+    "end",
+    "kind",
+    "n",
+    "velocity",
+    "acceleration",
+    "pose",
+    "phases",
+    "points",
+    "times",
+];
+
+/// Why a Cartesian move cannot be followed at a point, in words.
+pub fn follow_text(f: &FollowFailure) -> String {
+    match f {
+        FollowFailure::OutOfReach { beyond } => {
+            format!("the point is {} m beyond the arm's reach", format_number(*beyond))
+        }
+        FollowFailure::Singular { ratio } => {
+            format!("the arm is singular there (σ_min/σ_max = {})", format_number(*ratio))
+        }
+        FollowFailure::NoSolution { position_error, rotation_error, at_limits } => format!(
+            "no IK solution near the previous sample (best residual {} m, {} rad{})",
+            format_number(*position_error),
+            format_number(*rotation_error),
+            if *at_limits { ", joint limits binding" } else { "" }
+        ),
+        FollowFailure::Jump { joint, step } => {
+            format!("joint {} jumps by {} between two samples (a change of IK branch)", joint + 1, format_number(*step))
+        }
+        FollowFailure::Boundary { ratio } => format!(
+            "the arm reaches the boundary of its workspace there (nearly stretched or folded, σ_min/σ_max = {})",
+            format_number(*ratio)
+        ),
+        FollowFailure::StartMismatch { position_error, rotation_error } => format!(
+            "the start configuration puts the tool {} m and {} rad away from the start of the path",
+            format_number(*position_error),
+            format_number(*rotation_error)
+        ),
+    }
+}
+
+impl TrajValue {
+    /// A single move (not a sequence) as a value.
+    pub fn value(traj: Trajectory, kind: &'static str, robot: Option<Rc<RobotValue>>, scalar: bool) -> Value {
+        Value::Trajectory(Rc::new(TrajValue { traj, kind, robot, scalar, parts: Vec::new() }))
+    }
+
+    /// One line for printing.
+    pub fn describe(&self) -> String {
+        let t = &self.traj;
+        let who = self.robot.as_ref().map(|r| format!(" of {}", r.robot.name)).unwrap_or_default();
+        let joints = match (self.kind, self.scalar) {
+            (_, true) => String::new(),
+            ("spline" | "bezier", false) => format!(", {} coordinates", t.dof()),
+            _ => format!(", {} joints", t.dof()),
+        };
+        let detail = match t {
+            Trajectory::Ptp(p) => format!(" ({} profile, sync {})", p.shape.name(), p.sync.name()),
+            Trajectory::Spline(s) => {
+                format!(" ({} cubic through {} points)", if s.natural { "natural" } else { "clamped" }, s.points.len())
+            }
+            Trajectory::Bezier { curve, .. } => format!(" (degree {})", curve.degree()),
+            Trajectory::Cartesian(c) => format!(" ({} checked samples)", c.grid_t.len()),
+            Trajectory::Sequence(s) => format!(" ({} moves)", s.parts.len()),
+        };
+        let kind = if self.kind == "sequence" && matches!(t, Trajectory::Cartesian(_)) {
+            "blended sequence"
+        } else {
+            self.kind
+        };
+        format!("{kind}{who}{joints}, {} s{detail}", format_number(t.duration()))
+    }
+
+    fn value_of(&self, v: Vec<f64>) -> Value {
+        if self.scalar && v.len() == 1 {
+            Value::Num(v[0])
+        } else {
+            Value::vector(DVector::from_vec(v))
+        }
+    }
+
+    /// The error for a move that cannot be evaluated at t.
+    pub(crate) fn eval_err(&self, t: f64, e: FollowFailure, span: Span) -> Diag {
+        Diag::error(
+            "robo::trajectory::follow",
+            format!("the {} move cannot be followed at t = {} s: {}", self.kind, format_number(t), follow_text(&e)),
+            span,
+            "here",
+        )
+    }
+
+    /// q(t), q̇(t), q̈(t) or the tool pose at t.
+    pub fn at(&self, t: f64, which: Option<Which>, span: Span) -> Result<Value, Diag> {
+        if !t.is_finite() {
+            return Err(Diag::error("robo::value::nan", "the time is not a finite number", span, "not finite"));
+        }
+        let n = self.traj.dof();
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        if which == Some(Which::Pose) {
+            if let Trajectory::Cartesian(c) = &self.traj {
+                return Ok(Value::Pose(Rc::new(c.path.eval(t.clamp(0.0, c.duration())).pose)));
+            }
+        }
+        self.traj.eval(t, &mut q, &mut qd, &mut qdd).map_err(|e| self.eval_err(t, e, span))?;
+        Ok(match which {
+            None => self.value_of(q),
+            Some(Which::Velocity) => self.value_of(qd),
+            Some(Which::Acceleration) => self.value_of(qdd),
+            Some(Which::Pose) => match &self.robot {
+                Some(r) => Value::Pose(Rc::new(fk::fk_unchecked(&r.robot, &q))),
+                None => {
+                    return Err(Diag::error(
+                        "robo::trajectory::pose",
+                        format!("a {} move without a robot has no tool pose", self.kind),
+                        span,
+                        "no robot",
+                    )
+                    .with_help("pose(t) needs a move of a robot: ptp(robot, …), lin, circ"))
+                }
+            },
+        })
+    }
+
+    /// A field as a value.
+    pub fn field(self: &Rc<Self>, name: &str) -> Option<Value> {
+        let t = &self.traj;
+        Some(match name {
+            "duration" => Value::Num(t.duration()),
+            "n" => Value::Num(t.dof() as f64),
+            "kind" => Value::Str(Rc::from(self.kind)),
+            "start" => self.value_of(t.start().ok()?),
+            "end" => self.value_of(t.end().ok()?),
+            "velocity" => Value::Method(self.clone(), Which::Velocity),
+            "acceleration" => Value::Method(self.clone(), Which::Acceleration),
+            "pose" => Value::Method(self.clone(), Which::Pose),
+            "segments" => {
+                if self.parts.is_empty() {
+                    Value::list(vec![Value::Trajectory(self.clone())])
+                } else {
+                    Value::list(self.parts.iter().map(|p| Value::Trajectory(p.clone())).collect())
+                }
+            }
+            "phases" => match t {
+                Trajectory::Ptp(p) => Value::matrix(DMatrix::from_fn(p.dof(), 3, |i, k| {
+                    let pr = &p.profiles[i];
+                    [pr.t1, pr.t2, pr.t3][k]
+                })),
+                _ => return None,
+            },
+            "points" => match t {
+                Trajectory::Bezier { curve, .. } => points_value(&curve.points, self.scalar),
+                Trajectory::Spline(s) => points_value(&s.points, self.scalar),
+                _ => return None,
+            },
+            "times" => match t {
+                Trajectory::Spline(s) => {
+                    let t0 = s.times[0];
+                    Value::vector(DVector::from_iterator(s.times.len(), s.times.iter().map(|x| x - t0)))
+                }
+                Trajectory::Sequence(s) => Value::vector(DVector::from_vec(s.starts.clone())),
+                _ => return None,
+            },
+            _ => return None,
+        })
+    }
+}
+
+fn points_value(points: &[Vec<f64>], scalar: bool) -> Value {
+    Value::list(
+        points
+            .iter()
+            .map(|p| if scalar { Value::Num(p[0]) } else { Value::vector(DVector::from_vec(p.clone())) })
+            .collect(),
+    )
+}
