@@ -319,7 +319,6 @@ pub trait Cells {
 
 /// Evaluates a robot definition into a robot value (the checker has validated its shape).
 pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop> {
-    type Stop = Diag;
     let name = def.name.name.to_string();
     let mut value: Option<RobotValue> = None;
     if let Some(from) = &def.from {
@@ -360,7 +359,7 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
     for item in &def.items {
         match item {
             RobotItem::Dynamics { header, rows, span } => {
-                let cols = dynamics_table::columns(header, *span).map_err(|mut e| Stop::from(e.remove(0)))?;
+                let cols = dynamics_table::columns(header, *span).map_err(|mut e| e.remove(0))?;
                 for row in rows {
                     if row.cells.len() != cols.len() {
                         return Err(Diag::error(
@@ -450,11 +449,11 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
             }
             RobotItem::Dh { convention, header, rows, span } => {
                 let conv = convention_of(convention, *span)?;
-                let cols = header_columns(header, *span).map_err(|mut e| Stop::from(e.remove(0)))?;
+                let cols = header_columns(header, *span).map_err(|mut e| e.remove(0))?;
                 let mut out = Vec::new();
                 for (k, row) in rows.iter().enumerate() {
                     let bound = |n: &str| cx.lookup(n).is_some() || crate::value::constant(n).is_some();
-                    let shape = row_shape(&cols, row, &bound).map_err(|mut e| Stop::from(e.remove(0)))?;
+                    let shape = row_shape(&cols, row, &bound).map_err(|mut e| e.remove(0))?;
                     let mut r = DhRow {
                         theta: 0.0,
                         d: 0.0,
@@ -545,9 +544,8 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
         }
     }
     let mut v = match (table, value) {
-        (Some((conv, rows, span)), None) => build_dh(&name, conv, rows, base, tool).map_err(|e| {
-            Stop::from(Diag::error("robo::dh::invalid", format!("cannot build the chain: {e}"), span, ""))
-        })?,
+        (Some((conv, rows, span)), None) => build_dh(&name, conv, rows, base, tool)
+            .map_err(|e| Diag::error("robo::dh::invalid", format!("cannot build the chain: {e}"), span, ""))?,
         (None, Some(mut v)) => {
             v.robot = v.robot.with_base_tool(base, tool);
             v
@@ -575,8 +573,7 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
     v.title = def.title.clone().or(v.title);
     v.collision_radius = collision_radius;
     if !dyn_rows.is_empty() {
-        let (links, warnings) =
-            dynamics_table::links(v.robot.n(), v.robot.links().to_vec(), &dyn_rows).map_err(Stop::from)?;
+        let (links, warnings) = dynamics_table::links(v.robot.n(), v.robot.links().to_vec(), &dyn_rows)?;
         for w in &warnings {
             cx.warn(w);
         }

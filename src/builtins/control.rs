@@ -10,6 +10,7 @@ use crate::diag::Diag;
 use crate::value::{format_number, ControllerSpec, SimValue, Type, Value};
 use robo_engine::control::controllers::{Controller, Law, Reference};
 use robo_engine::control::simulate::{self as sim, Method, Torque};
+use robo_engine::model::Robot;
 
 fn spec(
     c: &mut Call,
@@ -114,8 +115,24 @@ fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
     let span = c.span;
     let opts = sim::Options { duration, dt, method, drives };
     let robot = r.robot.clone();
-    // the torque source
-    let mut torque = if c.has(6) {
+    let mut torque = torque_source(c, &robot)?;
+    let record = sim::simulate(&robot, &q0, &qd0, &mut torque, &opts).map_err(|(t, e)| {
+        Diag::error(
+            "robo::simulate::failed",
+            format!("the simulation stopped at t = {} s: {e}", format_number(t)),
+            span,
+            "here",
+        )
+    })?;
+    Ok(Value::Sim(Rc::new(SimValue { record })))
+}
+
+/// The torque source of `simulate`: a controller (`controller:`), a torque (`tau:`: a vector, a number, or a
+/// function of (t, q, qd) called back in the script), or none.
+fn torque_source<'a>(c: &mut Call<'a>, robot: &Robot) -> Result<Torque<'a>, Diag> {
+    let n = robot.n();
+    let span = c.span;
+    Ok(if c.has(6) {
         let Value::Controller(spec) = c.value(6)?.clone() else { return Err(c.type_error(6, c.value(6)?)) };
         let law = (|| -> Result<Law, String> {
             let g = |name| gain_of(&spec, name, n);
@@ -156,7 +173,7 @@ fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
                 let Some(apply) = apply else {
                     return Err(c.error(e_code(), "cannot call back into the script here", ""));
                 };
-                let mut eval_q = move |t: f64| -> Result<Vec<f64>, String> {
+                Reference::from_positions(move |t: f64| -> Result<Vec<f64>, String> {
                     match apply(&f, vec![Value::Num(t)], span) {
                         Ok(Value::Vector(v)) if v.len() == n => Ok(v.iter().copied().collect()),
                         Ok(other) => {
@@ -164,30 +181,11 @@ fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
                         }
                         Err(d) => Err(d.message),
                     }
-                };
-                // velocities and accelerations of the reference by central differences
-                Reference::Moving(Box::new(move |t: f64| {
-                    let h = 1e-4;
-                    let (a, b, m) = (eval_q(t - h)?, eval_q(t + h)?, eval_q(t)?);
-                    let v = (0..n).map(|i| (b[i] - a[i]) / (2.0 * h)).collect();
-                    let acc = (0..n).map(|i| (b[i] - 2.0 * m[i] + a[i]) / (h * h)).collect();
-                    Ok((m, v, acc))
-                }))
+                })
             }
             other => return Err(c.type_error(6, other)),
         };
-        let period = spec.sample;
-        let mut controller = Controller::new(law, reference, limit, period, n);
-        let mut last_t: Option<f64> = None;
-        let robot_c = robot.clone();
-        Torque::Sampled {
-            period,
-            source: Box::new(move |t, q, qd| {
-                let dt_since = last_t.map(|l| t - l).unwrap_or(0.0);
-                last_t = Some(t);
-                controller.torque(&robot_c, t, q, qd, dt_since)
-            }),
-        }
+        Controller::new(law, reference, limit, spec.sample, n).into_torque(robot.clone())
     } else if c.has(5) {
         match c.value(5)?.clone() {
             Value::Vector(v) if v.len() == n => Torque::Constant(v.iter().copied().collect()),
@@ -230,16 +228,7 @@ fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
         }
     } else {
         Torque::Constant(vec![0.0; n])
-    };
-    let record = sim::simulate(&robot, &q0, &qd0, &mut torque, &opts).map_err(|(t, e)| {
-        Diag::error(
-            "robo::simulate::failed",
-            format!("the simulation stopped at t = {} s: {e}", format_number(t)),
-            span,
-            "here",
-        )
-    })?;
-    Ok(Value::Sim(Rc::new(SimValue { record })))
+    })
 }
 
 fn e_code() -> &'static str {

@@ -12,9 +12,10 @@ use crate::syntax::units::Dim;
 use crate::value::{follow_text, format_number, RobotValue, Table, TrajValue, Type, Value};
 use robo_engine::kinematics::{fk, ik};
 use robo_engine::model::chain::Iso;
+use robo_engine::trajectory::limits::Quantity;
 use robo_engine::trajectory::{
-    self as traj, Bezier, Cartesian, Ends, FollowError, FollowFailure, PathLimits, PosePath, ProfileError, Ptp,
-    PtpSpec, Segment, Sequence, Shape, Spline, SplineError, Sync, Trajectory,
+    self as traj, Bezier, BlendError, Cartesian, Ends, FollowError, FollowFailure, PathLimits, PosePath, ProfileError,
+    Ptp, PtpSpec, Segment, Sequence, Shape, Spline, SplineError, Sync, Trajectory,
 };
 
 // ---------------------------------------------------------------------------------------------------------
@@ -641,70 +642,40 @@ fn sequence_fn(c: &mut Call) -> Result<Value, Diag> {
 }
 
 fn blend_cartesian(c: &Call, parts: &[Rc<TrajValue>], zone: f64) -> Result<Trajectory, Diag> {
-    let cart: Vec<&Cartesian> = parts
+    let moves: Vec<&Cartesian> = parts
         .iter()
-        .map(|p| match &p.traj {
-            Trajectory::Cartesian(m) => &**m,
-            _ => unreachable!("all Cartesian"),
+        .filter_map(|p| match &p.traj {
+            Trajectory::Cartesian(m) => Some(&**m),
+            _ => None,
         })
         .collect();
-    let robot = &cart[0].robot;
-    for (k, m) in cart.iter().enumerate().skip(1) {
-        if m.robot.name != robot.name || m.robot.n() != robot.n() {
-            return Err(c.error_at(
+    let m = traj::blend_cartesian(&moves, zone).map_err(|e| match e {
+        BlendError::OtherRobot { k } => c.error_at(
+            0,
+            "robo::trajectory::robot",
+            format!("move {} is of robot `{}`, move 1 of `{}`", k + 1, moves[k].robot.name, moves[0].robot.name),
+            "another robot",
+        ),
+        BlendError::MixedTargets => c.error_at(
+            0,
+            "robo::trajectory::robot",
+            "moves to poses and moves to points cannot be blended together",
+            "mixed targets",
+        ),
+        BlendError::Gap { k, gap } => c
+            .error_at(
                 0,
-                "robo::trajectory::robot",
-                format!("move {} is of robot `{}`, move 1 of `{}`", k + 1, m.robot.name, robot.name),
-                "another robot",
-            ));
-        }
-        if m.position_only != cart[0].position_only {
-            return Err(c.error_at(
-                0,
-                "robo::trajectory::robot",
-                "moves to poses and moves to points cannot be blended together",
-                "mixed targets",
-            ));
-        }
-        let (a, b) = (cart[k - 1].path.eval(cart[k - 1].duration()).pose, m.path.eval(0.0).pose);
-        let gap = (a.translation.vector - b.translation.vector).norm();
-        if gap > 1e-6 {
-            return Err(c
-                .error_at(
-                    0,
-                    "robo::trajectory::gap",
-                    format!(
-                        "move {} does not start where move {k} ends (the tool is {} m apart)",
-                        k + 1,
-                        format_number(gap)
-                    ),
-                    "a gap",
-                )
-                .with_help("each move starts at the end of the one before"));
-        }
-    }
-    let mut path = PosePath { parts: cart[0].path.parts.clone() };
-    let mut samples = cart[0].grid_t.len();
-    for (k, m) in cart.iter().enumerate().skip(1) {
-        let corner = m.path.eval(0.0).pose.translation.vector;
-        let (d1, d2) = (path.duration(), m.duration());
-        let prev = path.clone();
-        let before = |tau: f64| (prev.eval(d1 - tau).pose.translation.vector - corner).norm();
-        let after = |tau: f64| (m.path.eval(tau).pose.translation.vector - corner).norm();
-        let both = |ov: f64, tau: f64| {
-            (prev.eval(d1 - ov + tau).pose.translation.vector + m.path.eval(tau).pose.translation.vector - 2.0 * corner)
-                .norm()
-        };
-        let last = cart[k - 1].duration();
-        let overlap = traj::blend_overlap(zone, last.min(d1), d2, &before, &after, &both);
-        let start = d1 - overlap;
-        for (s, seg) in &m.path.parts {
-            path.parts.push((start + s, seg.clone()));
-        }
-        samples += m.grid_t.len();
-    }
-    let m = Cartesian::new(robot, path, cart[0].position_only, &cart[0].grid_q[0], samples)
-        .map_err(|e| follow_diag(c, "blended", &e))?;
+                "robo::trajectory::gap",
+                format!(
+                    "move {} does not start where move {k} ends (the tool is {} m apart)",
+                    k + 1,
+                    format_number(gap)
+                ),
+                "a gap",
+            )
+            .with_help("each move starts at the end of the one before"),
+        BlendError::Follow(e) => follow_diag(c, "blended", &e),
+    })?;
     Ok(Trajectory::Cartesian(Box::new(m)))
 }
 
@@ -819,9 +790,6 @@ fn write_csv_fn(c: &mut Call) -> Result<Value, Diag> {
     Ok(Value::Str(file))
 }
 
-/// One limit check of `check_limits`: its name, the sampled column, the excess over the limit, the unit.
-type Check<'a> = (&'a str, &'a Vec<f64>, &'a dyn Fn(f64) -> Option<f64>, String);
-
 fn check_limits_fn(c: &mut Call) -> Result<Value, Diag> {
     let robot = c.robot(0)?;
     let m = trajectory_arg(c, 1)?;
@@ -837,71 +805,36 @@ fn check_limits_fn(c: &mut Call) -> Result<Value, Diag> {
     let duration = m.traj.duration();
     let default_n = ((duration / 1e-3).ceil() as usize + 1).clamp(2, 100_001);
     let times = sample_times(c, duration, 2, None, None, default_n)?;
-    let vmax: Vec<Option<f64>> = if c.has(3) {
-        per_joint(c, 3, n)?.into_iter().map(Some).collect()
-    } else {
-        robot.robot.joints.iter().map(|j| j.vmax).collect()
-    };
-    let amax: Vec<Option<f64>> = if c.has(4) {
-        per_joint(c, 4, n)?.into_iter().map(Some).collect()
-    } else {
-        robot.robot.joints.iter().map(|j| j.amax).collect()
-    };
-    let cols = m.traj.sample_at(&times).map_err(|(t, e)| m.eval_err(t, e, c.span))?;
-    let mut report = Vec::new();
-    for i in 0..n {
-        let unit = if robot.robot.joints[i].kind == robo_engine::model::JointKind::Revolute { "rad" } else { "m" };
-        let lim = robot.robot.joints[i].limits;
-        let (v, a) = (vmax[i], amax[i]);
-        let position = move |x: f64| {
-            lim.and_then(|(lo, hi)| {
-                if x < lo - 1e-9 {
-                    Some(lo - x)
-                } else if x > hi + 1e-9 {
-                    Some(x - hi)
-                } else {
-                    None
-                }
-            })
-        };
-        let rate = |l: Option<f64>| move |x: f64| l.and_then(|l| (x.abs() > l * (1.0 + 1e-9)).then_some(x.abs() - l));
-        let (velocity, acceleration) = (rate(v), rate(a));
-        let checks: [Check; 3] = [
-            ("position", &cols[i], &position, unit.to_string()),
-            ("velocity", &cols[n + i], &velocity, format!("{unit}/s")),
-            ("acceleration", &cols[2 * n + i], &acceleration, format!("{unit}/s²")),
-        ];
-        for (what, col, over, unit) in checks.iter() {
-            let mut k = 0;
-            while k < col.len() {
-                if over(col[k]).is_none() {
-                    k += 1;
-                    continue;
-                }
-                let first = k;
-                let mut worst = (k, over(col[k]).unwrap_or(0.0));
-                while k < col.len() {
-                    match over(col[k]) {
-                        Some(e) => {
-                            if e > worst.1 {
-                                worst = (k, e);
-                            }
-                            k += 1;
-                        }
-                        None => break,
-                    }
-                }
-                report.push(Value::Str(Rc::from(format!(
-                    "joint {} {what} {} {unit} exceeds its limit by {} from t = {} s to {} s",
-                    i + 1,
-                    format_number(col[worst.0]),
-                    format_number(worst.1),
-                    format_number(times[first]),
-                    format_number(times[k - 1])
-                ))));
-            }
+    let given = |c: &Call, i: usize| -> Result<Option<Vec<f64>>, Diag> {
+        if c.has(i) {
+            per_joint(c, i, n).map(Some)
+        } else {
+            Ok(None)
         }
-    }
+    };
+    let (vmax, amax) = (given(c, 3)?, given(c, 4)?);
+    let cols = m.traj.sample_at(&times).map_err(|(t, e)| m.eval_err(t, e, c.span))?;
+    let found = traj::limits::excursions(&robot.robot, &times, &cols, vmax.as_deref(), amax.as_deref());
+    let report = found
+        .iter()
+        .map(|x| {
+            let unit =
+                if robot.robot.joints[x.joint].kind == robo_engine::model::JointKind::Revolute { "rad" } else { "m" };
+            let (what, unit) = match x.quantity {
+                Quantity::Position => ("position", unit.to_string()),
+                Quantity::Velocity => ("velocity", format!("{unit}/s")),
+                Quantity::Acceleration => ("acceleration", format!("{unit}/s²")),
+            };
+            Value::Str(Rc::from(format!(
+                "joint {} {what} {} {unit} exceeds its limit by {} from t = {} s to {} s",
+                x.joint + 1,
+                format_number(x.worst_value),
+                format_number(x.excess),
+                format_number(x.from),
+                format_number(x.to)
+            )))
+        })
+        .collect();
     Ok(Value::list(report))
 }
 

@@ -5,6 +5,7 @@
 
 pub mod bezier;
 pub mod cartesian;
+pub mod limits;
 pub mod profile;
 pub mod ptp;
 pub mod spline;
@@ -18,6 +19,68 @@ pub use spline::{Ends, Spline, SplineError};
 use rayon::prelude::*;
 
 use crate::kinematics::ik::Workspace;
+
+/// Why Cartesian moves cannot be blended into one.
+#[derive(Clone, Debug)]
+pub enum BlendError {
+    /// Move k is of another robot than move 0.
+    OtherRobot {
+        /// the move (0-based)
+        k: usize,
+    },
+    /// Moves to poses and moves to points mixed.
+    MixedTargets,
+    /// Move k does not start where move k − 1 ends.
+    Gap {
+        /// the move (0-based)
+        k: usize,
+        /// the distance between the tool positions (m)
+        gap: f64,
+    },
+    /// The blended path cannot be followed.
+    Follow(FollowError),
+}
+
+/// Cartesian moves of one robot joined into one path, blended through a zone of radius `zone` around each
+/// corner (the tool paths superposed where they overlap), and followed by IK from the first move's start.
+pub fn blend_cartesian(moves: &[&Cartesian], zone: f64) -> Result<Cartesian, BlendError> {
+    let first = moves[0];
+    let robot = &first.robot;
+    for (k, m) in moves.iter().enumerate().skip(1) {
+        if m.robot.name != robot.name || m.robot.n() != robot.n() {
+            return Err(BlendError::OtherRobot { k });
+        }
+        if m.position_only != first.position_only {
+            return Err(BlendError::MixedTargets);
+        }
+        let (a, b) = (moves[k - 1].path.eval(moves[k - 1].duration()).pose, m.path.eval(0.0).pose);
+        let gap = (a.translation.vector - b.translation.vector).norm();
+        if gap > 1e-6 {
+            return Err(BlendError::Gap { k, gap });
+        }
+    }
+    let mut path = PosePath { parts: first.path.parts.clone() };
+    let mut samples = first.grid_t.len();
+    for (k, m) in moves.iter().enumerate().skip(1) {
+        let corner = m.path.eval(0.0).pose.translation.vector;
+        let (d1, d2) = (path.duration(), m.duration());
+        let prev = path.clone();
+        let before = |tau: f64| (prev.eval(d1 - tau).pose.translation.vector - corner).norm();
+        let after = |tau: f64| (m.path.eval(tau).pose.translation.vector - corner).norm();
+        let both = |ov: f64, tau: f64| {
+            (prev.eval(d1 - ov + tau).pose.translation.vector + m.path.eval(tau).pose.translation.vector - 2.0 * corner)
+                .norm()
+        };
+        let last = moves[k - 1].duration();
+        let overlap = blend_overlap(zone, last.min(d1), d2, &before, &after, &both);
+        let start = d1 - overlap;
+        for (s, seg) in &m.path.parts {
+            path.parts.push((start + s, seg.clone()));
+        }
+        samples += m.grid_t.len();
+    }
+    Cartesian::new(robot, path, first.position_only, &first.grid_q[0], samples).map_err(BlendError::Follow)
+}
 
 /// A motion: joint values (or points, for splines and curves) as a function of time, with derivatives.
 #[derive(Clone, Debug)]

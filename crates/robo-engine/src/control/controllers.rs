@@ -12,6 +12,20 @@ pub enum Reference<'a> {
     Moving(Box<ReferenceFn<'a>>),
 }
 
+impl<'a> Reference<'a> {
+    /// A moving reference from positions alone: q̇_d and q̈_d by central differences (h = 10⁻⁴ s) of q_d(t).
+    pub fn from_positions(mut q: impl FnMut(f64) -> Result<Vec<f64>, String> + 'a) -> Self {
+        Reference::Moving(Box::new(move |t: f64| {
+            let h = 1e-4;
+            let (a, b, m) = (q(t - h)?, q(t + h)?, q(t)?);
+            let n = m.len().min(a.len()).min(b.len());
+            let v = (0..n).map(|i| (b[i] - a[i]) / (2.0 * h)).collect();
+            let acc = (0..n).map(|i| (b[i] - 2.0 * m[i] + a[i]) / (h * h)).collect();
+            Ok((m, v, acc))
+        }))
+    }
+}
+
 /// q_d, q̇_d, q̈_d at a time.
 pub type ReferenceFn<'a> = dyn FnMut(f64) -> Result<Setpoint, String> + 'a;
 
@@ -85,6 +99,21 @@ impl<'a> Controller<'a> {
     /// A controller for `n` joints.
     pub fn new(law: Law, reference: Reference<'a>, limit: Option<Vec<f64>>, period: Option<f64>, n: usize) -> Self {
         Controller { law, reference, limit, period, integral: vec![0.0; n] }
+    }
+
+    /// The controller as the torque source of a simulation of `robot`: sampled at its period (every step
+    /// without one), the integral advanced by the time since the last sample.
+    pub fn into_torque(mut self, robot: Robot) -> crate::control::simulate::Torque<'a> {
+        let period = self.period;
+        let mut last_t: Option<f64> = None;
+        crate::control::simulate::Torque::Sampled {
+            period,
+            source: Box::new(move |t, q, qd| {
+                let dt_since = last_t.map(|l| t - l).unwrap_or(0.0);
+                last_t = Some(t);
+                self.torque(&robot, t, q, qd, dt_since)
+            }),
+        }
     }
 
     /// The torque at time t for state (q, q̇); `dt` is the time since the last sample (for the integrators).
