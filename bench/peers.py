@@ -4,13 +4,14 @@
 Needs `pip install pin roboticstoolbox-python` (not a dependency of `cargo test`). robo's per-call figures come
 from criterion (`cargo bench --bench kinematics` and `--bench trajectory`, run first by this script unless
 --no-bench), its whole-process figure from timing `robo run bench/fk_100k.robo`. Figures: FK, FK + Jacobian, RNEA,
-CRBA, ABA against Pinocchio on examples/ur5.urdf (with equality checks), IK against the Robotics Toolbox's C++
+CRBA, ABA against Pinocchio on stdlib/robots/ur5.urdf (with equality checks), IK against the Robotics Toolbox's C++
 LM, a 1e6-sample PTP against RTB's mtraj, a 100-sample LIN with IK against RTB's ctraj + ik_LM.
 
     python3 bench/peers.py [--no-bench]
 """
 import json
 import os
+import tempfile
 import statistics
 import subprocess
 import sys
@@ -52,7 +53,7 @@ def main():
 
     import numpy as np
     import pinocchio as pin
-    model = pin.buildModelFromUrdf(os.path.join(ROOT, "examples", "ur5.urdf"))
+    model = pin.buildModelFromUrdf(os.path.join(ROOT, "stdlib", "robots", "ur5.urdf"))
     data = model.createData()
     ee = model.getFrameId("tool0")
     rng = np.random.default_rng(1)
@@ -80,8 +81,8 @@ def main():
     q = qs[3]
     pin.framesForwardKinematics(model, data, q)
     pin_T = data.oMf[ee].homogeneous
-    script = "let a = urdf(\"ur5.urdf\")\nfk(a, %s)\n" % json.dumps(list(map(float, q)))
-    tmp = os.path.join(ROOT, "examples", ".peer_check.robo")
+    script = "let a = urdf(\"robots/ur5.urdf\")\nfk(a, %s)\n" % json.dumps(list(map(float, q)))
+    tmp = os.path.join(tempfile.mkdtemp(), "peer_check.robo")
     with open(tmp, "w") as f:
         f.write(script)
     out = subprocess.run([os.path.join(ROOT, "target", "release", "robo"), "run", tmp, "--format", "json"],
@@ -97,7 +98,7 @@ def main():
     M_pin = np.triu(M_pin) + np.triu(M_pin, 1).T
     qdd_pin = pin.aba(model, data, q, v, tau_pin * 0.5)
     lst = lambda x: json.dumps(list(map(float, x)))
-    script = (f"let a = urdf(\"ur5.urdf\")\nrne(a, {lst(q)}, {lst(v)}, {lst(a)})\nmass_matrix(a, {lst(q)})\n"
+    script = (f"let a = urdf(\"robots/ur5.urdf\")\nrne(a, {lst(q)}, {lst(v)}, {lst(a)})\nmass_matrix(a, {lst(q)})\n"
               f"fdyn(a, {lst(q)}, {lst(v)}, {lst(tau_pin * 0.5)})\n")
     with open(tmp, "w") as f:
         f.write(script)
@@ -132,7 +133,7 @@ def main():
         return time.perf_counter() - t
 
     py = ("import pinocchio as pin, numpy as np\n"
-          f"m = pin.buildModelFromUrdf({os.path.join(ROOT, 'examples', 'ur5.urdf')!r}); d = m.createData()\n"
+          f"m = pin.buildModelFromUrdf({os.path.join(ROOT, 'stdlib', 'robots', 'ur5.urdf')!r}); d = m.createData()\n"
           "q = pin.randomConfiguration(m)\nx = 0.0\n"
           "for i in range(100000):\n    pin.forwardKinematics(m, d, q); x += d.oMi[6].translation[0]\n")
 

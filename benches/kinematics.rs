@@ -90,8 +90,7 @@ fn benches(c: &mut Criterion) {
 
 fn dynamics_benches(c: &mut Criterion) {
     use robo_engine::dynamics::{crba::mass_matrix_into, fdyn::fdyn_into, rne::rne_into, RneOptions};
-    for (script, name) in [("let ur5 = urdf(\"examples/ur5.urdf\")\n", "ur5"), ("use \"robots/puma560\"\n", "puma560")]
-    {
+    for (script, name) in [("let ur5 = urdf(\"robots/ur5.urdf\")\n", "ur5"), ("use \"robots/puma560\"\n", "puma560")] {
         let r = common::robot_from(script, name);
         let n = r.n();
         let mut rng = ChaCha8Rng::seed_from_u64(3);

@@ -2,7 +2,11 @@
 
 use std::path::{Path, PathBuf};
 
+use std::time::Duration;
+
 use clap::{Parser, Subcommand, ValueEnum};
+
+use crate::caps::{Caps, FileError};
 
 use crate::output::{Format, Output};
 use crate::session::{Session, Status};
@@ -40,6 +44,19 @@ pub enum Command {
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
         format: FormatArg,
+        /// Write the files the script writes (plots, CSV) into DIR instead of next to the script.
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Stop the run after this much wall time: `5s`, `500ms`, `2m` (default: no limit).
+        #[arg(long, value_name = "TIME", value_parser = parse_duration)]
+        timeout: Option<Duration>,
+        /// Stop the run after N evaluation steps (loop iterations, calls, engine iterations).
+        #[arg(long, value_name = "N")]
+        max_steps: Option<u64>,
+        /// Run under the grading sandbox: reads only in the script's folder and the stdlib, no writes,
+        /// strict limits (10 s, 10⁹ steps, 10⁷ numbers per value) unless --timeout/--max-steps say otherwise.
+        #[arg(long)]
+        sandbox: bool,
     },
     /// Parse and check a script without running it.
     Check {
@@ -61,23 +78,79 @@ pub enum Command {
 }
 
 fn read(path: &Path) -> Result<String, i32> {
-    std::fs::read_to_string(path).map_err(|e| {
-        eprintln!("error[robo::io]: cannot read `{}`: {e}", path.display());
+    crate::caps::read_regular(path).map_err(|e| {
+        let why = match e {
+            FileError::Io { error, .. } => error.to_string(),
+            FileError::NotAFile { .. } => "not a regular file".to_string(),
+            FileError::TooLarge { size, .. } => format!("{size} bytes, more than a script may have"),
+            FileError::Refused { .. } => "refused".to_string(),
+        };
+        eprintln!("error[robo::io]: cannot read `{}`: {why}", path.display());
         2
     })
+}
+
+/// `5s`, `500ms`, `2m`, `1h` or plain seconds.
+fn parse_duration(s: &str) -> Result<Duration, String> {
+    let s = s.trim();
+    let split = s.find(|c: char| c.is_ascii_alphabetic()).unwrap_or(s.len());
+    let (number, unit) = s.split_at(split);
+    let x: f64 = number.trim().parse().map_err(|_| format!("`{s}` is not a time like 5s, 500ms or 2m"))?;
+    let scale = match unit {
+        "" | "s" => 1.0,
+        "ms" => 1e-3,
+        "m" | "min" => 60.0,
+        "h" => 3600.0,
+        other => return Err(format!("unknown time unit `{other}`: use ms, s, m or h")),
+    };
+    let secs = x * scale;
+    if !(secs.is_finite() && secs >= 0.0 && secs < 1e9) {
+        return Err(format!("`{s}` is not a usable time"));
+    }
+    Ok(Duration::from_secs_f64(secs))
+}
+
+/// The capabilities `robo run` was asked for.
+fn run_caps(
+    file: &Path,
+    out: Option<PathBuf>,
+    timeout: Option<Duration>,
+    max_steps: Option<u64>,
+    sandbox: bool,
+) -> Caps {
+    let mut caps = if sandbox {
+        Caps::sandbox(file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new(".")))
+    } else {
+        Caps::default()
+    };
+    caps.out = out;
+    if timeout.is_some() {
+        caps.limits.timeout = timeout;
+    }
+    if max_steps.is_some() {
+        caps.limits.max_steps = max_steps;
+    }
+    caps
 }
 
 /// Runs the command line; returns the exit code.
 pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
         None | Some(Command::Repl) => crate::repl::run(),
-        Some(Command::Run { file, format }) => {
+        Some(Command::Run { file, format, out, timeout, max_steps, sandbox }) => {
             let Ok(text) = read(&file) else { return 2 };
             let format = match format {
                 FormatArg::Text => Format::Text,
                 FormatArg::Json => Format::Json,
             };
-            let mut session = Session::new(Output::stdio(format));
+            if let Some(dir) = &out {
+                if !dir.is_dir() {
+                    eprintln!("error[robo::io]: `--out {}` is not a folder", dir.display());
+                    return 2;
+                }
+            }
+            let caps = run_caps(&file, out, timeout, max_steps, sandbox);
+            let mut session = Session::with_caps(Output::stdio(format), caps);
             session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
             session.run_source(&file.display().to_string(), &text, Some(&file)).exit_code()
         }
@@ -174,7 +247,7 @@ fn test(paths: Vec<PathBuf>) -> i32 {
         let verdict = match status {
             Status::Ok => "ok",
             Status::CheckFailed => "FAILED",
-            Status::Error => {
+            Status::Error | Status::Interrupted => {
                 errors += 1;
                 "ERROR"
             }

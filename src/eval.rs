@@ -6,6 +6,7 @@ mod place;
 use std::rc::Rc;
 
 use crate::builtins::{self, args, Builtin, Call};
+use crate::caps::Caps;
 use crate::diag::Diag;
 use crate::output::Output;
 use crate::syntax::*;
@@ -66,6 +67,10 @@ pub struct Interp {
     pub stack_budget: usize,
     /// Checks run so far.
     pub checks: CheckCounts,
+    /// What the run may read, write and spend (set by the session before each run).
+    pub caps: Rc<Caps>,
+    /// Steps left of the chunk prepaid from the budget (see [`Interp::tick`]).
+    fuel: u64,
 }
 
 /// What the evaluator needs from its surroundings: output, sources, the checker's facts, `use`d files.
@@ -115,6 +120,8 @@ impl Default for Interp {
             dir_cache: None,
             stack_budget: DEFAULT_STACK_BUDGET,
             checks: CheckCounts::default(),
+            caps: Rc::default(),
+            fuel: 0,
         }
     }
 }
@@ -258,7 +265,9 @@ impl Interp {
         let mark = self.locals.len();
         self.locals.push((var.name.clone(), Value::Num(0.0)));
         let slot = self.locals.len() - 1;
+        let head = var.span.to(iter.span);
         let mut run = |this: &mut Self, v: Value| -> Flow<()> {
+            this.tick(head)?;
             this.locals[slot].1 = v;
             let inner = this.locals.len();
             let r = body.stmts.iter().try_for_each(|s| this.exec(s, host, false));
@@ -404,6 +413,8 @@ impl Interp {
                 for item in items {
                     values.push(self.eval(item, host)?);
                 }
+                let elements: f64 = values.iter().map(elements_of).sum();
+                self.caps.check_size(elements, expr.span)?;
                 place::list_value(values, items).map_err(Stop::from)
             }
             ExprKind::Unary { op, expr: inner } => {
@@ -424,6 +435,9 @@ impl Interp {
                 }
                 let a = self.eval(lhs, host)?;
                 let b = self.eval(rhs, host)?;
+                if *op == BinOp::Mul {
+                    self.caps.check_size(ops::product_elements(&a, &b), *op_span)?;
+                }
                 let v = ops::binary(*op, &a, &b).map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
                 finite(v, expr.span)
             }
@@ -574,6 +588,33 @@ impl Interp {
     }
 
     /// The folder of a source file, cached (builtins get it with every call).
+    /// One evaluation step (a loop iteration or a function call) at `span`. Steps are prepaid from the
+    /// run's budget in chunks of up to 1024, so the budget's clock and interrupt flag are read once a chunk
+    /// and a step limit is met exactly.
+    #[inline]
+    fn tick(&mut self, span: Span) -> Flow<()> {
+        if self.fuel > 0 {
+            self.fuel -= 1;
+            return Ok(());
+        }
+        self.refuel(span)
+    }
+
+    #[cold]
+    fn refuel(&mut self, span: Span) -> Flow<()> {
+        let budget = &self.caps.budget;
+        let chunk = budget.remaining_steps().clamp(1, 1024);
+        budget.spend(chunk).map_err(|e| crate::caps::limit_diag(e, span))?;
+        self.fuel = chunk - 1;
+        Ok(())
+    }
+
+    /// Starts a run: the next step draws a fresh chunk from the (new) budget.
+    pub fn start_run(&mut self, caps: Rc<Caps>) {
+        self.caps = caps;
+        self.fuel = 0;
+    }
+
     fn dir_of(&mut self, file: u32, host: &dyn Host) -> Option<Rc<std::path::Path>> {
         if let Some((f, d)) = &self.dir_cache {
             if *f == file {
@@ -625,6 +666,7 @@ impl Interp {
         span: Span,
         host: &mut dyn Host,
     ) -> Flow<Value> {
+        self.tick(span)?;
         let used = self.stack_base.saturating_sub(stack_position());
         if self.depth >= MAX_CALL_DEPTH || used > self.stack_budget {
             return Err(Diag::error(
@@ -718,6 +760,7 @@ impl Interp {
         }
         let mut warnings = Vec::new();
         let dir = self.dir_of(span.file, host);
+        let caps = self.caps.clone();
         let result = {
             let mut apply = |f: &Value, values: Vec<Value>, sp: Span| self.apply(f, values, sp, &mut *host);
             let mut call = Call {
@@ -728,6 +771,7 @@ impl Interp {
                 rest,
                 warnings: &mut warnings,
                 dir,
+                caps: caps.clone(),
                 apply: Some(&mut apply),
             };
             (b.func)(&mut call)
@@ -736,6 +780,16 @@ impl Interp {
             host.output().warning(&w);
         }
         finite(result?, span)
+    }
+}
+
+/// The numbers a value holds (for the size cap of list literals).
+fn elements_of(v: &Value) -> f64 {
+    match v {
+        Value::Vector(v) => v.len() as f64,
+        Value::Matrix(m) => m.len() as f64,
+        Value::List(items) => items.iter().map(elements_of).sum(),
+        _ => 1.0,
     }
 }
 

@@ -5,6 +5,7 @@
 #![warn(missing_docs)]
 
 pub mod builtins;
+pub mod caps;
 pub mod check;
 pub mod cli;
 pub mod diag;

@@ -104,6 +104,11 @@ impl Output {
         self.write_out(&format!("{text}\n"));
     }
 
+    /// A line of text on stderr (a notice such as "interrupted").
+    pub fn line_err(&mut self, text: &str) {
+        self.write_err(&format!("{text}\n"));
+    }
+
     /// An error or warning, rendered on stderr.
     pub fn diag(&mut self, d: &Diag) {
         let text = self.renderer.render(d, &self.sources);

@@ -143,11 +143,14 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
             }
             "load" | "l" => {
                 let path = PathBuf::from(arg.trim_matches('"'));
-                match std::fs::read_to_string(&path) {
+                match crate::caps::read_regular(&path) {
                     Ok(text) => {
                         session.run_source(&path.display().to_string(), &text, Some(&path));
                     }
-                    Err(e) => session.output.line(&format!("cannot read `{}`: {e}", path.display())),
+                    Err(crate::caps::FileError::Io { error, .. }) => {
+                        session.output.line(&format!("cannot read `{}`: {error}", path.display()))
+                    }
+                    Err(_) => session.output.line(&format!("cannot read `{}`: not a regular file", path.display())),
                 }
             }
             "type" | "t" => {
@@ -197,6 +200,12 @@ pub fn run() -> i32 {
     }
     let mut session = Session::new(Output::stdio(Format::Text));
     session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
+    // Ctrl-C while a line runs raises the session's interrupt flag: the evaluation stops at its next step
+    // with "interrupted" and every binding stays. At the prompt the line editor reads Ctrl-C as a key.
+    let flag = session.caps.interrupt.clone();
+    if let Err(e) = ctrlc::set_handler(move || flag.store(true, std::sync::atomic::Ordering::Relaxed)) {
+        eprintln!("warning[robo::repl]: Ctrl-C will end the REPL: {e}");
+    }
     let mut buffer = String::new();
     loop {
         let prompt = if buffer.is_empty() { "robo> " } else { "  ... " };

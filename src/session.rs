@@ -5,6 +5,7 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::rc::Rc;
 
+use crate::caps::{Caps, FileError};
 use crate::check::{Checker, Loader};
 use crate::diag::{Diag, SourceMap};
 use crate::eval::{Host, Interp, Stop};
@@ -21,6 +22,8 @@ pub enum Status {
     CheckFailed,
     /// A syntax, check or runtime error (exit code 2).
     Error,
+    /// Stopped by Ctrl-C (exit code 130, as a shell reports SIGINT).
+    Interrupted,
 }
 
 impl Status {
@@ -30,9 +33,13 @@ impl Status {
             Status::Ok => 0,
             Status::CheckFailed => 1,
             Status::Error => 2,
+            Status::Interrupted => 130,
         }
     }
 }
+
+/// The code of an interrupted run, printed as the one word "interrupted".
+const INTERRUPT: &str = "robo::limit::interrupt";
 
 /// The deepest nesting of brackets accepted (deeper input is an error, not a stack overflow).
 pub const MAX_NESTING: usize = 200;
@@ -52,6 +59,7 @@ struct LoadState {
 struct LoadCtx<'a> {
     sources: &'a mut SourceMap,
     state: &'a mut LoadState,
+    caps: &'a Caps,
 }
 
 impl Loader for LoadCtx<'_> {
@@ -60,9 +68,17 @@ impl Loader for LoadCtx<'_> {
         let mut found: Option<(String, String, String, Option<PathBuf>)> = None; // key, name, text, dir
         if let Some(dir) = self.state.dirs.get(&span.file) {
             let candidate = dir.join(&with_ext);
+            // the policy decides from the path alone, before the file is looked at
+            self.caps.read_path(&with_ext, Some(dir)).map_err(|e| e.diag(span))?;
             if candidate.is_file() {
-                let text = std::fs::read_to_string(&candidate).map_err(|e| {
-                    Diag::error("robo::use::read", format!("cannot read `{}`: {e}", candidate.display()), span, "")
+                let (_, text) = self.caps.read_text(&with_ext, Some(dir)).map_err(|e| match e {
+                    FileError::Io { error, .. } => Diag::error(
+                        "robo::use::read",
+                        format!("cannot read `{}`: {error}", candidate.display()),
+                        span,
+                        "",
+                    ),
+                    other => other.diag(span),
                 })?;
                 let key = candidate.canonicalize().unwrap_or(candidate.clone()).display().to_string();
                 let parent = candidate.parent().map(Path::to_path_buf);
@@ -151,6 +167,8 @@ pub struct Session {
     pub checker: Checker,
     /// The interpreter's bindings.
     pub interp: Interp,
+    /// What runs may read, write and spend.
+    pub caps: Caps,
     loads: LoadState,
 }
 
@@ -181,7 +199,18 @@ impl Host for HostImpl<'_> {
 impl Session {
     /// A new session writing to `output`.
     pub fn new(output: Output) -> Self {
-        Session { output, checker: Checker::default(), interp: Interp::default(), loads: LoadState::default() }
+        Session::with_caps(output, Caps::default())
+    }
+
+    /// A new session with these capabilities (a sandbox, limits, `--out`).
+    pub fn with_caps(output: Output, caps: Caps) -> Self {
+        Session { output, checker: Checker::default(), interp: Interp::default(), caps, loads: LoadState::default() }
+    }
+
+    /// Starts the budget of one run (a script, a REPL line).
+    fn start_run(&mut self) {
+        self.caps.start_run();
+        self.interp.start_run(Rc::new(self.caps.clone()));
     }
 
     /// Registers a source; `path` is the file it came from (for `use` relative to it).
@@ -216,7 +245,7 @@ impl Session {
         self.checker.errors.clear();
         self.checker.warnings.clear();
         {
-            let mut ctx = LoadCtx { sources: &mut self.output.sources, state: &mut self.loads };
+            let mut ctx = LoadCtx { sources: &mut self.output.sources, state: &mut self.loads, caps: &self.caps };
             self.checker.check_program(&program, &mut ctx);
         }
         let errors = std::mem::take(&mut self.checker.errors);
@@ -241,6 +270,7 @@ impl Session {
             return Status::Error;
         };
         let failed_before = self.interp.checks.failed;
+        self.start_run();
         let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
         match self.interp.run(&program, &mut host) {
             Ok(()) | Err(Stop::Closed) => {
@@ -249,6 +279,11 @@ impl Session {
                 } else {
                     Status::Ok
                 }
+            }
+            Err(Stop::Error(d)) if d.code == INTERRUPT => {
+                self.output.line_err("interrupted");
+                self.checker = snapshot;
+                Status::Interrupted
             }
             Err(Stop::Error(d)) => {
                 self.output.diag(&d);
@@ -284,9 +319,14 @@ impl Session {
             return None;
         };
         let e = e.clone();
+        self.start_run();
         let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
         match self.interp.eval(&e, &mut host) {
             Ok(v) => Some(v),
+            Err(Stop::Error(d)) if d.code == INTERRUPT => {
+                self.output.line_err("interrupted");
+                None
+            }
             Err(Stop::Error(d)) => {
                 self.output.diag(&d);
                 None

@@ -1,4 +1,5 @@
-//! The standard library: `.robo` files under `stdlib/`, built into the binary so `use` works anywhere.
+//! The standard library: `.robo` files under `stdlib/`, built into the binary so `use` works anywhere, and
+//! the data files (URDF) its robots and the docs use.
 
 /// Every stdlib file by the name `use` takes (its path under `stdlib/` without `.robo`).
 pub const FILES: &[(&str, &str)] = &[
@@ -11,6 +12,15 @@ pub const FILES: &[(&str, &str)] = &[
     ("robots/panda", include_str!("../stdlib/robots/panda.robo")),
     ("robots/ur5", include_str!("../stdlib/robots/ur5.robo")),
 ];
+
+/// Data files of the stdlib, by the path `urdf(…)` takes: found when no file of that name is next to the
+/// script, so the documented examples run in any folder.
+pub const DATA: &[(&str, &str)] = &[("robots/ur5.urdf", include_str!("../stdlib/robots/ur5.urdf"))];
+
+/// The text of a stdlib data file (`robots/ur5.urdf`).
+pub fn data(name: &str) -> Option<&'static str> {
+    DATA.iter().find(|(n, _)| *n == name).map(|(_, t)| *t)
+}
 
 /// The text of a stdlib file.
 pub fn get(name: &str) -> Option<&'static str> {

@@ -26,24 +26,35 @@ fn robo_blocks(markdown: &str) -> Vec<(usize, String)> {
     blocks
 }
 
-fn run_blocks(file: &str) {
+/// Runs each block as a script saved alone in an empty folder: what a reader who copies it gets. Returns
+/// the folders (kept for the caller to look into).
+fn run_blocks(file: &str) -> Vec<std::path::PathBuf> {
     let text = std::fs::read_to_string(common::root().join(file)).unwrap();
     let blocks = robo_blocks(&text);
     assert!(!blocks.is_empty(), "{file} has robo blocks");
+    let mut folders = Vec::new();
     for (line, code) in blocks {
-        let r = common::run_text(&format!("{file}:{line}"), &code, Some(&common::root().join(file)), Format::Text);
+        let dir = common::empty_dir(&format!("doc-{}-{line}", file.replace('/', "-")));
+        let script = dir.join("block.robo");
+        let r = common::run_text(&format!("{file}:{line}"), &code, Some(&script), Format::Text);
         assert_eq!(r.status, Status::Ok, "{file} block at line {line} failed:\n{code}\n{}", r.stderr);
+        folders.push(dir);
     }
-}
-
-#[test]
-fn language_reference_blocks_run() {
-    run_blocks("docs/language.md");
+    folders
 }
 
 #[test]
 fn readme_blocks_run() {
     run_blocks("README.md");
+}
+
+#[test]
+fn language_reference_blocks_run_in_empty_folders_and_write_only_there() {
+    let root_before = files_in(&common::root());
+    let folders = run_blocks("docs/language.md");
+    assert_eq!(files_in(&common::root()), root_before, "a docs block wrote into the repository root");
+    // the plotting blocks wrote next to themselves
+    assert!(folders.iter().any(|d| d.join("pid-step.svg").is_file()));
 }
 
 #[test]
@@ -70,7 +81,8 @@ fn every_builtin_example_runs_and_every_builtin_is_documented() {
     for b in robo::builtins::all() {
         assert!(!b.summary.is_empty() && !b.example.is_empty(), "{} needs a summary and an example", b.name);
         assert!(b.example.contains(b.name), "{}'s example should call it: {}", b.name, b.example);
-        let r = common::run_text("<example>", b.example, None, Format::Text);
+        let dir = common::empty_dir(&format!("example-{}", b.name));
+        let r = common::run_text("<example>", b.example, Some(&dir.join("example.robo")), Format::Text);
         assert_eq!(r.status, Status::Ok, "example of {}: {}\n{}", b.name, b.example, r.stderr);
         assert!(r.stderr.is_empty(), "example of {} warns: {}", b.name, r.stderr);
         for form in b.forms {
@@ -84,20 +96,33 @@ fn every_builtin_example_runs_and_every_builtin_is_documented() {
 #[test]
 fn every_example_file_runs() {
     let dir = common::root().join("examples");
-    // examples may write plots into the current folder: run them in a scratch one
-    let scratch = std::env::temp_dir().join(format!("robo-examples-{}", std::process::id()));
-    std::fs::create_dir_all(&scratch).unwrap();
+    let before = files_in(&dir);
+    // the plots and tables the examples write go to --out, never into examples/
+    let out_dir = common::empty_dir("examples-out");
     let mut n = 0;
-    for entry in std::fs::read_dir(&dir).unwrap().flatten() {
-        let p = entry.path();
+    for p in &before {
         if p.extension().is_some_and(|e| e == "robo") {
             n += 1;
-            let out =
-                Command::new(env!("CARGO_BIN_EXE_robo")).arg("run").arg(&p).current_dir(&scratch).output().unwrap();
+            let out = Command::new(env!("CARGO_BIN_EXE_robo"))
+                .arg("run")
+                .arg(p)
+                .arg("--out")
+                .arg(&out_dir)
+                .current_dir(&out_dir)
+                .output()
+                .unwrap();
             assert!(out.status.success(), "{} failed:\n{}", p.display(), String::from_utf8_lossy(&out.stderr));
         }
     }
     assert!(n >= 1);
+    assert_eq!(files_in(&dir), before, "running the examples wrote into examples/");
+    assert!(out_dir.join("ptp.svg").is_file() && out_dir.join("pid-step.svg").is_file(), "plots went to --out");
+}
+
+fn files_in(dir: &std::path::Path) -> Vec<std::path::PathBuf> {
+    let mut v: Vec<_> = std::fs::read_dir(dir).unwrap().flatten().map(|e| e.path()).collect();
+    v.sort();
+    v
 }
 
 #[test]
@@ -115,6 +140,10 @@ fn every_stdlib_file_is_built_in() {
         }
     }
     walk(&dir, &dir, &mut on_disk);
+    // data files (URDF) are built in too
+    for (name, text) in robo::stdlib::DATA {
+        assert_eq!(std::fs::read_to_string(dir.join(name)).unwrap(), *text, "stdlib data {name}");
+    }
     on_disk.sort();
     let mut built_in: Vec<String> = robo::stdlib::names().map(str::to_string).collect();
     built_in.sort();

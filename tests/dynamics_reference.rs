@@ -63,7 +63,7 @@ fn random(n: usize, rng: &mut ChaCha8Rng, scale: f64) -> Vec<f64> {
 
 const ROBOTS: &[(&str, &str)] = &[
     ("use \"robots/puma560\"", "puma560"),
-    ("let arm = urdf(\"examples/ur5.urdf\")", "arm"),
+    ("let arm = urdf(\"robots/ur5.urdf\")", "arm"),
     // axes along y, x (prismatic), a tilted axis and z, off-diagonal inertias: the general paths
     ("let mixed = urdf(\"tests/data/mixed_axes.urdf\")", "mixed"),
     ("use \"robots/planar2\"\nrobot p2 from planar2 {\n dynamics {\n | link | mass | com | inertia |\n | 1 | 2kg | [-0.5, 0, 0] | [0, 0.1667, 0.1667, 0, 0, 0] |\n | 2 | 1kg | [-0.4, 0, 0] | diag(0, 0.0533, 0.0533) |\n }\n}", "p2"),

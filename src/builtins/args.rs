@@ -255,6 +255,8 @@ pub struct Call<'a> {
     pub warnings: &'a mut Vec<Diag>,
     /// The folder of the script making the call (for file arguments).
     pub dir: Option<Rc<std::path::Path>>,
+    /// What the call may read, write and spend.
+    pub caps: Rc<crate::caps::Caps>,
     /// Calls a function value of the script (for torques and references given as functions).
     pub apply: Option<&'a mut Apply<'a>>,
 }
@@ -262,6 +264,47 @@ pub struct Call<'a> {
 impl Call<'_> {
     fn param(&self, i: usize) -> &Param {
         &self.builtin.forms[self.form][i]
+    }
+
+    /// Reads the text file named by argument `i` (a string), relative to the script's folder, through the
+    /// capability boundary. Returns the resolved path and the text; an operating-system error is reported
+    /// with `code`.
+    pub fn read_text(&self, i: usize, code: &'static str) -> Result<(std::path::PathBuf, String), Diag> {
+        let path = self.str(i)?;
+        self.caps.read_text(&path, self.dir.as_deref()).map_err(|e| match e {
+            crate::caps::FileError::Io { error, .. } => self
+                .error_at(i, code, format!("cannot read `{path}`: {error}"), "here")
+                .with_help("the path is relative to the script's folder"),
+            other => other.diag(self.arg_span(i)),
+        })
+    }
+
+    /// Writes `data` to the file named by argument `i`, relative to the script's folder (or `--out`),
+    /// through the capability boundary.
+    /// An operating-system error is reported with `code`.
+    pub fn write_file(&self, i: usize, data: &[u8], code: &'static str) -> Result<std::path::PathBuf, Diag> {
+        let path = self.str(i)?;
+        self.caps.write(&path, self.dir.as_deref(), data).map_err(|e| match e {
+            crate::caps::FileError::Io { error, .. } => {
+                self.error_at(i, code, format!("cannot write `{path}`: {error}"), "here")
+            }
+            other => other.diag(self.arg_span(i)),
+        })
+    }
+
+    /// Checks that a value of `elements` numbers may be made (the size cap of one value), at the call.
+    pub fn check_size(&self, elements: f64) -> Result<(), Diag> {
+        self.caps.check_size(elements, self.span)
+    }
+
+    /// The budget of the run, for engine loops.
+    pub fn budget(&self) -> robo_engine::budget::Budget {
+        self.caps.budget.clone()
+    }
+
+    /// The diagnostic of a budget that stopped an engine loop of this call.
+    pub fn limit_error(&self, e: robo_engine::budget::Exhausted) -> Diag {
+        crate::caps::limit_diag(e, self.span)
     }
 
     /// A type error at argument `i`.

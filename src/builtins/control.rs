@@ -9,7 +9,7 @@ use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
 use crate::value::{format_number, ControllerSpec, SimValue, Type, Value};
 use robo_engine::control::controllers::{Controller, Law, Reference};
-use robo_engine::control::simulate::{self as sim, Method, Torque};
+use robo_engine::control::simulate::{self as sim, Method, SimError, Torque};
 use robo_engine::model::Robot;
 
 fn spec(
@@ -113,16 +113,18 @@ fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
     };
     let drives = if c.has(8) { matches!(c.value(8)?, Value::Bool(true)) } else { true };
     let span = c.span;
-    let opts = sim::Options { duration, dt, method, drives };
+    c.check_size((duration / dt + 1.0) * 4.0 * n as f64)?;
+    let opts = sim::Options { duration, dt, method, drives, budget: c.budget() };
     let robot = r.robot.clone();
     let mut torque = torque_source(c, &robot)?;
-    let record = sim::simulate(&robot, &q0, &qd0, &mut torque, &opts).map_err(|(t, e)| {
-        Diag::error(
+    let record = sim::simulate(&robot, &q0, &qd0, &mut torque, &opts).map_err(|(t, e)| match e {
+        SimError::Failed(e) => Diag::error(
             "robo::simulate::failed",
             format!("the simulation stopped at t = {} s: {e}", format_number(t)),
             span,
             "here",
-        )
+        ),
+        SimError::Stopped(e) => crate::caps::limit_diag(e, span),
     })?;
     Ok(Value::Sim(Rc::new(SimValue { record })))
 }

@@ -283,8 +283,10 @@ fn ik_fn(c: &mut Call) -> Result<Value, Diag> {
     if method == ik::Method::Gradient {
         opts.max_iter = opts.max_iter.max(if c.has(6) { 0 } else { 2000 });
     }
+    opts.budget = c.budget();
     match ik::solve(&r.robot, &goal, &opts) {
         Ok(sol) => Ok(Value::vector(DVector::from_vec(sol.q))),
+        Err(ik::Failure::Stopped(e)) => Err(c.limit_error(e)),
         Err(ik::Failure::OutOfReach { beyond }) => Err(c
             .error_at(
                 1,

@@ -11,15 +11,19 @@ use robo_engine::linalg;
 
 fn eye(c: &mut Call) -> Result<Value, Diag> {
     let n = c.int(0, 1)?;
+    c.check_size(n as f64 * n as f64)?;
     Ok(Value::matrix(DMatrix::identity(n, n)))
 }
 
 fn filled(c: &mut Call, x: f64) -> Result<Value, Diag> {
     if c.has(1) {
         let (m, n) = (c.int(0, 0)?, c.int(1, 0)?);
+        c.check_size(m as f64 * n as f64)?;
         Ok(Value::matrix(DMatrix::from_element(m, n, x)))
     } else {
-        Ok(Value::vector(DVector::from_element(c.int(0, 0)?, x)))
+        let n = c.int(0, 0)?;
+        c.check_size(n as f64)?;
+        Ok(Value::vector(DVector::from_element(n, x)))
     }
 }
 
@@ -220,6 +224,7 @@ fn solve(c: &mut Call) -> Result<Value, Diag> {
 fn linspace(c: &mut Call) -> Result<Value, Diag> {
     let (a, b) = (c.num(0)?, c.num(1)?);
     let n = if c.has(2) { c.int(2, 1)? } else { 100 };
+    c.check_size(n as f64)?;
     if n == 1 {
         return Ok(Value::vector(DVector::from_element(1, b)));
     }

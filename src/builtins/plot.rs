@@ -30,8 +30,7 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
             other => return Err(c.type_error(0, other)),
         }
     };
-    std::fs::write(&*file, svg)
-        .map_err(|e| c.error_at(file_arg, "robo::plot::write", format!("cannot write `{file}`: {e}"), "here"))?;
+    c.write_file(file_arg, svg.as_bytes(), "robo::plot::write")?;
     Ok(Value::Str(file))
 }
 
@@ -40,7 +39,7 @@ fn trajectory_svg(c: &Call, m: &crate::value::TrajValue) -> Result<String, Diag>
     let duration = m.traj.duration();
     let samples = 600;
     let times: Vec<f64> = (0..=samples).map(|k| duration * k as f64 / samples as f64).collect();
-    let cols = m.traj.sample_at(&times).map_err(|(t, e)| m.eval_err(t, e, c.span))?;
+    let cols = super::trajectory::sample(c, m, &times)?;
     let n = m.traj.dof();
     let rows = |k: usize| -> Vec<Vec<f64>> {
         (0..times.len()).map(|r| (0..n).map(|i| cols[k * n + i][r]).collect()).collect()
@@ -86,13 +85,13 @@ pub static BUILTINS: &[Builtin] = &[Builtin {
         &[
             p("robot", PTy::Robot, "the robot"),
             p("q", PTy::Vector, "joint values"),
-            p("file", PTy::Str, "the SVG file to write, relative to the current folder"),
+            p("file", PTy::Str, "the SVG file to write, relative to the script's folder"),
         ],
-        &[p("value", PTy::Any, "a simulation or a trajectory"), p("file", PTy::Str, "the SVG file to write, relative to the current folder")],
+        &[p("value", PTy::Any, "a simulation or a trajectory"), p("file", PTy::Str, "the SVG file to write, relative to the script's folder")],
     ],
     returns: ret(Type::Str),
     summary: "Draws into an SVG file: plot(robot, q, file) the arm at q as a stick figure with its joints and frames (x red, y green, z blue), one x–y view with the velocity manipulability ellipse for planar arms, top and side views for spatial ones; plot(simulation, file) q, q̇ and τ of every joint over time; plot(trajectory, file) q, q̇ and q̈ per joint over time, and for moves of a robot the tool path in a top and a side view. Returns the file name.",
-    example: "use \"robots/planar2\"; plot(planar2, [30deg, 45deg], \"target/doc-example-arm.svg\")",
+    example: "use \"robots/planar2\"; plot(planar2, [30deg, 45deg], \"doc-example-arm.svg\")",
     reference: "",
     func: plot_fn,
 }];

@@ -15,7 +15,7 @@ use robo_engine::model::chain::Iso;
 use robo_engine::trajectory::limits::Quantity;
 use robo_engine::trajectory::{
     self as traj, Bezier, BlendError, Cartesian, Ends, FollowError, FollowFailure, PathLimits, PosePath, ProfileError,
-    Ptp, PtpSpec, Segment, Sequence, Shape, Spline, SplineError, Sync, Trajectory,
+    Ptp, PtpSpec, SampleError, Segment, Sequence, Shape, Spline, SplineError, Sync, Trajectory,
 };
 
 // ---------------------------------------------------------------------------------------------------------
@@ -679,6 +679,16 @@ fn blend_cartesian(c: &Call, parts: &[Rc<TrajValue>], zone: f64) -> Result<Traje
     Ok(Trajectory::Cartesian(Box::new(m)))
 }
 
+/// Samples q, q̇, q̈ of a move at `times` within the run's budget and size cap (columns q₁…qₙ, q̇₁…q̇ₙ,
+/// q̈₁…q̈ₙ).
+pub(super) fn sample(c: &Call, m: &TrajValue, times: &[f64]) -> Result<Vec<Vec<f64>>, Diag> {
+    c.check_size(times.len() as f64 * 3.0 * m.traj.dof() as f64)?;
+    m.traj.sample_within(times, &c.budget()).map_err(|e| match e {
+        SampleError::Follow(t, f) => m.eval_err(t, f, c.span),
+        SampleError::Stopped(e) => c.limit_error(e),
+    })
+}
+
 /// The sample times of `sample` and `check_limits`: every dt, n points, or the given times.
 fn sample_times(
     c: &Call,
@@ -740,7 +750,7 @@ fn sample_fn(c: &mut Call) -> Result<Value, Diag> {
     match c.value(0)?.clone() {
         Value::Trajectory(m) => {
             let times = sample_times(c, m.traj.duration(), 1, Some(2), Some(3), 101)?;
-            let cols = m.traj.sample_at(&times).map_err(|(t, e)| m.eval_err(t, e, c.span))?;
+            let cols = sample(c, &m, &times)?;
             let n = m.traj.dof();
             let mut names = vec!["t".to_string()];
             for prefix in ["q", "qd", "qdd"] {
@@ -785,8 +795,7 @@ fn write_csv_fn(c: &mut Call) -> Result<Value, Diag> {
         }
         other => return Err(c.type_error(0, other)),
     };
-    std::fs::write(&*file, text)
-        .map_err(|e| c.error_at(1, "robo::io::write", format!("cannot write `{file}`: {e}"), "here"))?;
+    c.write_file(1, text.as_bytes(), "robo::io::write")?;
     Ok(Value::Str(file))
 }
 
@@ -813,7 +822,7 @@ fn check_limits_fn(c: &mut Call) -> Result<Value, Diag> {
         }
     };
     let (vmax, amax) = (given(c, 3)?, given(c, 4)?);
-    let cols = m.traj.sample_at(&times).map_err(|(t, e)| m.eval_err(t, e, c.span))?;
+    let cols = sample(c, &m, &times)?;
     let found = traj::limits::excursions(&robot.robot, &times, &cols, vmax.as_deref(), amax.as_deref());
     let report = found
         .iter()
@@ -989,10 +998,10 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin {
         name: "write_csv",
         family: "trajectories",
-        forms: &[&[p("table", PTy::Any, "a table (or a matrix: columns c1, c2, …)"), p("file", PTy::Str, "the CSV file to write, relative to the current folder")]],
+        forms: &[&[p("table", PTy::Any, "a table (or a matrix: columns c1, c2, …)"), p("file", PTy::Str, "the CSV file to write, relative to the script's folder")]],
         returns: ret(Type::Str),
         summary: "Writes a table as CSV: a header line with the column names, then one line per row. Returns the file name.",
-        example: "write_csv(sample(ptp(from: 0, to: 1, vmax: 1, amax: 2), n: 5), \"target/doc-example.csv\")",
+        example: "write_csv(sample(ptp(from: 0, to: 1, vmax: 1, amax: 2), n: 5), \"doc-example.csv\")",
         reference: "",
         func: write_csv_fn,
     },

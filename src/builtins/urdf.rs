@@ -39,14 +39,12 @@ pub fn resolve_package(name: &str, urdf_dir: &Path) -> String {
 
 fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
     let file = c.str(0)?;
-    let path = match &c.dir {
-        Some(d) if Path::new(&*file).is_relative() => d.join(&*file),
-        _ => PathBuf::from(&*file),
+    // a stdlib URDF (`robots/ur5.urdf`) when no file of that name is next to the script
+    let near = c.caps.read_path(&file, c.dir.as_deref()).map_err(|e| e.diag(c.arg_span(0)))?;
+    let (path, text) = match crate::stdlib::data(&file) {
+        Some(text) if !near.exists() => (PathBuf::from(format!("stdlib/{file}")), text.to_string()),
+        _ => c.read_text(0, "robo::urdf::read")?,
     };
-    let text = std::fs::read_to_string(&path).map_err(|e| {
-        c.error_at(0, "robo::urdf::read", format!("cannot read `{file}`: {e}"), "here")
-            .with_help("the path is relative to the script's folder")
-    })?;
     let model = urdf_rs::read_from_string(&text)
         .map_err(|e| c.error_at(0, "robo::urdf::parse", format!("`{file}` is not valid URDF: {e}"), "invalid URDF"))?;
     let tip = if c.has(1) { Some(c.str(1)?.to_string()) } else { None };
@@ -123,7 +121,7 @@ pub static BUILTINS: &[Builtin] = &[Builtin {
     ]],
     returns: ret(Type::Robot),
     summary: "A robot from a URDF file: revolute, continuous, prismatic and fixed joints, origins (xyz/rpy), axes, limits, inertials and collision shapes, as the serial chain from the root link to the tip (fixed joints included, so a tool frame counts). `package://` paths resolve against ROBO_PACKAGE_PATH and the file's folders, without ROS.",
-    example: "let arm = urdf(\"examples/ur5.urdf\"); fk(arm, arm.qz)",
+    example: "let arm = urdf(\"robots/ur5.urdf\"); fk(arm, arm.qz)",
     reference: "ROS URDF specification",
     func: urdf_fn,
 }];

@@ -159,6 +159,20 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
     }
 }
 
+/// The numbers `a * b` would hold when it is a matrix product (an outer product can hold far more than its
+/// factors); 0 otherwise.
+pub fn product_elements(a: &Value, b: &Value) -> f64 {
+    let shape = |v: &Value| match v {
+        Value::Matrix(m) => Some(m.shape()),
+        Value::Vector(v) => Some((v.len(), 1)),
+        _ => None,
+    };
+    match (shape(a), shape(b)) {
+        (Some((rows, _)), Some((_, cols))) => rows as f64 * cols as f64,
+        _ => 0.0,
+    }
+}
+
 fn multiply(a: &Value, b: &Value) -> Result<Value, OpError> {
     use Value::*;
     let op = BinOp::Mul;

@@ -30,6 +30,14 @@ impl Buf {
     }
 }
 
+/// A fresh, empty folder under the system's temporary folder, unique to this test process and `name`.
+pub fn empty_dir(name: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("robo-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
 /// What one run printed and how it ended.
 pub struct Run {
     pub stdout: String,

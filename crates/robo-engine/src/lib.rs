@@ -3,6 +3,7 @@
 //! **Invariant:** nothing here knows the language exists: no spans, no `Value`, no IO. Only `builtins/`
 //! converts between values and engine types. A test (`tests/engine_boundary.rs`) fails if this changes.
 
+pub mod budget;
 pub mod control;
 pub mod dynamics;
 pub mod kinematics;

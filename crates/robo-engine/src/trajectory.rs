@@ -18,7 +18,18 @@ pub use spline::{Ends, Spline, SplineError};
 
 use rayon::prelude::*;
 
+use crate::budget::{Budget, Exhausted};
+
 use crate::kinematics::ik::Workspace;
+
+/// Why sampling stopped.
+#[derive(Clone, Debug)]
+pub enum SampleError {
+    /// The move cannot be followed at this time.
+    Follow(f64, FollowFailure),
+    /// The caller's budget ran out.
+    Stopped(Exhausted),
+}
 
 /// Why Cartesian moves cannot be blended into one.
 #[derive(Clone, Debug)]
@@ -213,9 +224,25 @@ impl Trajectory {
 
     /// Samples at the given times: one column per coordinate of q, then q̇, then q̈.
     pub fn sample_at(&self, times: &[f64]) -> Result<Vec<Vec<f64>>, (f64, FollowFailure)> {
+        self.sample_within(times, &Budget::default()).map_err(|e| match e {
+            SampleError::Follow(t, f) => (t, f),
+            SampleError::Stopped(_) => unreachable!("an unlimited budget never stops"),
+        })
+    }
+
+    /// [`Trajectory::sample_at`] within a budget: one step per sample (PTP samples, which cost a few
+    /// nanoseconds each, are spent before sampling).
+    pub fn sample_within(&self, times: &[f64], budget: &Budget) -> Result<Vec<Vec<f64>>, SampleError> {
         let n = self.dof();
+        let spend = |k: usize| -> Result<(), SampleError> {
+            if k % 1024 == 0 {
+                budget.spend(1024.min((times.len() - k) as u64)).map_err(SampleError::Stopped)?;
+            }
+            Ok(())
+        };
         let m = times.len();
         if let Trajectory::Ptp(p) = self {
+            budget.spend(m as u64).map_err(SampleError::Stopped)?;
             // column by column, phase by phase (sorted times), the joints in parallel: at a million samples
             // the cost is writing fresh memory, which two cores do faster than one
             let sorted = times.windows(2).all(|w| w[0] <= w[1]);
@@ -252,10 +279,11 @@ impl Trajectory {
                 let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
                 let mut seed = vec![0.0; n];
                 for (k, &t) in times.iter().enumerate() {
+                    spend(k)?;
                     if k == 0 {
                         c.seed(t, &mut seed);
                     }
-                    c.eval_from(t, &seed, &mut ws, &mut q, &mut qd, &mut qdd).map_err(|e| (t, e))?;
+                    c.eval_from(t, &seed, &mut ws, &mut q, &mut qd, &mut qdd).map_err(|e| SampleError::Follow(t, e))?;
                     seed.copy_from_slice(&q);
                     for i in 0..n {
                         cols[i][k] = q[i];
@@ -267,7 +295,8 @@ impl Trajectory {
             _ => {
                 let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
                 for (k, &t) in times.iter().enumerate() {
-                    self.eval(t, &mut q, &mut qd, &mut qdd).map_err(|e| (t, e))?;
+                    spend(k)?;
+                    self.eval(t, &mut q, &mut qd, &mut qdd).map_err(|e| SampleError::Follow(t, e))?;
                     for i in 0..n {
                         cols[i][k] = q[i];
                         cols[n + i][k] = qd[i];

@@ -54,6 +54,24 @@ pub struct Options {
     pub method: Method,
     /// Include motor inertia and friction where given.
     pub drives: bool,
+    /// The caller's budget: each step spends one.
+    pub budget: crate::budget::Budget,
+}
+
+/// Why a simulation stopped early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SimError {
+    /// The dynamics or the torque source failed (non-finite accelerations, a torque of the wrong size, an
+    /// error of the script's torque function).
+    Failed(String),
+    /// The caller's budget ran out.
+    Stopped(crate::budget::Exhausted),
+}
+
+impl From<String> for SimError {
+    fn from(s: String) -> Self {
+        SimError::Failed(s)
+    }
 }
 
 /// Simulates from (q0, q̇0). Errors carry the time at which they happened.
@@ -63,7 +81,7 @@ pub fn simulate(
     qd0: &[f64],
     torque: &mut Torque,
     opts: &Options,
-) -> Result<Record, (f64, String)> {
+) -> Result<Record, (f64, SimError)> {
     let n = robot.n();
     let steps = (opts.duration / opts.dt).round().max(1.0) as usize;
     let h = opts.duration / steps as f64;
@@ -72,15 +90,17 @@ pub fn simulate(
     let mut scratch = vec![0.0; n * n + n];
     let mut qdd = vec![0.0; n];
     let mut held: Option<(f64, Vec<f64>)> = None; // (time sampled, torque)
-    let mut accel = |q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64], t: f64| -> Result<(), (f64, String)> {
-        fdyn_into(robot, q, qd, tau, opts.drives, None, out, &mut scratch).map_err(|e| (t, format!("{e:?}")))?;
+    let mut accel = |q: &[f64], qd: &[f64], tau: &[f64], out: &mut [f64], t: f64| -> Result<(), (f64, SimError)> {
+        fdyn_into(robot, q, qd, tau, opts.drives, None, out, &mut scratch)
+            .map_err(|e| (t, SimError::Failed(format!("{e:?}"))))?;
         if out.iter().any(|x| !x.is_finite()) {
-            return Err((t, "the accelerations are not finite".into()));
+            return Err((t, SimError::Failed("the accelerations are not finite".into())));
         }
         Ok(())
     };
     for k in 0..=steps {
         let t = k as f64 * h;
+        opts.budget.spend(1).map_err(|e| (t, SimError::Stopped(e)))?;
         let tau = match torque {
             Torque::Constant(v) => v.clone(),
             Torque::Sampled { period, source } => {
@@ -90,9 +110,12 @@ pub fn simulate(
                     (Some((ts, _)), Some(p)) => t - ts >= *p - 1e-12,
                 };
                 if due {
-                    let v = source(t, &q, &qd).map_err(|e| (t, e))?;
+                    let v = source(t, &q, &qd).map_err(|e| (t, SimError::Failed(e)))?;
                     if v.len() != n {
-                        return Err((t, format!("the torque has {} values, the robot {n} joints", v.len())));
+                        return Err((
+                            t,
+                            SimError::Failed(format!("the torque has {} values, the robot {n} joints", v.len())),
+                        ));
                     }
                     held = Some((t, v));
                 }

@@ -55,6 +55,8 @@ pub struct Options {
     pub seed: u64,
     /// Keep q within the joint limits.
     pub limits: bool,
+    /// The caller's budget: each attempt spends its iteration cap.
+    pub budget: crate::budget::Budget,
 }
 
 impl Default for Options {
@@ -69,6 +71,7 @@ impl Default for Options {
             restarts: 50,
             seed: 0,
             limits: true,
+            budget: crate::budget::Budget::default(),
         }
     }
 }
@@ -109,6 +112,8 @@ pub enum Failure {
         /// whether the limits were binding at the best attempt
         at_limits: bool,
     },
+    /// The caller's budget ran out (steps, time or an interrupt) between attempts.
+    Stopped(crate::budget::Exhausted),
     /// A start vector of the wrong size.
     BadStart {
         /// joints of the robot
@@ -229,6 +234,7 @@ pub fn solve_with(robot: &Robot, target: &Target, opts: &Options, ws: &mut Works
     let mut best: Option<(f64, f64, f64, bool, bool)> = None; // (score, pos, rot, singular, at limits)
     let mut iterations = 0;
     for attempt in 0..=opts.restarts {
+        opts.budget.spend(opts.max_iter as u64).map_err(Failure::Stopped)?;
         let start = if attempt == 0 {
             opts.q0.clone().unwrap_or_else(|| default_start(robot))
         } else {

@@ -324,8 +324,9 @@ impl From<Failure> for FollowFailure {
             Failure::NotConverged { position_error, rotation_error, at_limits, .. } => {
                 FollowFailure::NoSolution { position_error, rotation_error, at_limits }
             }
-            // the seed always has the robot's size; kept total rather than panicking
-            Failure::BadStart { .. } => FollowFailure::NoSolution {
+            // the seed always has the robot's size, and following spends no budget; kept total rather than
+            // panicking
+            Failure::BadStart { .. } | Failure::Stopped(_) => FollowFailure::NoSolution {
                 position_error: f64::INFINITY,
                 rotation_error: f64::INFINITY,
                 at_limits: false,
@@ -375,6 +376,7 @@ fn ik_options(seed: &[f64]) -> Options {
         restarts: 0,
         seed: 0,
         limits: true,
+        budget: crate::budget::Budget::default(),
     }
 }
 

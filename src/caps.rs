@@ -1,0 +1,361 @@
+//! The capability boundary: everything a run may touch outside its own values goes through here — the files
+//! it reads (`use`, `urdf`, the script itself) and writes (`plot`, `write_csv`), the work it may spend
+//! (steps, wall time, an interrupt) and the size of one allocation.
+//!
+//! **Invariant:** no other module of the language crate calls `std::fs`; a refused access is decided from the
+//! path (made absolute and normalised, then with symlinks resolved) before any file is opened.
+//!
+//! Relative paths are relative to the folder of the script that names them (the REPL: the current folder);
+//! `--out DIR` sends relative written paths into DIR instead.
+
+use std::fs;
+use std::io::Read;
+use std::path::{Component, Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+use std::sync::Arc;
+use std::time::Duration;
+
+use crate::diag::{Diag, Span};
+use crate::value::format_number;
+use robo_engine::budget::{Budget, Exhausted};
+
+/// The largest number of elements one value may hold by default (10⁸ numbers, 800 MB).
+pub const MAX_ELEMENTS: usize = 100_000_000;
+/// The largest file a script may read (scripts, URDF files).
+pub const MAX_READ_BYTES: u64 = 64 << 20;
+
+/// What files a run may read and write.
+#[derive(Clone, Debug, Default)]
+pub enum Policy {
+    /// Any file the process may read or write.
+    #[default]
+    Open,
+    /// Reads only inside these folders (and the built-in stdlib), no writes (grading, `robo run --sandbox`).
+    Sandbox {
+        /// The folders reads may come from (canonical).
+        roots: Vec<PathBuf>,
+    },
+}
+
+/// The limits of one run.
+#[derive(Clone, Copy, Debug)]
+pub struct Limits {
+    /// Evaluation steps (loop iterations, function calls, engine iterations); `None` = no limit.
+    pub max_steps: Option<u64>,
+    /// Wall time of one run; `None` = no limit.
+    pub timeout: Option<Duration>,
+    /// Elements of one value (vector, matrix, table, sample).
+    pub max_elements: usize,
+}
+
+impl Default for Limits {
+    /// `robo run` and the REPL: no step or time limit (a script may legitimately run long), 10⁸ elements.
+    fn default() -> Self {
+        Limits { max_steps: None, timeout: None, max_elements: MAX_ELEMENTS }
+    }
+}
+
+impl Limits {
+    /// The strict limits of the sandbox: 10 s, 10⁹ steps, 10⁷ elements.
+    pub fn strict() -> Self {
+        Limits { max_steps: Some(1_000_000_000), timeout: Some(Duration::from_secs(10)), max_elements: 10_000_000 }
+    }
+}
+
+/// The capabilities of a session: its file policy, output folder, limits, interrupt flag and the budget of
+/// the run in progress.
+#[derive(Clone, Debug, Default)]
+pub struct Caps {
+    /// What may be read and written.
+    pub policy: Policy,
+    /// Where relative written paths go instead of the script's folder (`--out DIR`).
+    pub out: Option<PathBuf>,
+    /// Steps, time, size.
+    pub limits: Limits,
+    /// Raised by Ctrl-C; stops the run in progress at its next check.
+    pub interrupt: Arc<AtomicBool>,
+    /// The budget of the run in progress (made by [`Caps::start_run`]).
+    pub budget: Budget,
+}
+
+/// Why a file could not be read or written.
+#[derive(Debug)]
+pub enum FileError {
+    /// The policy refuses it.
+    Refused {
+        /// the path as resolved
+        path: PathBuf,
+        /// reading or writing
+        write: bool,
+        /// the folders reads may come from
+        roots: Vec<PathBuf>,
+    },
+    /// Not a regular file (a folder, a device, a pipe).
+    NotAFile {
+        /// the path as resolved
+        path: PathBuf,
+    },
+    /// Larger than [`MAX_READ_BYTES`].
+    TooLarge {
+        /// the path as resolved
+        path: PathBuf,
+        /// its size in bytes
+        size: u64,
+    },
+    /// The operating system's error.
+    Io {
+        /// the path as resolved
+        path: PathBuf,
+        /// what went wrong
+        error: std::io::Error,
+    },
+}
+
+impl FileError {
+    /// The diagnostic at `span` (the path argument).
+    pub fn diag(&self, span: Span) -> Diag {
+        match self {
+            FileError::Refused { path, write: true, .. } => Diag::error(
+                "robo::sandbox::write",
+                format!("the sandbox refuses to write `{}`: sandboxed runs write no files", path.display()),
+                span,
+                "refused by the sandbox",
+            )
+            .with_help("run without --sandbox to write files"),
+            FileError::Refused { path, write: false, roots } => Diag::error(
+                "robo::sandbox::read",
+                format!(
+                    "the sandbox refuses to read `{}`: it is outside the script's folder{}",
+                    path.display(),
+                    match roots.first() {
+                        Some(r) => format!(" `{}`", r.display()),
+                        None => String::new(),
+                    }
+                ),
+                span,
+                "refused by the sandbox",
+            )
+            .with_help("a sandboxed script reads only files in its own folder and the standard library"),
+            FileError::NotAFile { path } => {
+                Diag::error("robo::io::read", format!("`{}` is not a regular file", path.display()), span, "not a file")
+                    .with_help("give the path of a file (not a folder or a device)")
+            }
+            FileError::TooLarge { path, size } => Diag::error(
+                "robo::io::read",
+                format!(
+                    "`{}` is {} MB, larger than the {} MB a script may read",
+                    path.display(),
+                    format_number((*size as f64 / 1e6).round()),
+                    MAX_READ_BYTES >> 20
+                ),
+                span,
+                "too large",
+            ),
+            FileError::Io { path, error } => Diag::error(
+                if matches!(error.kind(), std::io::ErrorKind::NotFound) {
+                    "robo::io::not_found"
+                } else {
+                    "robo::io::read"
+                },
+                format!("cannot open `{}`: {}", path.display(), plain_io(error)),
+                span,
+                "here",
+            )
+            .with_help("paths are relative to the script's folder"),
+        }
+    }
+}
+
+/// An IO error in words, without the "(os error 2)" tail.
+fn plain_io(e: &std::io::Error) -> String {
+    let s = e.to_string();
+    match s.find(" (os error") {
+        Some(k) => s[..k].to_lowercase(),
+        None => s.to_lowercase(),
+    }
+}
+
+/// `base/path` made absolute with `.` and `..` resolved lexically (no file system access).
+pub fn normalise(path: &Path, base: Option<&Path>) -> PathBuf {
+    let joined = match base {
+        Some(b) if path.is_relative() => b.join(path),
+        _ => path.to_path_buf(),
+    };
+    let absolute =
+        if joined.is_relative() { std::env::current_dir().map(|d| d.join(&joined)).unwrap_or(joined) } else { joined };
+    let mut out = PathBuf::new();
+    for c in absolute.components() {
+        match c {
+            Component::ParentDir => {
+                out.pop();
+            }
+            Component::CurDir => {}
+            other => out.push(other.as_os_str()),
+        }
+    }
+    out
+}
+
+impl Caps {
+    /// The capabilities of a sandboxed run of a script in `folder`: reads there only, no writes, strict limits.
+    pub fn sandbox(folder: &Path) -> Caps {
+        let root = normalise(folder, None);
+        let root = root.canonicalize().unwrap_or(root);
+        Caps { policy: Policy::Sandbox { roots: vec![root] }, limits: Limits::strict(), ..Caps::default() }
+    }
+
+    /// Starts the budget of a run: the step count and the clock start now, and a pending interrupt is
+    /// cleared.
+    pub fn start_run(&mut self) {
+        self.interrupt.store(false, std::sync::atomic::Ordering::Relaxed);
+        self.budget = if self.limits.max_steps.is_none() && self.limits.timeout.is_none() {
+            // Ctrl-C still stops an unlimited run
+            Budget::new(None, None, self.interrupt.clone())
+        } else {
+            Budget::new(self.limits.max_steps, self.limits.timeout, self.interrupt.clone())
+        };
+    }
+
+    /// Whether the policy lets a run read `path` (already normalised).
+    fn may_read(&self, path: &Path) -> Result<(), FileError> {
+        match &self.policy {
+            Policy::Open => Ok(()),
+            Policy::Sandbox { roots } => {
+                let inside = |p: &Path| roots.iter().any(|r| p.starts_with(r));
+                // lexically first, then with symlinks resolved (metadata only, nothing is opened)
+                let resolved = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+                if inside(path) && inside(&resolved) {
+                    Ok(())
+                } else {
+                    Err(FileError::Refused { path: path.to_path_buf(), write: false, roots: roots.clone() })
+                }
+            }
+        }
+    }
+
+    /// The resolved path a script's `path` names for reading, if the policy allows it (nothing is opened).
+    pub fn read_path(&self, path: &str, base: Option<&Path>) -> Result<PathBuf, FileError> {
+        let p = normalise(Path::new(path), base);
+        self.may_read(&p)?;
+        Ok(p)
+    }
+
+    /// Reads a text file a script names (relative to `base`, its folder): a regular file of at most
+    /// [`MAX_READ_BYTES`], allowed by the policy.
+    pub fn read_text(&self, path: &str, base: Option<&Path>) -> Result<(PathBuf, String), FileError> {
+        let p = self.read_path(path, base)?;
+        let text = read_regular(&p)?;
+        Ok((p, text))
+    }
+
+    /// Writes a file a script names: relative paths go next to the script (`base`) or into `--out`.
+    /// Returns the path written.
+    pub fn write(&self, path: &str, base: Option<&Path>, data: &[u8]) -> Result<PathBuf, FileError> {
+        let given = Path::new(path);
+        let base = match &self.out {
+            Some(out) => Some(out.as_path()),
+            None => base,
+        };
+        let p = normalise(given, base);
+        if let Policy::Sandbox { roots } = &self.policy {
+            return Err(FileError::Refused { path: p, write: true, roots: roots.clone() });
+        }
+        fs::write(&p, data).map_err(|error| FileError::Io { path: p.clone(), error })?;
+        Ok(p)
+    }
+
+    /// Checks that a value of `elements` numbers may be made.
+    pub fn check_size(&self, elements: f64, span: Span) -> Result<(), Diag> {
+        size_check(elements, self.limits.max_elements, span)
+    }
+}
+
+/// Reads a regular file of at most [`MAX_READ_BYTES`] as text (the script itself, `:load`).
+pub fn read_regular(p: &Path) -> Result<String, FileError> {
+    let meta = fs::metadata(p).map_err(|error| FileError::Io { path: p.to_path_buf(), error })?;
+    if !meta.is_file() {
+        return Err(FileError::NotAFile { path: p.to_path_buf() });
+    }
+    if meta.len() > MAX_READ_BYTES {
+        return Err(FileError::TooLarge { path: p.to_path_buf(), size: meta.len() });
+    }
+    let mut text = String::new();
+    fs::File::open(p)
+        .and_then(|f| f.take(MAX_READ_BYTES + 1).read_to_string(&mut text))
+        .map_err(|error| FileError::Io { path: p.to_path_buf(), error })?;
+    Ok(text)
+}
+
+/// The size check of one value: an error naming the size and the cap.
+pub fn size_check(elements: f64, cap: usize, span: Span) -> Result<(), Diag> {
+    if elements <= cap as f64 {
+        return Ok(());
+    }
+    Err(Diag::error(
+        "robo::limit::size",
+        format!(
+            "this value would hold {} numbers, more than the {} one value may hold",
+            format_number(elements),
+            format_number(cap as f64)
+        ),
+        span,
+        "too large",
+    )
+    .with_help("make it smaller; one value holds at most 10⁸ numbers (800 MB), 10⁷ in the sandbox"))
+}
+
+/// The diagnostic of a budget that stopped the run at `span`.
+pub fn limit_diag(e: Exhausted, span: Span) -> Diag {
+    match e {
+        Exhausted::Steps { limit } => Diag::error(
+            "robo::limit::steps",
+            format!("the run stopped after {} steps, its limit", format_number(limit as f64)),
+            span,
+            "the limit was reached here",
+        )
+        .with_help("a loop or recursion that does not end? raise the limit with --max-steps N"),
+        Exhausted::Time { limit } => Diag::error(
+            "robo::limit::time",
+            format!("the run stopped after {} s, its time limit", format_number(limit.as_secs_f64())),
+            span,
+            "the time ran out here",
+        )
+        .with_help("a loop that does not end? raise the limit with --timeout, e.g. --timeout 60s"),
+        Exhausted::Interrupted => Diag::error("robo::limit::interrupt", "interrupted", span, "stopped here (Ctrl-C)"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn normalise_resolves_dots_against_the_base() {
+        let p = normalise(Path::new("../b/./c.robo"), Some(Path::new("/x/y")));
+        assert_eq!(p, PathBuf::from("/x/b/c.robo"));
+        assert_eq!(normalise(Path::new("/etc/hostname"), Some(Path::new("/x"))), PathBuf::from("/etc/hostname"));
+    }
+
+    #[test]
+    fn the_sandbox_refuses_reads_outside_and_every_write() {
+        let caps = Caps { policy: Policy::Sandbox { roots: vec![PathBuf::from("/srv/hw")] }, ..Caps::default() };
+        assert!(caps.read_path("arm.urdf", Some(Path::new("/srv/hw"))).is_ok());
+        assert!(matches!(
+            caps.read_path("../../etc/passwd", Some(Path::new("/srv/hw"))),
+            Err(FileError::Refused { write: false, .. })
+        ));
+        assert!(matches!(caps.read_path("/etc/hostname", None), Err(FileError::Refused { .. })));
+        assert!(matches!(
+            caps.write("out.svg", Some(Path::new("/srv/hw")), b""),
+            Err(FileError::Refused { write: true, .. })
+        ));
+    }
+
+    #[test]
+    fn sizes_over_the_cap_are_errors() {
+        assert!(size_check(1e8, MAX_ELEMENTS, Span::default()).is_ok());
+        let d = size_check(1e9, MAX_ELEMENTS, Span::default()).unwrap_err();
+        assert_eq!(d.code, "robo::limit::size");
+        assert!(size_check(f64::INFINITY, MAX_ELEMENTS, Span::default()).is_err());
+    }
+}
