@@ -112,52 +112,51 @@ pub enum FileError {
 }
 
 impl FileError {
-    /// The diagnostic at `span` (the path argument).
-    pub fn diag(&self, span: Span) -> Diag {
+    /// The diagnostic at `span`, the path argument, which the script wrote as `given`.
+    pub fn diag(&self, span: Span, given: &str) -> Diag {
         match self {
-            FileError::Refused { path, write: true, .. } => Diag::error(
+            FileError::Refused { write: true, .. } => Diag::error(
                 "robo::sandbox::write",
-                format!("the sandbox refuses to write `{}`: sandboxed runs write no files", path.display()),
+                format!("the sandbox refuses to write `{given}`: sandboxed runs write no files"),
                 span,
                 "refused by the sandbox",
             )
             .with_help("run without --sandbox to write files"),
             FileError::Refused { path, write: false, roots } => Diag::error(
                 "robo::sandbox::read",
-                format!(
-                    "the sandbox refuses to read `{}`: it is outside the script's folder{}",
-                    path.display(),
-                    match roots.first() {
-                        Some(r) => format!(" `{}`", r.display()),
-                        None => String::new(),
-                    }
-                ),
+                format!("the sandbox refuses to read `{given}`: it is outside the script's folder"),
                 span,
                 "refused by the sandbox",
             )
-            .with_help("a sandboxed script reads only files in its own folder and the standard library"),
-            FileError::NotAFile { path } => {
-                Diag::error("robo::io::read", format!("`{}` is not a regular file", path.display()), span, "not a file")
+            .with_help(format!(
+                "a sandboxed script reads only files in its own folder{} and the standard library; this is `{}`",
+                match roots.first() {
+                    Some(r) => format!(" (`{}`)", r.display()),
+                    None => String::new(),
+                },
+                path.display()
+            )),
+            FileError::NotAFile { .. } => {
+                Diag::error("robo::io::read", format!("`{given}` is not a regular file"), span, "not a file")
                     .with_help("give the path of a file (not a folder or a device)")
             }
-            FileError::TooLarge { path, size } => Diag::error(
+            FileError::TooLarge { size, .. } => Diag::error(
                 "robo::io::read",
                 format!(
-                    "`{}` is {} MB, larger than the {} MB a script may read",
-                    path.display(),
+                    "`{given}` is {} MB, larger than the {} MB a script may read",
                     format_number((*size as f64 / 1e6).round()),
                     MAX_READ_BYTES >> 20
                 ),
                 span,
                 "too large",
             ),
-            FileError::Io { path, error } => Diag::error(
+            FileError::Io { error, .. } => Diag::error(
                 if matches!(error.kind(), std::io::ErrorKind::NotFound) {
                     "robo::io::not_found"
                 } else {
                     "robo::io::read"
                 },
-                format!("cannot open `{}`: {}", path.display(), plain_io(error)),
+                format!("cannot open `{given}`: {}", plain_io(error)),
                 span,
                 "here",
             )

@@ -104,7 +104,7 @@ fn parse_duration(s: &str) -> Result<Duration, String> {
         other => return Err(format!("unknown time unit `{other}`: use ms, s, m or h")),
     };
     let secs = x * scale;
-    if !(secs.is_finite() && secs >= 0.0 && secs < 1e9) {
+    if !(0.0..1e9).contains(&secs) {
         return Err(format!("`{s}` is not a usable time"));
     }
     Ok(Duration::from_secs_f64(secs))

@@ -69,7 +69,7 @@ impl Loader for LoadCtx<'_> {
         if let Some(dir) = self.state.dirs.get(&span.file) {
             let candidate = dir.join(&with_ext);
             // the policy decides from the path alone, before the file is looked at
-            self.caps.read_path(&with_ext, Some(dir)).map_err(|e| e.diag(span))?;
+            self.caps.read_path(&with_ext, Some(dir)).map_err(|e| e.diag(span, &with_ext))?;
             if candidate.is_file() {
                 let (_, text) = self.caps.read_text(&with_ext, Some(dir)).map_err(|e| match e {
                     FileError::Io { error, .. } => Diag::error(
@@ -78,7 +78,7 @@ impl Loader for LoadCtx<'_> {
                         span,
                         "",
                     ),
-                    other => other.diag(span),
+                    other => other.diag(span, &with_ext),
                 })?;
                 let key = candidate.canonicalize().unwrap_or(candidate.clone()).display().to_string();
                 let parent = candidate.parent().map(Path::to_path_buf);

@@ -50,9 +50,9 @@ fn readme_blocks_run() {
 
 #[test]
 fn language_reference_blocks_run_in_empty_folders_and_write_only_there() {
-    let root_before = files_in(&common::root());
+    let root_before = files_in(common::root());
     let folders = run_blocks("docs/language.md");
-    assert_eq!(files_in(&common::root()), root_before, "a docs block wrote into the repository root");
+    assert_eq!(files_in(common::root()), root_before, "a docs block wrote into the repository root");
     // the plotting blocks wrote next to themselves
     assert!(folders.iter().any(|d| d.join("pid-step.svg").is_file()));
 }

@@ -47,3 +47,4 @@ stage!(spatial, "cases/spatial/**/*.robo");
 stage!(robot, "cases/robot/**/*.robo");
 stage!(dynamics, "cases/dynamics/**/*.robo");
 stage!(trajectory, "cases/trajectory/**/*.robo");
+stage!(limits, "cases/limits/**/*.robo");

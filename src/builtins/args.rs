@@ -275,7 +275,7 @@ impl Call<'_> {
             crate::caps::FileError::Io { error, .. } => self
                 .error_at(i, code, format!("cannot read `{path}`: {error}"), "here")
                 .with_help("the path is relative to the script's folder"),
-            other => other.diag(self.arg_span(i)),
+            other => other.diag(self.arg_span(i), &path),
         })
     }
 
@@ -288,7 +288,7 @@ impl Call<'_> {
             crate::caps::FileError::Io { error, .. } => {
                 self.error_at(i, code, format!("cannot write `{path}`: {error}"), "here")
             }
-            other => other.diag(self.arg_span(i)),
+            other => other.diag(self.arg_span(i), &path),
         })
     }
 

@@ -40,7 +40,7 @@ pub fn resolve_package(name: &str, urdf_dir: &Path) -> String {
 fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
     let file = c.str(0)?;
     // a stdlib URDF (`robots/ur5.urdf`) when no file of that name is next to the script
-    let near = c.caps.read_path(&file, c.dir.as_deref()).map_err(|e| e.diag(c.arg_span(0)))?;
+    let near = c.caps.read_path(&file, c.dir.as_deref()).map_err(|e| e.diag(c.arg_span(0), &file))?;
     let (path, text) = match crate::stdlib::data(&file) {
         Some(text) if !near.exists() => (PathBuf::from(format!("stdlib/{file}")), text.to_string()),
         _ => c.read_text(0, "robo::urdf::read")?,

@@ -235,7 +235,7 @@ impl Trajectory {
     pub fn sample_within(&self, times: &[f64], budget: &Budget) -> Result<Vec<Vec<f64>>, SampleError> {
         let n = self.dof();
         let spend = |k: usize| -> Result<(), SampleError> {
-            if k % 1024 == 0 {
+            if k.is_multiple_of(1024) {
                 budget.spend(1024.min((times.len() - k) as u64)).map_err(SampleError::Stopped)?;
             }
             Ok(())
