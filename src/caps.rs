@@ -285,6 +285,30 @@ pub fn read_regular(p: &Path) -> Result<String, FileError> {
     Ok(text)
 }
 
+/// Every .robo file under the given paths, sorted.
+pub fn robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
+    let mut out = Vec::new();
+    fn walk(p: &Path, out: &mut Vec<PathBuf>) {
+        if p.is_dir() {
+            let mut entries: Vec<PathBuf> = fs::read_dir(p).into_iter().flatten().flatten().map(|e| e.path()).collect();
+            entries.sort();
+            for e in entries {
+                walk(&e, out);
+            }
+        } else if p.extension().is_some_and(|x| x == "robo") {
+            out.push(p.to_path_buf());
+        }
+    }
+    for p in paths {
+        if p.is_file() {
+            out.push(p.clone());
+        } else {
+            walk(p, &mut out);
+        }
+    }
+    out
+}
+
 /// The size check of one value: an error naming the size and the cap.
 pub fn size_check(elements: f64, cap: usize, span: Span) -> Result<(), Diag> {
     if elements <= cap as f64 {

@@ -198,34 +198,9 @@ fn help(name: Option<&str>) -> i32 {
     }
 }
 
-/// Every .robo file under the given paths, sorted.
-pub fn collect_robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
-    let mut out = Vec::new();
-    fn walk(p: &Path, out: &mut Vec<PathBuf>) {
-        if p.is_dir() {
-            let mut entries: Vec<PathBuf> =
-                std::fs::read_dir(p).into_iter().flatten().flatten().map(|e| e.path()).collect();
-            entries.sort();
-            for e in entries {
-                walk(&e, out);
-            }
-        } else if p.extension().is_some_and(|x| x == "robo") {
-            out.push(p.to_path_buf());
-        }
-    }
-    for p in paths {
-        if p.is_file() {
-            out.push(p.clone());
-        } else {
-            walk(p, &mut out);
-        }
-    }
-    out
-}
-
 fn test(paths: Vec<PathBuf>) -> i32 {
     let paths = if paths.is_empty() { vec![PathBuf::from(".")] } else { paths };
-    let files = collect_robo_files(&paths);
+    let files = crate::caps::robo_files(&paths);
     if files.is_empty() {
         eprintln!("error[robo::test::none]: no .robo files found");
         return 2;
