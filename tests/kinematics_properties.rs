@@ -187,3 +187,47 @@ fn planar2_closed_forms_of_the_lecture() {
         assert!((m - l1 * l2 * f64::sin(q2).abs()).abs() < 1e-5, "{out}");
     }
 }
+
+/// The lecture's gradient method (q += α·Jᵀe) from starts 0.08 rad from a solution: wherever the arm is not
+/// close to singular (σ_min ≥ 0.02), it reaches the default tolerance within its 2000 iterations, and the
+/// pose it reaches is the target.
+#[test]
+fn gradient_ik_converges_from_near_starts() {
+    for name in ["puma560", "stanford", "panda", "ur5"] {
+        let robot = common::stdlib_robot(name);
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let mut tried = 0;
+        for _ in 0..60 {
+            let q: Vec<f64> = robot
+                .joints
+                .iter()
+                .map(|j| {
+                    let (lo, hi) = j.limits.unwrap_or((-3.0, 3.0));
+                    rng.random_range(lo.max(-3.0)..hi.min(3.0))
+                })
+                .collect();
+            let j = jacobian::jacobian(&robot, &q, JacobianFrame::World).unwrap();
+            let smin = j.svd(false, false).singular_values.min();
+            let q0: Vec<f64> = q.iter().map(|x| x + rng.random_range(-0.08..0.08)).collect();
+            if smin < 0.02 {
+                continue;
+            }
+            tried += 1;
+            let target = fk::fk_unchecked(&robot, &q);
+            let opts = ik::Options {
+                method: ik::Method::Gradient,
+                q0: Some(q0),
+                restarts: 0,
+                max_iter: 2000,
+                limits: false,
+                ..Default::default()
+            };
+            let sol = ik::solve(&robot, &ik::Target::Pose(target), &opts)
+                .unwrap_or_else(|e| panic!("{name} from near {q:?}: {e:?}"));
+            let reached = fk::fk_unchecked(&robot, &sol.q);
+            assert!((reached.translation.vector - target.translation.vector).norm() < 1e-9, "{name}");
+            assert!((reached.rotation.matrix() - target.rotation.matrix()).norm() < 1e-9, "{name}");
+        }
+        assert!(tried >= 30, "{name}: {tried} well-conditioned cases");
+    }
+}

@@ -299,20 +299,32 @@ fn ik_fn(c: &mut Call) -> Result<Value, Diag> {
                 r.robot.name,
                 format_number(ik::reach(&r.robot))
             ))),
-        Err(ik::Failure::NotConverged { position_error, rotation_error, singular, at_limits }) => {
+        Err(ik::Failure::NotConverged {
+            position_error,
+            rotation_error,
+            singular,
+            at_limits,
+            iterations,
+            attempts,
+        }) => {
+            // never suggest the method that was just used
+            let other = if method == ik::Method::Dls { "method: \"pinv\"" } else { "method: \"dls\"" };
             let why = if at_limits {
-                "the joint limits stop it (try limits: false to see an unconstrained solution)"
+                "the joint limits stop it (try limits: false to see an unconstrained solution)".to_string()
             } else if singular {
-                "it ends at a singular configuration (try another q0:, or method: \"dls\")"
+                format!("it ends at a singular configuration (try another q0:, or {other})")
             } else {
-                "try another q0:, more max_iter:, or method: \"dls\""
+                format!("try another q0:, more max_iter:, or {other}")
             };
+            let starts = if attempts == 1 { "1 start".to_string() } else { format!("{attempts} starts") };
             Err(c
                 .error_at(
                     1,
                     "robo::ik::no_solution",
                     format!(
-                        "no joint values reach this target: the best found is {} m and {} rad away",
+                        "no joint values reach this target: stopped after {iterations} iterations ({starts} of at \
+                         most {}), the best is {} m and {} rad away",
+                        opts.max_iter,
                         format_number(position_error),
                         format_number(rotation_error)
                     ),

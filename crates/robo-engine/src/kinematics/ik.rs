@@ -111,6 +111,10 @@ pub enum Failure {
         singular: bool,
         /// whether the limits were binding at the best attempt
         at_limits: bool,
+        /// iterations of all attempts together
+        iterations: usize,
+        /// starts tried (the first and the restarts)
+        attempts: usize,
     },
     /// The caller's budget ran out (steps, time or an interrupt) between attempts.
     Stopped(crate::budget::Exhausted),
@@ -262,7 +266,14 @@ pub fn solve_with(robot: &Robot, target: &Target, opts: &Options, ws: &mut Works
         }
     }
     let (_, p, r, singular, at_limits) = best.unwrap_or((0.0, f64::INFINITY, f64::INFINITY, false, false));
-    Err(Failure::NotConverged { position_error: p, rotation_error: r, singular, at_limits })
+    Err(Failure::NotConverged {
+        position_error: p,
+        rotation_error: r,
+        singular,
+        at_limits,
+        iterations,
+        attempts: opts.restarts + 1,
+    })
 }
 
 /// One undamped Gauss–Newton step after convergence, kept if it lowers the error: it costs one Jacobian
@@ -300,6 +311,9 @@ fn polish(
     }
 }
 
+/// The largest joint step of one gradient iteration (rad or m).
+const GRADIENT_MAX_STEP: f64 = 0.1;
+
 struct Outcome {
     converged: bool,
     position_error: f64,
@@ -322,6 +336,8 @@ fn iterate(robot: &Robot, target: &Target, opts: &Options, ws: &mut Workspace) -
     let mut stalled = 0;
     let mut singular = false;
     let mut lambda_lm = 1e-3;
+    // the previous step and descent direction Jᵀe, for the Barzilai–Borwein step of the gradient method
+    let mut previous: Option<(DVector<f64>, DVector<f64>)> = None;
     for it in 0..opts.max_iter {
         let pose = fk_jacobian_into(robot, &ws.q, JacobianFrame::World, &mut ws.jac);
         let (e, pe, re) = pose_error(target, &pose);
@@ -352,7 +368,30 @@ fn iterate(robot: &Robot, target: &Target, opts: &Options, ws: &mut Workspace) -
                     singular = true;
                     break;
                 }
-                g * (er.dot(&jg) / denom)
+                // α along Jᵀe: the Barzilai–Borwein step sᵀs / sᵀy from the last two iterates (s the step in
+                // q, y the change of the gradient −Jᵀe), which takes steepest descent from linear convergence
+                // at the rate of cond(JᵀJ) to a few hundred iterations; the linearised optimum ⟨e, JJᵀe⟩/‖JJᵀe‖²
+                // on the first iteration and whenever the BB step is not positive
+                let optimal = er.dot(&jg) / denom;
+                let alpha = match &previous {
+                    Some((s, g_prev)) => {
+                        let y = g_prev - &g; // the gradient is −Jᵀe
+                        let sy = s.dot(&y);
+                        if sy > 1e-300 {
+                            s.norm_squared() / sy
+                        } else {
+                            optimal
+                        }
+                    }
+                    None => optimal,
+                };
+                let step = &g * alpha;
+                // a long step where JJᵀ is ill-conditioned can leave the branch the descent started on:
+                // keep each step within a trust radius
+                let norm = step.norm();
+                let step = if norm > GRADIENT_MAX_STEP { step * (GRADIENT_MAX_STEP / norm) } else { step };
+                previous = Some((step.clone(), g));
+                step
             }
             Method::Pinv => match jr.clone().pseudo_inverse(1e-10) {
                 Ok(p) => p * &er,
