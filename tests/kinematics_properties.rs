@@ -149,6 +149,7 @@ fn closed_form_ik_reproduces_the_target_on_every_branch() {
             let sols = match ik_analytic::solve_all(&robot, &goal).expect("a closed form applies") {
                 Analytic::Solutions(s) => s,
                 Analytic::Infinite { solutions, .. } => solutions,
+                Analytic::TooClose { .. } => Vec::new(),
             };
             assert!(!sols.is_empty(), "{name}: no branch for a reachable target");
             let expected = match name {

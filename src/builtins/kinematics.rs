@@ -183,7 +183,9 @@ fn ellipsoid_fn(c: &mut Call) -> Result<Value, Diag> {
     let force = c.choice(2, &["velocity", "force"], "velocity")? == "force";
     let j = task_jacobian(c, &r, &q, 3)?;
     let (radii, axes) = manip::ellipsoid(&j, force);
-    if radii.iter().any(|x| !x.is_finite()) {
+    // singular by the same relative tolerance as `singularity` (numerically σ_min is 1e-17, not 0)
+    let (rank, _) = manip::singularity(&j, SINGULAR_TOLERANCE);
+    if force && (rank < j.nrows() || radii.iter().any(|x| !x.is_finite())) {
         return Err(c
             .error(
                 "robo::kinematics::singular",
@@ -291,11 +293,15 @@ fn ik_fn(c: &mut Call) -> Result<Value, Diag> {
             .error_at(
                 1,
                 "robo::ik::unreachable",
-                format!("the target is out of reach by {} m", format_number(beyond)),
+                format!(
+                    "the target is out of reach: at least {} m farther than the arm can extend",
+                    format_number(beyond)
+                ),
                 "too far",
             )
             .with_help(format!(
-                "`{}` reaches at most {} m from its first joint",
+                "no point of `{}` gets farther than {} m from its first joint (the sum of its link lengths; the \
+                 true reach may be less)",
                 r.robot.name,
                 format_number(ik::reach(&r.robot))
             ))),
@@ -378,6 +384,19 @@ fn ik_all_fn(c: &mut Call) -> Result<Value, Diag> {
                     _ => {}
                 }
                 to_list(c, sols)
+            }
+            Analytic::TooClose { distance, inner } => {
+                c.warn(
+                    "robo::ik::unreachable",
+                    format!(
+                        "no solution: the target is {} m from the first joint's axis, closer than the arm folds \
+                         (|l₁ − l₂| = {} m)",
+                        format_number(distance),
+                        format_number(inner)
+                    ),
+                    "ik_all returns an empty list",
+                );
+                to_list(c, Vec::new())
             }
             Analytic::Infinite { free, solutions } => {
                 c.warn(

@@ -336,7 +336,10 @@ fn follow_diag(c: &Call, kind: &str, e: &FollowError) -> Diag {
     );
     let (message, help) = match &e.reason {
         FollowFailure::OutOfReach { beyond } => (
-            format!("the {kind} move leaves the workspace {at}: {} m beyond the reach", format_number(*beyond)),
+            format!(
+                "the {kind} move leaves the workspace {at}: at least {} m beyond the reach",
+                format_number(*beyond)
+            ),
             "shorten the move or bring it closer to the robot's base",
         ),
         FollowFailure::Singular { .. } => (
@@ -544,9 +547,11 @@ fn split_fn(c: &mut Call) -> Result<Value, Diag> {
             "outside (0, 1)",
         ));
     }
+    // each half is a curve of its own (its control points from De Casteljau's subdivision), over the same
+    // parameter range as the original: h[1](end) = b(u), h[2](0) = b(u)
     let (l, r) = curve.split(u);
-    let half = |curve: Bezier, d: f64| TrajValue::value(Trajectory::bezier(curve, d), "bezier", None, b.scalar);
-    Ok(Value::list(vec![half(l, duration * u), half(r, duration * (1.0 - u))]))
+    let half = |curve: Bezier| TrajValue::value(Trajectory::bezier(curve, *duration), "bezier", None, b.scalar);
+    Ok(Value::list(vec![half(l), half(r)]))
 }
 
 fn bernstein_fn(c: &mut Call) -> Result<Value, Diag> {
@@ -952,7 +957,7 @@ pub static BUILTINS: &[Builtin] = &[
         family: "trajectories",
         forms: &[&[p("curve", PTy::Trajectory, "a Bézier curve"), p("u", PTy::Num, "where to split, 0 < u < 1")]],
         returns: ret(Type::List),
-        summary: "Splits a Bézier curve at u into two of the same degree (De Casteljau): together they trace the original, the first over [0, u], the second over [u, 1].",
+        summary: "Splits a Bézier curve at u into two of the same degree (De Casteljau): each a curve of its own over the full parameter range, the first tracing the original over [0, u], the second over [u, 1].",
         example: "split(bezier([[0, 0], [1, 2], [2, 0]]), 0.5)",
         reference: "lecture 6, De-Casteljau-Algorithmus",
         func: split_fn,

@@ -67,7 +67,7 @@ pub const TRAJ_FIELDS: &[&str] = &[
 pub fn follow_text(f: &FollowFailure) -> String {
     match f {
         FollowFailure::OutOfReach { beyond } => {
-            format!("the point is {} m beyond the arm's reach", format_number(*beyond))
+            format!("the point is at least {} m beyond the arm's reach", format_number(*beyond))
         }
         FollowFailure::Singular { ratio } => {
             format!("the arm is singular there (σ_min/σ_max = {})", format_number(*ratio))

@@ -41,6 +41,14 @@ impl Screw {
 pub enum Analytic {
     /// The solutions (possibly none: the target is out of reach).
     Solutions(Vec<Vec<f64>>),
+    /// None: the target (its wrist point) is nearer the first axis than the arm can fold, inside the inner
+    /// edge of the annulus |l₁ − l₂| ≤ r ≤ l₁ + l₂ of a planar pair.
+    TooClose {
+        /// the target's distance from the first axis (m)
+        distance: f64,
+        /// the inner radius |l₁ − l₂| (m)
+        inner: f64,
+    },
     /// Infinitely many: `free` joint (0-based) may take any value; a representative set is given.
     Infinite {
         /// the free joint
@@ -275,6 +283,7 @@ pub fn solve_all(robot: &Robot, goal: &Goal) -> Option<Analytic> {
             Some(match two {
                 Analytic::Solutions(v) => Analytic::Solutions(complete(v)),
                 Analytic::Infinite { free, solutions } => Analytic::Infinite { free, solutions: complete(solutions) },
+                too_close @ Analytic::TooClose { .. } => too_close,
             })
         }
         Structure::SphericalWrist => {
@@ -353,6 +362,10 @@ fn planar_two(
     };
     // the target on the first axis: distance constraint only fixes θ2, θ1 is free
     let t2s = sp3(b, p0, &a.point, delta);
+    let (l1, l2) = (project(b.point - a.point).norm(), project(p0 - b.point).norm());
+    if t2s.is_empty() && delta < (l1 - l2).abs() {
+        return Analytic::TooClose { distance: delta, inner: (l1 - l2).abs() };
+    }
     if delta < 1e-12 {
         let thetas: Vec<Vec<f64>> = t2s.iter().map(|t2| mk(0.0, *t2)).collect();
         let sols = finish_partial(robot, q_ref, thetas, full_goal);
