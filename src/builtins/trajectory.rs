@@ -452,7 +452,23 @@ fn cartesian(c: &mut Call, kind: &'static str) -> Result<Value, Diag> {
     let lim = cart_limits(c, to_arg + 1)?;
     let samples_arg = to_arg + 5;
     let seed_arg = to_arg + 6;
-    let (q0, start) = start_of(c, &from, &robot, seed_arg)?;
+    // a start given as a pose may be taken on any IK branch: try them, nearest `q0:` first
+    let (starts, start) = match &from {
+        Place::Pose(p) => {
+            let near = if c.has(seed_arg) { Some(c.joints(seed_arg, &robot)?) } else { None };
+            let starts = traj::cartesian::start_branches(&robot.robot, &ik::Target::Pose(*p), near.as_deref());
+            if starts.is_empty() {
+                return Err(c
+                    .error("robo::trajectory::unreachable", "the start of the move has no IK solution", "this move")
+                    .with_help("give `from:` as joint values"));
+            }
+            (starts, *p)
+        }
+        _ => {
+            let (q0, start) = start_of(c, &from, &robot, seed_arg)?;
+            (vec![q0], start)
+        }
+    };
     let end = target_pose(&to, &start, &robot);
     let pos_only = position_only(&robot);
     let end = if pos_only { Iso::from_parts(end.translation, start.rotation) } else { end };
@@ -497,7 +513,25 @@ fn cartesian(c: &mut Call, kind: &'static str) -> Result<Value, Diag> {
             "too many",
         ));
     }
-    let m = Cartesian::new(&robot.robot, path, pos_only, &q0, samples).map_err(|e| follow_diag(c, kind, &e))?;
+    let (m, _) = traj::cartesian::follow_first(&robot.robot, &path, pos_only, &starts, samples).map_err(|fails| {
+        let d = follow_diag(c, kind, &fails[0].1);
+        if fails.len() < 2 {
+            return d;
+        }
+        let tried: Vec<String> = fails
+            .iter()
+            .map(|(q, e)| {
+                let q: Vec<String> = q.iter().map(|x| format_number(*x)).collect();
+                format!("[{}] stops {} % of the way", q.join(", "), format_number((e.fraction * 1000.0).round() / 10.0))
+            })
+            .collect();
+        let help = d.help.clone().unwrap_or_default();
+        d.with_help(format!(
+            "{help}; every start branch of the pose was tried ({}), in this order: {}",
+            fails.len(),
+            tried.join("; ")
+        ))
+    })?;
     Ok(TrajValue::value(Trajectory::Cartesian(Box::new(m)), kind, Some(robot), false))
 }
 

@@ -188,6 +188,20 @@ impl Segment {
         PathPoint { pose, twist: stack(v, w), accel: stack(a, dw) }
     }
 
+    /// The length of the tool's way along the segment: the distance travelled, or for a pure
+    /// reorientation the angle turned (so that every segment has a way to be part of).
+    pub fn length(&self) -> f64 {
+        let way = match &self.geometry {
+            Geometry::Line { p0, p1 } => (p1 - p0).norm(),
+            Geometry::Arc { radius, sweep, .. } => radius * sweep.abs(),
+        };
+        if way > 0.0 {
+            way
+        } else {
+            self.angle.abs()
+        }
+    }
+
     /// The pose at the start.
     pub fn start(&self) -> Iso {
         self.eval(0.0).pose
@@ -254,6 +268,19 @@ impl PosePath {
         out
     }
 
+    /// The fraction of the way the tool has gone at t (0 at the start, 1 at the end): the path parameters of
+    /// the segments weighted by their lengths, so a move that accelerates is not "half way" at half time.
+    pub fn progress(&self, t: f64) -> f64 {
+        let total: f64 = self.parts.iter().map(|(_, seg)| seg.length()).sum();
+        if total <= 0.0 {
+            let d = self.duration();
+            return if d > 0.0 { (t / d).clamp(0.0, 1.0) } else { 0.0 };
+        }
+        let done: f64 =
+            self.parts.iter().map(|(start, seg)| seg.law.eval(t - start).0.clamp(0.0, 1.0) * seg.length()).sum();
+        (done / total).clamp(0.0, 1.0)
+    }
+
     /// Appends `seg`, starting it `overlap` seconds before the path ends.
     pub fn push(&mut self, seg: Segment, overlap: f64) {
         let start = self.duration() - overlap;
@@ -266,7 +293,7 @@ impl PosePath {
 pub struct FollowError {
     /// Time along the move (s).
     pub t: f64,
-    /// Fraction of the move's duration.
+    /// Fraction of the way along the path (not of the time).
     pub fraction: f64,
     /// The tool position wanted there.
     pub position: Vector3<f64>,
@@ -428,12 +455,8 @@ impl Cartesian {
         for k in 0..samples {
             let t = duration * k as f64 / (samples - 1) as f64;
             let pose = path.eval(t).pose;
-            let fail = |reason| FollowError {
-                t,
-                fraction: if duration > 0.0 { t / duration } else { 0.0 },
-                position: pose.translation.vector,
-                reason,
-            };
+            let fail =
+                |reason| FollowError { t, fraction: path.progress(t), position: pose.translation.vector, reason };
             let q = if k == 0 {
                 prev.clone()
             } else {
@@ -482,7 +505,7 @@ impl Cartesian {
                         let pose = path.eval(tt).pose;
                         return Err(FollowError {
                             t: tt,
-                            fraction: if duration > 0.0 { tt / duration } else { 0.0 },
+                            fraction: path.progress(tt),
                             position: pose.translation.vector,
                             reason: FollowFailure::Singular { ratio: r },
                         });
@@ -630,5 +653,119 @@ fn checked_rows(robot: &Robot, position_only: bool) -> Vec<usize> {
         rows.into_iter().filter(|&r| r < 3).collect()
     } else {
         rows
+    }
+}
+
+/// The joint configurations a Cartesian move may start from when its start is given as a pose (or a
+/// point): every closed-form branch within the joint limits, else seeded numerical solutions; the one
+/// nearest `near` first when given, else the plain numerical solution first (deduplicated, revolute
+/// joints compared modulo 2π).
+pub fn start_branches(robot: &Robot, target: &Target, near: Option<&[f64]>) -> Vec<Vec<f64>> {
+    use crate::kinematics::ik_analytic::{self, Analytic, Goal};
+    let mut found: Vec<Vec<f64>> = Vec::new();
+    let same = |a: &[f64], b: &[f64]| {
+        a.iter().zip(b).zip(&robot.joints).all(|((x, y), j)| match j.kind {
+            JointKind::Revolute => crate::spatial::euler::wrap(x - y).abs() < 1e-6,
+            JointKind::Prismatic => (x - y).abs() < 1e-9,
+        })
+    };
+    let push = |q: Vec<f64>, found: &mut Vec<Vec<f64>>| {
+        if robot.within_limits(&q) && !found.iter().any(|f| same(f, &q)) {
+            found.push(q);
+        }
+    };
+    let numeric = |q0: Option<Vec<f64>>, seed: u64| {
+        let opts = Options { q0, seed, ..Options::default() };
+        ik::solve(robot, target, &opts).ok().map(|s| s.q)
+    };
+    if let Some(q) = numeric(near.map(<[f64]>::to_vec), 0) {
+        push(q, &mut found);
+    }
+    let goal = match target {
+        Target::Pose(p) => Goal::Pose(*p),
+        Target::Position(p) => Goal::Position(*p),
+    };
+    match ik_analytic::solve_all(robot, &goal) {
+        Some(Analytic::Solutions(sols)) | Some(Analytic::Infinite { solutions: sols, .. }) => {
+            for q in sols {
+                push(q, &mut found);
+            }
+        }
+        Some(Analytic::TooClose { .. }) => {}
+        None => {
+            for seed in 1..8 {
+                let start = robot
+                    .joints
+                    .iter()
+                    .enumerate()
+                    .map(|(i, j)| {
+                        let (lo, hi) = j.limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                        // a deterministic spread of starts over the limits
+                        let f = ((seed as f64) * 0.618_033_988_75 + i as f64 * 0.414_213_562_37).fract();
+                        lo.max(-10.0) + f * (hi.min(10.0) - lo.max(-10.0))
+                    })
+                    .collect();
+                if let Some(q) = numeric(Some(start), seed) {
+                    push(q, &mut found);
+                }
+            }
+        }
+    }
+    if let Some(near) = near {
+        let dist = |q: &Vec<f64>| -> f64 {
+            q.iter()
+                .zip(near)
+                .zip(&robot.joints)
+                .map(|((x, y), j)| match j.kind {
+                    JointKind::Revolute => crate::spatial::euler::wrap(x - y).powi(2),
+                    JointKind::Prismatic => (x - y).powi(2),
+                })
+                .sum()
+        };
+        found.sort_by(|a, b| dist(a).total_cmp(&dist(b)));
+    }
+    found
+}
+
+/// Follows `path` from the first of `starts` from which the whole path can be followed. On failure, the
+/// failure of every start in order.
+pub fn follow_first(
+    robot: &Robot,
+    path: &PosePath,
+    position_only: bool,
+    starts: &[Vec<f64>],
+    samples: usize,
+) -> Result<(Cartesian, usize), Vec<(Vec<f64>, FollowError)>> {
+    let mut failures = Vec::new();
+    for (k, q0) in starts.iter().enumerate() {
+        match Cartesian::new(robot, path.clone(), position_only, q0, samples) {
+            Ok(m) => return Ok((m, k)),
+            Err(e) => failures.push((q0.clone(), e)),
+        }
+    }
+    Err(failures)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Translation3;
+
+    #[test]
+    fn progress_is_the_fraction_of_the_way_not_of_the_time() {
+        let from = Iso::identity();
+        let to = Iso::from_parts(Translation3::new(1.0, 0.0, 0.0), Rotation3::identity());
+        let lim = PathLimits { v: 0.5, a: 1.0, w: f64::INFINITY, dw: f64::INFINITY };
+        let path = PosePath::single(Segment::line(&from, &to, &lim).unwrap());
+        let d = path.duration();
+        for k in 0..=20 {
+            let t = d * k as f64 / 20.0;
+            let along = path.eval(t).pose.translation.vector.x; // the line has length 1
+            assert!((path.progress(t) - along).abs() < 1e-12, "t = {t}");
+        }
+        // while accelerating the tool is behind the time fraction
+        assert!(path.progress(0.1 * d) < 0.1);
+        assert_eq!(path.progress(-1.0), 0.0);
+        assert_eq!(path.progress(2.0 * d), 1.0);
     }
 }
