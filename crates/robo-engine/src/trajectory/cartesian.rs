@@ -727,6 +727,9 @@ pub fn start_branches(robot: &Robot, target: &Target, near: Option<&[f64]>) -> V
     found
 }
 
+/// A start configuration and why the path could not be followed from it.
+pub type StartFailure = (Vec<f64>, FollowError);
+
 /// Follows `path` from the first of `starts` from which the whole path can be followed. On failure, the
 /// failure of every start in order.
 pub fn follow_first(
@@ -735,7 +738,7 @@ pub fn follow_first(
     position_only: bool,
     starts: &[Vec<f64>],
     samples: usize,
-) -> Result<(Cartesian, usize), Vec<(Vec<f64>, FollowError)>> {
+) -> Result<(Cartesian, usize), Vec<StartFailure>> {
     let mut failures = Vec::new();
     for (k, q0) in starts.iter().enumerate() {
         match Cartesian::new(robot, path.clone(), position_only, q0, samples) {
