@@ -52,6 +52,7 @@ pub const SETTINGS: &[(&str, &[&str])] = &[("angles", &["deg", "rad"])];
 /// The keywords of the language (for completion and suggestions).
 pub const KEYWORDS: &[&str] = &[
     "let", "fn", "for", "in", "if", "else", "print", "check", "tol", "use", "set", "true", "false", "and", "or", "not",
+    "while", "break", "continue",
 ];
 
 /// The checker's state; kept between REPL lines.
@@ -65,6 +66,17 @@ pub struct Checker {
     pub warnings: Vec<Diag>,
     /// Expressions known to hold angles (printed in degrees under `set angles deg`).
     pub angles: HashSet<Span>,
+    /// Loops around the statement being checked (in the current function), for `break` and `continue`.
+    loops: usize,
+}
+
+/// The loader of statements inside blocks, where `use` is an error before anything is loaded.
+struct NoLoader;
+
+impl Loader for NoLoader {
+    fn load(&mut self, _path: &str, span: Span) -> Result<Option<Rc<Program>>, Diag> {
+        Err(Diag::error("robo::use::nested", "`use` stands at the top level of a script", span, "inside a block"))
+    }
 }
 
 impl Checker {
@@ -180,9 +192,11 @@ impl Checker {
                     },
                 );
                 let saved = std::mem::take(&mut self.scopes);
+                let loops = std::mem::take(&mut self.loops);
                 self.scopes.push(def.params.iter().map(|p| (p.name.clone(), Info::default())).collect());
                 self.expr(&def.body);
                 self.scopes = saved;
+                self.loops = loops;
             }
             Stmt::For { var, iter, body, .. } => {
                 let it = self.expr(iter);
@@ -222,10 +236,32 @@ impl Checker {
                     }
                 };
                 self.scopes.push(vec![(var.name.clone(), elem)]);
+                self.loops += 1;
                 for s in &body.stmts {
                     self.stmt(s, loader, false);
                 }
+                self.loops -= 1;
                 self.scopes.pop();
+            }
+            Stmt::While { cond, body, .. } => {
+                self.condition(cond);
+                self.loops += 1;
+                self.block(body, loader);
+                self.loops -= 1;
+            }
+            Stmt::Break(span) | Stmt::Continue(span) => {
+                if self.loops == 0 {
+                    let word = if matches!(stmt, Stmt::Break(_)) { "break" } else { "continue" };
+                    self.error(
+                        Diag::error(
+                            "robo::loop::outside",
+                            format!("`{word}` stands inside a loop"),
+                            *span,
+                            "not in a `for` or `while`",
+                        )
+                        .with_help("`break` leaves the innermost loop, `continue` starts its next iteration"),
+                    );
+                }
             }
             Stmt::If { cond, then, otherwise, .. } => {
                 self.condition(cond);
@@ -583,13 +619,7 @@ impl Checker {
     fn value_block(&mut self, b: &ValueBlock) -> ExprInfo {
         self.scopes.push(Vec::new());
         for s in &b.stmts {
-            if let Stmt::Let { name, value, .. } = s {
-                let info = self.expr(value);
-                self.define(
-                    &name.name,
-                    Info { ty: info.ty, dim: info.dim, arity: None, params: None, configs: None, revolute: None },
-                );
-            }
+            self.stmt(s, &mut NoLoader, false);
         }
         let v = self.expr(&b.value);
         self.scopes.pop();

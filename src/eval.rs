@@ -19,6 +19,23 @@ pub enum Stop {
     Error(Box<Diag>),
     /// The output was closed (`robo run x | head -1`): stop quietly.
     Closed,
+    /// `break` at this span: caught by the innermost loop.
+    Break(Span),
+    /// `continue` at this span: caught by the innermost loop.
+    Continue(Span),
+}
+
+impl Stop {
+    /// A `break` or `continue` that reached a function or the top level (the checker rejects those; kept
+    /// total): an error there.
+    pub fn outside_loop(self) -> Stop {
+        match self {
+            Stop::Break(span) | Stop::Continue(span) => {
+                Diag::error("robo::loop::outside", "`break` and `continue` stand inside a loop", span, "here").into()
+            }
+            other => other,
+        }
+    }
 }
 
 impl From<Diag> for Stop {
@@ -187,7 +204,7 @@ impl Interp {
             self.stack_base = stack_position();
         }
         for stmt in &program.stmts {
-            self.exec(stmt, host, true)?;
+            self.exec(stmt, host, true).map_err(Stop::outside_loop)?;
             if host.output().closed() {
                 return Err(Stop::Closed);
             }
@@ -218,6 +235,9 @@ impl Interp {
                 self.bind(&def.name.name, Value::Robot(Rc::new(r)), top);
             }
             Stmt::For { var, iter, body, .. } => self.for_loop(var, iter, body, host)?,
+            Stmt::While { cond, body, .. } => self.while_loop(cond, body, host)?,
+            Stmt::Break(span) => return Err(Stop::Break(*span)),
+            Stmt::Continue(span) => return Err(Stop::Continue(*span)),
             Stmt::If { cond, then, otherwise, .. } => {
                 if self.condition(cond, host)? {
                     self.block(then, host)?;
@@ -266,31 +286,41 @@ impl Interp {
         self.locals.push((var.name.clone(), Value::Num(0.0)));
         let slot = self.locals.len() - 1;
         let head = var.span.to(iter.span);
-        let mut run = |this: &mut Self, v: Value| -> Flow<()> {
+        // Ok(true): go on; Ok(false): `break`
+        let mut run = |this: &mut Self, v: Value| -> Flow<bool> {
             this.tick(head)?;
             this.locals[slot].1 = v;
             let inner = this.locals.len();
             let r = body.stmts.iter().try_for_each(|s| this.exec(s, host, false));
             this.locals.truncate(inner);
-            r
+            match r {
+                Ok(()) | Err(Stop::Continue(_)) => Ok(true),
+                Err(Stop::Break(_)) => Ok(false),
+                Err(e) => Err(e),
+            }
+        };
+        let mut each = |this: &mut Self, items: &mut dyn Iterator<Item = Value>| -> Flow<()> {
+            for v in items {
+                if !run(this, v)? {
+                    break;
+                }
+            }
+            Ok(())
         };
         let result = match it {
             Value::Range(lo, hi) => {
                 let mut x = lo;
-                let mut r = Ok(());
-                while x <= hi + 1e-9 {
-                    r = run(self, Value::Num(x));
-                    if r.is_err() {
-                        break;
-                    }
+                let mut numbers = std::iter::from_fn(|| {
+                    let v = (x <= hi + 1e-9).then_some(Value::Num(x));
                     x += 1.0;
-                }
-                r
+                    v
+                });
+                each(self, &mut numbers)
             }
-            Value::Vector(v) => v.iter().try_for_each(|x| run(self, Value::Num(*x))),
-            Value::List(items) => items.iter().try_for_each(|x| run(self, x.clone())),
+            Value::Vector(v) => each(self, &mut v.iter().map(|x| Value::Num(*x))),
+            Value::List(items) => each(self, &mut items.iter().cloned()),
             Value::Matrix(m) => {
-                (0..m.nrows()).try_for_each(|i| run(self, Value::vector(m.row(i).transpose().into_owned())))
+                each(self, &mut (0..m.nrows()).map(|i| Value::vector(m.row(i).transpose().into_owned())))
             }
             other => Err(Diag::error(
                 "robo::type::loop",
@@ -303,6 +333,19 @@ impl Interp {
         };
         self.locals.truncate(mark);
         result
+    }
+
+    fn while_loop(&mut self, cond: &Expr, body: &Block, host: &mut dyn Host) -> Flow<()> {
+        let head = cond.span;
+        while self.condition(cond, host)? {
+            self.tick(head)?;
+            match self.block(body, host) {
+                Ok(()) | Err(Stop::Continue(_)) => {}
+                Err(Stop::Break(_)) => break,
+                Err(e) => return Err(e),
+            }
+        }
+        Ok(())
     }
 
     fn condition(&mut self, cond: &Expr, host: &mut dyn Host) -> Flow<bool> {
@@ -685,7 +728,7 @@ impl Interp {
             self.locals.push((p.name.clone(), v));
         }
         self.depth += 1;
-        let r = self.eval(&def.body, host);
+        let r = self.eval(&def.body, host).map_err(Stop::outside_loop);
         self.depth -= 1;
         self.locals.truncate(mark);
         self.frame = saved_frame;
@@ -718,6 +761,9 @@ impl Interp {
                 self.call_user_values(def, values, span, host).map_err(|e| match e {
                     Stop::Error(d) => *d,
                     Stop::Closed => Diag::error("robo::io::closed", "the output was closed", span, ""),
+                    Stop::Break(s) | Stop::Continue(s) => {
+                        Diag::error("robo::loop::outside", "`break` and `continue` stand inside a loop", s, "here")
+                    }
                 })
             }
             other => Err(Diag::error(

@@ -272,7 +272,7 @@ impl Session {
         let failed_before = self.interp.checks.failed;
         self.start_run();
         let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
-        match self.interp.run(&program, &mut host) {
+        match self.interp.run(&program, &mut host).map_err(Stop::outside_loop) {
             Ok(()) | Err(Stop::Closed) => {
                 if self.interp.checks.failed > failed_before {
                     Status::CheckFailed
@@ -290,6 +290,8 @@ impl Session {
                 self.checker = snapshot;
                 Status::Error
             }
+            // made errors by `outside_loop`
+            Err(Stop::Break(_) | Stop::Continue(_)) => Status::Error,
         }
     }
 
@@ -321,7 +323,7 @@ impl Session {
         let e = e.clone();
         self.start_run();
         let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
-        match self.interp.eval(&e, &mut host) {
+        match self.interp.eval(&e, &mut host).map_err(Stop::outside_loop) {
             Ok(v) => Some(v),
             Err(Stop::Error(d)) if d.code == INTERRUPT => {
                 self.output.line_err("interrupted");
@@ -331,7 +333,7 @@ impl Session {
                 self.output.diag(&d);
                 None
             }
-            Err(Stop::Closed) => None,
+            Err(Stop::Closed | Stop::Break(_) | Stop::Continue(_)) => None,
         }
     }
 }

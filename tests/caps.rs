@@ -123,6 +123,12 @@ fn a_runaway_loop_stops_at_the_timeout_and_at_the_step_limit() {
     assert!(stderr(&out).contains("robo::limit::steps"), "{}", stderr(&out));
     assert_eq!(robo(&["run", "--max-steps", "5000", "sim.robo"], &d).status.code(), Some(0));
 
+    // a while loop spends a step per iteration too
+    std::fs::write(d.join("while.robo"), "let k = 0\nwhile true {\n  k = k + 1\n}\n").unwrap();
+    let out = robo(&["run", "--max-steps", "1000", "while.robo"], &d);
+    let err = stderr(&out);
+    assert!(err.contains("robo::limit::steps") && err.contains("while true {"), "{err}");
+
     // bad limits are refused by the command line
     assert_eq!(robo(&["run", "--timeout", "soon", "loop.robo"], &d).status.code(), Some(2));
 }

@@ -34,6 +34,12 @@ pub enum Stmt {
     Fn(Rc<FnDef>),
     /// `for var in iter { body }`
     For { var: Ident, iter: Expr, body: Block, span: Span },
+    /// `while cond { body }`
+    While { cond: Expr, body: Block, span: Span },
+    /// `break`: leaves the innermost loop
+    Break(Span),
+    /// `continue`: the next iteration of the innermost loop
+    Continue(Span),
     /// `if cond { … } else …`
     If { cond: Expr, then: Block, otherwise: Option<Box<Stmt>>, span: Span },
     /// A bare block (the `else` of an `if`).
@@ -103,6 +109,7 @@ impl Stmt {
             Stmt::Let { span, .. }
             | Stmt::Assign { span, .. }
             | Stmt::For { span, .. }
+            | Stmt::While { span, .. }
             | Stmt::If { span, .. }
             | Stmt::Print { span, .. }
             | Stmt::Check { span, .. }
@@ -111,6 +118,7 @@ impl Stmt {
             Stmt::Fn(f) => f.span,
             Stmt::Robot(r) => r.span,
             Stmt::Block(b) => b.span,
+            Stmt::Break(span) | Stmt::Continue(span) => *span,
             Stmt::Expr(e) => e.span,
         }
     }
@@ -228,10 +236,11 @@ pub enum IndexArg {
     At(Expr),
 }
 
-/// The value block of an `if` expression: local bindings, then the value.
+/// A block with a value: statements (in an `if` expression: `let` bindings), then the value. A function
+/// body `{ … }` is one, its last statement the value.
 #[derive(Clone, Debug)]
 pub struct ValueBlock {
-    /// `let` and `fn` statements.
+    /// The statements before the value.
     pub stmts: Vec<Stmt>,
     /// The value.
     pub value: Box<Expr>,

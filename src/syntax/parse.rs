@@ -86,6 +86,10 @@ fn rule_phrase(rule: &Rule) -> &'static str {
         Rule::kw_let | Rule::let_stmt => "`let`",
         Rule::kw_fn | Rule::fn_stmt => "`fn`",
         Rule::kw_for | Rule::for_stmt => "`for`",
+        Rule::kw_while | Rule::while_stmt => "`while`",
+        Rule::kw_break | Rule::break_stmt => "`break`",
+        Rule::kw_continue | Rule::continue_stmt => "`continue`",
+        Rule::fn_block => "a function body `{ … }`",
         Rule::kw_in => "`in`",
         Rule::kw_if | Rule::if_stmt => "`if`",
         Rule::kw_else => "`else`",
@@ -353,6 +357,7 @@ impl Builder {
                                 params.push(self.ident(id));
                             }
                         }
+                        Rule::fn_block => body = Some(self.fn_block(p)),
                         _ => body = Some(self.expr(p)),
                     }
                 }
@@ -366,6 +371,14 @@ impl Builder {
                 let body = self.block(inner.next().unwrap());
                 Stmt::For { var, iter, body, span }
             }
+            Rule::while_stmt => {
+                inner.next();
+                let cond = self.expr(inner.next().unwrap());
+                let body = self.block(inner.next().unwrap());
+                Stmt::While { cond, body, span }
+            }
+            Rule::break_stmt => Stmt::Break(span),
+            Rule::continue_stmt => Stmt::Continue(span),
             Rule::if_stmt => {
                 inner.next();
                 let cond = self.expr(inner.next().unwrap());
@@ -472,6 +485,32 @@ impl Builder {
     fn block(&mut self, pair: Pair<Rule>) -> Block {
         let span = self.span(&pair);
         Block { stmts: pair.into_inner().map(|p| self.stmt(p)).collect(), span }
+    }
+
+    /// A function body `{ stmts; value }`: its last statement must be the expression it returns.
+    fn fn_block(&mut self, pair: Pair<Rule>) -> Expr {
+        let span = self.span(&pair);
+        let mut stmts: Vec<Stmt> = pair.into_inner().map(|p| self.stmt(p)).collect();
+        let value = match stmts.pop() {
+            Some(Stmt::Expr(e)) => e,
+            last => {
+                let at = last.as_ref().map(Stmt::span).unwrap_or(span);
+                self.errors.push(
+                    Diag::error(
+                        "robo::fn::no_value",
+                        "a function's block ends with the expression whose value it returns",
+                        at,
+                        "this is not an expression",
+                    )
+                    .with_help("end the block with the value, e.g. `fn f(x) = { let y = x^2; y + 1 }`"),
+                );
+                if let Some(s) = last {
+                    stmts.push(s);
+                }
+                self.mk(ExprKind::Bool(false), span)
+            }
+        };
+        self.mk(ExprKind::Block(ValueBlock { stmts, value: Box::new(value) }), span)
     }
 
     fn value_block(&mut self, pair: Pair<Rule>) -> ValueBlock {
