@@ -805,11 +805,7 @@ impl Checker {
                 span,
                 format!("this is {}", t.phrase()),
             )
-            .with_help(if t == Type::Num {
-                "multiplication is written with `*`: 2 * (a + b)"
-            } else {
-                "only functions take arguments"
-            }),
+            .with_help(t.call_help()),
         );
     }
 

@@ -10,7 +10,7 @@ use crate::caps::Caps;
 use crate::diag::Diag;
 use crate::output::Output;
 use crate::syntax::*;
-use crate::value::{Type, Value};
+use crate::value::Value;
 
 /// Why evaluation stopped early.
 #[derive(Debug)]
@@ -602,11 +602,7 @@ impl Interp {
                 callee.span,
                 format!("this is {}", other.ty().phrase()),
             )
-            .with_help(if other.ty() == Type::Num {
-                "multiplication is written with `*`: 2 * (a + b)"
-            } else {
-                "only functions take arguments"
-            })
+            .with_help(other.ty().call_help())
             .into()),
         }
     }
@@ -861,6 +857,12 @@ fn op_diag(e: ops::OpError, span: Span) -> Diag {
 }
 
 fn op_diag_sides(e: ops::OpError, op_span: Span, lhs: &Expr, a: &Value, rhs: &Expr, b: &Value) -> Stop {
+    if e.code == "robo::math::division_by_zero" && matches!(b, Value::Num(y) if *y == 0.0) {
+        // point at the zero, the operand that is wrong
+        let mut d = Diag::error(e.code, e.message, rhs.span, "this is 0");
+        d.help = e.help.or_else(|| Some("the divisor must not be 0".to_string()));
+        return d.into();
+    }
     let mut d =
         Diag::error(e.code, e.message, op_span, "").with_label(lhs.span, describe(a)).with_label(rhs.span, describe(b));
     d.help = e.help;

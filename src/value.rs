@@ -147,6 +147,17 @@ impl Type {
         }
     }
 
+    /// Help for calling a value of this type as if it were a function: the slip it usually is.
+    pub fn call_help(self) -> &'static str {
+        match self {
+            Type::Num => "multiplication is written with `*`: 2 * (a + b)",
+            Type::Vector | Type::Matrix | Type::List => {
+                "index with square brackets: v[1] (indices start at 1), m[2, 3], m[:, 1]"
+            }
+            _ => "only functions take arguments",
+        }
+    }
+
     /// "a number", "an expression"-style phrase for messages.
     pub fn phrase(self) -> String {
         let name = match self {

@@ -294,6 +294,20 @@ fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Sp
     if rest.starts_with('=') && !rest.starts_with("==") {
         return help("bind a name with `let name = value`; compare with `==`");
     }
+    if rest.starts_with('/') && before.ends_with('/') || rest.starts_with("//") {
+        return help("comments start with `#`: # a comment");
+    }
+    // `30 deg`: a unit written apart from its number
+    let word: String = rest.chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+    if !word.is_empty()
+        && crate::syntax::units::lookup(&word).is_some()
+        && before.ends_with(|c: char| c.is_ascii_digit())
+        && text[..pos].ends_with(char::is_whitespace)
+    {
+        let number: String = before.chars().rev().take_while(|c| c.is_ascii_digit() || *c == '.').collect();
+        let number: String = number.chars().rev().collect();
+        return help(&format!("a unit follows its number without a space: `{number}{word}`"));
+    }
     if rest.starts_with('*') && before.ends_with('*') {
         return help("powers are written `x ^ 2`");
     }
