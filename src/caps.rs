@@ -285,8 +285,12 @@ pub fn read_regular(p: &Path) -> Result<String, FileError> {
     Ok(text)
 }
 
-/// Every .robo file under the given paths, sorted.
-pub fn robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
+/// Every .robo file under the given paths (files as given, folders searched), sorted; the first path that
+/// does not exist is the error.
+pub fn robo_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, PathBuf> {
+    if let Some(missing) = paths.iter().find(|p| !p.exists()) {
+        return Err(missing.clone());
+    }
     let mut out = Vec::new();
     fn walk(p: &Path, out: &mut Vec<PathBuf>) {
         if p.is_dir() {
@@ -306,7 +310,7 @@ pub fn robo_files(paths: &[PathBuf]) -> Vec<PathBuf> {
             walk(p, &mut out);
         }
     }
-    out
+    Ok(out)
 }
 
 /// The size check of one value: an error naming the size and the cap.

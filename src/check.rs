@@ -87,6 +87,15 @@ impl Checker {
         }
     }
 
+    /// Declares a top-level name whose value is bound outside a script (the REPL's `ans`): known to exist,
+    /// of no static type.
+    pub fn declare_global(&mut self, name: &str) {
+        let name: Rc<str> = Rc::from(name);
+        if !self.globals.iter().any(|(n, _)| *n == name) {
+            self.globals.push((name, Info::default()));
+        }
+    }
+
     /// Names bound at the top level.
     pub fn global_names(&self) -> Vec<String> {
         self.globals.iter().map(|(n, _)| n.to_string()).collect()
@@ -391,6 +400,12 @@ impl Checker {
         let suggestion = did_you_mean(name, candidates.iter().map(|s| s.as_str()));
         let mut d = Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined");
         d.help = match suggestion {
+            _ if name == "help" => Some(
+                "help is not a function: `:help fk` (or `?fk`) in the REPL, `robo help fk` on the command line".into(),
+            ),
+            _ if name == "ans" || name == "_" => {
+                Some(format!("`{name}` is the REPL's last result; in a script, bind values with `let`"))
+            }
             Some(s) => Some(format!("did you mean `{s}`?")),
             None => Some(format!("bind it first with `let {name} = …`, or see `:help` for the builtins")),
         };

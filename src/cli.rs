@@ -39,7 +39,7 @@ pub enum FormatArg {
 pub enum Command {
     /// Run a script.
     Run {
-        /// The .robo file.
+        /// The .robo file (`-`: read the script from standard input).
         file: PathBuf,
         /// Output format.
         #[arg(long, value_enum, default_value = "text")]
@@ -86,6 +86,28 @@ fn read(path: &Path) -> Result<String, i32> {
             FileError::Refused { .. } => "refused".to_string(),
         };
         eprintln!("error[robo::io]: cannot read `{}`: {why}", path.display());
+        2
+    })
+}
+
+/// The script on standard input (`robo run -`), at most as large as a file may be.
+fn read_stdin() -> Result<String, i32> {
+    use std::io::Read;
+    let mut bytes = Vec::new();
+    let limit = crate::caps::MAX_READ_BYTES;
+    if let Err(e) = std::io::stdin().lock().take(limit + 1).read_to_end(&mut bytes) {
+        eprintln!("error[robo::io]: cannot read standard input: {e}");
+        return Err(2);
+    }
+    if bytes.len() as u64 > limit {
+        eprintln!("error[robo::io]: standard input is larger than a script may be ({} MB)", limit >> 20);
+        return Err(2);
+    }
+    String::from_utf8(bytes).map_err(|e| {
+        eprintln!(
+            "error[robo::io::utf8]: standard input is not UTF-8 text (invalid byte at {})",
+            e.utf8_error().valid_up_to()
+        );
         2
     })
 }
@@ -138,7 +160,9 @@ pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
         None | Some(Command::Repl) => crate::repl::run(),
         Some(Command::Run { file, format, out, timeout, max_steps, sandbox }) => {
-            let Ok(text) = read(&file) else { return 2 };
+            let from_stdin = file.as_os_str() == "-";
+            let text = if from_stdin { read_stdin() } else { read(&file) };
+            let Ok(text) = text else { return 2 };
             let format = match format {
                 FormatArg::Text => Format::Text,
                 FormatArg::Json => Format::Json,
@@ -152,6 +176,10 @@ pub fn main_with(cli: Cli) -> i32 {
             let caps = run_caps(&file, out, timeout, max_steps, sandbox);
             let mut session = Session::with_caps(Output::stdio(format), caps);
             session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
+            if from_stdin {
+                // a script on standard input is in the current folder
+                return session.run_source("<stdin>", &text, None).exit_code();
+            }
             session.run_source(&file.display().to_string(), &text, Some(&file)).exit_code()
         }
         Some(Command::Check { file }) => {
@@ -168,31 +196,28 @@ pub fn main_with(cli: Cli) -> i32 {
     }
 }
 
+/// Writes to stdout; a reader that went away (`robo help | head`) ends the output quietly.
+fn emit(text: &str) -> bool {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes()).and_then(|_| out.flush()).is_ok()
+}
+
 fn help(name: Option<&str>) -> i32 {
+    let width = crate::help::width();
     match name {
-        Some(n) => match crate::builtins::lookup(n) {
-            Some(b) => {
-                print!("{}", b.help_text());
+        Some(n) => match crate::help::topic(n, width) {
+            Some(text) => {
+                emit(&text);
                 0
             }
             None => {
-                let names = crate::builtins::all().iter().map(|b| b.name);
-                match crate::diag::did_you_mean(n, names) {
-                    Some(s) => eprintln!("no builtin `{n}`; did you mean `{s}`?"),
-                    None => eprintln!("no builtin `{n}`; `robo help` lists them"),
-                }
+                eprintln!("{}", crate::help::unknown(n));
                 2
             }
         },
         None => {
-            let mut family = "";
-            for b in crate::builtins::all() {
-                if b.family != family {
-                    family = b.family;
-                    println!("\n{family}:");
-                }
-                println!("  {:<12} {}", b.name, b.summary);
-            }
+            emit(&crate::help::listing(width));
             0
         }
     }
@@ -200,7 +225,13 @@ fn help(name: Option<&str>) -> i32 {
 
 fn test(paths: Vec<PathBuf>) -> i32 {
     let paths = if paths.is_empty() { vec![PathBuf::from(".")] } else { paths };
-    let files = crate::caps::robo_files(&paths);
+    let files = match crate::caps::robo_files(&paths) {
+        Ok(files) => files,
+        Err(missing) => {
+            eprintln!("error[robo::io::not_found]: no such file or folder `{}`", missing.display());
+            return 2;
+        }
+    };
     if files.is_empty() {
         eprintln!("error[robo::test::none]: no .robo files found");
         return 2;
@@ -227,11 +258,11 @@ fn test(paths: Vec<PathBuf>) -> i32 {
                 "ERROR"
             }
         };
-        println!("{} ... {verdict} ({} passed, {} failed)", file.display(), c.passed, c.failed);
+        if !emit(&format!("{} ... {verdict} ({} passed, {} failed)\n", file.display(), c.passed, c.failed)) {
+            return 0; // the reader went away
+        }
     }
-    println!();
-    println!("{} files, {errors} with errors", files.len());
-    println!("checks: {passed} passed, {failed} failed");
+    emit(&format!("\n{} files, {errors} with errors\nchecks: {passed} passed, {failed} failed\n", files.len()));
     if errors > 0 {
         2
     } else if failed > 0 {

@@ -88,6 +88,8 @@ pub struct Interp {
     pub caps: Rc<Caps>,
     /// Steps left of the chunk prepaid from the budget (see [`Interp::tick`]).
     fuel: u64,
+    /// The value of the last bare expression at the top level (the REPL's `ans`).
+    pub last: Option<Value>,
 }
 
 /// What the evaluator needs from its surroundings: output, sources, the checker's facts, `use`d files.
@@ -139,6 +141,7 @@ impl Default for Interp {
             checks: CheckCounts::default(),
             caps: Rc::default(),
             fuel: 0,
+            last: None,
         }
     }
 }
@@ -161,6 +164,11 @@ impl Interp {
             }
         }
         None
+    }
+
+    /// Binds a name at the top level (the REPL's `ans`).
+    pub fn set_global(&mut self, name: &str, value: Value) {
+        self.bind(&Rc::from(name), value, true);
     }
 
     /// The names bound at the top level (for completion).
@@ -275,6 +283,9 @@ impl Interp {
                 let source = host.source_text(e.span);
                 let angle = host.is_angle(e.span);
                 host.output().value(&source, &v, angle);
+                if top {
+                    self.last = Some(v);
+                }
             }
         }
         Ok(())

@@ -10,6 +10,7 @@ pub mod check;
 pub mod cli;
 pub mod diag;
 pub mod eval;
+pub mod help;
 pub mod output;
 pub mod plot;
 pub mod repl;

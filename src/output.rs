@@ -45,10 +45,18 @@ impl Output {
         }
     }
 
-    /// Output to the process's stdout and stderr.
+    /// Output to the process's stdout and stderr; diagnostics wrap to the terminal's width (80 when stderr
+    /// is not a terminal).
     pub fn stdio(format: Format) -> Self {
-        let color = std::io::IsTerminal::is_terminal(&io::stderr()) && std::env::var_os("NO_COLOR").is_none();
-        Output::new(format, Box::new(io::stdout()), Box::new(io::stderr()), color)
+        let terminal = std::io::IsTerminal::is_terminal(&io::stderr());
+        let color = terminal && std::env::var_os("NO_COLOR").is_none();
+        let width = match terminal_size::terminal_size_of(io::stderr()) {
+            Some((terminal_size::Width(w), _)) if terminal => (w as usize).clamp(40, 200),
+            _ => 80,
+        };
+        let mut out = Output::new(format, Box::new(io::stdout()), Box::new(io::stderr()), color);
+        out.renderer = Renderer::new(color, width);
+        out
     }
 
     /// Whether stdout was closed by the reader.

@@ -62,13 +62,16 @@ impl Highlighter for RoboHelper {
 impl Validator for RoboHelper {}
 impl Helper for RoboHelper {}
 
-/// Whether input is incomplete: a bracket still open (outside strings and comments) or a trailing `\`.
+/// Whether input is incomplete: a bracket still open (outside strings and comments), or the last line ending
+/// in `\`, `=`, a comma or a binary operator (a statement continues after those, as in a script).
 pub fn is_incomplete(text: &str) -> bool {
     let mut depth: i64 = 0;
     let mut in_str = false;
     let mut escaped = false;
+    let mut last_code = "";
     for line in text.lines() {
-        for c in line.chars() {
+        let mut code_end = line.len();
+        for (i, c) in line.char_indices() {
             if in_str {
                 if escaped {
                     escaped = false;
@@ -81,15 +84,33 @@ pub fn is_incomplete(text: &str) -> bool {
             }
             match c {
                 '"' => in_str = true,
-                '#' => break,
+                '#' => {
+                    code_end = i;
+                    break;
+                }
                 '(' | '[' | '{' => depth += 1,
                 ')' | ']' | '}' => depth -= 1,
                 _ => {}
             }
         }
         in_str = false;
+        if !line[..code_end].trim().is_empty() {
+            last_code = &line[..code_end];
+        }
     }
-    depth > 0 || text.trim_end().ends_with('\\')
+    depth > 0 || text.trim_end().ends_with('\\') || continues(last_code.trim_end())
+}
+
+/// A line that a statement continues after: `=` (not a comparison), a comma, a binary operator.
+fn continues(line: &str) -> bool {
+    if line.ends_with("==") || line.ends_with("!=") || line.ends_with("<=") || line.ends_with(">=") {
+        return true; // a comparison waits for its right side
+    }
+    if line.ends_with(['=', ',', '+', '-', '*', '/', '^', '<', '>', '≈']) || line.ends_with("..") {
+        return true;
+    }
+    let word = line.rsplit(|c: char| !(c.is_alphanumeric() || c == '_')).next().unwrap_or("");
+    matches!(word, "and" | "or" | "not") && line.len() > word.len()
 }
 
 fn history_path() -> Option<PathBuf> {
@@ -114,30 +135,30 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
     if trimmed.is_empty() {
         return Answer::Continue;
     }
+    // `?fk`, `help fk`, `help(fk)`: what users of other REPLs type for help
+    if let Some(name) = help_request(trimmed) {
+        return handle(session, &format!(":help {name}"));
+    }
     if let Some(cmd) = trimmed.strip_prefix(':') {
         let (name, arg) = cmd.split_once(char::is_whitespace).map(|(a, b)| (a, b.trim())).unwrap_or((cmd, ""));
         match name {
             "q" | "quit" | "exit" => return Answer::Quit,
             "help" | "h" => {
+                let width = crate::help::width();
                 if arg.is_empty() {
                     session.output.line(
-                        "robo REPL: type statements or expressions; a bare expression prints its value.\n  \
-                         :help NAME   the doc entry of a builtin\n  :load FILE   run a script in this session\n  \
-                         :type EXPR   the type of a value\n  :quit        leave (also Ctrl-D)\nbuiltins: ",
+                        "robo REPL: type statements or expressions; a bare expression prints its value, `ans` is\n\
+                         the last one.\n  \
+                         :help NAME   the doc entry of a builtin or a word (also ?NAME)\n  \
+                         :load FILE   run a script in this session\n  \
+                         :type EXPR   the type of a value (a function's forms)\n  \
+                         :quit        leave (also Ctrl-D); Ctrl-C stops a running line",
                     );
-                    let names: Vec<&str> = crate::builtins::all().iter().map(|b| b.name).collect();
-                    session.output.line(&format!("  {}", names.join(" ")));
+                    session.output.line(crate::help::listing(width).trim_end());
                 } else {
-                    match crate::builtins::lookup(arg) {
-                        Some(b) => session.output.line(b.help_text().trim_end()),
-                        None => {
-                            let names = crate::builtins::all().iter().map(|b| b.name);
-                            let msg = match crate::diag::did_you_mean(arg, names) {
-                                Some(s) => format!("no builtin `{arg}`; did you mean `{s}`?"),
-                                None => format!("no builtin `{arg}`; `:help` lists them"),
-                            };
-                            session.output.line(&msg);
-                        }
+                    match crate::help::topic(arg, width) {
+                        Some(text) => session.output.line(text.trim_end()),
+                        None => session.output.line(&crate::help::unknown(arg)),
                     }
                 }
             }
@@ -155,6 +176,19 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
             }
             "type" | "t" => {
                 if let Some(v) = session.eval_expr_source(arg) {
+                    // a function shows its forms
+                    let forms = match &v {
+                        crate::value::Value::Builtin(id) => crate::builtins::get(*id).signatures(),
+                        crate::value::Value::Func(f) => {
+                            let params: Vec<&str> = f.params.iter().map(|p| &*p.name).collect();
+                            vec![format!("{}({})", f.name.name, params.join(", "))]
+                        }
+                        _ => Vec::new(),
+                    };
+                    if !forms.is_empty() {
+                        session.output.line(&format!("function\n  {}", forms.join("\n  ")));
+                        return Answer::Continue;
+                    }
                     let shape = match &v {
                         crate::value::Value::Vector(x) => format!(" of {}", x.len()),
                         crate::value::Value::Matrix(m) => format!(" {}×{}", m.nrows(), m.ncols()),
@@ -175,8 +209,36 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
         }
         return Answer::Continue;
     }
+    session.interp.last = None;
     session.run_source("<repl>", input, None);
+    // `ans` (and `_`) is the value of the last bare expression
+    if let Some(v) = session.interp.last.take() {
+        for name in ["ans", "_"] {
+            session.interp.set_global(name, v.clone());
+            session.checker.declare_global(name);
+        }
+    }
     Answer::Continue
+}
+
+/// The name asked for by `?NAME`, `help NAME` or `help(NAME)` (an empty name: `help` alone), if the input is
+/// one of those.
+fn help_request(input: &str) -> Option<&str> {
+    let name = if let Some(rest) = input.strip_prefix('?') {
+        rest.trim()
+    } else if let Some(rest) = input.strip_prefix("help") {
+        if rest.is_empty() || rest.starts_with(' ') {
+            rest.trim()
+        } else if rest.starts_with('(') && rest.ends_with(')') {
+            rest[1..rest.len() - 1].trim().trim_matches('"')
+        } else {
+            return None;
+        }
+    } else {
+        return None;
+    };
+    let word = |c: char| c.is_alphanumeric() || c == '_' || c == '°';
+    name.chars().all(word).then_some(name)
 }
 
 /// Runs the REPL on the terminal (or on piped stdin); returns the exit code.
@@ -207,6 +269,7 @@ pub fn run() -> i32 {
         eprintln!("warning[robo::repl]: Ctrl-C will end the REPL: {e}");
     }
     let mut buffer = String::new();
+    let mut code = 0;
     loop {
         let prompt = if buffer.is_empty() { "robo> " } else { "  ... " };
         match editor.readline(prompt) {
@@ -234,9 +297,22 @@ pub fn run() -> i32 {
             Err(ReadlineError::Interrupted) => {
                 buffer.clear();
             }
-            Err(ReadlineError::Eof) => break,
+            Err(ReadlineError::Eof) => {
+                // input that ended inside an open bracket is run, so its error is reported, not dropped
+                if !buffer.trim().is_empty() {
+                    handle(&mut session, &std::mem::take(&mut buffer));
+                }
+                break;
+            }
             Err(e) => {
-                eprintln!("error[robo::repl]: {e}");
+                let invalid = matches!(&e, ReadlineError::Io(io) if io.kind() == std::io::ErrorKind::InvalidData)
+                    || e.to_string().to_lowercase().contains("utf");
+                if invalid {
+                    eprintln!("error[robo::io::utf8]: the input is not UTF-8 text; robo reads UTF-8 only");
+                } else {
+                    eprintln!("error[robo::repl]: {e}");
+                }
+                code = 2;
                 break;
             }
         }
@@ -244,7 +320,7 @@ pub fn run() -> i32 {
     if let Some(h) = &history {
         let _ = editor.save_history(h);
     }
-    0
+    code
 }
 
 #[cfg(test)]

@@ -254,3 +254,91 @@ fn trajectories_and_their_methods_print_as_json() {
     assert_eq!(lines[1]["type"], "function");
     assert_eq!(lines[1]["value"], serde_json::json!({"method": "velocity", "of": "ptp"}));
 }
+
+fn repl_with(input: &[u8], dir: &std::path::Path) -> std::process::Output {
+    let mut child = Command::new(env!("CARGO_BIN_EXE_robo"))
+        .arg("repl")
+        .current_dir(dir)
+        .env("ROBO_HISTORY", dir.join("history"))
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(input).unwrap();
+    child.wait_with_output().unwrap()
+}
+
+#[test]
+fn repl_continues_after_equals_answers_help_requests_and_keeps_ans() {
+    let d = temp_dir("repl-first-hour");
+    let out = repl_with(
+        b"fn sq(x) =\n  x^2\nsq(3)\n?fk\nhelp(rotz)\nhelp while\n1 + 1\nans * 10\n_ + 1\n:type fk\n:help\nlet m = [1,\n 2\n",
+        &d,
+    );
+    let (so, se) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    assert!(so.contains("sq(3) = 9"), "a newline after `=` continues: {so}{se}");
+    assert!(so.contains("Forward kinematics"), "?fk: {so}");
+    assert!(so.contains("Rotation about the z axis"), "help(rotz): {so}");
+    assert!(so.contains("runs the block while COND is true"), "help while: {so}");
+    assert!(so.contains("ans * 10 = 20") && so.contains("_ + 1 = 21"), "ans and _: {so}");
+    assert!(so.contains("function\n  fk(robot, q, frame:?)"), ":type shows the forms: {so}");
+    assert!(so.contains("spatial:") && so.contains("kinematics:"), ":help lists builtins by family: {so}");
+    assert!(se.contains("this `[` is not closed"), "unclosed input at the end is reported: {se}");
+}
+
+#[test]
+fn repl_rejects_input_that_is_not_utf8() {
+    let d = temp_dir("repl-utf8");
+    let out = repl_with(b"let a = 1\n\xff\xfe\n", &d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not UTF-8"));
+}
+
+#[test]
+fn help_topics_wrap_and_end_quietly_on_a_closed_pipe() {
+    let d = temp_dir("help");
+    for topic in ["deg", "set", "robot", "while", "fk"] {
+        let out = robo(&["help", topic], &d);
+        assert_eq!(out.status.code(), Some(0), "robo help {topic}");
+        assert!(!out.stdout.is_empty());
+    }
+    let out = robo(&["help"], &d);
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.lines().all(|l| l.chars().count() <= 80), "wrapped to 80 columns off a terminal");
+    assert_eq!(robo(&["help", "nosuchthing"], &d).status.code(), Some(2));
+    // the reader goes away before robo writes: no panic, no error
+    write(&d, "t.robo", "check 1 == 1\n");
+    for args in [&["help"][..], &["test", "t.robo"][..]] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_robo"))
+            .args(args)
+            .current_dir(&d)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "robo {args:?} | head: {err}");
+    }
+}
+
+#[test]
+fn run_reads_standard_input_and_test_names_missing_paths() {
+    let d = temp_dir("stdin");
+    let mut child = Command::new(env!("CARGO_BIN_EXE_robo"))
+        .args(["run", "-"])
+        .current_dir(&d)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child.stdin.take().unwrap().write_all(b"let a = 2\na * 21\n").unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(0));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("a * 21 = 42"));
+    let out = robo(&["test", "nonexistent"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("no such file or folder `nonexistent`"));
+}
