@@ -171,6 +171,11 @@ impl Interp {
         self.bind(&Rc::from(name), value, true);
     }
 
+    /// The field names of every top-level value that has fields (for completion after `name.`).
+    pub fn global_fields(&self) -> Vec<(String, Vec<String>)> {
+        self.globals.iter().map(|(n, v)| (n.to_string(), v.field_names())).filter(|(_, f)| !f.is_empty()).collect()
+    }
+
     /// The names bound at the top level (for completion).
     pub fn global_names(&self) -> Vec<String> {
         self.globals.iter().map(|(n, _)| n.to_string()).collect()

@@ -20,22 +20,63 @@ use crate::session::Session;
 const COMMANDS: &[&str] = &[":help", ":load", ":type", ":quit"];
 
 struct RoboHelper {
+    /// Bound names, updated after each input.
     names: Rc<RefCell<Vec<String>>>,
+    /// The fields of each bound value that has them (`puma560.` completes `qn`, `limits`, …).
+    fields: Rc<RefCell<Vec<(String, Vec<String>)>>>,
 }
 
-impl Completer for RoboHelper {
-    type Candidate = Pair;
-    fn complete(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
-        let start =
-            line[..pos].rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':')).map(|i| i + 1).unwrap_or(0);
-        let word = &line[start..pos];
-        if word.is_empty() {
-            return Ok((start, Vec::new()));
+impl RoboHelper {
+    /// The candidates for the text before the cursor: where the word starts and its completions.
+    fn candidates(&self, before: &str) -> (usize, Vec<String>) {
+        // `use "robots/pu` → stdlib files
+        if let Some(q) = before.rfind('"') {
+            let head = before[..q].trim_end();
+            if head.ends_with("use") && before[q + 1..].chars().all(|c| c != '"') {
+                let word = &before[q + 1..];
+                let found = crate::stdlib::names().filter(|n| n.starts_with(word)).map(str::to_string).collect();
+                return (q + 1, found);
+            }
         }
-        let mut out: Vec<Pair> = Vec::new();
+        let start = before.rfind(|c: char| !(c.is_alphanumeric() || c == '_' || c == ':')).map(|i| i + 1).unwrap_or(0);
+        let word = &before[start..];
+        // `name.fi` → the fields of the value bound to name
+        if start > 0 && before[..start].ends_with('.') {
+            let owner_end = start - 1;
+            let owner_start =
+                before[..owner_end].rfind(|c: char| !(c.is_alphanumeric() || c == '_')).map(|i| i + 1).unwrap_or(0);
+            let owner = &before[owner_start..owner_end];
+            let fields = self.fields.borrow();
+            let found = fields
+                .iter()
+                .find(|(n, _)| n == owner)
+                .map(|(_, f)| f.iter().filter(|x| x.starts_with(word)).cloned().collect())
+                .unwrap_or_default();
+            return (start, found);
+        }
+        // `set an` → settings, `set angles d` → their values
+        let words: Vec<&str> = before.split_whitespace().collect();
+        let settings = crate::check::SETTINGS;
+        if words.first() == Some(&"set") {
+            let trailing = before.ends_with(char::is_whitespace);
+            let found: Vec<String> = match (words.len(), trailing) {
+                (1, true) | (2, false) => settings.iter().map(|(k, _)| k.to_string()).collect(),
+                (2, true) | (3, false) => settings
+                    .iter()
+                    .filter(|(k, _)| *k == words[1])
+                    .flat_map(|(_, v)| v.iter().map(|x| x.to_string()))
+                    .collect(),
+                _ => Vec::new(),
+            };
+            return (start, found.into_iter().filter(|c| c.starts_with(word)).collect());
+        }
+        if word.is_empty() {
+            return (start, Vec::new());
+        }
+        let mut out: Vec<String> = Vec::new();
         let mut push = |s: &str| {
-            if s.starts_with(word) && !out.iter().any(|p| p.replacement == s) {
-                out.push(Pair { display: s.to_string(), replacement: s.to_string() });
+            if s.starts_with(word) && !out.iter().any(|p| p == s) {
+                out.push(s.to_string());
             }
         };
         if word.starts_with(':') {
@@ -46,8 +87,16 @@ impl Completer for RoboHelper {
             crate::builtins::CONSTANTS.iter().for_each(|c| push(c));
             crate::check::KEYWORDS.iter().for_each(|k| push(k));
         }
-        out.sort_by(|a, b| a.replacement.cmp(&b.replacement));
-        Ok((start, out))
+        out.sort();
+        (start, out)
+    }
+}
+
+impl Completer for RoboHelper {
+    type Candidate = Pair;
+    fn complete(&self, line: &str, pos: usize, _ctx: &Context<'_>) -> rustyline::Result<(usize, Vec<Pair>)> {
+        let (start, found) = self.candidates(&line[..pos]);
+        Ok((start, found.into_iter().map(|s| Pair { display: s.clone(), replacement: s }).collect()))
     }
 }
 
@@ -244,14 +293,17 @@ fn help_request(input: &str) -> Option<&str> {
 /// Runs the REPL on the terminal (or on piped stdin); returns the exit code.
 pub fn run() -> i32 {
     let names = Rc::new(RefCell::new(Vec::new()));
-    let mut editor: Editor<RoboHelper, DefaultHistory> = match Editor::new() {
+    let fields = Rc::new(RefCell::new(Vec::new()));
+    // list mode: Tab shows the candidates, as GHCi and IPython do
+    let config = rustyline::Config::builder().completion_type(rustyline::CompletionType::List).build();
+    let mut editor: Editor<RoboHelper, DefaultHistory> = match Editor::with_config(config) {
         Ok(e) => e,
         Err(e) => {
             eprintln!("error[robo::repl]: cannot start the line editor: {e}");
             return 2;
         }
     };
-    editor.set_helper(Some(RoboHelper { names: names.clone() }));
+    editor.set_helper(Some(RoboHelper { names: names.clone(), fields: fields.clone() }));
     let history = history_path();
     if let Some(h) = &history {
         let _ = editor.load_history(h);
@@ -293,6 +345,7 @@ pub fn run() -> i32 {
                 n.sort();
                 n.dedup();
                 *names.borrow_mut() = n;
+                *fields.borrow_mut() = session.interp.global_fields();
             }
             Err(ReadlineError::Interrupted) => {
                 buffer.clear();
@@ -326,6 +379,41 @@ pub fn run() -> i32 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn helper_with(names: &[&str], fields: &[(&str, &[&str])]) -> RoboHelper {
+        RoboHelper {
+            names: Rc::new(RefCell::new(names.iter().map(|s| s.to_string()).collect())),
+            fields: Rc::new(RefCell::new(
+                fields.iter().map(|(n, f)| (n.to_string(), f.iter().map(|s| s.to_string()).collect())).collect(),
+            )),
+        }
+    }
+
+    #[test]
+    fn completion_of_names_keywords_fields_settings_and_use_paths() {
+        let h = helper_with(&["puma560", "pose1"], &[("puma560", &["n", "qn", "qr", "qz", "limits"])]);
+        assert_eq!(h.candidates("fk(pu"), (3, vec!["puma560".to_string()]));
+        assert!(h.candidates("wh").1.contains(&"while".to_string()), "keywords");
+        assert_eq!(h.candidates("fk(puma560, puma560.q"), (20, vec!["qn".into(), "qr".into(), "qz".into()]));
+        assert_eq!(h.candidates("set an"), (4, vec!["angles".to_string()]));
+        assert_eq!(h.candidates("set angles "), (11, vec!["deg".to_string(), "rad".to_string()]));
+        let (at, found) = h.candidates("use \"robots/pu");
+        assert_eq!(at, 5);
+        assert_eq!(found, vec!["robots/puma560".to_string()]);
+        assert!(h.candidates(":h").1.contains(&":help".to_string()));
+        assert!(h.candidates("").1.is_empty());
+    }
+
+    #[test]
+    fn continuation_after_equals_commas_and_operators() {
+        assert!(is_incomplete("fn sq(x) ="));
+        assert!(is_incomplete("let a = 1 +"));
+        assert!(is_incomplete("let ok = a and # comment"));
+        assert!(is_incomplete("print a,"));
+        assert!(!is_incomplete("let a = b'"));
+        assert!(!is_incomplete("sand"));
+        assert!(!is_incomplete("let s = \"=\""));
+    }
 
     #[test]
     fn incomplete_input() {

@@ -193,6 +193,30 @@ impl Value {
         }
     }
 
+    /// The names `value.name` accepts (for messages and completion): a robot's fields and configurations, a
+    /// table's columns, a pose's `R`, `p`, `t`, …
+    pub fn field_names(&self) -> Vec<String> {
+        let fixed: &[&str] = match self {
+            Value::Pose(_) => &["R", "p", "t"],
+            Value::Quat(_) => &["w", "x", "y", "z", "v"],
+            Value::DualQuat(_) => &["real", "dual"],
+            Value::Range(..) => &["lo", "hi"],
+            Value::Sim(_) => SIM_FIELDS,
+            Value::Trajectory(_) => TRAJ_FIELDS,
+            Value::Vector(_) => &["x", "y", "z"],
+            Value::Robot(_) => ROBOT_FIELDS,
+            Value::Table(_) => &["rows", "columns", "data"],
+            _ => &[],
+        };
+        let mut names: Vec<String> = fixed.iter().map(|s| s.to_string()).collect();
+        match self {
+            Value::Robot(r) => names.extend(r.configs.iter().map(|(n, _)| n.clone())),
+            Value::Table(t) => names.extend(t.names.iter().cloned()),
+            _ => {}
+        }
+        names
+    }
+
     /// A vector value.
     pub fn vector(v: DVector<f64>) -> Value {
         Value::Vector(Rc::new(v))

@@ -180,20 +180,6 @@ pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -
     }
 }
 
-/// The fields each type has, for errors and completion.
-pub fn fields_of(v: &Value) -> &'static [&'static str] {
-    match v {
-        Value::Pose(_) => &["R", "p", "t"],
-        Value::Quat(_) => &["w", "x", "y", "z", "v"],
-        Value::DualQuat(_) => &["real", "dual"],
-        Value::Range(..) => &["lo", "hi"],
-        Value::Sim(_) => crate::value::SIM_FIELDS,
-        Value::Trajectory(_) => crate::value::TRAJ_FIELDS,
-        Value::Vector(_) => &["x", "y", "z"],
-        _ => &[],
-    }
-}
-
 /// `target.name`.
 pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, Diag> {
     let f = &*name.name;
@@ -239,7 +225,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
             });
             return d;
         }
-        let fields = fields_of(target);
+        let fields = target.field_names();
         let mut d = Diag::error(
             "robo::field::unknown",
             format!("{} has no field `{f}`", target.ty().phrase()),
@@ -247,7 +233,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
             "unknown field",
         )
         .with_label(target_span, format!("this is {}", target.ty().phrase()));
-        d.help = if let Some(s) = did_you_mean(f, fields.iter().copied()) {
+        d.help = if let Some(s) = did_you_mean(f, fields.iter().map(String::as_str)) {
             Some(format!("did you mean `.{s}`?"))
         } else if fields.is_empty() {
             None
