@@ -23,8 +23,11 @@ struct RoboHelper {
     /// Bound names, updated after each input.
     names: Rc<RefCell<Vec<String>>>,
     /// The fields of each bound value that has them (`puma560.` completes `qn`, `limits`, …).
-    fields: Rc<RefCell<Vec<(String, Vec<String>)>>>,
+    fields: Rc<RefCell<Fields>>,
 }
+
+/// Each bound name with the fields of its value.
+type Fields = Vec<(String, Vec<String>)>;
 
 impl RoboHelper {
     /// The candidates for the text before the cursor: where the word starts and its completions.
