@@ -68,7 +68,7 @@ impl Printer {
             }
         };
         match value {
-            Value::Num(x) => num(*x),
+            Value::Num(x) => num(clean(*x, x.abs())),
             Value::Bool(b) => b.to_string(),
             Value::Str(s) => s.to_string(),
             Value::Vector(v) => {
@@ -233,9 +233,14 @@ fn with_offset(name: &str, offset: f64, p: &Printer, angle: bool) -> String {
     format!("{name} {} {v}", if offset < 0.0 { "-" } else { "+" })
 }
 
-/// Round-off noise (below 1e-12 relative to the largest entry) prints as 0.
-fn clean(x: f64, scale: f64) -> f64 {
-    if x.abs() < 1e-12 * scale.max(1.0) {
+/// Numbers below this print as 0 (see [`clean`]).
+pub const NOISE_FLOOR: f64 = 1e-15;
+
+/// The one rule for round-off noise, for every value: a number below 10⁻¹² times the largest magnitude in
+/// its value (`scale`), or below 10⁻¹⁵ absolute, prints as 0. Double-precision round-off of unit-sized
+/// quantities is about 10⁻¹⁶; nothing a robot measures in SI units is 10⁻¹⁵ small.
+pub(crate) fn clean(x: f64, scale: f64) -> f64 {
+    if x.abs() < (1e-12 * scale).max(NOISE_FLOOR) {
         0.0
     } else {
         x

@@ -27,8 +27,14 @@ impl Table {
         let rows = self.rows();
         let mut out = format!("table of {rows} rows × {} columns\n", self.names.len());
         let show: Vec<usize> = if rows <= 12 { (0..rows).collect() } else { (0..5).chain(rows - 5..rows).collect() };
-        let cells: Vec<Vec<String>> =
-            show.iter().map(|&r| self.cols.iter().map(|c| format_number(c[r])).collect()).collect();
+        // round-off noise prints as 0 by the rule of every value, relative to each column's largest entry
+        let scales: Vec<f64> = self.cols.iter().map(|c| c.iter().fold(0.0, |m: f64, x| m.max(x.abs()))).collect();
+        let cells: Vec<Vec<String>> = show
+            .iter()
+            .map(|&r| {
+                self.cols.iter().zip(&scales).map(|(c, s)| format_number(super::print::clean(c[r], *s))).collect()
+            })
+            .collect();
         let widths: Vec<usize> = (0..self.names.len())
             .map(|k| {
                 cells.iter().map(|r| r[k].chars().count()).chain([self.names[k].chars().count()]).max().unwrap_or(1)
