@@ -209,7 +209,10 @@ fn draw_view(
     }
     // frames: x red, y green, z blue
     let colours = ["#cc0000", "#4e9a06", "#3465a4"];
-    for f in frames.iter().chain(std::iter::once(tool)) {
+    // each frame once: the tool frame only where it differs from the last link frame
+    let last = frames.last().copied().unwrap_or_else(Iso::identity);
+    let tool_differs = (tool.to_homogeneous() - last.to_homogeneous()).amax() > 1e-12;
+    for f in frames.iter().chain(tool_differs.then_some(tool)) {
         let o = f.translation.vector;
         let (ox, oy) = f2.map(project(v, &o));
         for (a, colour) in colours.iter().enumerate() {
@@ -256,20 +259,50 @@ fn nice_step(x: f64) -> f64 {
     }
 }
 
-/// Stacked panels of time series, one line per joint: e.g. q, q̇ and τ of a simulation.
-pub fn time_series_svg(title: &str, t: &[f64], panels: &[(&str, &Vec<Vec<f64>>)]) -> String {
-    time_series_with_path_svg(title, t, panels, None)
+/// The units of a robot's joints on plot axes: rad for revolute, m for prismatic, both when mixed; plain
+/// coordinates for curves without a robot.
+pub struct Units {
+    base: Option<(&'static str, &'static str)>,
+}
+
+impl Units {
+    /// From the joint structure ("RRP"), or `None` for a curve of coordinates.
+    pub fn of(structure: Option<&str>) -> Units {
+        let base = structure.map(|s| match (s.contains('R'), s.contains('P')) {
+            (true, false) => ("rad", "N·m"),
+            (false, true) => ("m", "N"),
+            _ => ("rad or m", "N·m or N"),
+        });
+        Units { base }
+    }
+
+    /// "q (rad)", "q̇ (rad/s)", "q̈ (rad/s²)" for derivative order 0, 1, 2.
+    pub fn label(&self, name: &str, order: usize) -> String {
+        let per = ["", "/s", "/s²"][order.min(2)];
+        match self.base {
+            Some(("rad or m", _)) => format!("{name} (rad{per} or m{per})"),
+            Some((u, _)) => format!("{name} ({u}{per})"),
+            None => ["coordinates", "velocity (per s)", "acceleration (per s²)"][order.min(2)].to_string(),
+        }
+    }
+
+    /// "τ (N·m)".
+    pub fn torque(&self) -> String {
+        format!("τ ({})", self.base.map(|b| b.1).unwrap_or("N·m or N"))
+    }
 }
 
 /// Side length of one tool-path view.
 const PATH_VIEW: f64 = 330.0;
 
-/// [`time_series_svg`] with, for Cartesian moves, the tool path below: a top view (x–y) and a side view (x–z),
-/// start marked by a circle, end by a square.
+/// Stacked panels of time series, one line per joint (q, q̇ and τ of a simulation; q, q̇, q̈ of a move), the
+/// set-point of a controller dashed in the first panel, and for moves of a robot the tool path below: a top
+/// view (x–y) and a side view (x–z), start marked by a circle, end by a square.
 pub fn time_series_with_path_svg(
     title: &str,
     t: &[f64],
     panels: &[(&str, &Vec<Vec<f64>>)],
+    setpoint: Option<&[f64]>,
     path: Option<&[[f64; 3]]>,
 ) -> String {
     const W: f64 = 720.0;
@@ -278,7 +311,7 @@ pub fn time_series_with_path_svg(
     const TOP: f64 = 40.0;
     let colours = ["#3465a4", "#cc0000", "#4e9a06", "#f57900", "#75507b", "#c4a000", "#555753", "#06989a"];
     let series_height = TOP + panels.len() as f64 * (H + 40.0) + 20.0;
-    let height = series_height + if path.is_some() { PATH_VIEW + 60.0 } else { 0.0 };
+    let height = series_height + if path.is_some() { PATH_VIEW + 90.0 } else { 0.0 };
     let mut svg = String::new();
     let _ = write!(
         svg,
@@ -303,6 +336,11 @@ pub fn time_series_with_path_svg(
                 lo = lo.min(*x);
                 hi = hi.max(*x);
             }
+        }
+        let target = if k == 0 { setpoint } else { None };
+        for x in target.unwrap_or(&[]) {
+            lo = lo.min(*x);
+            hi = hi.max(*x);
         }
         if !lo.is_finite() || hi - lo < 1e-12 {
             lo -= 1.0;
@@ -341,6 +379,22 @@ pub fn time_series_with_path_svg(
                 r##"<polyline points="{}" fill="none" stroke="{}" stroke-width="1.5"/>"##,
                 pts.join(" "),
                 colours[j % colours.len()]
+            );
+        }
+        if let Some(target) = target {
+            for (j, x) in target.iter().enumerate() {
+                let ((xa, y), (xb, _)) = (map(t0, *x), map(t1, *x));
+                let _ = write!(
+                    svg,
+                    r##"<line x1="{xa:.1}" y1="{y:.1}" x2="{xb:.1}" y2="{y:.1}" stroke="{}" stroke-dasharray="6 4"/>"##,
+                    colours[j % colours.len()]
+                );
+            }
+            let _ = write!(
+                svg,
+                r##"<text x="{:.1}" y="{:.1}" text-anchor="end" fill="#666">dashed: the set-point</text>"##,
+                LEFT + W,
+                y0 - 6.0
             );
         }
     }
@@ -410,6 +464,35 @@ fn path_view(svg: &mut String, points: &[[f64; 3]], a: usize, b: usize, x0: f64,
         axis[b],
         crate::value::format_number(span)
     );
+    // ticks on both axes (metres)
+    let step = nice_step(span / 4.0);
+    let (lo_a, lo_b) = (ca - span / 2.0, cb - span / 2.0);
+    let mut v = (lo_a / step).ceil() * step;
+    while v <= lo_a + span {
+        let x = x0 + PATH_VIEW * (v - lo_a) / span;
+        let _ = write!(
+            svg,
+            r##"<line x1="{x:.1}" y1="{:.1}" x2="{x:.1}" y2="{:.1}" stroke="#999"/><text x="{x:.1}" y="{:.1}" text-anchor="middle" fill="#999">{}</text>"##,
+            y0 + PATH_VIEW,
+            y0 + PATH_VIEW + 4.0,
+            y0 + PATH_VIEW + 16.0,
+            crate::value::format_number((v / step).round() * step)
+        );
+        v += step;
+    }
+    let mut v = (lo_b / step).ceil() * step;
+    while v <= lo_b + span {
+        let y = y0 + PATH_VIEW * (1.0 - (v - lo_b) / span);
+        let _ = write!(
+            svg,
+            r##"<line x1="{:.1}" y1="{y:.1}" x2="{x0:.1}" y2="{y:.1}" stroke="#999"/><text x="{:.1}" y="{:.1}" text-anchor="end" fill="#999">{}</text>"##,
+            x0 - 4.0,
+            x0 - 6.0,
+            y + 4.0,
+            crate::value::format_number((v / step).round() * step)
+        );
+        v += step;
+    }
     let pts: Vec<String> = points
         .iter()
         .map(|p| {
@@ -424,4 +507,18 @@ fn path_view(svg: &mut String, points: &[[f64; 3]], a: usize, b: usize, x0: f64,
         let (x, y) = map(last);
         let _ = write!(svg, r##"<rect x="{:.1}" y="{:.1}" width="8" height="8" fill="#cc0000"/>"##, x - 4.0, y - 4.0);
     }
+    // the legend of the marks
+    let ly = y0 + PATH_VIEW + 32.0;
+    let _ = write!(
+        svg,
+        r##"<circle cx="{:.1}" cy="{:.1}" r="4" fill="#4e9a06"/><text x="{:.1}" y="{:.1}" fill="#666">start</text><rect x="{:.1}" y="{:.1}" width="8" height="8" fill="#cc0000"/><text x="{:.1}" y="{:.1}" fill="#666">end</text>"##,
+        x0 + 4.0,
+        ly - 4.0,
+        x0 + 12.0,
+        ly,
+        x0 + 56.0,
+        ly - 8.0,
+        x0 + 68.0,
+        ly
+    );
 }

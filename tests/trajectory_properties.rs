@@ -374,11 +374,26 @@ fn plots_show_the_profiles_and_the_tool_path_of_robot_moves() {
     let (free, lin) = (std::fs::read_to_string(&a).unwrap(), std::fs::read_to_string(&b).unwrap());
     for svg in [&free, &lin] {
         assert!(svg.starts_with("<svg") && svg.ends_with("</svg>"));
-        for panel in ["q (rad or m)", "q̇ (rad/s or m/s)", "q̈ (rad/s² or m/s²)"] {
-            assert!(svg.contains(panel), "missing panel {panel}");
-        }
     }
+    // panels labelled with the units of the joints: a curve of coordinates, or an all-revolute arm's radians
+    for panel in ["coordinates", "velocity (per s)", "acceleration (per s²)"] {
+        assert!(free.contains(panel), "missing panel {panel}");
+    }
+    for panel in ["q (rad)", "q̇ (rad/s)", "q̈ (rad/s²)"] {
+        assert!(lin.contains(panel), "missing panel {panel}");
+    }
+    assert!(lin.contains(">start<") && lin.contains(">end<"), "the tool path's marks have a legend");
     assert!(!free.contains("tool path"), "a move without a robot has no tool path");
+    // a simulation: its title says what was simulated, the set-point is dashed
+    let sim = dir.join("sim.svg");
+    common::run_ok(&format!(
+        "use \"robots/puma560\"\nlet s = simulate(puma560, from: puma560.qz, for: 0.2s, dt: 1ms, control: pd_gravity(kp: 50, kd: 10, target: puma560.qr))\nplot(s, \"{}\")\n",
+        sim.display()
+    ));
+    let sim = std::fs::read_to_string(&sim).unwrap();
+    assert!(sim.contains("simulation of puma560 under pd_gravity("), "title");
+    assert_eq!(sim.matches("stroke-dasharray").count(), 6, "one dashed set-point line per joint");
+    assert!(sim.contains("τ (N·m)"));
     // a spatial path: the top and the side view
     assert!(lin.contains("tool path, top view") && lin.contains("tool path, side view"));
     assert_eq!(lin.matches("<polyline").count(), 6 * 3 + 2, "one line per joint and panel, one per view");
@@ -401,4 +416,24 @@ fn angular_limits_pace_a_pure_reorientation() {
         assert!(pt.accel.fixed_rows::<3>(3).norm() <= dw * (1.0 + 1e-12));
         assert!(pt.twist.fixed_rows::<3>(0).norm() == 0.0);
     }
+}
+
+#[test]
+fn the_arm_plot_draws_each_frame_once() {
+    let dir = std::env::temp_dir().join(format!("robo-arm-plot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (plain, tooled) = (dir.join("plain.svg"), dir.join("tool.svg"));
+    common::run_ok(&format!(
+        "use \"robots/planar2\"\nplot(planar2, [30deg, 45deg], \"{}\")\nrobot p2t from planar2 {{\n  tool trans(0.2, 0, 0)\n}}\nplot(p2t, [30deg, 45deg], \"{}\")\n",
+        plain.display(),
+        tooled.display()
+    ));
+    let x_axes = |p: &std::path::Path| {
+        std::fs::read_to_string(p).unwrap().matches(r##"stroke="#cc0000" stroke-width="1.5""##).count()
+    };
+    // frames 0, 1, 2: the tool frame is frame 2 and is not drawn again
+    assert_eq!(x_axes(&plain), 3);
+    // a tool offset is a frame of its own
+    assert_eq!(x_axes(&tooled), 4);
+    std::fs::remove_dir_all(&dir).ok();
 }

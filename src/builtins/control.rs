@@ -126,7 +126,21 @@ fn simulate_fn(c: &mut Call) -> Result<Value, Diag> {
         ),
         SimError::Stopped(e) => crate::caps::limit_diag(e, span),
     })?;
-    Ok(Value::Sim(Rc::new(SimValue { record })))
+    let (what, setpoint) = match (c.has(6), c.has(5)) {
+        (true, _) => match c.value(6)? {
+            Value::Controller(spec) => {
+                let setpoint = match &spec.target {
+                    Value::Vector(v) => Some(v.as_slice().to_vec()),
+                    _ => None,
+                };
+                (format!("{} under {}", r.robot.name, spec.describe()), setpoint)
+            }
+            _ => (r.robot.name.clone(), None),
+        },
+        (false, true) => (format!("{} under a given torque", r.robot.name), None),
+        (false, false) => (format!("{}, free (no torque)", r.robot.name), None),
+    };
+    Ok(Value::Sim(Rc::new(SimValue { record, what, setpoint, structure: r.structure() })))
 }
 
 /// The torque source of `simulate`: a controller (`controller:`), a torque (`tau:`: a vector, a number, or a

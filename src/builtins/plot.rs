@@ -21,11 +21,16 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
         crate::plot::arm_svg(&r.robot, &q).map_err(|e| c.error(e_code(), e, ""))?
     } else {
         match c.value(0)? {
-            Value::Sim(s) => crate::plot::time_series_svg(
-                "simulation",
-                &s.record.t,
-                &[("q (rad or m)", &s.record.q), ("q̇ (rad/s or m/s)", &s.record.qd), ("τ (N·m or N)", &s.record.tau)],
-            ),
+            Value::Sim(s) => {
+                let u = crate::plot::Units::of(Some(&s.structure));
+                crate::plot::time_series_with_path_svg(
+                    &format!("simulation of {}", s.what),
+                    &s.record.t,
+                    &[(&u.label("q", 0), &s.record.q), (&u.label("q̇", 1), &s.record.qd), (&u.torque(), &s.record.tau)],
+                    s.setpoint.as_deref(),
+                    None,
+                )
+            }
             Value::Trajectory(m) => trajectory_svg(c, m)?,
             other => return Err(c.type_error(0, other)),
         }
@@ -65,10 +70,13 @@ fn trajectory_svg(c: &Call, m: &crate::value::TrajValue) -> Result<String, Diag>
         ),
         _ => None,
     };
+    let structure = m.robot.as_ref().map(|r| r.structure());
+    let u = crate::plot::Units::of(structure.as_deref());
     Ok(crate::plot::time_series_with_path_svg(
         &m.describe(),
         &times,
-        &[("q (rad or m)", &q), ("q̇ (rad/s or m/s)", &qd), ("q̈ (rad/s² or m/s²)", &qdd)],
+        &[(&u.label("q", 0), &q), (&u.label("q̇", 1), &qd), (&u.label("q̈", 2), &qdd)],
+        None,
         path.as_deref(),
     ))
 }

@@ -45,6 +45,12 @@ impl ControllerSpec {
 pub struct SimValue {
     /// The recorded motion.
     pub record: Record,
+    /// What was simulated, for plot titles: the robot and the torque source ("puma560 under pid(…)").
+    pub what: String,
+    /// The fixed set-point of the controller, if it had one.
+    pub setpoint: Option<Vec<f64>>,
+    /// The joint kinds as letters ("RRP"), for axis units.
+    pub structure: String,
 }
 
 impl SimValue {
