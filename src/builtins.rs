@@ -145,22 +145,29 @@ pub const fn var(name: &'static str, ty: PTy, doc: &'static str) -> Param {
 pub struct Returns {
     /// Its type, when always the same.
     pub ty: Option<Type>,
-    /// It holds angles (printed in degrees under `set angles deg`).
+    /// It holds angles: the evaluator tags the result (printed in degrees under `set angles deg`).
     pub angle: bool,
+    /// It is an angle when an argument is (`abs`, `min`, `linspace`): the result keeps the arguments' tag.
+    pub keeps_angle: bool,
 }
 
 /// Returns a fixed type.
 pub const fn ret(ty: Type) -> Returns {
-    Returns { ty: Some(ty), angle: false }
+    Returns { ty: Some(ty), angle: false, keeps_angle: false }
 }
 
 /// Returns angles of a fixed type.
 pub const fn ret_angle(ty: Type) -> Returns {
-    Returns { ty: Some(ty), angle: true }
+    Returns { ty: Some(ty), angle: true, keeps_angle: false }
+}
+
+/// Returns a value of the arguments' unit: an angle when they are angles.
+pub const fn ret_like_args(ty: Option<Type>) -> Returns {
+    Returns { ty, angle: false, keeps_angle: true }
 }
 
 /// The result type depends on the arguments.
-pub const RET_ANY: Returns = Returns { ty: None, angle: false };
+pub const RET_ANY: Returns = Returns { ty: None, angle: false, keeps_angle: false };
 
 /// The implementation of a builtin.
 pub type BuiltinFn = fn(&mut Call) -> Result<Value, Diag>;

@@ -3,7 +3,6 @@
 
 mod robot;
 
-use std::collections::HashSet;
 use std::rc::Rc;
 
 use crate::builtins::{self, args};
@@ -64,8 +63,6 @@ pub struct Checker {
     pub errors: Vec<Diag>,
     /// Warnings found.
     pub warnings: Vec<Diag>,
-    /// Expressions known to hold angles (printed in degrees under `set angles deg`).
-    pub angles: HashSet<Span>,
     /// Loops around the statement being checked (in the current function), for `break` and `continue`.
     loops: usize,
 }
@@ -336,10 +333,7 @@ impl Checker {
             },
             Stmt::Robot(def) => self.robot(def, top),
             Stmt::Expr(e) => {
-                let info = self.expr(e);
-                if info.dim == Some(Dim::Angle) {
-                    self.angles.insert(e.span);
-                }
+                self.expr(e);
             }
         }
     }
@@ -739,7 +733,7 @@ impl Checker {
                 } else if let Some(t) = info.ty.filter(|t| !matches!(t, Type::Func | Type::Sim | Type::Trajectory)) {
                     self.not_callable(t, callee.span);
                 }
-                // the joint values of a move of an all-revolute robot are angles (degrees under `set angles deg`)
+                // the joint values of a move of an all-revolute robot are angles (for the unit checks)
                 if info.ty == Some(Type::Trajectory) && info.revolute == Some(true) {
                     return ExprInfo { ty: None, dim: Some(Dim::Angle) };
                 }
@@ -761,7 +755,7 @@ impl Checker {
                     args::Selection::Args(err) => self.error(args::arg_error_diag(b, &err, span, &spans, &kws)),
                 }
                 let mut dim = if b.returns.angle { Some(Dim::Angle) } else { None };
-                // joint values of an all-revolute robot are angles: printed in degrees under `set angles deg`
+                // joint values of an all-revolute robot are angles (for the unit checks)
                 if matches!(b.name, "ik" | "ik_all") {
                     if let Some(ExprKind::Name(r)) = args.first().map(|a| &a.value.kind) {
                         if self.lookup(r).and_then(|i| i.revolute) == Some(true) {

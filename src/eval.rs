@@ -9,6 +9,7 @@ use crate::builtins::{self, args, Builtin, Call};
 use crate::caps::Caps;
 use crate::diag::Diag;
 use crate::output::Output;
+use crate::syntax::units::Dim;
 use crate::syntax::*;
 use crate::value::Value;
 
@@ -98,8 +99,6 @@ pub trait Host {
     fn output(&mut self) -> &mut Output;
     /// The source text under a span.
     fn source_text(&self, span: Span) -> String;
-    /// Whether the checker found that the expression at `span` holds angles.
-    fn is_angle(&self, span: Span) -> bool;
     /// The program a `use` statement refers to, if it has not run yet.
     fn take_use(&mut self, span: Span) -> Option<Rc<Program>>;
     /// The folder of a source file, for paths relative to the script.
@@ -116,7 +115,7 @@ impl crate::robots::Cells for RobotCells<'_, '_> {
     type Stop = Stop;
 
     fn eval(&mut self, e: &Expr) -> Flow<Value> {
-        self.interp.eval(e, self.host)
+        self.interp.eval(e, self.host).map(Value::plain)
     }
 
     fn lookup(&self, name: &str) -> Option<Value> {
@@ -263,7 +262,7 @@ impl Interp {
                 let mut items = Vec::with_capacity(args.len());
                 for a in args {
                     let v = self.eval(a, host)?;
-                    items.push((host.source_text(a.span), v, host.is_angle(a.span)));
+                    items.push((host.source_text(a.span), v));
                 }
                 host.output().print(&items);
             }
@@ -286,8 +285,7 @@ impl Interp {
             Stmt::Expr(e) => {
                 let v = self.eval(e, host)?;
                 let source = host.source_text(e.span);
-                let angle = host.is_angle(e.span);
-                host.output().value(&source, &v, angle);
+                host.output().value(&source, &v);
                 if top {
                     self.last = Some(v);
                 }
@@ -334,6 +332,7 @@ impl Interp {
                 each(self, &mut numbers)
             }
             Value::Vector(v) => each(self, &mut v.iter().map(|x| Value::Num(*x))),
+            Value::Angles(v) => each(self, &mut v.iter().map(|x| Value::Angle(*x))),
             Value::List(items) => each(self, &mut items.iter().cloned()),
             Value::Matrix(m) => {
                 each(self, &mut (0..m.nrows()).map(|i| Value::vector(m.row(i).transpose().into_owned())))
@@ -383,10 +382,16 @@ impl Interp {
             ExprKind::Approx { lhs, rhs, tol } => {
                 let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
                 let tol_value = self.tolerance(tol.as_deref(), host)?;
-                let r = ops::approx(&a, &b, tol_value).map_err(|e| op_diag(e, expr.span))?;
+                let r = ops::approx(&a.clone().plain(), &b.clone().plain(), tol_value)
+                    .map_err(|e| op_diag(e, expr.span))?;
                 (!r.equal).then(|| {
                     let printer = host.output().printer;
-                    let diff = crate::value::format_number(r.difference);
+                    // the difference of two angles is an angle
+                    let diff = if a.is_angle() && b.is_angle() {
+                        printer.format(&Value::Angle(r.difference), false, 0)
+                    } else {
+                        crate::value::format_number(r.difference)
+                    };
                     Diag::error(
                         "robo::check::failed",
                         format!(
@@ -404,7 +409,7 @@ impl Interp {
                 if matches!(op, BinOp::Eq | BinOp::Ne | BinOp::Lt | BinOp::Le | BinOp::Gt | BinOp::Ge) =>
             {
                 let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
-                let ok = ops::binary(*op, &a, &b).map_err(|e| op_diag(e, expr.span))?;
+                let ok = ops::binary(*op, &a.clone().plain(), &b.clone().plain()).map_err(|e| op_diag(e, expr.span))?;
                 (!matches!(ok, Value::Bool(true))).then(|| {
                     let printer = host.output().printer;
                     Diag::error(
@@ -448,7 +453,7 @@ impl Interp {
         let Some(t) = tol else {
             return Ok(DEFAULT_TOLERANCE);
         };
-        match self.eval(t, host)? {
+        match self.eval(t, host)?.plain() {
             Value::Num(x) if x >= 0.0 => Ok(x),
             other => Err(Diag::error(
                 "robo::value::tolerance",
@@ -463,7 +468,10 @@ impl Interp {
     /// Evaluates an expression.
     pub fn eval(&mut self, expr: &Expr, host: &mut dyn Host) -> Flow<Value> {
         match &expr.kind {
-            ExprKind::Num { value, .. } => Ok(Value::Num(*value)),
+            // an angle literal carries the angle tag at run time
+            ExprKind::Num { value, dim } => {
+                Ok(if *dim == Some(Dim::Angle) { Value::Angle(*value) } else { Value::Num(*value) })
+            }
             ExprKind::Bool(b) => Ok(Value::Bool(*b)),
             ExprKind::Str(s) => Ok(Value::Str(s.clone())),
             ExprKind::Name(name) => self.name(name, expr.span),
@@ -474,11 +482,16 @@ impl Interp {
                 }
                 let elements: f64 = values.iter().map(elements_of).sum();
                 self.caps.check_size(elements, expr.span)?;
-                place::list_value(values, items).map_err(Stop::from)
+                // [30deg, 45deg] is a vector of angles; a bare 0 joins either
+                let angles = values.iter().any(|v| matches!(v, Value::Angle(_)))
+                    && values.iter().all(|v| matches!(v, Value::Angle(_) | Value::Num(0.0)));
+                let values = values.into_iter().map(Value::plain).collect();
+                Ok(place::list_value(values, items)?.angle_if(angles))
             }
             ExprKind::Unary { op, expr: inner } => {
                 let v = self.eval(inner, host)?;
-                ops::unary(*op, &v).map_err(|e| op_diag(e, expr.span).into())
+                let angle = v.is_angle() && *op == UnOp::Neg;
+                Ok(ops::unary(*op, &v.plain()).map_err(|e| op_diag(e, expr.span))?.angle_if(angle))
             }
             ExprKind::Binary { op, op_span, lhs, rhs } => {
                 // `and` / `or` short-circuit
@@ -497,17 +510,19 @@ impl Interp {
                 if *op == BinOp::Mul {
                     self.caps.check_size(ops::product_elements(&a, &b), *op_span)?;
                 }
+                let angle = ops::keeps_angle(*op, &a, &b);
+                let (a, b) = (a.plain(), b.plain());
                 let v = ops::binary(*op, &a, &b).map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
-                finite(v, expr.span)
+                finite(v.angle_if(angle), expr.span)
             }
             ExprKind::Approx { lhs, rhs, tol } => {
-                let (a, b) = (self.eval(lhs, host)?, self.eval(rhs, host)?);
+                let (a, b) = (self.eval(lhs, host)?.plain(), self.eval(rhs, host)?.plain());
                 let t = self.tolerance(tol.as_deref(), host)?;
                 let r = ops::approx(&a, &b, t).map_err(|e| op_diag(e, expr.span))?;
                 Ok(Value::Bool(r.equal))
             }
             ExprKind::Range { lo, hi } => {
-                let (a, b) = (self.eval(lo, host)?, self.eval(hi, host)?);
+                let (a, b) = (self.eval(lo, host)?.plain(), self.eval(hi, host)?.plain());
                 match (a, b) {
                     (Value::Num(x), Value::Num(y)) => Ok(Value::Range(x, y)),
                     (a, b) => Err(Diag::error(
@@ -526,20 +541,25 @@ impl Interp {
                 for i in indices {
                     idx.push(match i {
                         IndexArg::All(s) => place::Index::All(*s),
-                        IndexArg::At(e) => place::Index::At(self.eval(e, host)?, e.span),
-                        IndexArg::Slice(a, b) => {
-                            place::Index::Slice(self.eval(a, host)?, self.eval(b, host)?, a.span.to(b.span))
-                        }
+                        IndexArg::At(e) => place::Index::At(self.eval(e, host)?.plain(), e.span),
+                        IndexArg::Slice(a, b) => place::Index::Slice(
+                            self.eval(a, host)?.plain(),
+                            self.eval(b, host)?.plain(),
+                            a.span.to(b.span),
+                        ),
                     });
                 }
-                place::index(&t, &idx, target.span, expr.span).map_err(Stop::from)
+                // entries and slices of a vector of angles are angles
+                let angle = matches!(t, Value::Angles(_));
+                Ok(place::index(&t.plain(), &idx, target.span, expr.span)?.angle_if(angle))
             }
             ExprKind::Field { target, name } => {
                 let t = self.eval(target, host)?;
-                place::field(&t, name, target.span).map_err(Stop::from)
+                let angle = matches!(t, Value::Angles(_));
+                Ok(place::field(&t.plain(), name, target.span)?.angle_if(angle))
             }
             ExprKind::Transpose(inner) => {
-                let v = self.eval(inner, host)?;
+                let v = self.eval(inner, host)?.plain();
                 ops::transpose(&v).map_err(|e| op_diag(e, expr.span).into())
             }
             ExprKind::If { cond, then, otherwise } => {
@@ -593,8 +613,8 @@ impl Interp {
                 let [Arg { name: None, value }] = args else {
                     return Err(Diag::error("robo::call::arity", "a simulation takes one time: s(t)", span, "").into());
                 };
-                match self.eval(value, host)? {
-                    Value::Num(t) => Ok(Value::vector(nalgebra::DVector::from_vec(s.at(t, &s.record.q)))),
+                match self.eval(value, host)?.plain() {
+                    Value::Num(t) => Ok(s.joints(nalgebra::DVector::from_vec(s.at(t, &s.record.q)))),
                     other => Err(Diag::error(
                         "robo::type::argument",
                         format!("a simulation is called with a time, found {}", other.ty().phrase()),
@@ -630,7 +650,7 @@ impl Interp {
                 .with_help("for example m(0.5s)")
                 .into());
         };
-        match self.eval(value, host)? {
+        match self.eval(value, host)?.plain() {
             Value::Num(t) => Ok(t),
             other => Err(Diag::error(
                 "robo::type::argument",
@@ -770,7 +790,7 @@ impl Interp {
                         ["t", "q", "qd"][..values.len().min(3)].join(", ")
                     )));
                 }
-                self.call_user_values(def, values, span, host).map_err(|e| match e {
+                self.call_user_values(def, values, span, host).map(Value::plain).map_err(|e| match e {
                     Stop::Error(d) => *d,
                     Stop::Closed => Diag::error("robo::io::closed", "the output was closed", span, ""),
                     Stop::Break(s) | Stop::Continue(s) => {
@@ -790,8 +810,12 @@ impl Interp {
 
     fn call_builtin(&mut self, b: &'static Builtin, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
         let mut values = Vec::with_capacity(args.len());
+        let mut angle_args = false;
         for a in args {
-            values.push(self.eval(&a.value, host)?);
+            // builtins compute with plain numbers; the result is tagged by the builtin's entry below
+            let v = self.eval(&a.value, host)?;
+            angle_args |= v.is_angle();
+            values.push(v.plain());
         }
         let kw = |i: usize| args[i].name.as_ref().map(|n| &*n.name);
         let arg_span = |a: &Arg| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span);
@@ -837,14 +861,15 @@ impl Interp {
         for w in warnings {
             host.output().warning(&w);
         }
-        finite(result?, span)
+        let angle = b.returns.angle || (b.returns.keeps_angle && angle_args);
+        finite(result?.angle_if(angle), span)
     }
 }
 
 /// The numbers a value holds (for the size cap of list literals).
 fn elements_of(v: &Value) -> f64 {
     match v {
-        Value::Vector(v) => v.len() as f64,
+        Value::Vector(v) | Value::Angles(v) => v.len() as f64,
         Value::Matrix(m) => m.len() as f64,
         Value::List(items) => items.iter().map(elements_of).sum(),
         _ => 1.0,

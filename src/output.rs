@@ -80,29 +80,29 @@ impl Output {
         let _ = self.err.flush();
     }
 
-    /// A bare expression statement: `source = value`.
-    pub fn value(&mut self, source: &str, value: &Value, angle: bool) {
+    /// A bare expression statement: `source = value`. Angles print as the value's tag says.
+    pub fn value(&mut self, source: &str, value: &Value) {
         if self.quiet {
             return;
         }
         let line = match self.format {
-            Format::Text => format!("{source} = {}\n", self.printer.format(value, angle, 2)),
+            Format::Text => format!("{source} = {}\n", self.printer.format(value, false, 2)),
             Format::Json => json_line(source, value),
         };
         self.write_out(&line);
     }
 
     /// A `print` statement: the values side by side (text) or one object each (JSON).
-    pub fn print(&mut self, items: &[(String, Value, bool)]) {
+    pub fn print(&mut self, items: &[(String, Value)]) {
         if self.quiet {
             return;
         }
         let text = match self.format {
             Format::Text => {
-                let parts: Vec<String> = items.iter().map(|(_, v, a)| self.printer.format(v, *a, 2)).collect();
+                let parts: Vec<String> = items.iter().map(|(_, v)| self.printer.format(v, false, 2)).collect();
                 format!("{}\n", parts.join(" "))
             }
-            Format::Json => items.iter().map(|(s, v, _)| json_line(s, v)).collect(),
+            Format::Json => items.iter().map(|(s, v)| json_line(s, v)).collect(),
         };
         self.write_out(&text);
     }

@@ -174,7 +174,6 @@ pub struct Session {
 
 struct HostImpl<'a> {
     output: &'a mut Output,
-    checker: &'a Checker,
     loads: &'a mut LoadState,
 }
 
@@ -184,9 +183,6 @@ impl Host for HostImpl<'_> {
     }
     fn source_text(&self, span: Span) -> String {
         self.output.sources.slice(span).to_string()
-    }
-    fn is_angle(&self, span: Span) -> bool {
-        self.checker.angles.contains(&span)
     }
     fn take_use(&mut self, span: Span) -> Option<Rc<Program>> {
         self.loads.pending.remove(&(span.file, span.start))
@@ -271,7 +267,7 @@ impl Session {
         };
         let failed_before = self.interp.checks.failed;
         self.start_run();
-        let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
+        let mut host = HostImpl { output: &mut self.output, loads: &mut self.loads };
         match self.interp.run(&program, &mut host).map_err(Stop::outside_loop) {
             Ok(()) | Err(Stop::Closed) => {
                 if self.interp.checks.failed > failed_before {
@@ -322,7 +318,7 @@ impl Session {
         };
         let e = e.clone();
         self.start_run();
-        let mut host = HostImpl { output: &mut self.output, checker: &self.checker, loads: &mut self.loads };
+        let mut host = HostImpl { output: &mut self.output, loads: &mut self.loads };
         match self.interp.eval(&e, &mut host).map_err(Stop::outside_loop) {
             Ok(v) => Some(v),
             Err(Stop::Error(d)) if d.code == INTERRUPT => {

@@ -25,12 +25,18 @@ use crate::syntax::FnDef;
 pub enum Value {
     /// A real number (SI units).
     Num(f64),
+    /// A number that is an angle (radians): from an angle literal, a builtin that returns angles, or
+    /// arithmetic on angles. Prints in degrees under `set angles deg`; otherwise it is a number.
+    Angle(f64),
     /// `true` / `false`
     Bool(bool),
     /// Text.
     Str(Rc<str>),
     /// A column vector.
     Vector(Rc<DVector<f64>>),
+    /// A vector of angles (radians): joint values of an all-revolute robot, Euler angles, a `linspace` of
+    /// angles. Prints in degrees under `set angles deg`; otherwise it is a vector.
+    Angles(Rc<DVector<f64>>),
     /// A matrix.
     Matrix(Rc<DMatrix<f64>>),
     /// An element of SO(3).
@@ -173,10 +179,10 @@ impl Value {
     /// Its type.
     pub fn ty(&self) -> Type {
         match self {
-            Value::Num(_) => Type::Num,
+            Value::Num(_) | Value::Angle(_) => Type::Num,
             Value::Bool(_) => Type::Bool,
             Value::Str(_) => Type::Str,
-            Value::Vector(_) => Type::Vector,
+            Value::Vector(_) | Value::Angles(_) => Type::Vector,
             Value::Matrix(_) => Type::Matrix,
             Value::Rotation(_) => Type::Rotation,
             Value::Pose(_) => Type::Pose,
@@ -217,6 +223,42 @@ impl Value {
         names
     }
 
+    /// Whether it carries the angle tag.
+    pub fn is_angle(&self) -> bool {
+        matches!(self, Value::Angle(_) | Value::Angles(_))
+    }
+
+    /// The value without its angle tag, lists included: what builtins and operators compute with.
+    pub fn plain(self) -> Value {
+        match self {
+            Value::Angle(x) => Value::Num(x),
+            Value::Angles(v) => Value::Vector(v),
+            Value::List(items) if items.iter().any(|v| v.is_angle() || matches!(v, Value::List(_))) => {
+                Value::list(items.iter().cloned().map(Value::plain).collect())
+            }
+            other => other,
+        }
+    }
+
+    /// The value tagged as angles: numbers and vectors (and those in a list); other values unchanged.
+    pub fn angle(self) -> Value {
+        match self {
+            Value::Num(x) => Value::Angle(x),
+            Value::Vector(v) => Value::Angles(v),
+            Value::List(items) => Value::list(items.iter().cloned().map(Value::angle).collect()),
+            other => other,
+        }
+    }
+
+    /// Tagged as angles when `yes`.
+    pub fn angle_if(self, yes: bool) -> Value {
+        if yes {
+            self.angle()
+        } else {
+            self
+        }
+    }
+
     /// A vector value.
     pub fn vector(v: DVector<f64>) -> Value {
         Value::Vector(Rc::new(v))
@@ -240,8 +282,8 @@ impl Value {
     /// Whether every number inside is finite (no NaN or infinity).
     pub fn is_finite(&self) -> bool {
         match self {
-            Value::Num(x) => x.is_finite(),
-            Value::Vector(v) => v.iter().all(|x| x.is_finite()),
+            Value::Num(x) | Value::Angle(x) => x.is_finite(),
+            Value::Vector(v) | Value::Angles(v) => v.iter().all(|x| x.is_finite()),
             Value::Matrix(m) => m.iter().all(|x| x.is_finite()),
             Value::Rotation(r) => r.matrix().iter().all(|x| x.is_finite()),
             Value::Pose(p) => p.to_homogeneous().iter().all(|x| x.is_finite()),

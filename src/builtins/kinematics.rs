@@ -287,7 +287,7 @@ fn ik_fn(c: &mut Call) -> Result<Value, Diag> {
     }
     opts.budget = c.budget();
     match ik::solve(&r.robot, &goal, &opts) {
-        Ok(sol) => Ok(Value::vector(DVector::from_vec(sol.q))),
+        Ok(sol) => Ok(r.joints(DVector::from_vec(sol.q))),
         Err(ik::Failure::Stopped(e)) => Err(c.limit_error(e)),
         Err(ik::Failure::OutOfReach { beyond }) => Err(c
             .error_at(
@@ -363,7 +363,7 @@ fn ik_all_fn(c: &mut Call) -> Result<Value, Diag> {
                 "they are listed last; the arm cannot take those branches",
             );
         }
-        Value::list(sols.into_iter().map(|q| Value::vector(DVector::from_vec(q))).collect())
+        Value::list(sols.into_iter().map(|q| r.joints(DVector::from_vec(q))).collect())
     };
     if let Some(result) = ik_analytic::solve_all(&r.robot, &agoal) {
         return Ok(match result {

@@ -420,7 +420,7 @@ pub static BUILTINS: &[Builtin] = &[
         name: "linspace",
         family: "linear algebra",
         forms: &[&[p("a", PTy::Num, "first value"), p("b", PTy::Num, "last value"), opt("n", PTy::Int, "count, default 100")]],
-        returns: ret(Type::Vector),
+        returns: super::ret_like_args(Some(Type::Vector)),
         summary: "n evenly spaced values from a to b, both included.",
         example: "linspace(0, 90deg, 4)",
         reference: "",

@@ -157,6 +157,8 @@ const TRIG_FORMS: &[&[super::Param]] =
     &[&[pd("x", PTy::Numeric, Dim::Angle, "an angle (or a vector or matrix of them)")]];
 
 const NUM_OR_SAME: Returns = RET_ANY;
+/// A number or the same shape, in the unit of the argument (an angle stays an angle).
+const SAME_UNIT: Returns = super::ret_like_args(None);
 
 /// The maths builtins.
 pub static BUILTINS: &[Builtin] = &[
@@ -177,17 +179,17 @@ pub static BUILTINS: &[Builtin] = &[
         func: atan2,
     },
     elem("sqrt", "The square root (of values ≥ 0).", "sqrt(2)", NUM_OR_SAME, sqrt),
-    elem("abs", "The absolute value.", "abs(-3)", NUM_OR_SAME, abs),
+    elem("abs", "The absolute value.", "abs(-3)", SAME_UNIT, abs),
     elem("exp", "e to the power x.", "exp(1)", NUM_OR_SAME, exp),
     elem("log", "The natural logarithm (of values > 0).", "log(10)", NUM_OR_SAME, log),
-    elem("floor", "Rounds down to a whole number.", "floor(2.7)", NUM_OR_SAME, floor),
-    elem("ceil", "Rounds up to a whole number.", "ceil(2.1)", NUM_OR_SAME, ceil),
+    elem("floor", "Rounds down to a whole number.", "floor(2.7)", SAME_UNIT, floor),
+    elem("ceil", "Rounds up to a whole number.", "ceil(2.1)", SAME_UNIT, ceil),
     elem("to_deg", "Radians to a plain number of degrees (to_deg(pi) = 180).", "to_deg(pi / 4)", NUM_OR_SAME, to_deg),
     elem(
         "to_rad",
         "A plain number of degrees to radians (to_rad(180) = π); same as the unit `deg`.",
         "to_rad(90)",
-        NUM_OR_SAME,
+        ret_angle_any(),
         to_rad,
     ),
     Builtin {
@@ -197,7 +199,7 @@ pub static BUILTINS: &[Builtin] = &[
             p("x", PTy::Numeric, "a number, vector or matrix"),
             opt("digits", PTy::Int, "decimal places, default 0"),
         ]],
-        returns: RET_ANY,
+        returns: SAME_UNIT,
         summary: "Rounds to the nearest whole number, or to `digits` decimal places.",
         example: "round(pi, 2)",
         reference: "",
@@ -207,7 +209,7 @@ pub static BUILTINS: &[Builtin] = &[
         name: "min",
         family: "math",
         forms: &[&[super::var("x", PTy::Any, "numbers, or one vector")]],
-        returns: ret(Type::Num),
+        returns: super::ret_like_args(Some(Type::Num)),
         summary: "The smallest of several numbers or of a vector's entries.",
         example: "min([3, 1, 2])",
         reference: "",
@@ -217,7 +219,7 @@ pub static BUILTINS: &[Builtin] = &[
         name: "max",
         family: "math",
         forms: &[&[super::var("x", PTy::Any, "numbers, or one vector")]],
-        returns: ret(Type::Num),
+        returns: super::ret_like_args(Some(Type::Num)),
         summary: "The largest of several numbers or of a vector's entries.",
         example: "max(3, 1, 2)",
         reference: "",
@@ -236,5 +238,5 @@ pub static BUILTINS: &[Builtin] = &[
 ];
 
 const fn ret_angle_any() -> Returns {
-    Returns { ty: None, angle: true }
+    Returns { ty: None, angle: true, keeps_angle: false }
 }

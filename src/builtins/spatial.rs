@@ -125,7 +125,7 @@ fn rpy_fn(c: &mut Call) -> Result<Value, Diag> {
 fn axis_angle_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = c.rotation(0)?;
     let (axis, angle) = axis_angle::to_axis_angle(&r);
-    Ok(Value::list(vec![Value::vec3(axis), Value::Num(angle)]))
+    Ok(Value::list(vec![Value::vec3(axis), Value::Angle(angle)]))
 }
 
 fn quat(c: &mut Call) -> Result<Value, Diag> {
@@ -218,7 +218,7 @@ fn dualquat(c: &mut Call) -> Result<Value, Diag> {
 }
 
 /// Rotations from angles, angles from rotations: the angles print in degrees under `set angles deg`.
-const RET_ANGLES: super::Returns = super::Returns { ty: None, angle: true };
+const RET_ANGLES: super::Returns = super::Returns { ty: None, angle: true, keeps_angle: false };
 
 /// The spatial builtins.
 pub static BUILTINS: &[Builtin] = &[

@@ -159,12 +159,25 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
     }
 }
 
+/// Whether `a op b` is an angle: a sum or difference with an angle (a plain number counts as radians), an
+/// angle scaled by or divided by a plain number, the negation of one. Products and quotients of two angles,
+/// comparisons and everything else are plain.
+pub fn keeps_angle(op: BinOp, a: &Value, b: &Value) -> bool {
+    let scalar = |v: &Value| matches!(v, Value::Num(_));
+    match op {
+        BinOp::Add | BinOp::Sub => a.is_angle() || b.is_angle(),
+        BinOp::Mul => (a.is_angle() && scalar(b)) || (scalar(a) && b.is_angle()),
+        BinOp::Div => a.is_angle() && scalar(b),
+        _ => false,
+    }
+}
+
 /// The numbers `a * b` would hold when it is a matrix product (an outer product can hold far more than its
 /// factors); 0 otherwise.
 pub fn product_elements(a: &Value, b: &Value) -> f64 {
     let shape = |v: &Value| match v {
         Value::Matrix(m) => Some(m.shape()),
-        Value::Vector(v) => Some((v.len(), 1)),
+        Value::Vector(v) | Value::Angles(v) => Some((v.len(), 1)),
         _ => None,
     };
     match (shape(a), shape(b)) {

@@ -67,6 +67,12 @@ impl SimValue {
         )
     }
 
+    /// Joint values of the simulated robot: angles when every joint is revolute.
+    pub fn joints(&self, q: DVector<f64>) -> Value {
+        let all_revolute = !self.structure.is_empty() && self.structure.chars().all(|c| c == 'R');
+        Value::vector(q).angle_if(all_revolute)
+    }
+
     /// q at time t, linear between steps (clamped to the ends).
     pub fn at(&self, t: f64, which: &[Vec<f64>]) -> Vec<f64> {
         let ts = &self.record.t;
@@ -99,7 +105,7 @@ impl SimValue {
             "qdd" => rows(&self.record.qdd),
             "tau" => rows(&self.record.tau),
             "duration" => Value::Num(*self.record.t.last().unwrap_or(&0.0)),
-            "final" => Value::vector(DVector::from_vec(self.record.q.last().cloned().unwrap_or_default())),
+            "final" => self.joints(DVector::from_vec(self.record.q.last().cloned().unwrap_or_default())),
             _ => return None,
         })
     }

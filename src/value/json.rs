@@ -16,10 +16,10 @@ fn rows(m: &nalgebra::DMatrix<f64>) -> Json {
 /// The JSON `value` of a value.
 pub fn to_json(value: &Value) -> Json {
     match value {
-        Value::Num(x) => num(*x),
+        Value::Num(x) | Value::Angle(x) => num(*x),
         Value::Bool(b) => Json::Bool(*b),
         Value::Str(s) => Json::String(s.to_string()),
-        Value::Vector(v) => Json::Array(v.iter().map(|x| num(*x)).collect()),
+        Value::Vector(v) | Value::Angles(v) => Json::Array(v.iter().map(|x| num(*x)).collect()),
         Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_) => rows(&value.as_dmatrix().unwrap_or_default()),
         Value::Quat(q) => json!([num(q.w), num(q.i), num(q.j), num(q.k)]),
         Value::DualQuat(d) => json!({

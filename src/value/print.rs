@@ -69,6 +69,12 @@ impl Printer {
         };
         match value {
             Value::Num(x) => num(clean(*x, x.abs())),
+            Value::Angle(x) => self.angle(clean(*x, x.abs())),
+            Value::Angles(v) => {
+                let scale = v.amax();
+                let items: Vec<String> = v.iter().map(|x| self.angle(clean(*x, scale))).collect();
+                format!("[{}]", items.join(", "))
+            }
             Value::Bool(b) => b.to_string(),
             Value::Str(s) => s.to_string(),
             Value::Vector(v) => {

@@ -73,8 +73,15 @@ impl RobotValue {
                 robot.joints.iter().map(|j| j.amax.unwrap_or(f64::INFINITY)),
             )),
             "modified" => Value::Robot(Rc::new(r.other_convention()?)),
-            other => Value::vector(r.configs.iter().find(|(n, _)| n == other)?.1.clone()),
+            other => r.joints(r.configs.iter().find(|(n, _)| n == other)?.1.clone()),
         })
+    }
+
+    /// Joint values of this robot as a value: angles when every joint is revolute (so they print in degrees
+    /// under `set angles deg`), else a plain vector.
+    pub fn joints(&self, q: DVector<f64>) -> Value {
+        let all_revolute = self.robot.joints.iter().all(|j| j.kind == JointKind::Revolute);
+        Value::vector(q).angle_if(all_revolute && self.robot.n() > 0)
     }
 
     /// The joint structure as letters, e.g. "RRPRRR".

@@ -133,6 +133,14 @@ impl TrajValue {
         }
     }
 
+    /// Joint positions: angles for a move of an all-revolute robot.
+    fn position_of(&self, v: Vec<f64>) -> Value {
+        match &self.robot {
+            Some(r) if !self.scalar => r.joints(DVector::from_vec(v)),
+            _ => self.value_of(v),
+        }
+    }
+
     /// The error for a move that cannot be evaluated at t.
     pub(crate) fn eval_err(&self, t: f64, e: FollowFailure, span: Span) -> Diag {
         Diag::error(
@@ -157,7 +165,7 @@ impl TrajValue {
         }
         self.traj.eval(t, &mut q, &mut qd, &mut qdd).map_err(|e| self.eval_err(t, e, span))?;
         Ok(match which {
-            None => self.value_of(q),
+            None => self.position_of(q),
             Some(Which::Velocity) => self.value_of(qd),
             Some(Which::Acceleration) => self.value_of(qdd),
             Some(Which::Pose) => match &self.robot {
@@ -182,8 +190,8 @@ impl TrajValue {
             "duration" => Value::Num(t.duration()),
             "n" => Value::Num(t.dof() as f64),
             "kind" => Value::Str(Rc::from(self.kind)),
-            "start" => self.value_of(t.start().ok()?),
-            "end" => self.value_of(t.end().ok()?),
+            "start" => self.position_of(t.start().ok()?),
+            "end" => self.position_of(t.end().ok()?),
             "velocity" => Value::Method(self.clone(), Which::Velocity),
             "acceleration" => Value::Method(self.clone(), Which::Acceleration),
             "pose" => Value::Method(self.clone(), Which::Pose),
