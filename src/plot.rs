@@ -1,5 +1,6 @@
 //! Pictures as SVG, written by hand (no font or system libraries needed): the stick figure of an arm with
-//! its frames, in top and side views for spatial arms, with the manipulability ellipse for planar ones.
+//! its frames, in top and side views for spatial arms, with the velocity or force manipulability ellipse
+//! (its projections for spatial arms).
 
 use std::fmt::Write;
 
@@ -38,7 +39,7 @@ fn project(v: &View, p: &Vector3<f64>) -> [f64; 2] {
 
 /// The SVG of `robot` at `q`. Planar arms get one view (x–y) with the velocity manipulability ellipse at
 /// the tool; spatial arms a top view (x–y) and a side view (x–z).
-pub fn arm_svg(robot: &Robot, q: &[f64]) -> Result<String, String> {
+pub fn arm_svg(robot: &Robot, q: &[f64], kind: EllipseKind) -> Result<String, String> {
     let frames = fk::frames(robot, q).map_err(|e| format!("{e:?}"))?;
     let tool = fk::fk(robot, q).map_err(|e| format!("{e:?}"))?;
     let task = manipulability::task_rows(robot);
@@ -67,8 +68,8 @@ pub fn arm_svg(robot: &Robot, q: &[f64]) -> Result<String, String> {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
     );
     let _ = write!(svg, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let ellipse = if planar { planar_ellipse(robot, q) } else { None };
     for (k, v) in views.iter().enumerate() {
+        let ellipse = view_ellipse(robot, q, kind, planar, v);
         let mut pts: Vec<[f64; 2]> = points.iter().map(|p| project(v, p)).collect();
         pts.push(project(v, &robot.base.translation.vector));
         for f in &frames {
@@ -92,28 +93,68 @@ pub fn arm_svg(robot: &Robot, q: &[f64]) -> Result<String, String> {
         let centre = [(min[0] + max[0]) / 2.0, (min[1] + max[1]) / 2.0];
         let min = [centre[0] - span / 2.0, centre[1] - span / 2.0];
         let f2 = Frame2 { min, scale: VIEW / span, x0: k as f64 * (VIEW + 2.0 * MARGIN) };
-        draw_view(&mut svg, v, &f2, span, robot, &frames, &tool, &points, axis_len, ellipse.as_ref());
+        let label = match (kind, planar) {
+            (EllipseKind::Force, true) => "force ellipse",
+            (EllipseKind::Force, false) => "force ellipsoid, projected",
+            (_, true) => "velocity ellipse",
+            (_, false) => "velocity ellipsoid, projected",
+        };
+        let drawn = ellipse.as_ref().map(|e| (e, label));
+        draw_view(&mut svg, v, &f2, span, robot, &frames, &tool, &points, axis_len, drawn);
     }
     let _ = write!(svg, "</svg>");
     Ok(svg)
 }
 
-/// The velocity ellipse of a planar arm at the tool: the image of ‖q̇‖ = 1 under the x–y Jacobian, scaled
-/// to be visible; (largest radius in the drawing, [(axis, radius)]).
+/// Which manipulability ellipse an arm plot draws at the tool.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EllipseKind {
+    /// The tool velocities of ‖q̇‖ = 1.
+    Velocity,
+    /// The tool forces of ‖τ‖ = 1 (unbounded, so not drawn, at a singular configuration).
+    Force,
+    /// None.
+    None,
+}
+
 /// An ellipse as (its largest radius, [(unit axis, radius)]), in metres.
 type Ellipse = (f64, Vec<([f64; 2], f64)>);
 
-fn planar_ellipse(robot: &Robot, q: &[f64]) -> Option<Ellipse> {
+/// The ellipse drawn in view `v`: for planar arms the x–y task ellipse, for spatial arms the projection of
+/// the translational ellipsoid onto the view's plane. The velocity ellipsoid {J_v q̇ : ‖q̇‖ ≤ 1} has the
+/// shape matrix A = J_v J_vᵀ and projects to the 2×2 block of A; the force ellipsoid has A⁻¹ (for a planar
+/// task the inverse of the block). Scaled to a quarter of the reach; `None` where it is unbounded.
+fn view_ellipse(robot: &Robot, q: &[f64], kind: EllipseKind, planar: bool, v: &View) -> Option<Ellipse> {
+    if kind == EllipseKind::None {
+        return None;
+    }
     let j = jacobian::jacobian(robot, q, JacobianFrame::World).ok()?;
-    let jxy = DMatrix::from_fn(2, robot.n(), |r, c| j[(r, c)]);
-    let svd = jxy.svd(true, false);
-    let u = svd.u?;
-    let s = svd.singular_values;
-    let reach: f64 = s.iter().copied().fold(0.0, f64::max).max(1e-9);
-    let scale = 0.25 * robo_engine::kinematics::ik::reach(robot).min(10.0) / reach;
-    let axes = (0..2).map(|i| ([u[(0, i)], u[(1, i)]], s[i] * scale)).collect::<Vec<_>>();
-    let r = axes.iter().map(|a| a.1).fold(0.0, f64::max);
-    Some((r, axes))
+    let jv = DMatrix::from_fn(3, robot.n(), |r, c| j[(r, c)]);
+    let a = &jv * jv.transpose();
+    let (r, u) = (v.right, v.up);
+    let block = |m: &DMatrix<f64>| nalgebra::Matrix2::new(m[(r, r)], m[(r, u)], m[(u, r)], m[(u, u)]);
+    let shape = match (kind, planar) {
+        (EllipseKind::Force, true) => block(&a).try_inverse()?,
+        (EllipseKind::Force, false) => {
+            let scale = a.amax().max(1e-300);
+            // a relative test of invertibility: a singular arm has no bounded force ellipsoid
+            if (a.clone() / scale).determinant().abs() < 1e-12 {
+                return None;
+            }
+            block(&a.try_inverse()?)
+        }
+        _ => block(&a),
+    };
+    let eig = nalgebra::SymmetricEigen::new(shape);
+    let radii: Vec<f64> = eig.eigenvalues.iter().map(|l| l.max(0.0).sqrt()).collect();
+    let largest = radii.iter().copied().fold(0.0, f64::max);
+    if !(largest.is_finite() && largest > 0.0) {
+        return None;
+    }
+    let scale = 0.25 * robo_engine::kinematics::ik::reach(robot).min(10.0) / largest;
+    let axes =
+        (0..2).map(|i| ([eig.eigenvectors[(0, i)], eig.eigenvectors[(1, i)]], radii[i] * scale)).collect::<Vec<_>>();
+    Some((largest * scale, axes))
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -127,7 +168,7 @@ fn draw_view(
     tool: &Iso,
     points: &[Vector3<f64>],
     axis_len: f64,
-    ellipse: Option<&Ellipse>,
+    ellipse: Option<(&Ellipse, &str)>,
 ) {
     let names = ["x", "y", "z"];
     // title and grid with a scale bar
@@ -230,7 +271,7 @@ fn draw_view(
     // tool point and the ellipse
     let (ex, ey) = f2.map(project(v, &tool.translation.vector));
     let _ = write!(svg, r##"<circle cx="{ex:.1}" cy="{ey:.1}" r="4" fill="#cc0000"/>"##);
-    if let Some((_, axes)) = ellipse {
+    if let Some(((_, axes), label)) = ellipse {
         let (a0, r0) = axes[0];
         let r1 = axes[1].1;
         let angle = -a0[1].atan2(a0[0]).to_degrees();
@@ -240,8 +281,7 @@ fn draw_view(
             (r0 * f2.scale).max(0.5),
             (r1 * f2.scale).max(0.5)
         );
-        let _ =
-            write!(svg, r##"<text x="{:.1}" y="{:.1}" fill="#ce5c00">velocity ellipse</text>"##, ex + 8.0, ey + 16.0);
+        let _ = write!(svg, r##"<text x="{:.1}" y="{:.1}" fill="#ce5c00">{label}</text>"##, ex + 8.0, ey + 16.0);
     }
 }
 

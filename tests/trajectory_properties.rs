@@ -437,3 +437,50 @@ fn the_arm_plot_draws_each_frame_once() {
     assert_eq!(x_axes(&tooled), 4);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn arm_plots_draw_the_velocity_or_force_ellipse_and_its_projections() {
+    let dir = std::env::temp_dir().join(format!("robo-ellipse-plot-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = |n: &str| dir.join(n).display().to_string();
+    let out = common::run_ok(&format!(
+        "use \"robots/planar2\"\nuse \"robots/puma560\"\nplot(planar2, [30deg, 45deg], \"{}\")\nplot(planar2, [30deg, 45deg], \"{}\", ellipse: \"force\")\nplot(puma560, puma560.qn, \"{}\")\nplot(planar2, [30deg, 45deg], \"{}\", ellipse: \"none\")\nellipsoid(planar2, [30deg, 45deg])[1]\n",
+        file("v.svg"),
+        file("f.svg"),
+        file("p.svg"),
+        file("n.svg")
+    ));
+    // rx, ry and the rotation of the one ellipse in a plot
+    let ellipse = |n: &str| -> (f64, f64, f64) {
+        let svg = std::fs::read_to_string(dir.join(n)).unwrap();
+        let e = &svg[svg.find("<ellipse").expect("an ellipse")..];
+        let attr = |a: &str| -> f64 {
+            let s = &e[e.find(&format!("{a}=\"")).unwrap() + a.len() + 2..];
+            s[..s.find(['"', ' ']).unwrap()].parse().unwrap()
+        };
+        let rot = &e[e.find("rotate(").unwrap() + 7..];
+        (attr("rx"), attr("ry"), rot[..rot.find(' ').unwrap()].parse().unwrap())
+    };
+    let (v, f) = (ellipse("v.svg"), ellipse("f.svg"));
+    // the radii ratio is σ₁/σ₂ of the x–y Jacobian, as `ellipsoid` gives it
+    let radii: Vec<f64> = out
+        .lines()
+        .last()
+        .unwrap()
+        .split(" = ")
+        .nth(1)
+        .unwrap()
+        .split(['[', ']', ','])
+        .filter_map(|s| s.trim().parse().ok())
+        .collect();
+    let ratio = |e: (f64, f64, f64)| e.0.max(e.1) / e.0.min(e.1);
+    assert!((ratio(v) - radii[0] / radii[1]).abs() < 1e-2 * ratio(v), "{v:?} vs {radii:?}");
+    // the force ellipse has the reciprocal radii on the same axes: the same shape turned by 90°
+    assert!((ratio(f) - ratio(v)).abs() < 1e-2 * ratio(v));
+    let turn = (f.2 - v.2).rem_euclid(180.0);
+    assert!((turn - 90.0).abs() < 0.5, "turned by {turn}°");
+    let puma = std::fs::read_to_string(dir.join("p.svg")).unwrap();
+    assert_eq!(puma.matches("velocity ellipsoid, projected").count(), 2, "one projection per view");
+    assert!(!std::fs::read_to_string(dir.join("n.svg")).unwrap().contains("<ellipse"));
+    std::fs::remove_dir_all(&dir).ok();
+}

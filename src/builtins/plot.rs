@@ -1,6 +1,6 @@
 //! The `plot` builtin: draws an arm at a configuration, or a simulation over time, into an SVG file.
 
-use super::{p, ret, Builtin, Call, PTy};
+use super::{opt, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
 use crate::value::{Type, Value};
 
@@ -18,7 +18,12 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
     let svg = if c.form == 0 {
         let r = c.robot(0)?;
         let q = c.joints(1, &r)?;
-        crate::plot::arm_svg(&r.robot, &q).map_err(|e| c.error(e_code(), e, ""))?
+        let kind = match c.choice(3, &["velocity", "force", "none"], "velocity")? {
+            "force" => crate::plot::EllipseKind::Force,
+            "none" => crate::plot::EllipseKind::None,
+            _ => crate::plot::EllipseKind::Velocity,
+        };
+        crate::plot::arm_svg(&r.robot, &q, kind).map_err(|e| c.error(e_code(), e, ""))?
     } else {
         match c.value(0)? {
             Value::Sim(s) => {
@@ -94,6 +99,11 @@ pub static BUILTINS: &[Builtin] = &[Builtin {
             p("robot", PTy::Robot, "the robot"),
             p("q", PTy::Vector, "joint values"),
             p("file", PTy::Str, "the SVG file to write, relative to the script's folder"),
+            opt(
+                "ellipse",
+                PTy::Str,
+                "the manipulability ellipse at the tool: \"velocity\" (default), \"force\" or \"none\"; spatial arms get its projection in each view",
+            ),
         ],
         &[p("value", PTy::Any, "a simulation or a trajectory"), p("file", PTy::Str, "the SVG file to write, relative to the script's folder")],
     ],
