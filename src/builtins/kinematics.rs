@@ -242,6 +242,30 @@ fn target(c: &Call, i: usize) -> Result<ik::Target, Diag> {
 }
 
 fn ik_fn(c: &mut Call) -> Result<Value, Diag> {
+    let (r, sol) = ik_solve(c)?;
+    Ok(r.joints(DVector::from_vec(sol.q)))
+}
+
+/// `ik` with its statistics: a one-row table of the joint values, the iterations and starts used and the
+/// residual, so methods can be compared (the lecture's gradient method against pinv and dls).
+fn ik_report_fn(c: &mut Call) -> Result<Value, Diag> {
+    let (r, sol) = ik_solve(c)?;
+    let mut names: Vec<String> = r.robot.joints.iter().map(|j| j.name.clone()).collect();
+    let mut cols: Vec<Vec<f64>> = sol.q.iter().map(|x| vec![*x]).collect();
+    for (name, x) in [
+        ("iterations", sol.iterations as f64),
+        ("starts", sol.attempts as f64),
+        ("position_error", sol.position_error),
+        ("rotation_error", sol.rotation_error),
+    ] {
+        names.push(name.to_string());
+        cols.push(vec![x]);
+    }
+    Ok(Value::Table(Rc::new(crate::value::Table { names, cols })))
+}
+
+/// The solve behind `ik` and `ik_report`: options from the arguments, errors that say why it failed.
+fn ik_solve(c: &mut Call) -> Result<(Rc<RobotValue>, ik::Solution), Diag> {
     let r = c.robot(0)?;
     let goal = target(c, 1)?;
     let method = match c.choice(2, &["gradient", "pinv", "dls"], "dls")? {
@@ -287,7 +311,7 @@ fn ik_fn(c: &mut Call) -> Result<Value, Diag> {
     }
     opts.budget = c.budget();
     match ik::solve(&r.robot, &goal, &opts) {
-        Ok(sol) => Ok(r.joints(DVector::from_vec(sol.q))),
+        Ok(sol) => Ok((r, sol)),
         Err(ik::Failure::Stopped(e)) => Err(c.limit_error(e)),
         Err(ik::Failure::OutOfReach { beyond }) => Err(c
             .error_at(
@@ -594,6 +618,26 @@ pub static BUILTINS: &[Builtin] = &[
         example: "use \"robots/planar2\"; ik(planar2, [1.2, 0.5, 0])",
         reference: "lecture 3, Gradientenabstieg, Pseudoinverse, Damped Least Squares",
         func: ik_fn,
+    },
+    Builtin {
+        name: "ik_report",
+        family: "kinematics",
+        forms: &[&[
+            ROBOT,
+            p("target", PTy::Any, "a pose, or a position [x, y, z] (position only)"),
+            opt("method", PTy::Str, "\"dls\" (default; Levenberg–Marquardt), \"pinv\" (Newton with J⁺), \"gradient\" (Jᵀe)"),
+            opt("q0", PTy::Vector, "the start (default: 0, or the middle of the limits)"),
+            opt("lambda", PTy::Num, "fixed damping λ of \"dls\" (default adaptive)"),
+            opt("tol", PTy::Num, "tolerance of the pose error, in metres and radians (default 1e-10)"),
+            opt("max_iter", PTy::Int, "iterations per start (default 100; 2000 for gradient)"),
+            opt("seed", PTy::Int, "seed of the random restarts (default 0)"),
+            opt("limits", PTy::Any, "true (default): stay within the joint limits"),
+        ]],
+        returns: ret(Type::Table),
+        summary: "ik with its statistics: a one-row table of the joint values, the iterations and starts it used and the position and rotation error left, to compare the methods (gradient, pinv, dls) on the same target.",
+        example: "use \"robots/planar2\"; ik_report(planar2, [1.2, 0.5, 0], method: \"gradient\").iterations",
+        reference: "lecture 3, Gradientenabstieg, Pseudoinverse, Damped Least Squares",
+        func: ik_report_fn,
     },
     Builtin {
         name: "ik_all",

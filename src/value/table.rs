@@ -25,7 +25,8 @@ impl Table {
     /// Text for printing: the header, the first and last rows.
     pub fn describe(&self) -> String {
         let rows = self.rows();
-        let mut out = format!("table of {rows} rows × {} columns\n", self.names.len());
+        let mut out =
+            format!("table of {rows} row{} × {} columns\n", if rows == 1 { "" } else { "s" }, self.names.len());
         let show: Vec<usize> = if rows <= 12 { (0..rows).collect() } else { (0..5).chain(rows - 5..rows).collect() };
         // round-off noise prints as 0 by the rule of every value, relative to each column's largest entry
         let scales: Vec<f64> = self.cols.iter().map(|c| c.iter().fold(0.0, |m: f64, x| m.max(x.abs()))).collect();
@@ -54,10 +55,13 @@ impl Table {
         out
     }
 
-    /// A column by name.
+    /// A column by name: a vector, or a number when the table has one row (a report such as `ik_report`).
     pub fn column(&self, name: &str) -> Option<Value> {
         let k = self.names.iter().position(|n| n == name)?;
-        Some(Value::vector(DVector::from_vec(self.cols[k].clone())))
+        Some(match self.cols[k].as_slice() {
+            [x] => Value::Num(*x),
+            col => Value::vector(DVector::from_vec(col.to_vec())),
+        })
     }
 
     /// A field: a column, `rows`, `columns` or `data`.
