@@ -173,6 +173,9 @@ impl Diagnostic for Rendered<'_> {
     }
 }
 
+/// Labels at this column or later are not drawn under their line (see [`Renderer::render`]).
+const MAX_COLUMN: usize = 10_000;
+
 /// Renders diagnostics as text, with or without colour, at a fixed width.
 pub struct Renderer {
     handler: GraphicalReportHandler,
@@ -185,9 +188,24 @@ impl Renderer {
         Renderer { handler: GraphicalReportHandler::new_themed(theme).with_width(width) }
     }
 
-    /// Renders one diagnostic against the session's sources.
+    /// Renders one diagnostic against the session's sources. A label far into a long line (miette's
+    /// renderer handles columns below 65,536 only) is rendered as the message and its line and column.
     pub fn render(&self, diag: &Diag, sources: &SourceMap) -> String {
         let file = sources.get(diag.file());
+        let far = diag.labels.iter().find_map(|l| {
+            let start = (l.span.start as usize).min(file.text.len());
+            let line_start = file.text[..start].rfind('\n').map(|i| i + 1).unwrap_or(0);
+            let column = file.text[line_start..start].chars().count();
+            (column >= MAX_COLUMN).then(|| (file.text[..start].matches('\n').count() + 1, column + 1))
+        });
+        if let Some((line, column)) = far {
+            let help = diag.help.as_ref().map(|h| format!("\n  help: {h}")).unwrap_or_default();
+            let kind = if diag.warning { "warning" } else { "error" };
+            return format!(
+                "{}\n\n  {kind}: {}\n  at {}:{line}:{column} (the line is too long to show){help}\n",
+                diag.code, diag.message, file.name
+            );
+        }
         let rendered = Rendered { diag, source: NamedSource::new(file.name.clone(), file.text.clone()) };
         let mut out = String::new();
         if self.handler.render_report(&mut out, &rendered).is_err() {

@@ -626,11 +626,11 @@ impl Interp {
             }
             Value::Trajectory(m) => {
                 let t = self.time_arg(args, span, "a trajectory", host)?;
-                Ok(m.at(t, None, span)?)
+                finite(m.at(t, None, span)?, span)
             }
             Value::Method(m, which) => {
                 let t = self.time_arg(args, span, "a trajectory's method", host)?;
-                Ok(m.at(t, Some(which), span)?)
+                finite(m.at(t, Some(which), span)?, span)
             }
             other => Err(Diag::error(
                 "robo::type::not_callable",

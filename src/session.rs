@@ -92,7 +92,14 @@ impl Loader for LoadCtx<'_> {
             }
         }
         let Some((key, name, text, dir)) = found else {
-            let mut d = Diag::error("robo::use::not_found", format!("cannot find `{path}`"), span, "no such file");
+            let mut d = Diag::error(
+                "robo::use::not_found",
+                format!(
+                    "cannot find `{path}`: there is no `{with_ext}` next to the script, nor in the standard library"
+                ),
+                span,
+                "no such file",
+            );
             let suggestion = crate::diag::did_you_mean(path, stdlib::names());
             d.help = Some(match suggestion {
                 Some(s) => format!(

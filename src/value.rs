@@ -291,6 +291,8 @@ impl Value {
             Value::DualQuat(d) => d.real.coords.iter().chain(d.dual.coords.iter()).all(|x| x.is_finite()),
             Value::List(items) => items.iter().all(Value::is_finite),
             Value::Range(a, b) => a.is_finite() && b.is_finite(),
+            Value::Table(t) => t.cols.iter().all(|c| c.iter().all(|x| x.is_finite())),
+            Value::Trajectory(m) => m.traj.duration().is_finite(),
             _ => true,
         }
     }

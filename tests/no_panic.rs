@@ -217,3 +217,14 @@ fn mutated_valid_scripts_never_panic() {
         run_guarded(&short);
     }
 }
+
+/// A diagnostic 65,537 columns into a line (miette draws columns below 65,536 only) is rendered without
+/// the source line, and names the line and column.
+#[test]
+fn a_diagnostic_far_into_a_long_line_is_rendered() {
+    let text = format!("{}nosuchname\n", " ".repeat(65_536));
+    let r = common::run_text("long.robo", &text, None, robo::output::Format::Text);
+    assert_eq!(r.status, robo::session::Status::Error);
+    assert!(r.stderr.contains("unknown name `nosuchname`"), "{}", &r.stderr[..r.stderr.len().min(300)]);
+    assert!(r.stderr.contains("long.robo:1:65537") && r.stderr.contains("too long to show"));
+}

@@ -12,7 +12,10 @@ fn render(path: &Path) -> String {
     let text = std::fs::read_to_string(path).expect("readable case");
     let rel = path.strip_prefix(common::root()).unwrap_or(path);
     let name = rel.display().to_string().replace('\\', "/");
-    let run = common::run_text(&name, &text, Some(path), Format::Text);
+    // what a case writes (plots, CSV) goes to a scratch folder, never into tests/cases/
+    let out = std::env::temp_dir().join(format!("robo-snapshots-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let run = common::run_text_out(&name, &text, Some(path), Format::Text, &out);
     let expect_ok = rel.components().any(|c| c.as_os_str() == "ok");
     let code = run.status.exit_code();
     if expect_ok {

@@ -50,6 +50,10 @@ fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
     let tip = if c.has(1) { Some(c.str(1)?.to_string()) } else { None };
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     let robot = urdf::robot_from_urdf(&model, tip.as_deref(), &|n| resolve_package(n, &dir)).map_err(|e| match e {
+        // every link has a child: the joints form a cycle
+        UrdfError::SeveralLeaves { leaves } if leaves.is_empty() => c
+            .error_at(0, "robo::urdf::leaves", format!("`{file}` has no leaf link: its joints form a cycle"), "no tip")
+            .with_help("a serial chain ends in a link that is no joint's parent; check the <parent> and <child> links"),
         UrdfError::SeveralLeaves { leaves } => c
             .error_at(
                 0,

@@ -144,12 +144,14 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
                 }
                 Ok(Num(x.powf(*y)))
             }
-            (Matrix(m), Num(k)) if m.is_square() && k.fract() == 0.0 && *k >= 0.0 => {
-                Ok(Value::matrix((0..*k as usize).fold(DMatrix::identity(m.nrows(), m.ncols()), |acc, _| acc * &**m)))
+            (Matrix(m), Num(k)) if m.is_square() && k.fract() == 0.0 && *k >= 0.0 && *k < 2f64.powi(63) => {
+                Ok(Value::matrix(power(DMatrix::identity(m.nrows(), m.ncols()), (**m).clone(), *k as u64, |a, b| {
+                    a * b
+                })))
             }
-            (Rotation(r), Num(k)) if k.fract() == 0.0 => {
+            (Rotation(r), Num(k)) if k.fract() == 0.0 && k.abs() < 2f64.powi(63) => {
                 let base = if *k < 0.0 { r.inverse() } else { **r };
-                Ok(Rotation(Rc::new((0..k.abs() as usize).fold(nalgebra::Rotation3::identity(), |acc, _| acc * base))))
+                Ok(Rotation(Rc::new(power(nalgebra::Rotation3::identity(), base, k.abs() as u64, |a, b| a * b))))
             }
             _ => Err(OpError {
                 help: Some("`^` takes numbers, or a square matrix or rotation to a whole power".into()),
@@ -157,6 +159,21 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
             }),
         },
     }
+}
+
+/// base^k by repeated squaring: about 2·log₂k products instead of k.
+fn power<T: Clone>(identity: T, base: T, mut k: u64, mul: impl Fn(&T, &T) -> T) -> T {
+    let (mut acc, mut square) = (identity, base);
+    while k > 0 {
+        if k & 1 == 1 {
+            acc = mul(&acc, &square);
+        }
+        k >>= 1;
+        if k > 0 {
+            square = mul(&square, &square);
+        }
+    }
+    acc
 }
 
 /// Whether `a op b` is an angle: a sum or difference with an angle (a plain number counts as radians), an

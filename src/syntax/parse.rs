@@ -749,12 +749,29 @@ impl Builder {
         let mut inner = pair.into_inner();
         let digits = inner.next().unwrap();
         let raw: f64 = digits.as_str().parse().unwrap_or(f64::NAN);
+        let overflow = |b: &mut Self, value: f64| {
+            if !value.is_finite() {
+                b.errors.push(
+                    Diag::error(
+                        "robo::syntax::overflow",
+                        format!("`{}` is too large for a number (at most about 1.8e308)", digits.as_str()),
+                        span,
+                        "too large",
+                    )
+                    .with_help("numbers are 64-bit floats; write a smaller one"),
+                );
+            }
+        };
         let Some(unit) = inner.next() else {
+            overflow(self, raw);
             return self.mk(ExprKind::Num { value: raw, dim: None }, span);
         };
         let uspan = self.span(&unit);
         match units::lookup(unit.as_str()) {
-            Some((factor, dim)) => self.mk(ExprKind::Num { value: raw * factor, dim: Some(dim) }, span),
+            Some((factor, dim)) => {
+                overflow(self, raw * factor);
+                self.mk(ExprKind::Num { value: raw * factor, dim: Some(dim) }, span)
+            }
             None => {
                 let name = unit.as_str();
                 let known: Vec<&str> = units::UNITS.iter().map(|u| u.0).collect();

@@ -59,6 +59,15 @@ pub fn run_text(name: &str, text: &str, path: Option<&Path>, format: Format) -> 
     Run { stdout: out.text(), stderr: err.text(), status }
 }
 
+/// [`run_text`] with the files the script writes sent to `out` (`--out`), so a test case never writes
+/// into the repository.
+pub fn run_text_out(name: &str, text: &str, path: Option<&Path>, format: Format, out: &Path) -> Run {
+    let (mut s, stdout, err) = session(format);
+    s.caps.out = Some(out.to_path_buf());
+    let status = s.run_source(name, text, path);
+    Run { stdout: stdout.text(), stderr: err.text(), status }
+}
+
 /// Runs source text and returns stdout, panicking with the diagnostics if it did not succeed.
 pub fn run_ok(text: &str) -> String {
     let r = run_text("<test>", text, None, Format::Text);

@@ -556,7 +556,7 @@ impl Cartesian {
         qd: &mut [f64],
         qdd: &mut [f64],
     ) -> Result<(), FollowFailure> {
-        let t = t.clamp(0.0, self.duration());
+        let t = t.max(0.0).min(self.duration());
         let pt = self.path.eval(t);
         let mut sol = solve_near(&self.robot, &pt.pose, self.position_only, seed, ws).map_err(FollowFailure::from)?;
         unwrap_near(&self.robot, &mut sol, seed);

@@ -233,7 +233,8 @@ impl Profile {
     /// acceleration is the one-sided value inside the move (as the Robotics Toolbox reports it).
     #[inline]
     pub fn eval(&self, t: f64) -> (f64, f64, f64) {
-        let t = t.clamp(0.0, self.duration());
+        // max/min rather than clamp: a non-finite duration must not panic (the caller reports it)
+        let t = t.max(0.0).min(self.duration());
         let (s, v, a) = if t < self.t1 {
             ramp(self.shape, self.v0, self.vc, self.t1, t)
         } else {

@@ -97,7 +97,7 @@ impl Spline {
 
     /// Value, first and second derivative at t (relative to the first knot; clamped to the knots).
     pub fn eval(&self, t: f64, q: &mut [f64], qd: &mut [f64], qdd: &mut [f64]) {
-        let t = (t + self.times[0]).clamp(self.times[0], self.times[self.times.len() - 1]);
+        let t = (t + self.times[0]).max(self.times[0]).min(self.times[self.times.len() - 1]);
         let k = match self.times.partition_point(|&tk| tk <= t) {
             0 => 0,
             p => (p - 1).min(self.times.len() - 2),
