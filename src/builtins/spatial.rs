@@ -163,18 +163,20 @@ fn conj(c: &mut Call) -> Result<Value, Diag> {
 
 fn normalize(c: &mut Call) -> Result<Value, Diag> {
     let v = c.value(0)?.clone();
-    let n = match &v {
-        Value::Quat(q) => q.norm(),
-        Value::Vector(x) => x.norm(),
+    // scaled by the largest entry first, so that squaring neither overflows (1e308) nor underflows (1e-200)
+    let entries: Vec<f64> = match &v {
+        Value::Quat(q) => q.coords.iter().copied().collect(),
+        Value::Vector(x) => x.iter().copied().collect(),
         _ => return Err(c.type_error(0, &v)),
     };
-    if n < 1e-300 {
+    let scale = entries.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+    if scale == 0.0 {
         return Err(c.error_at(0, "robo::value::zero", "cannot normalize a zero value", "norm 0"));
     }
+    let n = entries.iter().map(|x| (x / scale).powi(2)).sum::<f64>().sqrt();
     Ok(match v {
-        Value::Quat(q) => quat_value(*q / n),
-        Value::Vector(x) => Value::vector(&*x / n),
-        _ => unreachable!("checked above"),
+        Value::Quat(q) => quat_value((*q / scale) / n),
+        _ => Value::vector(nalgebra::DVector::from_iterator(entries.len(), entries.iter().map(|x| x / scale / n))),
     })
 }
 

@@ -104,6 +104,20 @@ fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
         UrdfError::NoJoints => {
             c.error_at(0, "robo::urdf::no_joints", "the chain to the tip has no movable joint", "no joints")
         }
+        UrdfError::Cycle { link } => c
+            .error_at(
+                0,
+                "robo::urdf::cycle",
+                format!("the joints of `{file}` form a cycle through link `{link}`"),
+                "a cycle",
+            )
+            .with_help("each link has at most one parent joint, and following the parents ends at the root"),
+        UrdfError::NotFinite { joint } => c.error_at(
+            0,
+            "robo::urdf::not_finite",
+            format!("joint `{joint}` has an origin or axis that is not a finite number (inf or nan)"),
+            "not finite",
+        ),
     })?;
     let n = robot.n();
     Ok(Value::Robot(Rc::new(RobotValue {

@@ -7,7 +7,12 @@ pub fn rank(m: &DMatrix<f64>) -> usize {
     if m.is_empty() {
         return 0;
     }
-    let sv = m.clone().svd(false, false).singular_values;
+    // scaled by the largest entry first: the SVD of entries near 1e308 overflows, of 1e-300 underflows
+    let scale = m.amax();
+    if scale == 0.0 || !scale.is_finite() {
+        return 0;
+    }
+    let sv = (m / scale).svd(false, false).singular_values;
     let max = sv.iter().cloned().fold(0.0, f64::max);
     let tol = max * f64::EPSILON * m.nrows().max(m.ncols()) as f64;
     sv.iter().filter(|s| **s > tol).count()

@@ -2,6 +2,8 @@
 //! folded into the neighbouring placements, inertials and collision shapes kept per link.
 //! Parsing (and reading the file) happens outside the engine; this works on `urdf_rs::Robot`.
 
+use std::collections::{HashMap, HashSet};
+
 use nalgebra::{Translation3, Unit, Vector3};
 
 use super::chain::{Iso, Joint, JointKind, Robot};
@@ -49,6 +51,16 @@ pub enum UrdfError {
     },
     /// The chain has no movable joint.
     NoJoints,
+    /// Walking from the tip towards the root comes back to a link: the joints form a cycle.
+    Cycle {
+        /// a link on the cycle
+        link: String,
+    },
+    /// A joint's origin or axis holds a number that is not finite.
+    NotFinite {
+        /// the joint
+        joint: String,
+    },
 }
 
 /// The transform of a URDF origin: translation xyz, rotation Rz(y)·Ry(p)·Rx(r).
@@ -96,12 +108,8 @@ fn collisions(link: &urdf_rs::Link, resolve: &dyn Fn(&str) -> String) -> Vec<Col
 
 /// The links with no child joint.
 pub fn leaves(model: &urdf_rs::Robot) -> Vec<String> {
-    model
-        .links
-        .iter()
-        .filter(|l| !model.joints.iter().any(|j| j.parent.link == l.name))
-        .map(|l| l.name.clone())
-        .collect()
+    let parents: HashSet<&str> = model.joints.iter().map(|j| j.parent.link.as_str()).collect();
+    model.links.iter().filter(|l| !parents.contains(l.name.as_str())).map(|l| l.name.clone()).collect()
 }
 
 /// Builds the serial chain from the root to `tip` (or to the only leaf). `resolve` maps mesh file names
@@ -111,25 +119,28 @@ pub fn robot_from_urdf(
     tip: Option<&str>,
     resolve: &dyn Fn(&str) -> String,
 ) -> Result<Robot, UrdfError> {
+    // lookups by name in hash maps: loading is linear in the number of joints
+    let links_by_name: HashMap<&str, &urdf_rs::Link> = model.links.iter().map(|l| (l.name.as_str(), l)).collect();
     for j in &model.joints {
         for l in [&j.parent.link, &j.child.link] {
-            if !model.links.iter().any(|k| &k.name == l) {
+            if !links_by_name.contains_key(l.as_str()) {
                 return Err(UrdfError::UnknownLink { joint: j.name.clone(), link: l.clone() });
             }
         }
+        let numbers = j.origin.xyz.iter().chain(j.origin.rpy.iter()).chain(j.axis.xyz.iter());
+        if numbers.copied().any(|x: f64| !x.is_finite()) {
+            return Err(UrdfError::NotFinite { joint: j.name.clone() });
+        }
     }
-    let roots: Vec<String> = model
-        .links
-        .iter()
-        .filter(|l| !model.joints.iter().any(|j| j.child.link == l.name))
-        .map(|l| l.name.clone())
-        .collect();
+    let joint_to: HashMap<&str, &urdf_rs::Joint> = model.joints.iter().map(|j| (j.child.link.as_str(), j)).collect();
+    let roots: Vec<String> =
+        model.links.iter().filter(|l| !joint_to.contains_key(l.name.as_str())).map(|l| l.name.clone()).collect();
     if roots.len() != 1 {
         return Err(UrdfError::Root { roots });
     }
     let tip = match tip {
         Some(t) => {
-            if !model.links.iter().any(|l| l.name == t) {
+            if !links_by_name.contains_key(t) {
                 return Err(UrdfError::UnknownTip {
                     tip: t.to_string(),
                     links: model.links.iter().map(|l| l.name.clone()).collect(),
@@ -145,15 +156,19 @@ pub fn robot_from_urdf(
             l[0].clone()
         }
     };
-    // walk up from the tip to the root
+    // walk up from the tip to the root; a link seen twice is a cycle
     let mut path: Vec<&urdf_rs::Joint> = Vec::new();
     let mut at = tip.as_str();
-    while let Some(j) = model.joints.iter().find(|j| j.child.link == at) {
+    let mut seen: HashSet<&str> = HashSet::new();
+    while let Some(j) = joint_to.get(at) {
+        if !seen.insert(at) {
+            return Err(UrdfError::Cycle { link: at.to_string() });
+        }
         path.push(j);
         at = &j.parent.link;
     }
     path.reverse();
-    let link_of = |name: &str| model.links.iter().find(|l| l.name == name);
+    let link_of = |name: &str| links_by_name.get(name).copied();
     let root = link_of(&roots[0]).cloned();
     let mut links = vec![Link {
         name: roots[0].clone(),
