@@ -8,9 +8,12 @@
 //! Relative paths are relative to the folder of the script that names them (the REPL: the current folder);
 //! `--out DIR` sends relative written paths into DIR instead.
 
+use std::cell::RefCell;
+use std::collections::HashSet;
 use std::fs;
 use std::io::Read;
 use std::path::{Component, Path, PathBuf};
+use std::rc::Rc;
 use std::sync::atomic::AtomicBool;
 use std::sync::Arc;
 use std::time::Duration;
@@ -76,6 +79,22 @@ pub struct Caps {
     pub interrupt: Arc<AtomicBool>,
     /// The budget of the run in progress (made by [`Caps::start_run`]).
     pub budget: Budget,
+    /// Where writes may land (`robo run`: the script's folder, or `--out`); `None`: anywhere the policy allows
+    /// (`--allow-write`, the REPL, the library).
+    pub write_root: Option<PathBuf>,
+    /// Every file the session read (the scripts, `use`d files, URDFs): never overwritten by the run.
+    pub read_files: Rc<RefCell<HashSet<PathBuf>>>,
+}
+
+/// Why a write was refused although the policy allows writing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum WriteRefusal {
+    /// The target is a `.robo` script.
+    Script,
+    /// The run read this file.
+    ReadByRun,
+    /// The target is outside the folder writes may land in.
+    Outside(PathBuf),
 }
 
 /// Why a file could not be read or written.
@@ -101,6 +120,13 @@ pub enum FileError {
         path: PathBuf,
         /// its size in bytes
         size: u64,
+    },
+    /// A write that would overwrite a script or a file the run read, or land outside its folder.
+    WriteRefused {
+        /// the path as resolved
+        path: PathBuf,
+        /// why
+        why: WriteRefusal,
     },
     /// The operating system's error.
     Io {
@@ -136,6 +162,24 @@ impl FileError {
                 },
                 path.display()
             )),
+            FileError::WriteRefused { why, .. } => {
+                let (reason, help) = match why {
+                    WriteRefusal::Script => (
+                        "it is a .robo script".to_string(),
+                        "write plots and tables to .svg and .csv files".to_string(),
+                    ),
+                    WriteRefusal::ReadByRun => (
+                        "this run read it".to_string(),
+                        "write to another file name; a run never overwrites its own inputs".to_string(),
+                    ),
+                    WriteRefusal::Outside(root) => (
+                        format!("it is outside `{}`, where this run writes", root.display()),
+                        "write next to the script, or run with --out DIR or --allow-write".to_string(),
+                    ),
+                };
+                Diag::error("robo::io::refused", format!("refusing to write `{given}`: {reason}"), span, "refused")
+                    .with_help(help)
+            }
             FileError::NotAFile { .. } => {
                 Diag::error("robo::io::read", format!("`{given}` is not a regular file"), span, "not a file")
                     .with_help("give the path of a file (not a folder or a device)")
@@ -244,7 +288,15 @@ impl Caps {
     pub fn read_text(&self, path: &str, base: Option<&Path>) -> Result<(PathBuf, String), FileError> {
         let p = self.read_path(path, base)?;
         let text = read_regular(&p)?;
+        self.note_read(&p);
         Ok((p, text))
+    }
+
+    /// Records that the session read `path` (so no run overwrites it).
+    pub fn note_read(&self, path: &Path) {
+        let p = normalise(path, None);
+        let p = p.canonicalize().unwrap_or(p);
+        self.read_files.borrow_mut().insert(p);
     }
 
     /// Writes a file a script names: relative paths go next to the script (`base`) or into `--out`.
@@ -258,6 +310,21 @@ impl Caps {
         let p = normalise(given, base);
         if let Policy::Sandbox { roots } = &self.policy {
             return Err(FileError::Refused { path: p, write: true, roots: roots.clone() });
+        }
+        let refuse = |why| Err(FileError::WriteRefused { path: p.clone(), why });
+        if p.extension().is_some_and(|e| e == "robo") {
+            return refuse(WriteRefusal::Script);
+        }
+        let resolved = p.canonicalize().unwrap_or_else(|_| p.clone());
+        if self.read_files.borrow().contains(&resolved) {
+            return refuse(WriteRefusal::ReadByRun);
+        }
+        if let Some(root) = &self.write_root {
+            let root_resolved = root.canonicalize().unwrap_or_else(|_| root.clone());
+            let parent = p.parent().map(|d| d.canonicalize().unwrap_or_else(|_| d.to_path_buf()));
+            if !(p.starts_with(root) || parent.is_some_and(|d| d.starts_with(&root_resolved))) {
+                return refuse(WriteRefusal::Outside(root.clone()));
+            }
         }
         fs::write(&p, data).map_err(|error| FileError::Io { path: p.clone(), error })?;
         Ok(p)

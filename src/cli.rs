@@ -57,6 +57,9 @@ pub enum Command {
         /// strict limits (10 s, 10⁹ steps, 10⁷ numbers per value) unless --timeout/--max-steps say otherwise.
         #[arg(long)]
         sandbox: bool,
+        /// Let the script write files anywhere (by default only next to itself, or under --out).
+        #[arg(long)]
+        allow_write: bool,
     },
     /// Parse and check a script without running it.
     Check {
@@ -83,7 +86,7 @@ fn read(path: &Path) -> Result<String, i32> {
             FileError::Io { error, .. } => error.to_string(),
             FileError::NotAFile { .. } => "not a regular file".to_string(),
             FileError::TooLarge { size, .. } => format!("{size} bytes, more than a script may have"),
-            FileError::Refused { .. } => "refused".to_string(),
+            FileError::Refused { .. } | FileError::WriteRefused { .. } => "refused".to_string(),
         };
         eprintln!("error[robo::io]: cannot read `{}`: {why}", path.display());
         2
@@ -159,7 +162,7 @@ fn run_caps(
 pub fn main_with(cli: Cli) -> i32 {
     match cli.command {
         None | Some(Command::Repl) => crate::repl::run(),
-        Some(Command::Run { file, format, out, timeout, max_steps, sandbox }) => {
+        Some(Command::Run { file, format, out, timeout, max_steps, sandbox, allow_write }) => {
             let from_stdin = file.as_os_str() == "-";
             let text = if from_stdin { read_stdin() } else { read(&file) };
             let Ok(text) = text else { return 2 };
@@ -173,7 +176,12 @@ pub fn main_with(cli: Cli) -> i32 {
                     return 2;
                 }
             }
-            let caps = run_caps(&file, out, timeout, max_steps, sandbox);
+            let mut caps = run_caps(&file, out, timeout, max_steps, sandbox);
+            if !allow_write && !from_stdin {
+                // writes land next to the script, or under --out
+                let folder = file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+                caps.write_root = Some(caps.out.clone().unwrap_or_else(|| crate::caps::normalise(folder, None)));
+            }
             let mut session = Session::with_caps(Output::stdio(format), caps);
             session.interp.stack_budget = crate::eval::CLI_STACK_BUDGET;
             if from_stdin {

@@ -220,6 +220,7 @@ impl Session {
     pub fn add_source(&mut self, name: &str, text: &str, path: Option<&Path>) -> u32 {
         let id = self.output.sources.add(name, text);
         if let Some(p) = path {
+            self.caps.note_read(p);
             let dir = p.parent().map(Path::to_path_buf).unwrap_or_default();
             let dir = if dir.as_os_str().is_empty() { PathBuf::from(".") } else { dir };
             self.loads.dirs.insert(id, dir);

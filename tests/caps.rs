@@ -182,3 +182,35 @@ fn ctrl_c_in_the_repl_interrupts_the_line_and_keeps_the_bindings() {
     assert!(se.contains("interrupted"), "{se}");
     assert!(so.contains("a + 1 = 42"), "the binding made before survives: {so} / {se}");
 }
+
+#[test]
+fn a_run_never_overwrites_scripts_or_its_inputs_and_writes_only_beside_itself() {
+    let d = fresh("writes");
+    let s = d.join("s");
+    std::fs::create_dir_all(&s).unwrap();
+    std::fs::copy(concat!(env!("CARGO_MANIFEST_DIR"), "/stdlib/robots/ur5.urdf"), s.join("arm.urdf")).unwrap();
+    let cases = [
+        ("script.robo", "write_csv([[1, 2]], \"other.robo\")\n", "it is a .robo script"),
+        ("itself.robo", "write_csv([[1, 2]], \"itself.robo\")\n", "it is a .robo script"),
+        ("input.robo", "let arm = urdf(\"arm.urdf\")\nwrite_csv([[1, 2]], \"arm.urdf\")\n", "this run read it"),
+        ("outside.robo", "write_csv([[1, 2]], \"../outside.csv\")\n", "where this run writes"),
+    ];
+    for (name, text, why) in cases {
+        std::fs::write(s.join(name), text).unwrap();
+        let out = robo(&["run", name], &s);
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(2), "{name}: {err}");
+        assert!(err.contains("robo::io::refused") && err.contains(why), "{name}: {err}");
+    }
+    assert!(std::fs::read_to_string(s.join("itself.robo")).unwrap().starts_with("write_csv"), "the script is intact");
+    assert!(std::fs::read_to_string(s.join("arm.urdf")).unwrap().contains("<robot"), "the input is intact");
+    assert!(!d.join("outside.csv").exists());
+    // --allow-write lets it write elsewhere; --out makes DIR the place
+    assert_eq!(robo(&["run", "--allow-write", "outside.robo"], &s).status.code(), Some(0));
+    assert!(d.join("outside.csv").is_file());
+    std::fs::write(s.join("beside.robo"), "write_csv([[1, 2]], \"t.csv\")\n").unwrap();
+    let o = d.join("o");
+    std::fs::create_dir_all(&o).unwrap();
+    assert_eq!(robo(&["run", "--out", o.to_str().unwrap(), "beside.robo"], &s).status.code(), Some(0));
+    assert!(o.join("t.csv").is_file());
+}
