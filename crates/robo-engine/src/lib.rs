@@ -4,6 +4,7 @@
 //! converts between values and engine types. A test (`tests/engine_boundary.rs`) fails if this changes.
 
 pub mod budget;
+pub mod collision;
 pub mod control;
 pub mod dynamics;
 pub mod kinematics;
