@@ -126,13 +126,16 @@ fn placed(solid: &Solid, at: &Iso) -> (Box<dyn Shape>, Pose) {
 }
 
 /// The robot's shapes at q: (link, shape, pose).
-fn robot_shapes(robot: &Robot, radius: f64, q: &[f64]) -> Result<Vec<(usize, Box<dyn Shape>, Pose)>, CollisionError> {
+/// A link's shape placed in the world: (link, shape, pose).
+type LinkSolid = (usize, Box<dyn Shape>, Pose);
+
+fn robot_shapes(robot: &Robot, radius: f64, q: &[f64]) -> Result<Vec<LinkSolid>, CollisionError> {
     if q.len() != robot.n() {
         return Err(CollisionError::Size { expected: robot.n() });
     }
     let frames = fk::frames(robot, q).map_err(|_| CollisionError::Size { expected: robot.n() })?;
     let links = robot.links();
-    let mut out: Vec<(usize, Box<dyn Shape>, Pose)> = Vec::new();
+    let mut out: Vec<LinkSolid> = Vec::new();
     if links.iter().any(|l| !l.collision.is_empty()) {
         for (i, link) in links.iter().enumerate() {
             let Some(frame) = frames.get(i) else { continue };
