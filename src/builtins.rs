@@ -5,6 +5,7 @@
 //! and the function list in `docs/language.md` are generated from the same entries.
 
 pub mod args;
+mod collision;
 pub mod control;
 mod dynamics;
 mod kinematics;
@@ -56,6 +57,8 @@ pub enum PTy {
     Controller,
     /// A trajectory.
     Trajectory,
+    /// A world of obstacles.
+    World,
 }
 
 impl PTy {
@@ -76,6 +79,7 @@ impl PTy {
             PTy::Robot => "a robot",
             PTy::Controller => "a controller (pid, pd_gravity, computed_torque, cascade)",
             PTy::Trajectory => "a trajectory (ptp, spline, lin, circ, bezier, sequence)",
+            PTy::World => "a world (`world NAME { box … }`)",
         }
     }
 
@@ -94,6 +98,7 @@ impl PTy {
             PTy::Robot => t == Type::Robot,
             PTy::Controller => t == Type::Controller,
             PTy::Trajectory => t == Type::Trajectory,
+            PTy::World => t == Type::World,
         }
     }
 }
@@ -264,6 +269,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(dynamics::BUILTINS.iter());
         v.extend(control::BUILTINS.iter());
         v.extend(trajectory::BUILTINS.iter());
+        v.extend(collision::BUILTINS.iter());
         v.extend(plot::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());

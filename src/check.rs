@@ -332,6 +332,25 @@ impl Checker {
                 }
             },
             Stmt::Robot(def) => self.robot(def, top),
+            Stmt::World(def) => {
+                if !top {
+                    self.error(Diag::error(
+                        "robo::world::nested",
+                        "worlds are defined at the top level of a script",
+                        def.name.span,
+                        "inside a block",
+                    ));
+                }
+                for item in &def.items {
+                    for d in crate::world::check_item(item) {
+                        self.error(d);
+                    }
+                    for (_, e) in &item.args {
+                        self.expr(e);
+                    }
+                }
+                self.define(&def.name.name, Info { ty: Some(Type::World), ..Info::default() });
+            }
             Stmt::Expr(e) => {
                 self.expr(e);
             }

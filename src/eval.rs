@@ -242,6 +242,10 @@ impl Interp {
                 self.assign(name, v)?;
             }
             Stmt::Fn(def) => self.bind(&def.name.name, Value::Func(def.clone()), top),
+            Stmt::World(def) => {
+                let w = crate::world::build(&mut RobotCells { interp: self, host }, def)?;
+                self.bind(&def.name.name, crate::world::value(w), top);
+            }
             Stmt::Robot(def) => {
                 let r = crate::robots::build(&mut RobotCells { interp: self, host }, def)?;
                 self.bind(&def.name.name, Value::Robot(Rc::new(r)), top);

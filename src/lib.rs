@@ -19,3 +19,4 @@ pub mod session;
 pub mod stdlib;
 pub mod syntax;
 pub mod value;
+pub mod world;

@@ -6,6 +6,7 @@ mod print;
 mod robot;
 mod table;
 mod trajectory;
+mod world;
 
 use std::rc::Rc;
 
@@ -17,6 +18,7 @@ pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
 pub use table::Table;
 pub use trajectory::{follow_text, TrajValue, Which, TRAJ_FIELDS};
+pub use world::{WorldValue, WORLD_FIELDS};
 
 use crate::syntax::FnDef;
 
@@ -67,6 +69,8 @@ pub enum Value {
     Method(Rc<TrajValue>, Which),
     /// A table of named columns (what `sample` returns).
     Table(Rc<Table>),
+    /// A world of obstacles (`world NAME { … }`).
+    World(Rc<WorldValue>),
 }
 
 /// A builtin function by identity: its index in the registry (`builtins::all()`) and its name. Values refer
@@ -127,6 +131,8 @@ pub enum Type {
     Trajectory,
     /// table
     Table,
+    /// world
+    World,
 }
 
 impl Type {
@@ -150,6 +156,7 @@ impl Type {
             Type::Sim => "simulation",
             Type::Trajectory => "trajectory",
             Type::Table => "table",
+            Type::World => "world",
         }
     }
 
@@ -196,6 +203,7 @@ impl Value {
             Value::Sim(_) => Type::Sim,
             Value::Trajectory(_) => Type::Trajectory,
             Value::Table(_) => Type::Table,
+            Value::World(_) => Type::World,
         }
     }
 
@@ -212,6 +220,7 @@ impl Value {
             Value::Vector(_) => &["x", "y", "z"],
             Value::Robot(_) => ROBOT_FIELDS,
             Value::Table(_) => &["rows", "columns", "data"],
+            Value::World(_) => WORLD_FIELDS,
             _ => &[],
         };
         let mut names: Vec<String> = fixed.iter().map(|s| s.to_string()).collect();

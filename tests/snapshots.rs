@@ -51,3 +51,4 @@ stage!(robot, "cases/robot/**/*.robo");
 stage!(dynamics, "cases/dynamics/**/*.robo");
 stage!(trajectory, "cases/trajectory/**/*.robo");
 stage!(limits, "cases/limits/**/*.robo");
+stage!(world, "cases/world/**/*.robo");

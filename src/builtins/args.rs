@@ -545,6 +545,14 @@ impl Call<'_> {
         }
     }
 
+    /// Argument `i` as a world.
+    pub fn world(&self, i: usize) -> Result<Rc<crate::value::WorldValue>, Diag> {
+        match self.value(i)? {
+            Value::World(w) => Ok(w.clone()),
+            v => Err(self.type_error(i, v)),
+        }
+    }
+
     /// Argument `i` as a joint vector of the robot's length.
     pub fn joints(&self, i: usize, robot: &crate::value::RobotValue) -> Result<Vec<f64>, Diag> {
         self.joints_ref(i, robot).map(<[f64]>::to_vec)

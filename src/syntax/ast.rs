@@ -54,8 +54,34 @@ pub enum Stmt {
     Set { key: Ident, value: Ident, span: Span },
     /// `robot NAME "title" from OTHER { … }`
     Robot(Rc<RobotDef>),
+    /// `world NAME { box size: … at: …; … }`
+    World(Rc<WorldDef>),
     /// A bare expression: printed as `source = value`.
     Expr(Expr),
+}
+
+/// A world definition: named obstacles.
+#[derive(Debug)]
+pub struct WorldDef {
+    /// Its name.
+    pub name: Ident,
+    /// The obstacles, in order.
+    pub items: Vec<WorldItem>,
+    /// The whole definition.
+    pub span: Span,
+}
+
+/// One obstacle of a world: `box size: [0.2, 0.2, 1] at: trans(1, 0, 0)`.
+#[derive(Debug)]
+pub struct WorldItem {
+    /// The solid: box, sphere, cylinder, capsule, mesh.
+    pub kind: Ident,
+    /// A file name after the kind (`mesh "part.stl"`).
+    pub file: Option<(String, Span)>,
+    /// Its settings, `name: value`.
+    pub args: Vec<(Ident, Expr)>,
+    /// The whole item.
+    pub span: Span,
 }
 
 /// A robot definition.
@@ -117,6 +143,7 @@ impl Stmt {
             | Stmt::Set { span, .. } => *span,
             Stmt::Fn(f) => f.span,
             Stmt::Robot(r) => r.span,
+            Stmt::World(w) => w.span,
             Stmt::Block(b) => b.span,
             Stmt::Break(span) | Stmt::Continue(span) => *span,
             Stmt::Expr(e) => e.span,

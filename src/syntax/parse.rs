@@ -103,6 +103,9 @@ fn rule_phrase(rule: &Rule) -> &'static str {
         Rule::program | Rule::stmt => "a statement",
         Rule::keyword => "a keyword",
         Rule::robot_stmt | Rule::ctx_robot => "`robot`",
+        Rule::world_stmt | Rule::ctx_world => "`world`",
+        Rule::world_body => "a world block `{ … }`",
+        Rule::world_item => "an obstacle such as `box size: [x, y, z] at: POSE`",
         Rule::robot_body => "a robot block `{ … }`",
         Rule::dh_block | Rule::ctx_dh => "`dh standard { … }`",
         Rule::dh_conv => "`standard` or `modified`",
@@ -424,6 +427,33 @@ impl Builder {
                 let key = self.ident(inner.next().unwrap());
                 let value = self.ident(inner.next().unwrap());
                 Stmt::Set { key, value, span }
+            }
+            Rule::world_stmt => {
+                inner.next(); // `world`
+                let name = self.ident(inner.next().unwrap());
+                let mut items = Vec::new();
+                for item in inner.next().map(|b| b.into_inner()).into_iter().flatten() {
+                    let span = self.span(&item);
+                    let mut parts = item.into_inner();
+                    let kind = self.ident(parts.next().unwrap());
+                    let (mut file, mut args) = (None, Vec::new());
+                    for part in parts {
+                        match part.as_rule() {
+                            Rule::string => {
+                                let s = self.span(&part);
+                                file = Some((self.string(part), s));
+                            }
+                            _ => {
+                                let mut kv = part.into_inner();
+                                let key = kv.next().unwrap();
+                                let key = Ident { name: self.intern(key.as_str()), span: self.span(&key) };
+                                args.push((key, self.expr(kv.next().unwrap())));
+                            }
+                        }
+                    }
+                    items.push(WorldItem { kind, file, args, span });
+                }
+                Stmt::World(Rc::new(WorldDef { name, items, span }))
             }
             Rule::robot_stmt => {
                 inner.next(); // `robot`

@@ -36,6 +36,7 @@ pub fn to_json(value: &Value) -> Json {
         }),
         Value::Builtin(b) => json!({"name": b.name, "builtin": true}),
         Value::Controller(c) => json!({"controller": c.describe()}),
+        Value::World(w) => json!({"world": w.name, "obstacles": w.world.obstacles.len()}),
         Value::Sim(s) => json!({
             "t": s.record.t,
             "q": s.record.q,

@@ -1,0 +1,159 @@
+//! The world block: `world NAME { box size: [x, y, z] at: POSE; sphere radius: r at: POSE; … }`, checked
+//! statically (which solids, which settings) and built into a world value when it runs. The checker and the
+//! builder read the same table of solids.
+
+use std::rc::Rc;
+
+use nalgebra::Vector3;
+
+use crate::diag::{did_you_mean, Diag};
+use crate::robots::Cells;
+use crate::syntax::{WorldDef, WorldItem};
+use crate::value::{format_number, Value, WorldValue};
+use robo_engine::collision::{Obstacle, Solid, World};
+use robo_engine::model::Iso;
+
+/// The solids a world holds and their settings: (name, required, what each is).
+pub const SOLIDS: &[(&str, &[&str])] = &[
+    ("box", &["size"]),
+    ("sphere", &["radius"]),
+    ("cylinder", &["radius", "height"]),
+    ("capsule", &["radius", "height"]),
+];
+
+/// Every setting a solid may have besides its required ones.
+const OPTIONAL: &[&str] = &["at"];
+
+fn settings_help(kind: &str) -> String {
+    match kind {
+        "box" => "a box takes `size: [x, y, z]` (full side lengths) and `at: POSE`".into(),
+        "sphere" => "a sphere takes `radius: r` and `at: POSE`".into(),
+        "cylinder" => "a cylinder (along its z axis) takes `radius: r`, `height: h` and `at: POSE`".into(),
+        _ => "a capsule (a segment along z, thickened) takes `radius: r`, `height: h` and `at: POSE`".into(),
+    }
+}
+
+/// The static problems of one obstacle: an unknown solid, an unknown, repeated or missing setting.
+pub fn check_item(item: &WorldItem) -> Vec<Diag> {
+    let kind = &*item.kind.name;
+    let mut out = Vec::new();
+    if kind == "mesh" {
+        out.push(
+            Diag::error("robo::world::mesh", "mesh obstacles are not supported yet", item.kind.span, "a mesh")
+                .with_help("approximate it by boxes, spheres, cylinders and capsules"),
+        );
+        return out;
+    }
+    let Some((_, required)) = SOLIDS.iter().find(|(n, _)| *n == kind) else {
+        let names = SOLIDS.iter().map(|(n, _)| *n);
+        let mut d = Diag::error("robo::world::solid", format!("unknown solid `{kind}`"), item.kind.span, "not a solid");
+        d.help = Some(match did_you_mean(kind, names) {
+            Some(s) => format!("did you mean `{s}`?"),
+            None => "a world holds box, sphere, cylinder and capsule".into(),
+        });
+        out.push(d);
+        return out;
+    };
+    if let Some((_, span)) = &item.file {
+        out.push(Diag::error("robo::world::setting", format!("a {kind} takes no file name"), *span, "not expected"));
+    }
+    let mut seen: Vec<&str> = Vec::new();
+    for (key, _) in &item.args {
+        let k = &*key.name;
+        if !required.contains(&k) && !OPTIONAL.contains(&k) {
+            let known = required.iter().chain(OPTIONAL).copied();
+            let mut d = Diag::error(
+                "robo::world::setting",
+                format!("a {kind} has no setting `{k}`"),
+                key.span,
+                "unknown setting",
+            );
+            d.help = Some(match did_you_mean(k, known) {
+                Some(s) => format!("did you mean `{s}:`? {}", settings_help(kind)),
+                None => settings_help(kind),
+            });
+            out.push(d);
+        } else if seen.contains(&k) {
+            out.push(Diag::error("robo::world::setting", format!("`{k}` is given twice"), key.span, "again"));
+        }
+        seen.push(k);
+    }
+    for r in *required {
+        if !seen.contains(r) {
+            out.push(
+                Diag::error("robo::world::missing", format!("this {kind} needs `{r}:`"), item.span, format!("no {r}"))
+                    .with_help(settings_help(kind)),
+            );
+        }
+    }
+    out
+}
+
+/// Builds the world value of a definition (checked already): each setting evaluated and validated.
+pub fn build<C: Cells>(cx: &mut C, def: &WorldDef) -> Result<WorldValue, C::Stop> {
+    let mut obstacles = Vec::with_capacity(def.items.len());
+    for item in &def.items {
+        let kind = &*item.kind.name;
+        let mut size: Option<Vector3<f64>> = None;
+        let (mut radius, mut height, mut at) = (None, None, Iso::identity());
+        for (key, e) in &item.args {
+            let v = cx.eval(e)?;
+            let positive = |x: f64, what: &str| -> Result<f64, Diag> {
+                if x > 0.0 && x.is_finite() {
+                    Ok(x)
+                } else {
+                    Err(Diag::error(
+                        "robo::world::size",
+                        format!("a {what} is a length > 0, found {}", format_number(x)),
+                        e.span,
+                        "not > 0",
+                    ))
+                }
+            };
+            match (&*key.name, v) {
+                ("size", Value::Vector(s)) if s.len() == 3 => {
+                    for x in s.iter() {
+                        positive(*x, "side length")?;
+                    }
+                    size = Some(Vector3::new(s[0], s[1], s[2]));
+                }
+                ("radius", Value::Num(x)) => radius = Some(positive(x, "radius")?),
+                ("height", Value::Num(x)) => height = Some(positive(x, "height")?),
+                ("at", Value::Pose(p)) => at = *p,
+                (k, other) => {
+                    let wanted = match k {
+                        "size" => "a vector [x, y, z] of side lengths",
+                        "at" => "a pose, e.g. trans(1, 0, 0.5)",
+                        _ => "a length",
+                    };
+                    return Err(Diag::error(
+                        "robo::type::argument",
+                        format!("`{k}:` of a {kind} is {wanted}, found {}", other.ty().phrase()),
+                        e.span,
+                        format!("this is {}", other.ty().phrase()),
+                    )
+                    .into());
+                }
+            }
+        }
+        let solid = match (kind, size, radius, height) {
+            ("box", Some(size), _, _) => Solid::Box { size },
+            ("sphere", _, Some(radius), _) => Solid::Sphere { radius },
+            ("cylinder", _, Some(radius), Some(height)) => Solid::Cylinder { radius, height },
+            ("capsule", _, Some(radius), Some(height)) => Solid::Capsule { radius, height },
+            // the checker reports unknown solids and missing settings before anything runs
+            _ => {
+                return Err(Diag::error("robo::world::missing", format!("this {kind} is incomplete"), item.span, "")
+                    .with_help(settings_help(kind))
+                    .into())
+            }
+        };
+        obstacles.push(Obstacle { solid, pose: at });
+    }
+    Ok(WorldValue { name: def.name.name.to_string(), world: World { obstacles } })
+}
+
+/// A world as a value.
+pub fn value(w: WorldValue) -> Value {
+    Value::World(Rc::new(w))
+}
