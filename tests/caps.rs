@@ -156,6 +156,7 @@ fn scripts_are_read_only_from_regular_files() {
 #[cfg(unix)]
 #[test]
 fn ctrl_c_in_the_repl_interrupts_the_line_and_keeps_the_bindings() {
+    use std::io::{BufRead, BufReader};
     let d = fresh("sigint");
     let mut child = Command::new(env!("CARGO_BIN_EXE_robo"))
         .arg("repl")
@@ -167,20 +168,43 @@ fn ctrl_c_in_the_repl_interrupts_the_line_and_keeps_the_bindings() {
         .spawn()
         .unwrap();
     let mut stdin = child.stdin.take().unwrap();
-    stdin.write_all(b"let a = 41\nfor i in 1..1e15 {\n  let y = i\n}\n").unwrap();
+    // one input: it prints, then loops; the loop is running once "go" has been read
+    stdin.write_all(b"let a = 41\nprint \"go\"; for i in 1..1e15 { let y = i }\n").unwrap();
     stdin.flush().unwrap();
-    // let the loop start, then interrupt it as a terminal's Ctrl-C would
-    std::thread::sleep(Duration::from_millis(700));
+    let mut out = BufReader::new(child.stdout.take().unwrap());
+    let mut seen = String::new();
+    while !seen.contains("go") {
+        let mut line = String::new();
+        if out.read_line(&mut line).unwrap() == 0 {
+            panic!("the REPL ended before the loop: {seen}");
+        }
+        seen.push_str(&line);
+    }
+    // interrupt it as a terminal's Ctrl-C would
     let status = Command::new("kill").arg("-INT").arg(child.id().to_string()).status().unwrap();
     assert!(status.success());
-    std::thread::sleep(Duration::from_millis(300));
     stdin.write_all(b"a + 1\n").unwrap();
     drop(stdin);
+    // read the rest on a thread, so a REPL that does not stop is killed instead of hanging the test
+    let reader = std::thread::spawn(move || {
+        let mut rest = String::new();
+        let _ = std::io::Read::read_to_string(&mut out, &mut rest);
+        rest
+    });
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(30) {
+            let _ = child.kill();
+            panic!("the REPL did not stop its loop");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let rest = reader.join().unwrap();
     let out = child.wait_with_output().unwrap();
-    let (so, se) = (String::from_utf8_lossy(&out.stdout), String::from_utf8_lossy(&out.stderr));
+    let se = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(0), "the REPL goes on and ends normally: {se}");
     assert!(se.contains("interrupted"), "{se}");
-    assert!(so.contains("a + 1 = 42"), "the binding made before survives: {so} / {se}");
+    assert!(rest.contains("a + 1 = 42"), "the binding made before survives: {rest} / {se}");
 }
 
 #[test]
