@@ -11,6 +11,7 @@ mod dynamics;
 mod kinematics;
 mod linalg;
 mod math;
+mod planning;
 mod plot;
 mod spatial;
 pub mod trajectory;
@@ -59,6 +60,8 @@ pub enum PTy {
     Trajectory,
     /// A world of obstacles.
     World,
+    /// A planned path.
+    Path,
 }
 
 impl PTy {
@@ -80,6 +83,7 @@ impl PTy {
             PTy::Controller => "a controller (pid, pd_gravity, computed_torque, cascade)",
             PTy::Trajectory => "a trajectory (ptp, spline, lin, circ, bezier, sequence)",
             PTy::World => "a world (`world NAME { box … }`)",
+            PTy::Path => "a path (what `plan` returns)",
         }
     }
 
@@ -99,6 +103,7 @@ impl PTy {
             PTy::Controller => t == Type::Controller,
             PTy::Trajectory => t == Type::Trajectory,
             PTy::World => t == Type::World,
+            PTy::Path => t == Type::Path,
         }
     }
 }
@@ -270,6 +275,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(control::BUILTINS.iter());
         v.extend(trajectory::BUILTINS.iter());
         v.extend(collision::BUILTINS.iter());
+        v.extend(planning::BUILTINS.iter());
         v.extend(plot::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());

@@ -2,6 +2,7 @@
 
 mod control;
 mod json;
+mod path;
 mod print;
 mod robot;
 mod table;
@@ -14,6 +15,7 @@ use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Ro
 
 pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
 pub use json::to_json;
+pub use path::{PathValue, PATH_FIELDS};
 pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
 pub use table::Table;
@@ -71,6 +73,8 @@ pub enum Value {
     Table(Rc<Table>),
     /// A world of obstacles (`world NAME { … }`).
     World(Rc<WorldValue>),
+    /// A planned path (`plan`, `smooth`).
+    Path(Rc<PathValue>),
 }
 
 /// A builtin function by identity: its index in the registry (`builtins::all()`) and its name. Values refer
@@ -133,6 +137,8 @@ pub enum Type {
     Table,
     /// world
     World,
+    /// path
+    Path,
 }
 
 impl Type {
@@ -157,6 +163,7 @@ impl Type {
             Type::Trajectory => "trajectory",
             Type::Table => "table",
             Type::World => "world",
+            Type::Path => "path",
         }
     }
 
@@ -204,6 +211,7 @@ impl Value {
             Value::Trajectory(_) => Type::Trajectory,
             Value::Table(_) => Type::Table,
             Value::World(_) => Type::World,
+            Value::Path(_) => Type::Path,
         }
     }
 
@@ -221,6 +229,7 @@ impl Value {
             Value::Robot(_) => ROBOT_FIELDS,
             Value::Table(_) => &["rows", "columns", "data"],
             Value::World(_) => WORLD_FIELDS,
+            Value::Path(_) => PATH_FIELDS,
             _ => &[],
         };
         let mut names: Vec<String> = fixed.iter().map(|s| s.to_string()).collect();

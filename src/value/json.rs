@@ -37,6 +37,14 @@ pub fn to_json(value: &Value) -> Json {
         Value::Builtin(b) => json!({"name": b.name, "builtin": true}),
         Value::Controller(c) => json!({"controller": c.describe()}),
         Value::World(w) => json!({"world": w.name, "obstacles": w.world.obstacles.len()}),
+        Value::Path(p) => json!({
+            "planner": p.planner,
+            "waypoints": p.path.waypoints,
+            "length": num(p.path.length()),
+            "iterations": p.path.iterations,
+            "checks": p.path.checks,
+            "nodes": p.path.nodes,
+        }),
         Value::Sim(s) => json!({
             "t": s.record.t,
             "q": s.record.q,

@@ -200,6 +200,25 @@ pub fn nearest(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<O
     Ok(best)
 }
 
+/// The clearance at q, the distance only (no closest points): what a planner needs; 0 when touching or
+/// penetrating, infinite in an empty world.
+pub fn clearance(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<f64, CollisionError> {
+    let shapes = robot_shapes(robot, radius, q)?;
+    let mut best = f64::INFINITY;
+    for o in &world.obstacles {
+        let (obstacle, p2) = placed(&o.solid, &o.pose);
+        for (_, shape, p1) in &shapes {
+            if let Ok(d) = query::distance(p1, shape.as_ref(), &p2, obstacle.as_ref()) {
+                best = best.min(d.distance);
+                if best <= 0.0 {
+                    return Ok(0.0);
+                }
+            }
+        }
+    }
+    Ok(best)
+}
+
 /// Whether the robot at q touches or penetrates an obstacle (clearance ≤ 0).
 pub fn collides(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<bool, CollisionError> {
     Ok(nearest(robot, radius, world, q)?.is_some_and(|n| n.distance <= 0.0))

@@ -10,6 +10,7 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod linalg;
 pub mod model;
+pub mod planning;
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod simd;
 pub mod spatial;

@@ -1,0 +1,438 @@
+//! Sampling-based motion planning in configuration space (lecture chapter 7): RRT-Connect, with a
+//! conservative edge check and shortcut smoothing. Deterministic for a seed; bounded by iterations, by the
+//! caller's budget and by a time limit.
+//!
+//! **Edges are free everywhere, not only where checked.** At a configuration with clearance d, no point of
+//! the arm moves farther than Σᵢ |Δqᵢ|·Rᵢ for a joint step Δq, where Rᵢ bounds the distance of every point
+//! moved by joint i from its axis (the lengths of the links after it, plus the capsule radius; 1 for a
+//! prismatic joint). The check advances along an edge by steps whose bound stays below the clearance of the
+//! state it starts from, and never by more than `step` in any joint.
+
+use std::time::{Duration, Instant};
+
+use rand::rngs::ChaCha8Rng;
+use rand::{RngExt, SeedableRng};
+
+use crate::budget::{Budget, Exhausted};
+use crate::collision::{self, World};
+use crate::model::{JointKind, Robot};
+
+/// What a planning problem is made of.
+pub struct Problem<'a> {
+    /// The arm.
+    pub robot: &'a Robot,
+    /// Its link capsule radius (robots without collision shapes).
+    pub radius: f64,
+    /// The obstacles.
+    pub world: &'a World,
+}
+
+/// How to plan.
+#[derive(Clone, Debug)]
+pub struct Options {
+    /// Seed of the random samples.
+    pub seed: u64,
+    /// The largest joint step between two checked states of an edge (rad or m).
+    pub step: f64,
+    /// The longest edge a tree grows by at once (joint-space distance); `None`: a fifth of the space's
+    /// diagonal.
+    pub range: Option<f64>,
+    /// Samples drawn at most.
+    pub max_iterations: usize,
+    /// Wall time at most.
+    pub time: Option<Duration>,
+    /// The caller's budget: each collision check spends one step.
+    pub budget: Budget,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            seed: 0,
+            step: 1f64.to_radians(),
+            range: None,
+            max_iterations: 100_000,
+            time: None,
+            budget: Budget::default(),
+        }
+    }
+}
+
+/// A planned path and what it cost.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Path {
+    /// The configurations from start to goal; consecutive ones joined by straight joint-space edges.
+    pub waypoints: Vec<Vec<f64>>,
+    /// Samples drawn.
+    pub iterations: usize,
+    /// Collision checks made.
+    pub checks: usize,
+    /// Nodes of both trees.
+    pub nodes: usize,
+    /// Wall time.
+    pub time: Duration,
+}
+
+impl Path {
+    /// The length in joint space: the sum of the Euclidean lengths of its edges.
+    pub fn length(&self) -> f64 {
+        self.waypoints.windows(2).map(|w| distance(&w[0], &w[1])).sum()
+    }
+}
+
+/// Why no path was found.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlanError {
+    /// A start or goal of the wrong length.
+    Size {
+        /// the joints of the robot
+        expected: usize,
+    },
+    /// The start or the goal is outside the joint limits.
+    OutsideLimits {
+        /// the goal (else the start)
+        goal: bool,
+        /// the joint (0-based)
+        joint: usize,
+    },
+    /// The start or the goal collides.
+    InCollision {
+        /// the goal (else the start)
+        goal: bool,
+        /// the closest pair there
+        nearest: collision::Nearest,
+    },
+    /// A joint the planner cannot sample: a prismatic joint without limits.
+    Unbounded {
+        /// the joint (0-based)
+        joint: usize,
+    },
+    /// The robot's geometry cannot be checked.
+    Collision(collision::CollisionError),
+    /// No path within the iterations or the time.
+    NotFound {
+        /// samples drawn
+        iterations: usize,
+        /// collision checks made
+        checks: usize,
+        /// the time limit ran out (else the iterations)
+        timed_out: bool,
+    },
+    /// The caller's budget ran out.
+    Stopped(Exhausted),
+}
+
+fn distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The sampling box: the joint limits, [−π, π] for revolute joints without limits.
+fn bounds(robot: &Robot) -> Result<Vec<(f64, f64)>, PlanError> {
+    robot
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| match (j.limits, j.kind) {
+            (Some((lo, hi)), _) if lo.is_finite() && hi.is_finite() => Ok((lo, hi)),
+            (_, JointKind::Revolute) => Ok((-std::f64::consts::PI, std::f64::consts::PI)),
+            (_, JointKind::Prismatic) => Err(PlanError::Unbounded { joint: i }),
+        })
+        .collect()
+}
+
+/// The collision checker of a problem: clearances, and the conservative edge check.
+struct Checker<'a> {
+    problem: &'a Problem<'a>,
+    /// Per joint: a bound of the distance from its axis of every point it moves (m per rad, or 1).
+    arm: Vec<f64>,
+    step: f64,
+    checks: usize,
+    budget: Budget,
+}
+
+impl<'a> Checker<'a> {
+    fn new(problem: &'a Problem<'a>, step: f64, budget: Budget) -> Self {
+        let robot = problem.robot;
+        let n = robot.n();
+        // the lengths of the fixed transforms after joint i, the tool and the radius bound the lever arm
+        let lengths: Vec<f64> = (0..n)
+            .map(|i| {
+                robot.joints[i].post.translation.vector.norm()
+                    + robot.joints.get(i + 1).map_or(0.0, |j| j.pre.translation.vector.norm())
+            })
+            .collect();
+        let geometry = problem
+            .robot
+            .links()
+            .iter()
+            .flat_map(|l| l.collision.iter())
+            .map(|c| c.origin.translation.vector.norm() + extent(&c.shape))
+            .fold(0.0, f64::max);
+        // a prismatic joint after joint i lengthens its lever by at most its stroke
+        let stroke = |k: usize| match (robot.joints[k].kind, robot.joints[k].limits) {
+            (JointKind::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
+            _ => 0.0,
+        };
+        let arm = (0..n)
+            .map(|i| match robot.joints[i].kind {
+                JointKind::Prismatic => 1.0,
+                JointKind::Revolute => {
+                    lengths[i..].iter().sum::<f64>()
+                        + (i + 1..n).map(stroke).sum::<f64>()
+                        + robot.tool.translation.vector.norm()
+                        + problem.radius
+                        + geometry
+                }
+            })
+            .collect();
+        Checker { problem, arm, step, checks: 0, budget }
+    }
+
+    /// The clearance at q (positive: free).
+    fn clearance(&mut self, q: &[f64]) -> Result<f64, PlanError> {
+        self.checks += 1;
+        self.budget.spend(1).map_err(PlanError::Stopped)?;
+        let p = self.problem;
+        collision::clearance(p.robot, p.radius, p.world, q).map_err(PlanError::Collision)
+    }
+
+    /// Whether the straight edge from a (free, with clearance `da`) to b is free at every configuration.
+    fn edge(&mut self, a: &[f64], b: &[f64], da: f64) -> Result<bool, PlanError> {
+        let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        let lever: f64 = delta.iter().zip(&self.arm).map(|(d, r)| d.abs() * r).sum();
+        let biggest = delta.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
+        if biggest == 0.0 {
+            return Ok(true);
+        }
+        let (mut s, mut d) = (0.0, da);
+        let mut q = a.to_vec();
+        while s < 1.0 {
+            // the largest advance whose motion bound stays within the clearance, and within `step`
+            let by_clearance = if lever > 0.0 { 0.9 * d / lever } else { 1.0 };
+            let by_step = self.step / biggest;
+            let ds = by_clearance.min(by_step).max(1e-9);
+            s = (s + ds).min(1.0);
+            for (k, x) in q.iter_mut().enumerate() {
+                *x = a[k] + s * delta[k];
+            }
+            d = self.clearance(&q)?;
+            if d <= 0.0 {
+                return Ok(false);
+            }
+        }
+        Ok(true)
+    }
+}
+
+fn extent(shape: &crate::model::link::Shape) -> f64 {
+    use crate::model::link::Shape;
+    match shape {
+        Shape::Box { size } => size.norm() / 2.0,
+        Shape::Cylinder { radius, length } | Shape::Capsule { radius, length } => {
+            (radius * radius + length * length / 4.0).sqrt() + radius
+        }
+        Shape::Sphere { radius } => *radius,
+        Shape::Mesh { .. } => 0.0,
+    }
+}
+
+struct Tree {
+    nodes: Vec<Vec<f64>>,
+    parent: Vec<usize>,
+    clearance: Vec<f64>,
+}
+
+impl Tree {
+    fn new(root: Vec<f64>, clearance: f64) -> Self {
+        Tree { nodes: vec![root], parent: vec![usize::MAX], clearance: vec![clearance] }
+    }
+
+    fn nearest(&self, q: &[f64]) -> usize {
+        let mut best = (0, f64::INFINITY);
+        for (i, n) in self.nodes.iter().enumerate() {
+            let d: f64 = n.iter().zip(q).map(|(a, b)| (a - b).powi(2)).sum();
+            if d < best.1 {
+                best = (i, d);
+            }
+        }
+        best.0
+    }
+
+    fn path_to_root(&self, mut i: usize) -> Vec<Vec<f64>> {
+        let mut out = Vec::new();
+        while i != usize::MAX {
+            out.push(self.nodes[i].clone());
+            i = self.parent[i];
+        }
+        out
+    }
+}
+
+enum Grow {
+    Trapped,
+    Advanced(usize),
+    Reached(usize),
+}
+
+/// Grows `tree` from its node nearest `target` towards it by at most `range`.
+fn extend(tree: &mut Tree, target: &[f64], range: f64, checker: &mut Checker) -> Result<Grow, PlanError> {
+    let near = tree.nearest(target);
+    let from = tree.nodes[near].clone();
+    let d = distance(&from, target);
+    let (to, reached) = if d <= range {
+        (target.to_vec(), true)
+    } else {
+        (from.iter().zip(target).map(|(a, b)| a + (b - a) * range / d).collect(), false)
+    };
+    if !checker.edge(&from, &to, tree.clearance[near])? {
+        return Ok(Grow::Trapped);
+    }
+    let c = checker.clearance(&to)?;
+    tree.nodes.push(to);
+    tree.parent.push(near);
+    tree.clearance.push(c);
+    let i = tree.nodes.len() - 1;
+    Ok(if reached { Grow::Reached(i) } else { Grow::Advanced(i) })
+}
+
+fn check_end(problem: &Problem, q: &[f64], goal: bool, bounds: &[(f64, f64)]) -> Result<(), PlanError> {
+    if q.len() != problem.robot.n() {
+        return Err(PlanError::Size { expected: problem.robot.n() });
+    }
+    if let Some(joint) = q.iter().zip(bounds).position(|(x, (lo, hi))| *x < lo - 1e-12 || *x > hi + 1e-12) {
+        return Err(PlanError::OutsideLimits { goal, joint });
+    }
+    if let Some(nearest) =
+        collision::nearest(problem.robot, problem.radius, problem.world, q).map_err(PlanError::Collision)?
+    {
+        if nearest.distance <= 0.0 {
+            return Err(PlanError::InCollision { goal, nearest });
+        }
+    }
+    Ok(())
+}
+
+/// RRT-Connect (Kuffner and LaValle 2000): a tree from the start and one from the goal; each sample extends
+/// one tree towards it and the other connects greedily to the new node; the trees swap roles every
+/// iteration.
+pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Result<Path, PlanError> {
+    let began = Instant::now();
+    let bounds = bounds(problem.robot)?;
+    check_end(problem, start, false, &bounds)?;
+    check_end(problem, goal, true, &bounds)?;
+    let diagonal = bounds.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt();
+    let range = opts.range.unwrap_or(0.2 * diagonal).max(1e-9);
+    let mut checker = Checker::new(problem, opts.step, opts.budget.clone());
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let (ca, cb) = (checker.clearance(start)?, checker.clearance(goal)?);
+    let mut trees = [Tree::new(start.to_vec(), ca), Tree::new(goal.to_vec(), cb)];
+    // the start tree is trees[0]; `swapped` says which tree extends this iteration
+    let mut swapped = false;
+    // a direct edge first
+    if checker.edge(start, goal, ca)? {
+        return Ok(Path {
+            waypoints: vec![start.to_vec(), goal.to_vec()],
+            iterations: 0,
+            checks: checker.checks,
+            nodes: 2,
+            time: began.elapsed(),
+        });
+    }
+    for iteration in 1..=opts.max_iterations {
+        if opts.time.is_some_and(|t| began.elapsed() > t) {
+            return Err(PlanError::NotFound { iterations: iteration - 1, checks: checker.checks, timed_out: true });
+        }
+        let sample: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect();
+        let (a, b) = if swapped { (1, 0) } else { (0, 1) };
+        let grown = match extend(&mut trees[a], &sample, range, &mut checker)? {
+            Grow::Trapped => None,
+            Grow::Advanced(i) | Grow::Reached(i) => Some(i),
+        };
+        if let Some(new) = grown {
+            let target = trees[a].nodes[new].clone();
+            // connect: the other tree steps towards the new node until it reaches it or is trapped
+            loop {
+                match extend(&mut trees[b], &target, range, &mut checker)? {
+                    Grow::Advanced(_) => continue,
+                    Grow::Trapped => break,
+                    Grow::Reached(j) => {
+                        let mut from_a = trees[a].path_to_root(new);
+                        let mut from_b = trees[b].path_to_root(j);
+                        from_b.remove(0); // the meeting node, once
+                        let mut waypoints = if a == 0 {
+                            from_a.reverse();
+                            from_a.extend(from_b);
+                            from_a
+                        } else {
+                            from_b.reverse();
+                            from_b.extend(from_a);
+                            from_b
+                        };
+                        waypoints.dedup();
+                        let nodes = trees[0].nodes.len() + trees[1].nodes.len();
+                        return Ok(Path {
+                            waypoints,
+                            iterations: iteration,
+                            checks: checker.checks,
+                            nodes,
+                            time: began.elapsed(),
+                        });
+                    }
+                }
+            }
+        }
+        swapped = !swapped;
+    }
+    Err(PlanError::NotFound { iterations: opts.max_iterations, checks: checker.checks, timed_out: false })
+}
+
+/// Shortcutting: `iterations` times, two random points of the path (on its edges) joined directly when the
+/// straight edge between them is free. The length never grows; the ends stay.
+pub fn smooth(
+    problem: &Problem,
+    path: &Path,
+    iterations: usize,
+    seed: u64,
+    step: f64,
+    budget: &Budget,
+) -> Result<Path, PlanError> {
+    let began = Instant::now();
+    let mut checker = Checker::new(problem, step, budget.clone());
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut w = path.waypoints.clone();
+    for _ in 0..iterations {
+        if w.len() < 3 {
+            break;
+        }
+        let (i, j) = (rng.random_range(0..w.len() - 1), rng.random_range(0..w.len() - 1));
+        let (i, j) = (i.min(j), i.max(j));
+        if j <= i + 1 {
+            continue;
+        }
+        let (s, t) = (rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+        let on = |k: usize, u: f64| -> Vec<f64> { w[k].iter().zip(&w[k + 1]).map(|(a, b)| a + u * (b - a)).collect() };
+        let (a, b) = (on(i, s), on(j, t));
+        let old = distance(&a, &w[i + 1])
+            + w[i + 1..=j].windows(2).map(|p| distance(&p[0], &p[1])).sum::<f64>()
+            + distance(&w[j], &b);
+        if distance(&a, &b) >= old - 1e-12 {
+            continue;
+        }
+        let da = checker.clearance(&a)?;
+        if da > 0.0 && checker.edge(&a, &b, da)? {
+            let mut next = w[..=i].to_vec();
+            next.push(a);
+            next.push(b);
+            next.extend_from_slice(&w[j + 1..]);
+            next.dedup();
+            w = next;
+        }
+    }
+    Ok(Path {
+        waypoints: w,
+        iterations: path.iterations,
+        checks: path.checks + checker.checks,
+        nodes: path.nodes,
+        time: path.time + began.elapsed(),
+    })
+}

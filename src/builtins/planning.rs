@@ -1,0 +1,188 @@
+//! Builtins for motion planning: `plan` finds a collision-free path of a robot through a world, `smooth`
+//! shortens one by shortcutting.
+
+use std::rc::Rc;
+use std::time::Duration;
+
+use super::{opt, optd, p, ret, Builtin, Call, PTy};
+use crate::diag::Diag;
+use crate::syntax::units::Dim;
+use crate::value::{format_number, PathValue, RobotValue, Type, Value, WorldValue};
+use robo_engine::planning::{self, Options, PlanError, Problem};
+
+/// The planners `plan` knows (more come with the planning issue).
+const PLANNERS: &[&str] = &["rrt_connect"];
+
+fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
+    let which = |goal: bool| if goal { ("goal", 3) } else { ("start", 2) };
+    match e {
+        PlanError::Size { expected } => {
+            c.error("robo::value::size", format!("`from:` and `to:` need one value per joint ({expected})"), "here")
+        }
+        PlanError::OutsideLimits { goal, joint } => {
+            let (what, arg) = which(goal);
+            c.error_at(
+                arg,
+                "robo::plan::limits",
+                format!("the {what} is outside the limits of joint {} of `{}`", joint + 1, robot.robot.name),
+                "outside the limits",
+            )
+        }
+        PlanError::InCollision { goal, nearest } => {
+            let (what, arg) = which(goal);
+            let p = nearest.on_robot;
+            c.error_at(
+                arg,
+                "robo::plan::collision",
+                format!(
+                    "the {what} collides: link {} meets obstacle {} at [{}, {}, {}] ({} m deep)",
+                    nearest.link,
+                    nearest.obstacle + 1,
+                    format_number(p.x),
+                    format_number(p.y),
+                    format_number(p.z),
+                    format_number(-nearest.distance)
+                ),
+                "in collision",
+            )
+            .with_help("start and goal must be free: `collides(robot, world, q)` tells")
+        }
+        PlanError::Unbounded { joint } => c
+            .error_at(
+                0,
+                "robo::plan::unbounded",
+                format!("prismatic joint {} has no limits to sample within", joint + 1),
+                "no limits",
+            )
+            .with_help("give the joint a `limits` column"),
+        PlanError::Collision(_) => c.error_at(
+            0,
+            "robo::collision::mesh",
+            "the robot has mesh collision shapes, which are not supported yet",
+            "meshes",
+        ),
+        PlanError::NotFound { iterations, checks, timed_out } => c
+            .error(
+                "robo::plan::not_found",
+                format!(
+                    "no path found within {} ({iterations} sample{}, {checks} collision checks)",
+                    if timed_out { "the time limit" } else { "`max_iterations:`" },
+                    if iterations == 1 { "" } else { "s" }
+                ),
+                "no path",
+            )
+            .with_help(
+                "allow more `max_iterations:` or `time:`, another `seed:`, or check that start and goal are connected",
+            ),
+        PlanError::Stopped(e) => c.limit_error(e),
+    }
+}
+
+fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
+    let robot = c.robot(0)?;
+    let world = c.world(1)?;
+    let (from, to) = (c.joints(2, &robot)?, c.joints(3, &robot)?);
+    let planner = c.choice(4, PLANNERS, "rrt_connect")?;
+    let mut opts = Options { budget: c.budget(), ..Options::default() };
+    if c.has(5) {
+        opts.seed = c.int(5, 0)? as u64;
+    }
+    if c.has(6) {
+        let step = c.num(6)?;
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(c.error_at(6, "robo::value::range", "the step is an angle > 0", "not > 0"));
+        }
+        opts.step = step;
+    }
+    if c.has(7) {
+        opts.max_iterations = c.int(7, 1)?;
+    }
+    if c.has(8) {
+        let t = c.num(8)?;
+        if !(t > 0.0 && t.is_finite()) {
+            return Err(c.error_at(8, "robo::value::range", "the time limit is a time > 0", "not > 0"));
+        }
+        opts.time = Some(Duration::from_secs_f64(t));
+    }
+    if c.has(9) {
+        let r = c.num(9)?;
+        if !(r > 0.0 && r.is_finite()) {
+            return Err(c.error_at(9, "robo::value::range", "the range is a joint distance > 0", "not > 0"));
+        }
+        opts.range = Some(r);
+    }
+    let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
+    let path = planning::rrt_connect(&problem, &from, &to, &opts).map_err(|e| plan_error(c, e, &robot))?;
+    Ok(Value::Path(Rc::new(PathValue {
+        path,
+        robot: robot.clone(),
+        world: world.clone(),
+        planner: planner.to_string(),
+        seed: opts.seed,
+        step: opts.step,
+    })))
+}
+
+fn path_arg(c: &Call, i: usize) -> Result<Rc<PathValue>, Diag> {
+    match c.value(i)? {
+        Value::Path(p) => Ok(p.clone()),
+        v => Err(c.type_error(i, v)),
+    }
+}
+
+fn smooth_fn(c: &mut Call) -> Result<Value, Diag> {
+    let p = path_arg(c, 0)?;
+    let iterations = if c.has(1) { c.int(1, 0)? } else { 100 };
+    let seed = if c.has(2) { c.int(2, 0)? as u64 } else { p.seed };
+    let problem =
+        Problem { robot: &p.robot.robot, radius: p.robot.collision_radius.unwrap_or(0.0), world: &p.world.world };
+    let path = planning::smooth(&problem, &p.path, iterations, seed, p.step, &c.budget())
+        .map_err(|e| plan_error(c, e, &p.robot))?;
+    Ok(Value::Path(Rc::new(PathValue {
+        path,
+        robot: p.robot.clone(),
+        world: Rc::<WorldValue>::clone(&p.world),
+        planner: format!("{}, smoothed", p.planner),
+        seed,
+        step: p.step,
+    })))
+}
+
+/// The planning builtins.
+pub static BUILTINS: &[Builtin] = &[
+    Builtin {
+        name: "plan",
+        family: "planning",
+        forms: &[&[
+            p("robot", PTy::Robot, "the robot (link capsules of its `collision radius`, or its URDF collision shapes)"),
+            p("in", PTy::World, "the world of obstacles"),
+            p("from", PTy::Vector, "the start configuration"),
+            p("to", PTy::Vector, "the goal configuration"),
+            opt("planner", PTy::Str, "\"rrt_connect\" (default; the other planners of the lecture come later)"),
+            opt("seed", PTy::Int, "seed of the random samples (default 0): the same seed gives the same path"),
+            optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
+            opt("max_iterations", PTy::Int, "samples at most (default 100000)"),
+            optd("time", PTy::Num, Dim::Time, "wall time at most (default: none)"),
+            opt("range", PTy::Num, "the longest edge a tree grows by at once, in joint space (default: a fifth of the space's diagonal)"),
+        ]],
+        returns: ret(Type::Path),
+        summary: "A collision-free path from one configuration to another by RRT-Connect: two trees grown towards random samples and towards each other. Every edge is free at every configuration on it (checked with a clearance bound, at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
+        example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; plan(planar2, in: w, from: [0, 0], to: [90deg, 0], seed: 1, step: 5deg).n",
+        reference: "lecture 7, RRT-Connect (Kuffner & LaValle 2000)",
+        func: plan_fn,
+    },
+    Builtin {
+        name: "smooth",
+        family: "planning",
+        forms: &[&[
+            p("path", PTy::Path, "a path from `plan`"),
+            opt("iterations", PTy::Int, "shortcut attempts (default 100)"),
+            opt("seed", PTy::Int, "seed of the shortcut points (default: the path's)"),
+        ]],
+        returns: ret(Type::Path),
+        summary: "A path shortened by shortcutting: two random points of it joined directly where that edge is free. The ends stay and the length never grows.",
+        example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; let p = plan(planar2, in: w, from: [0, 0], to: [90deg, 0], seed: 1, step: 5deg); smooth(p, iterations: 50).length <= p.length",
+        reference: "lecture 7, path smoothing",
+        func: smooth_fn,
+    },
+];

@@ -1,0 +1,65 @@
+//! The path value: a planned path of a robot through a world, its waypoints, length and what planning cost.
+
+use std::rc::Rc;
+
+use nalgebra::DVector;
+
+use super::{format_number, RobotValue, Value, WorldValue};
+use robo_engine::planning::Path;
+
+/// A path as the script sees it.
+#[derive(Debug)]
+pub struct PathValue {
+    /// The path.
+    pub path: Path,
+    /// The robot it moves.
+    pub robot: Rc<RobotValue>,
+    /// The world it avoids.
+    pub world: Rc<WorldValue>,
+    /// The planner that found it ("rrt_connect"), and "smoothed" after `smooth`.
+    pub planner: String,
+    /// The seed.
+    pub seed: u64,
+    /// The largest joint step between checked states of an edge.
+    pub step: f64,
+}
+
+/// The fields of a path.
+pub const PATH_FIELDS: &[&str] = &["waypoints", "length", "n", "iterations", "checks", "nodes", "time", "planner"];
+
+impl PathValue {
+    /// One line for printing (the wall time is left out, so output is the same on every run).
+    pub fn describe(&self) -> String {
+        let p = &self.path;
+        format!(
+            "path of {} in {}: {} waypoints, length {} ({}, seed {}: {} iterations, {} collision checks, {} nodes)",
+            self.robot.robot.name,
+            self.world.name,
+            p.waypoints.len(),
+            format_number(p.length()),
+            self.planner,
+            self.seed,
+            p.iterations,
+            p.checks,
+            p.nodes
+        )
+    }
+
+    /// A field as a value.
+    pub fn field(&self, name: &str) -> Option<Value> {
+        let p = &self.path;
+        Some(match name {
+            "waypoints" => {
+                Value::list(p.waypoints.iter().map(|q| self.robot.joints(DVector::from_vec(q.clone()))).collect())
+            }
+            "length" => Value::Num(p.length()),
+            "n" => Value::Num(p.waypoints.len() as f64),
+            "iterations" => Value::Num(p.iterations as f64),
+            "checks" => Value::Num(p.checks as f64),
+            "nodes" => Value::Num(p.nodes as f64),
+            "time" => Value::Num(p.time.as_secs_f64()),
+            "planner" => Value::Str(self.planner.as_str().into()),
+            _ => return None,
+        })
+    }
+}

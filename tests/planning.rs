@@ -1,0 +1,139 @@
+//! Planning checked independently of the planner: every edge of every path re-checked by a dense sweep with
+//! geometry written here (link segments against circles), on the 6-D problem of
+//! shared/reference/peer-benchmarks.json (a planar arm of six 0.25 m links among four discs).
+
+use nalgebra::Vector3;
+use robo_engine::collision::{Obstacle, Solid, World};
+use robo_engine::model::dh::{robot_from_dh, Convention, DhRow};
+use robo_engine::model::{Iso, JointKind, Robot};
+use robo_engine::planning::{self, Options, Problem};
+
+const CIRCLES: [(f64, f64, f64); 4] = [
+    (0.565685, 0.565685, 0.25),
+    (-0.565685, 0.565685, 0.25),
+    (0.565685, -0.565685, 0.25),
+    (-0.565685, -0.565685, 0.25),
+];
+
+fn arm6() -> Robot {
+    let row = |k: usize| DhRow {
+        theta: 0.0,
+        d: 0.0,
+        a: 0.25,
+        alpha: 0.0,
+        joint: Some(JointKind::Revolute),
+        name: format!("q{k}"),
+        limits: None,
+        vmax: None,
+        amax: None,
+    };
+    let rows: Vec<DhRow> = (1..=6).map(row).collect();
+    robot_from_dh("arm6", Convention::Standard, &rows, Iso::identity(), Iso::identity()).unwrap()
+}
+
+fn world() -> World {
+    World {
+        obstacles: CIRCLES
+            .iter()
+            .map(|&(x, y, r)| Obstacle {
+                solid: Solid::Cylinder { radius: r, height: 1.0 },
+                pose: Iso::translation(x, y, 0.0),
+            })
+            .collect(),
+    }
+}
+
+/// The joint positions of the planar arm at q, written here.
+fn points(q: &[f64]) -> Vec<(f64, f64)> {
+    let (mut x, mut y, mut a) = (0.0, 0.0, 0.0);
+    let mut out = vec![(x, y)];
+    for qi in q {
+        a += qi;
+        x += 0.25 * a.cos();
+        y += 0.25 * a.sin();
+        out.push((x, y));
+    }
+    out
+}
+
+/// Whether a link segment meets a disc.
+fn free(q: &[f64]) -> bool {
+    let p = points(q);
+    p.windows(2).all(|s| {
+        CIRCLES.iter().all(|&(cx, cy, r)| {
+            let (a, b) = (Vector3::new(s[0].0, s[0].1, 0.0), Vector3::new(s[1].0, s[1].1, 0.0));
+            let c = Vector3::new(cx, cy, 0.0);
+            let ab = b - a;
+            let t = ((c - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+            (a + ab * t - c).norm() > r
+        })
+    })
+}
+
+#[test]
+fn rrt_connect_solves_the_6d_problem_on_every_seed_with_edges_free_everywhere() {
+    let (robot, world) = (arm6(), world());
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let mut checks = Vec::new();
+    // 12 seeds here (a debug build is slow); the benchmark runs 50
+    for seed in 0..12 {
+        let opts = Options { seed, range: Some(3.078119592388474), step: 3f64.to_radians(), ..Options::default() };
+        let path =
+            planning::rrt_connect(&problem, &start, &goal, &opts).unwrap_or_else(|e| panic!("seed {seed}: {e:?}"));
+        assert_eq!(path.waypoints.first().unwrap(), &start.to_vec());
+        assert_eq!(path.waypoints.last().unwrap(), &goal.to_vec());
+        // a dense sweep, 0.05° in the largest joint, of every edge
+        for w in path.waypoints.windows(2) {
+            let biggest = w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+            let n = ((biggest / 0.05f64.to_radians()).ceil() as usize).max(1);
+            for k in 0..=n {
+                let s = k as f64 / n as f64;
+                let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+                assert!(free(&q), "seed {seed}: the edge is blocked at {q:?}");
+            }
+        }
+        // the same seed gives the same path
+        if seed < 3 {
+            assert_eq!(planning::rrt_connect(&problem, &start, &goal, &opts).unwrap().waypoints, path.waypoints);
+        }
+        // smoothing keeps the ends, never lengthens, and stays free
+        let smooth = planning::smooth(&problem, &path, 50, seed, 3f64.to_radians(), &Default::default()).unwrap();
+        assert!(smooth.length() <= path.length() + 1e-12);
+        assert_eq!(
+            (smooth.waypoints.first(), smooth.waypoints.last()),
+            (path.waypoints.first(), path.waypoints.last())
+        );
+        for w in smooth.waypoints.windows(2) {
+            for k in 0..=200 {
+                let s = k as f64 / 200.0;
+                let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+                assert!(free(&q), "seed {seed}: a smoothed edge is blocked at {q:?}");
+            }
+        }
+        checks.push(path.checks);
+    }
+    checks.sort();
+    eprintln!("median collision checks: {}", checks[checks.len() / 2]);
+}
+
+#[test]
+fn blocked_ends_and_exhausted_budgets_are_errors_that_say_which() {
+    let (robot, world) = (arm6(), world());
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    // q1 = 45° lays the arm through the disc at (0.57, 0.57)
+    let blocked = [45f64.to_radians(), 0.0, 0.0, 0.0, 0.0, 0.0];
+    match planning::rrt_connect(&problem, &blocked, &[3.0, 0.0, 0.0, 0.0, 0.0, 0.0], &Options::default()) {
+        Err(planning::PlanError::InCollision { goal: false, nearest }) => assert_eq!(nearest.obstacle, 0),
+        other => panic!("{other:?}"),
+    }
+    match planning::rrt_connect(&problem, &[0.0; 6], &blocked, &Options::default()) {
+        Err(planning::PlanError::InCollision { goal: true, .. }) => {}
+        other => panic!("{other:?}"),
+    }
+    let tight = Options { max_iterations: 1, ..Options::default() };
+    assert!(matches!(
+        planning::rrt_connect(&problem, &[0.0; 6], &[3.0, 0.0, 0.0, 0.0, 0.0, 0.0], &tight),
+        Err(planning::PlanError::NotFound { timed_out: false, .. })
+    ));
+}
