@@ -200,23 +200,66 @@ pub fn nearest(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<O
     Ok(best)
 }
 
-/// The clearance at q, the distance only (no closest points): what a planner needs; 0 when touching or
-/// penetrating, infinite in an empty world.
-pub fn clearance(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<f64, CollisionError> {
-    let shapes = robot_shapes(robot, radius, q)?;
-    let mut best = f64::INFINITY;
-    for o in &world.obstacles {
-        let (obstacle, p2) = placed(&o.solid, &o.pose);
-        for (_, shape, p1) in &shapes {
-            if let Ok(d) = query::distance(p1, shape.as_ref(), &p2, obstacle.as_ref()) {
-                best = best.min(d.distance);
-                if best <= 0.0 {
+/// A world prepared for many clearance queries (a planner's): the obstacles' parry shapes made once.
+pub struct Scene {
+    obstacles: Vec<(Box<dyn Shape>, Pose)>,
+}
+
+impl Scene {
+    /// The scene of a world.
+    pub fn new(world: &World) -> Scene {
+        Scene { obstacles: world.obstacles.iter().map(|o| placed(&o.solid, &o.pose)).collect() }
+    }
+
+    /// The clearance at q, the distance only (no closest points): 0 when touching or penetrating, infinite
+    /// without obstacles. Link capsules are made on the stack; URDF shapes through [`robot_shapes`].
+    pub fn clearance(&self, robot: &Robot, radius: f64, q: &[f64]) -> Result<f64, CollisionError> {
+        if self.obstacles.is_empty() {
+            return Ok(f64::INFINITY);
+        }
+        let mut best = f64::INFINITY;
+        let mut check = |shape: &dyn Shape, p1: &Pose| -> bool {
+            for (obstacle, p2) in &self.obstacles {
+                if let Ok(d) = query::distance(p1, shape, p2, obstacle.as_ref()) {
+                    best = best.min(d.distance);
+                    if best <= 0.0 {
+                        return true;
+                    }
+                }
+            }
+            false
+        };
+        if robot.links().iter().all(|l| l.collision.is_empty()) {
+            if q.len() != robot.n() {
+                return Err(CollisionError::Size { expected: robot.n() });
+            }
+            let frames = fk::frames(robot, q).map_err(|_| CollisionError::Size { expected: robot.n() })?;
+            for pair in frames.windows(2) {
+                let (a, b) = (vector(&pair[0].translation.vector), vector(&pair[1].translation.vector));
+                let hit = if (b - a).length() < 1e-12 {
+                    check(&Ball::new(radius), &Pose::from_translation(a))
+                } else {
+                    check(&Capsule::new(a, b, radius), &Pose::IDENTITY)
+                };
+                if hit {
                     return Ok(0.0);
                 }
             }
+            return Ok(best);
         }
+        for (_, shape, p1) in robot_shapes(robot, radius, q)? {
+            if check(shape.as_ref(), &p1) {
+                return Ok(0.0);
+            }
+        }
+        Ok(best)
     }
-    Ok(best)
+}
+
+/// The clearance at q, the distance only (no closest points): what a planner needs; 0 when touching or
+/// penetrating, infinite in an empty world.
+pub fn clearance(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<f64, CollisionError> {
+    Scene::new(world).clearance(robot, radius, q)
 }
 
 /// Whether the robot at q touches or penetrates an obstacle (clearance ≤ 0).

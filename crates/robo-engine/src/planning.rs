@@ -143,6 +143,7 @@ fn bounds(robot: &Robot) -> Result<Vec<(f64, f64)>, PlanError> {
 /// The collision checker of a problem: clearances, and the conservative edge check.
 struct Checker<'a> {
     problem: &'a Problem<'a>,
+    scene: collision::Scene,
     /// Per joint: a bound of the distance from its axis of every point it moves (m per rad, or 1).
     arm: Vec<f64>,
     step: f64,
@@ -185,7 +186,7 @@ impl<'a> Checker<'a> {
                 }
             })
             .collect();
-        Checker { problem, arm, step, checks: 0, budget }
+        Checker { problem, scene: collision::Scene::new(problem.world), arm, step, checks: 0, budget }
     }
 
     /// The clearance at q (positive: free).
@@ -193,7 +194,7 @@ impl<'a> Checker<'a> {
         self.checks += 1;
         self.budget.spend(1).map_err(PlanError::Stopped)?;
         let p = self.problem;
-        collision::clearance(p.robot, p.radius, p.world, q).map_err(PlanError::Collision)
+        self.scene.clearance(p.robot, p.radius, q).map_err(PlanError::Collision)
     }
 
     /// Whether the straight edge from a (free, with clearance `da`) to b is free at every configuration.
