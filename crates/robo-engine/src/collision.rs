@@ -200,15 +200,66 @@ pub fn nearest(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<O
     Ok(best)
 }
 
-/// A world prepared for many clearance queries (a planner's): the obstacles' parry shapes made once.
+/// A world prepared for many clearance queries (a planner's): the obstacles' parry shapes made once, and
+/// spheres and capsules also as segments (a point is a segment of length 0), for the closed-form
+/// segment–segment distance of link capsules against them.
 pub struct Scene {
     obstacles: Vec<(Box<dyn Shape>, Pose)>,
+    /// (a, b, radius) of each sphere and capsule obstacle, in world coordinates.
+    segments: Vec<(Vector3<f64>, Vector3<f64>, f64)>,
+    /// The other obstacles (boxes, cylinders), for parry.
+    others: Vec<usize>,
+}
+
+/// The squared distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision
+/// Detection, 5.1.9), robust for degenerate (point) segments.
+pub fn segment_segment_squared(p1: &Vector3<f64>, q1: &Vector3<f64>, p2: &Vector3<f64>, q2: &Vector3<f64>) -> f64 {
+    let (d1, d2, r) = (q1 - p1, q2 - p2, p1 - p2);
+    let (a, e, f) = (d1.dot(&d1), d2.dot(&d2), d2.dot(&r));
+    let eps = 1e-18;
+    let (s, t) = if a <= eps && e <= eps {
+        (0.0, 0.0)
+    } else if a <= eps {
+        (0.0, (f / e).clamp(0.0, 1.0))
+    } else {
+        let c = d1.dot(&r);
+        if e <= eps {
+            ((-c / a).clamp(0.0, 1.0), 0.0)
+        } else {
+            let b = d1.dot(&d2);
+            let denom = a * e - b * b;
+            let mut s = if denom > eps * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+            let mut t = (b * s + f) / e;
+            if t < 0.0 {
+                t = 0.0;
+                s = (-c / a).clamp(0.0, 1.0);
+            } else if t > 1.0 {
+                t = 1.0;
+                s = ((b - c) / a).clamp(0.0, 1.0);
+            }
+            (s, t)
+        }
+    };
+    ((p1 + d1 * s) - (p2 + d2 * t)).norm_squared()
 }
 
 impl Scene {
     /// The scene of a world.
     pub fn new(world: &World) -> Scene {
-        Scene { obstacles: world.obstacles.iter().map(|o| placed(&o.solid, &o.pose)).collect() }
+        let mut segments = Vec::new();
+        let mut others = Vec::new();
+        for (k, o) in world.obstacles.iter().enumerate() {
+            let c = o.pose.translation.vector;
+            match o.solid {
+                Solid::Sphere { radius } => segments.push((c, c, radius)),
+                Solid::Capsule { radius, height } => {
+                    let half = o.pose.rotation * Vector3::new(0.0, 0.0, height / 2.0);
+                    segments.push((c - half, c + half, radius));
+                }
+                _ => others.push(k),
+            }
+        }
+        Scene { obstacles: world.obstacles.iter().map(|o| placed(&o.solid, &o.pose)).collect(), segments, others }
     }
 
     /// The clearance at q, the distance only (no closest points): 0 when touching or penetrating, infinite
@@ -220,6 +271,7 @@ impl Scene {
         let mut best = f64::INFINITY;
         let mut check = |shape: &dyn Shape, p1: &Pose| -> bool {
             for (obstacle, p2) in &self.obstacles {
+                // (only reached for URDF shapes: every obstacle through parry)
                 if let Ok(d) = query::distance(p1, shape, p2, obstacle.as_ref()) {
                     best = best.min(d.distance);
                     if best <= 0.0 {
@@ -234,15 +286,36 @@ impl Scene {
                 return Err(CollisionError::Size { expected: robot.n() });
             }
             let frames = fk::frames(robot, q).map_err(|_| CollisionError::Size { expected: robot.n() })?;
+            let mut best = f64::INFINITY;
             for pair in frames.windows(2) {
-                let (a, b) = (vector(&pair[0].translation.vector), vector(&pair[1].translation.vector));
-                let hit = if (b - a).length() < 1e-12 {
-                    check(&Ball::new(radius), &Pose::from_translation(a))
+                let (a, b) = (pair[0].translation.vector, pair[1].translation.vector);
+                // spheres and capsules: the closed form
+                for (p, q2, r) in &self.segments {
+                    let d = segment_segment_squared(&a, &b, p, q2).sqrt() - radius - r;
+                    if d <= 0.0 {
+                        return Ok(0.0);
+                    }
+                    best = best.min(d);
+                }
+                // boxes and cylinders: parry
+                let (ga, gb) = (vector(&a), vector(&b));
+                let ball;
+                let capsule;
+                let (shape, pose): (&dyn Shape, Pose) = if (b - a).norm() < 1e-12 {
+                    ball = Ball::new(radius);
+                    (&ball, Pose::from_translation(ga))
                 } else {
-                    check(&Capsule::new(a, b, radius), &Pose::IDENTITY)
+                    capsule = Capsule::new(ga, gb, radius);
+                    (&capsule, Pose::IDENTITY)
                 };
-                if hit {
-                    return Ok(0.0);
+                for &k in &self.others {
+                    let (obstacle, p2) = &self.obstacles[k];
+                    if let Ok(d) = query::distance(&pose, shape, p2, obstacle.as_ref()) {
+                        if d.distance <= 0.0 {
+                            return Ok(0.0);
+                        }
+                        best = best.min(d.distance);
+                    }
                 }
             }
             return Ok(best);
@@ -337,6 +410,56 @@ mod tests {
         assert!(collides(&robot, 0.1, &world, &[0.0, 0.0]).unwrap(), "touching counts");
         let deep = nearest(&robot, 0.15, &world, &[0.0, 0.0]).unwrap().unwrap();
         assert!((deep.distance + 0.05).abs() < 1e-6, "penetration depth: {deep:?}");
+    }
+
+    #[test]
+    fn the_closed_form_segment_distance_agrees_with_parry() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(11);
+        let mut v =
+            || Vector3::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0));
+        for k in 0..500 {
+            let (p1, q1, p2) = (v(), v(), v());
+            // every fifth second segment a point, every seventh parallel to the first
+            let q2 = if k % 5 == 0 {
+                p2
+            } else if k % 7 == 0 {
+                p2 + (q1 - p1) * 0.5
+            } else {
+                v()
+            };
+            let ours = segment_segment_squared(&p1, &q1, &p2, &q2).sqrt();
+            let (s1, s2) = (Capsule::new(vector(&p1), vector(&q1), 0.0), Capsule::new(vector(&p2), vector(&q2), 0.0));
+            let theirs = query::distance(&Pose::IDENTITY, &s1, &Pose::IDENTITY, &s2).unwrap().distance;
+            assert!((ours - theirs).abs() < 1e-9, "case {k}: {ours} vs {theirs}");
+        }
+    }
+
+    #[test]
+    fn a_scene_gives_the_clearance_nearest_gives() {
+        let robot = planar2();
+        let world = World {
+            obstacles: vec![
+                Obstacle { solid: Solid::Sphere { radius: 0.2 }, pose: Iso::translation(1.2, 0.9, 0.0) },
+                Obstacle { solid: Solid::Capsule { radius: 0.1, height: 1.0 }, pose: Iso::translation(-0.8, 0.5, 0.0) },
+                Obstacle {
+                    solid: Solid::Box { size: Vector3::new(0.3, 0.3, 0.3) },
+                    pose: Iso::translation(0.3, -1.1, 0.0),
+                },
+                Obstacle {
+                    solid: Solid::Cylinder { radius: 0.1, height: 1.0 },
+                    pose: Iso::translation(1.5, -0.6, 0.0),
+                },
+            ],
+        };
+        let scene = Scene::new(&world);
+        for k in 0..200 {
+            let q = [k as f64 * 0.031 - 3.0, (k as f64 * 0.057).sin() * 2.5];
+            let exact = nearest(&robot, 0.05, &world, &q).unwrap().unwrap().distance.max(0.0);
+            let fast = scene.clearance(&robot, 0.05, &q).unwrap();
+            // parry's GJK (behind `nearest`) is accurate to about 1e-9 m
+            assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
+        }
     }
 
     #[test]
