@@ -35,8 +35,9 @@ fn world() -> World {
     World {
         obstacles: CIRCLES
             .iter()
+            // vertical capsules: in the arm's plane z = 0 each is the disc of the problem
             .map(|&(x, y, r)| Obstacle {
-                solid: Solid::Cylinder { radius: r, height: 1.0 },
+                solid: Solid::Capsule { radius: r, height: 1.0 },
                 pose: Iso::translation(x, y, 0.0),
             })
             .collect(),
@@ -115,6 +116,36 @@ fn rrt_connect_solves_the_6d_problem_on_every_seed_with_edges_free_everywhere() 
     }
     checks.sort();
     eprintln!("median collision checks: {}", checks[checks.len() / 2]);
+}
+
+/// Every edge of a path free by the dense independent sweep.
+fn assert_free(path: &planning::Path, what: &str) {
+    for w in path.waypoints.windows(2) {
+        let biggest = w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let n = ((biggest / 0.05f64.to_radians()).ceil() as usize).max(1);
+        for k in 0..=n {
+            let s = k as f64 / n as f64;
+            let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+            assert!(free(&q), "{what}: the edge is blocked at {q:?}");
+        }
+    }
+}
+
+#[test]
+fn rrt_solves_the_6d_problem_too() {
+    let (robot, world) = (arm6(), world());
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    for seed in 0..3 {
+        let opts = Options { seed, range: Some(1.0), step: 3f64.to_radians(), ..Options::default() };
+        let path = planning::rrt(&problem, &start, &goal, &opts).unwrap_or_else(|e| panic!("seed {seed}: {e:?}"));
+        assert_eq!(
+            (path.waypoints.first().unwrap(), path.waypoints.last().unwrap()),
+            (&start.to_vec(), &goal.to_vec())
+        );
+        assert_free(&path, &format!("rrt seed {seed}"));
+        assert_eq!(planning::rrt(&problem, &start, &goal, &opts).unwrap().waypoints, path.waypoints, "same seed");
+    }
 }
 
 #[test]

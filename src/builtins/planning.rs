@@ -11,7 +11,7 @@ use crate::value::{format_number, PathValue, RobotValue, Type, Value, WorldValue
 use robo_engine::planning::{self, Options, PlanError, Problem};
 
 /// The planners `plan` knows (more come with the planning issue).
-const PLANNERS: &[&str] = &["rrt_connect"];
+const PLANNERS: &[&str] = &["rrt_connect", "rrt"];
 
 fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
     let which = |goal: bool| if goal { ("goal", 3) } else { ("start", 2) };
@@ -112,7 +112,11 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
         opts.range = Some(r);
     }
     let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
-    let path = planning::rrt_connect(&problem, &from, &to, &opts).map_err(|e| plan_error(c, e, &robot))?;
+    let found = match planner {
+        "rrt" => planning::rrt(&problem, &from, &to, &opts),
+        _ => planning::rrt_connect(&problem, &from, &to, &opts),
+    };
+    let path = found.map_err(|e| plan_error(c, e, &robot))?;
     Ok(Value::Path(Rc::new(PathValue {
         path,
         robot: robot.clone(),
@@ -158,7 +162,7 @@ pub static BUILTINS: &[Builtin] = &[
             p("in", PTy::World, "the world of obstacles"),
             p("from", PTy::Vector, "the start configuration"),
             p("to", PTy::Vector, "the goal configuration"),
-            opt("planner", PTy::Str, "\"rrt_connect\" (default; the other planners of the lecture come later)"),
+            opt("planner", PTy::Str, "\"rrt_connect\" (default; two trees) or \"rrt\" (one tree with a goal bias); the other planners of the lecture come later"),
             opt("seed", PTy::Int, "seed of the random samples (default 0): the same seed gives the same path"),
             optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
             opt("max_iterations", PTy::Int, "samples at most (default 100000)"),
@@ -166,7 +170,7 @@ pub static BUILTINS: &[Builtin] = &[
             opt("range", PTy::Num, "the longest edge a tree grows by at once, in joint space (default: a fifth of the space's diagonal)"),
         ]],
         returns: ret(Type::Path),
-        summary: "A collision-free path from one configuration to another by RRT-Connect: two trees grown towards random samples and towards each other. Every edge is free at every configuration on it (checked with a clearance bound, at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
+        summary: "A collision-free path from one configuration to another by RRT-Connect (two trees grown towards random samples and towards each other) or RRT (one tree, one sample in twenty the goal). Every edge is free at every configuration on it (checked with a clearance bound, at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
         example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; plan(planar2, in: w, from: [0, 0], to: [90deg, 0], seed: 1, step: 5deg).n",
         reference: "lecture 7, RRT-Connect (Kuffner & LaValle 2000)",
         func: plan_fn,

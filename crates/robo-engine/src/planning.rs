@@ -387,6 +387,51 @@ pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Option
     Err(PlanError::NotFound { iterations: opts.max_iterations, checks: checker.checks, timed_out: false })
 }
 
+/// RRT (LaValle 1998): one tree from the start, grown towards random samples (the goal itself one sample in
+/// twenty), until a new node sees the goal over a free edge no longer than the range.
+pub fn rrt(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Result<Path, PlanError> {
+    let began = Instant::now();
+    let bounds = bounds(problem.robot)?;
+    check_end(problem, start, false, &bounds)?;
+    check_end(problem, goal, true, &bounds)?;
+    let diagonal = bounds.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt();
+    let range = opts.range.unwrap_or(0.2 * diagonal).max(1e-9);
+    let mut checker = Checker::new(problem, opts.step, opts.budget.clone());
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let c0 = checker.clearance(start)?;
+    let mut tree = Tree::new(start.to_vec(), c0);
+    for iteration in 1..=opts.max_iterations {
+        if opts.time.is_some_and(|t| began.elapsed() > t) {
+            return Err(PlanError::NotFound { iterations: iteration - 1, checks: checker.checks, timed_out: true });
+        }
+        let sample: Vec<f64> = if rng.random_range(0.0..1.0) < 0.05 {
+            goal.to_vec()
+        } else {
+            bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect()
+        };
+        let new = match extend(&mut tree, &sample, range, &mut checker)? {
+            Grow::Trapped => continue,
+            Grow::Advanced(i) | Grow::Reached(i) => i,
+        };
+        let at = tree.nodes[new].clone();
+        if distance(&at, goal) <= range && (at == goal || checker.edge(&at, goal, tree.clearance[new])?) {
+            let mut waypoints = tree.path_to_root(new);
+            waypoints.reverse();
+            if waypoints.last().map(Vec::as_slice) != Some(goal) {
+                waypoints.push(goal.to_vec());
+            }
+            return Ok(Path {
+                waypoints,
+                iterations: iteration,
+                checks: checker.checks,
+                nodes: tree.nodes.len(),
+                time: began.elapsed(),
+            });
+        }
+    }
+    Err(PlanError::NotFound { iterations: opts.max_iterations, checks: checker.checks, timed_out: false })
+}
+
 /// Shortcutting: `iterations` times, two random points of the path (on its edges) joined directly when the
 /// straight edge between them is free. The length never grows; the ends stay.
 pub fn smooth(
