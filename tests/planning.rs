@@ -84,16 +84,7 @@ fn rrt_connect_solves_the_6d_problem_on_every_seed_with_edges_free_everywhere() 
             planning::rrt_connect(&problem, &start, &goal, &opts).unwrap_or_else(|e| panic!("seed {seed}: {e:?}"));
         assert_eq!(path.waypoints.first().unwrap(), &start.to_vec());
         assert_eq!(path.waypoints.last().unwrap(), &goal.to_vec());
-        // a dense sweep, 0.05° in the largest joint, of every edge
-        for w in path.waypoints.windows(2) {
-            let biggest = w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            let n = ((biggest / 0.05f64.to_radians()).ceil() as usize).max(1);
-            for k in 0..=n {
-                let s = k as f64 / n as f64;
-                let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
-                assert!(free(&q), "seed {seed}: the edge is blocked at {q:?}");
-            }
-        }
+        assert_free(&path, &format!("seed {seed}"));
         // the same seed gives the same path
         if seed < 3 {
             assert_eq!(planning::rrt_connect(&problem, &start, &goal, &opts).unwrap().waypoints, path.waypoints);
@@ -105,20 +96,14 @@ fn rrt_connect_solves_the_6d_problem_on_every_seed_with_edges_free_everywhere() 
             (smooth.waypoints.first(), smooth.waypoints.last()),
             (path.waypoints.first(), path.waypoints.last())
         );
-        for w in smooth.waypoints.windows(2) {
-            for k in 0..=200 {
-                let s = k as f64 / 200.0;
-                let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
-                assert!(free(&q), "seed {seed}: a smoothed edge is blocked at {q:?}");
-            }
-        }
+        assert_free(&smooth, &format!("seed {seed}, smoothed"));
         checks.push(path.checks);
     }
     checks.sort();
     eprintln!("median collision checks: {}", checks[checks.len() / 2]);
 }
 
-/// Every edge of a path free by the dense independent sweep.
+/// Every edge of a path free by a dense sweep (0.05° in the largest joint) with the geometry written here.
 fn assert_free(path: &planning::Path, what: &str) {
     for w in path.waypoints.windows(2) {
         let biggest = w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);

@@ -1,14 +1,12 @@
 //! Builtins for collision: `collides`, `distance` and `closest` of a robot among the obstacles of a world.
 
-use std::rc::Rc;
-
 use super::{p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
-use crate::value::{RobotValue, Type, Value};
+use crate::value::{Type, Value};
 use robo_engine::collision::{self, CollisionError, Nearest};
 
 /// The closest link and obstacle at the configuration of argument 2, or `None` in an empty world.
-fn nearest(c: &Call) -> Result<(Rc<RobotValue>, Option<Nearest>), Diag> {
+fn nearest(c: &Call) -> Result<Option<Nearest>, Diag> {
     let r = c.robot(0)?;
     let w = c.world(1)?;
     let q = c.joints(2, &r)?;
@@ -26,23 +24,23 @@ fn nearest(c: &Call) -> Result<(Rc<RobotValue>, Option<Nearest>), Diag> {
             )
             .with_help("mesh collision shapes are not supported yet; give the URDF boxes, cylinders or spheres"),
     })?;
-    Ok((r, found))
+    Ok(found)
 }
 
 fn collides_fn(c: &mut Call) -> Result<Value, Diag> {
-    let (_, found) = nearest(c)?;
+    let found = nearest(c)?;
     Ok(Value::Bool(found.is_some_and(|n| n.distance <= 0.0)))
 }
 
 fn distance_fn(c: &mut Call) -> Result<Value, Diag> {
-    let (_, found) = nearest(c)?;
+    let found = nearest(c)?;
     found.map(|n| Value::Num(n.distance)).ok_or_else(|| {
         c.error_at(1, "robo::collision::empty", "the world has no obstacles, so no clearance", "an empty world")
     })
 }
 
 fn closest_fn(c: &mut Call) -> Result<Value, Diag> {
-    let (_, found) = nearest(c)?;
+    let found = nearest(c)?;
     let n = found.ok_or_else(|| {
         c.error_at(1, "robo::collision::empty", "the world has no obstacles, so nothing is closest", "an empty world")
     })?;

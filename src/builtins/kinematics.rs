@@ -477,6 +477,19 @@ fn random_start(robot: &robo_engine::model::Robot, seed: u64) -> Vec<f64> {
 const ROBOT: super::Param = p("robot", PTy::Robot, "the robot");
 const Q: super::Param = p("q", PTy::Vector, "joint values, one per joint (rad or m)");
 
+/// The arguments of `ik` and `ik_report`.
+const IK_FORM: &[super::Param] = &[
+    ROBOT,
+    p("target", PTy::Any, "a pose, or a position [x, y, z] (position only)"),
+    opt("method", PTy::Str, "\"dls\" (default; Levenberg–Marquardt), \"pinv\" (Newton with J⁺), \"gradient\" (Jᵀe)"),
+    opt("q0", PTy::Vector, "the start (default: 0, or the middle of the limits)"),
+    opt("lambda", PTy::Num, "fixed damping λ of \"dls\" (default adaptive)"),
+    opt("tol", PTy::Num, "tolerance of the pose error, in metres and radians (default 1e-10)"),
+    opt("max_iter", PTy::Int, "iterations per start (default 100; 2000 for gradient)"),
+    opt("seed", PTy::Int, "seed of the random restarts (default 0)"),
+    opt("limits", PTy::Any, "true (default): stay within the joint limits"),
+];
+
 /// The kinematics builtins.
 pub static BUILTINS: &[Builtin] = &[
     Builtin {
@@ -602,17 +615,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin {
         name: "ik",
         family: "kinematics",
-        forms: &[&[
-            ROBOT,
-            p("target", PTy::Any, "a pose, or a position [x, y, z] (position only)"),
-            opt("method", PTy::Str, "\"dls\" (default; Levenberg–Marquardt), \"pinv\" (Newton with J⁺), \"gradient\" (Jᵀe)"),
-            opt("q0", PTy::Vector, "the start (default: 0, or the middle of the limits)"),
-            opt("lambda", PTy::Num, "fixed damping λ of \"dls\" (default adaptive)"),
-            opt("tol", PTy::Num, "tolerance of the pose error, in metres and radians (default 1e-10)"),
-            opt("max_iter", PTy::Int, "iterations per start (default 100; 2000 for gradient)"),
-            opt("seed", PTy::Int, "seed of the random restarts (default 0)"),
-            opt("limits", PTy::Any, "true (default): stay within the joint limits"),
-        ]],
+        forms: &[IK_FORM],
         returns: ret(Type::Vector),
         summary: "Numerical inverse kinematics: joint values whose tool pose (or position) is the target within tol, within the joint limits, restarting from seeded random starts when a start fails. An error says why none was found.",
         example: "use \"robots/planar2\"; ik(planar2, [1.2, 0.5, 0])",
@@ -622,17 +625,7 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin {
         name: "ik_report",
         family: "kinematics",
-        forms: &[&[
-            ROBOT,
-            p("target", PTy::Any, "a pose, or a position [x, y, z] (position only)"),
-            opt("method", PTy::Str, "\"dls\" (default; Levenberg–Marquardt), \"pinv\" (Newton with J⁺), \"gradient\" (Jᵀe)"),
-            opt("q0", PTy::Vector, "the start (default: 0, or the middle of the limits)"),
-            opt("lambda", PTy::Num, "fixed damping λ of \"dls\" (default adaptive)"),
-            opt("tol", PTy::Num, "tolerance of the pose error, in metres and radians (default 1e-10)"),
-            opt("max_iter", PTy::Int, "iterations per start (default 100; 2000 for gradient)"),
-            opt("seed", PTy::Int, "seed of the random restarts (default 0)"),
-            opt("limits", PTy::Any, "true (default): stay within the joint limits"),
-        ]],
+        forms: &[IK_FORM],
         returns: ret(Type::Table),
         summary: "ik with its statistics: a one-row table of the joint values, the iterations and starts it used and the position and rotation error left, to compare the methods (gradient, pinv, dls) on the same target.",
         example: "use \"robots/planar2\"; ik_report(planar2, [1.2, 0.5, 0], method: \"gradient\").iterations",

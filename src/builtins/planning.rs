@@ -7,7 +7,7 @@ use std::time::Duration;
 use super::{opt, optd, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
-use crate::value::{format_number, PathValue, RobotValue, Type, Value, WorldValue};
+use crate::value::{format_number, PathValue, RobotValue, Type, Value};
 use robo_engine::planning::{self, Options, PlanError, Problem};
 
 /// The planners `plan` knows (more come with the planning issue).
@@ -145,7 +145,7 @@ fn smooth_fn(c: &mut Call) -> Result<Value, Diag> {
     Ok(Value::Path(Rc::new(PathValue {
         path,
         robot: p.robot.clone(),
-        world: Rc::<WorldValue>::clone(&p.world),
+        world: p.world.clone(),
         planner: format!("{}, smoothed", p.planner),
         seed,
         step: p.step,

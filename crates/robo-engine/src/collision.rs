@@ -329,12 +329,6 @@ impl Scene {
     }
 }
 
-/// The clearance at q, the distance only (no closest points): what a planner needs; 0 when touching or
-/// penetrating, infinite in an empty world.
-pub fn clearance(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<f64, CollisionError> {
-    Scene::new(world).clearance(robot, radius, q)
-}
-
 /// Whether the robot at q touches or penetrates an obstacle (clearance ≤ 0).
 pub fn collides(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<bool, CollisionError> {
     Ok(nearest(robot, radius, world, q)?.is_some_and(|n| n.distance <= 0.0))

@@ -313,18 +313,51 @@ fn check_end(problem: &Problem, q: &[f64], goal: bool, bounds: &[(f64, f64)]) ->
     Ok(())
 }
 
+/// What every planner starts from: the ends checked, the sampling box, the edge range, the checker and the
+/// seeded generator.
+struct Setup<'a> {
+    began: Instant,
+    bounds: Vec<(f64, f64)>,
+    range: f64,
+    checker: Checker<'a>,
+    rng: ChaCha8Rng,
+}
+
+impl<'a> Setup<'a> {
+    fn new(problem: &'a Problem<'a>, start: &[f64], goal: &[f64], opts: &Options) -> Result<Self, PlanError> {
+        let began = Instant::now();
+        let bounds = bounds(problem.robot)?;
+        check_end(problem, start, false, &bounds)?;
+        check_end(problem, goal, true, &bounds)?;
+        let diagonal = bounds.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt();
+        let range = opts.range.unwrap_or(0.2 * diagonal).max(1e-9);
+        let checker = Checker::new(problem, opts.step, opts.budget.clone());
+        Ok(Setup { began, bounds, range, checker, rng: ChaCha8Rng::seed_from_u64(opts.seed) })
+    }
+
+    /// A uniform sample of the box.
+    fn sample(&mut self) -> Vec<f64> {
+        self.bounds.iter().map(|(lo, hi)| self.rng.random_range(*lo..=*hi)).collect()
+    }
+
+    /// The error of a search that ran out of iterations (`done`: samples drawn) or of time.
+    fn not_found(&self, done: usize, timed_out: bool) -> PlanError {
+        PlanError::NotFound { iterations: done, checks: self.checker.checks, timed_out }
+    }
+
+    /// Whether the time limit has passed.
+    fn out_of_time(&self, opts: &Options) -> bool {
+        opts.time.is_some_and(|t| self.began.elapsed() > t)
+    }
+}
+
 /// RRT-Connect (Kuffner and LaValle 2000): a tree from the start and one from the goal; each sample extends
 /// one tree towards it and the other connects greedily to the new node; the trees swap roles every
 /// iteration.
 pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Result<Path, PlanError> {
-    let began = Instant::now();
-    let bounds = bounds(problem.robot)?;
-    check_end(problem, start, false, &bounds)?;
-    check_end(problem, goal, true, &bounds)?;
-    let diagonal = bounds.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt();
-    let range = opts.range.unwrap_or(0.2 * diagonal).max(1e-9);
-    let mut checker = Checker::new(problem, opts.step, opts.budget.clone());
-    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let mut setup = Setup::new(problem, start, goal, opts)?;
+    let (began, range) = (setup.began, setup.range);
+    let checker = &mut setup.checker;
     let (ca, cb) = (checker.clearance(start)?, checker.clearance(goal)?);
     let mut trees = [Tree::new(start.to_vec(), ca), Tree::new(goal.to_vec(), cb)];
     // the start tree is trees[0]; `swapped` says which tree extends this iteration
@@ -340,12 +373,13 @@ pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Option
         });
     }
     for iteration in 1..=opts.max_iterations {
-        if opts.time.is_some_and(|t| began.elapsed() > t) {
-            return Err(PlanError::NotFound { iterations: iteration - 1, checks: checker.checks, timed_out: true });
+        if setup.out_of_time(opts) {
+            return Err(setup.not_found(iteration - 1, true));
         }
-        let sample: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect();
+        let sample = setup.sample();
+        let checker = &mut setup.checker;
         let (a, b) = if swapped { (1, 0) } else { (0, 1) };
-        let grown = match extend(&mut trees[a], &sample, range, &mut checker)? {
+        let grown = match extend(&mut trees[a], &sample, range, checker)? {
             Grow::Trapped => None,
             Grow::Advanced(i) | Grow::Reached(i) => Some(i),
         };
@@ -353,7 +387,7 @@ pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Option
             let target = trees[a].nodes[new].clone();
             // connect: the other tree steps towards the new node until it reaches it or is trapped
             loop {
-                match extend(&mut trees[b], &target, range, &mut checker)? {
+                match extend(&mut trees[b], &target, range, checker)? {
                     Grow::Advanced(_) => continue,
                     Grow::Trapped => break,
                     Grow::Reached(j) => {
@@ -384,32 +418,23 @@ pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Option
         }
         swapped = !swapped;
     }
-    Err(PlanError::NotFound { iterations: opts.max_iterations, checks: checker.checks, timed_out: false })
+    Err(setup.not_found(opts.max_iterations, false))
 }
 
 /// RRT (LaValle 1998): one tree from the start, grown towards random samples (the goal itself one sample in
 /// twenty), until a new node sees the goal over a free edge no longer than the range.
 pub fn rrt(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Result<Path, PlanError> {
-    let began = Instant::now();
-    let bounds = bounds(problem.robot)?;
-    check_end(problem, start, false, &bounds)?;
-    check_end(problem, goal, true, &bounds)?;
-    let diagonal = bounds.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt();
-    let range = opts.range.unwrap_or(0.2 * diagonal).max(1e-9);
-    let mut checker = Checker::new(problem, opts.step, opts.budget.clone());
-    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
-    let c0 = checker.clearance(start)?;
+    let mut setup = Setup::new(problem, start, goal, opts)?;
+    let (began, range) = (setup.began, setup.range);
+    let c0 = setup.checker.clearance(start)?;
     let mut tree = Tree::new(start.to_vec(), c0);
     for iteration in 1..=opts.max_iterations {
-        if opts.time.is_some_and(|t| began.elapsed() > t) {
-            return Err(PlanError::NotFound { iterations: iteration - 1, checks: checker.checks, timed_out: true });
+        if setup.out_of_time(opts) {
+            return Err(setup.not_found(iteration - 1, true));
         }
-        let sample: Vec<f64> = if rng.random_range(0.0..1.0) < 0.05 {
-            goal.to_vec()
-        } else {
-            bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect()
-        };
-        let new = match extend(&mut tree, &sample, range, &mut checker)? {
+        let sample = if setup.rng.random_range(0.0..1.0) < 0.05 { goal.to_vec() } else { setup.sample() };
+        let checker = &mut setup.checker;
+        let new = match extend(&mut tree, &sample, range, checker)? {
             Grow::Trapped => continue,
             Grow::Advanced(i) | Grow::Reached(i) => i,
         };
@@ -429,7 +454,7 @@ pub fn rrt(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Re
             });
         }
     }
-    Err(PlanError::NotFound { iterations: opts.max_iterations, checks: checker.checks, timed_out: false })
+    Err(setup.not_found(opts.max_iterations, false))
 }
 
 /// Shortcutting: `iterations` times, two random points of the path (on its edges) joined directly when the
