@@ -392,7 +392,7 @@ impl Interp {
                     let printer = host.output().printer;
                     // the difference of two angles is an angle
                     let diff = if a.is_angle() && b.is_angle() {
-                        printer.format(&Value::Angle(r.difference), false, 0)
+                        printer.format(&Value::Angle(r.difference), 0)
                     } else {
                         crate::value::format_number(r.difference)
                     };
@@ -404,9 +404,9 @@ impl Interp {
                             crate::value::format_number(tol_value)
                         ),
                         lhs.span,
-                        format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")),
+                        format!("this is {}", printer.format(&a, 0).replace('\n', "; ")),
                     )
-                    .with_label(rhs.span, format!("expected {}", printer.format(&b, false, 0).replace('\n', "; ")))
+                    .with_label(rhs.span, format!("expected {}", printer.format(&b, 0).replace('\n', "; ")))
                 })
             }
             ExprKind::Binary { op, lhs, rhs, .. }
@@ -420,9 +420,9 @@ impl Interp {
                         "robo::check::failed",
                         format!("check failed: `{}` does not hold", op.symbol()),
                         lhs.span,
-                        format!("this is {}", printer.format(&a, false, 0).replace('\n', "; ")),
+                        format!("this is {}", printer.format(&a, 0).replace('\n', "; ")),
                     )
-                    .with_label(rhs.span, format!("this is {}", printer.format(&b, false, 0).replace('\n', "; ")))
+                    .with_label(rhs.span, format!("this is {}", printer.format(&b, 0).replace('\n', "; ")))
                 })
             }
             _ => match self.eval(expr, host)? {
@@ -463,7 +463,7 @@ impl Interp {
                 "robo::value::tolerance",
                 "a tolerance is a number ≥ 0",
                 t.span,
-                format!("this is {}", crate::value::Printer::default().format(&other, false, 0)),
+                format!("this is {}", crate::value::Printer::default().format(&other, 0)),
             )
             .into()),
         }

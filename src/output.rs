@@ -86,7 +86,7 @@ impl Output {
             return;
         }
         let line = match self.format {
-            Format::Text => format!("{source} = {}\n", self.printer.format(value, false, 2)),
+            Format::Text => format!("{source} = {}\n", self.printer.format(value, 2)),
             Format::Json => json_line(source, value),
         };
         self.write_out(&line);
@@ -99,7 +99,7 @@ impl Output {
         }
         let text = match self.format {
             Format::Text => {
-                let parts: Vec<String> = items.iter().map(|(_, v)| self.printer.format(v, false, 2)).collect();
+                let parts: Vec<String> = items.iter().map(|(_, v)| self.printer.format(v, 2)).collect();
                 format!("{}\n", parts.join(" "))
             }
             Format::Json => items.iter().map(|(s, v)| json_line(s, v)).collect(),

@@ -407,7 +407,7 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
                             "robo::robot::collision",
                             format!(
                                 "the collision radius is a length > 0, found {}",
-                                crate::value::Printer::default().format(&other, false, 0)
+                                crate::value::Printer::default().format(&other, 0)
                             ),
                             e.span,
                             "not > 0",

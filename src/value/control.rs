@@ -27,11 +27,10 @@ impl ControllerSpec {
     /// One line for printing.
     pub fn describe(&self) -> String {
         let p = super::Printer::default();
-        let mut parts: Vec<String> =
-            self.gains.iter().map(|(n, v)| format!("{n}: {}", p.format(v, false, 0))).collect();
-        parts.push(format!("target: {}", p.format(&self.target, false, 0)));
+        let mut parts: Vec<String> = self.gains.iter().map(|(n, v)| format!("{n}: {}", p.format(v, 0))).collect();
+        parts.push(format!("target: {}", p.format(&self.target, 0)));
         if let Some(l) = &self.limit {
-            parts.push(format!("limit: {}", p.format(l, false, 0)));
+            parts.push(format!("limit: {}", p.format(l, 0)));
         }
         if let Some(s) = self.sample {
             parts.push(format!("sample: {} s", format_number(s)));

@@ -57,16 +57,10 @@ impl Printer {
         }
     }
 
-    /// Formats `value`; `angle` says the checker knows it holds angles. Multi-line values start with
-    /// their type on the first line and indent their rows by `indent` spaces.
-    pub fn format(&self, value: &Value, angle: bool, indent: usize) -> String {
-        let num = |x: f64| {
-            if angle {
-                self.angle(x)
-            } else {
-                format_number(x)
-            }
-        };
+    /// Formats `value` (angles as their tag says). Multi-line values start with their type on the first
+    /// line and indent their rows by `indent` spaces.
+    pub fn format(&self, value: &Value, indent: usize) -> String {
+        let num = format_number;
         match value {
             Value::Num(x) => num(clean(*x, x.abs())),
             Value::Angle(x) => self.angle(clean(*x, x.abs())),
@@ -82,10 +76,10 @@ impl Printer {
                 let items: Vec<String> = v.iter().map(|x| num(clean(*x, scale))).collect();
                 format!("[{}]", items.join(", "))
             }
-            Value::Matrix(m) => format!("matrix {}×{}{}", m.nrows(), m.ncols(), self.rows(m, indent, angle)),
+            Value::Matrix(m) => format!("matrix {}×{}{}", m.nrows(), m.ncols(), self.rows(m, indent)),
             Value::Rotation(_) | Value::Pose(_) => {
                 let m = value.as_dmatrix().unwrap_or_else(|| DMatrix::zeros(0, 0));
-                format!("{}{}", value.ty().name(), self.rows(&m, indent, false))
+                format!("{}{}", value.ty().name(), self.rows(&m, indent))
             }
             Value::Quat(q) => format!(
                 "quat({}, {}, {}, {})",
@@ -96,8 +90,8 @@ impl Printer {
             ),
             Value::DualQuat(d) => format!(
                 "dualquat(real: {}, dual: {})",
-                self.format(&Value::Quat(std::rc::Rc::new(d.real)), false, indent),
-                self.format(&Value::Quat(std::rc::Rc::new(d.dual)), false, indent)
+                self.format(&Value::Quat(std::rc::Rc::new(d.real)), indent),
+                self.format(&Value::Quat(std::rc::Rc::new(d.dual)), indent)
             ),
             Value::List(items) => {
                 if items.is_empty() {
@@ -106,7 +100,7 @@ impl Printer {
                 let mut out = format!("list of {}", items.len());
                 let pad = " ".repeat(indent);
                 for (i, item) in items.iter().enumerate() {
-                    let _ = write!(out, "\n{pad}[{}] {}", i + 1, self.format(item, angle, indent + 4));
+                    let _ = write!(out, "\n{pad}[{}] {}", i + 1, self.format(item, indent + 4));
                 }
                 out
             }
@@ -202,22 +196,10 @@ impl Printer {
         }
     }
 
-    fn rows(&self, m: &DMatrix<f64>, indent: usize, angle: bool) -> String {
+    fn rows(&self, m: &DMatrix<f64>, indent: usize) -> String {
         let scale = m.amax();
-        let cells: Vec<Vec<String>> = (0..m.nrows())
-            .map(|i| {
-                (0..m.ncols())
-                    .map(|j| {
-                        let x = clean(m[(i, j)], scale);
-                        if angle {
-                            self.angle(x)
-                        } else {
-                            format_number(x)
-                        }
-                    })
-                    .collect()
-            })
-            .collect();
+        let cells: Vec<Vec<String>> =
+            (0..m.nrows()).map(|i| (0..m.ncols()).map(|j| format_number(clean(m[(i, j)], scale))).collect()).collect();
         let widths: Vec<usize> =
             (0..m.ncols()).map(|j| cells.iter().map(|r| r[j].chars().count()).max().unwrap_or(1)).collect();
         let pad = " ".repeat(indent);
