@@ -345,8 +345,19 @@ impl Checker {
                     for d in crate::world::check_item(item) {
                         self.error(d);
                     }
-                    for (_, e) in &item.args {
-                        self.expr(e);
+                    for (key, e) in &item.args {
+                        let info = self.expr(e);
+                        // sizes, radii and heights are lengths: `radius: 30deg` is a slip, not 0.52 m
+                        if matches!(&*key.name, "size" | "radius" | "height") {
+                            if let Some(d) = info.dim.filter(|d| *d != Dim::Length) {
+                                self.error(Diag::error(
+                                    "robo::unit::mismatch",
+                                    format!("`{}:` is a length, this is {}", key.name, d.phrase()),
+                                    e.span,
+                                    "not a length",
+                                ));
+                            }
+                        }
                     }
                 }
                 self.define(&def.name.name, Info { ty: Some(Type::World), ..Info::default() });
