@@ -8,6 +8,7 @@ pub mod args;
 mod collision;
 pub mod control;
 mod dynamics;
+mod exercise;
 mod kinematics;
 mod linalg;
 mod math;
@@ -277,6 +278,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(collision::BUILTINS.iter());
         v.extend(planning::BUILTINS.iter());
         v.extend(plot::BUILTINS.iter());
+        v.extend(exercise::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());
         v.extend(math::BUILTINS.iter());
         v

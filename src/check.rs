@@ -65,6 +65,10 @@ pub struct Checker {
     pub warnings: Vec<Diag>,
     /// Loops around the statement being checked (in the current function), for `break` and `continue`.
     loops: usize,
+    /// The task ids of the exercise being checked (`Some` inside `exercise { … }`).
+    exercise: Option<Vec<Rc<str>>>,
+    /// The tasks an answers file may answer (set when grading: `answer` to another id is an error).
+    pub known_tasks: Option<Vec<String>>,
 }
 
 /// The loader of statements inside blocks, where `use` is an error before anything is loaded.
@@ -365,6 +369,126 @@ impl Checker {
             Stmt::Expr(e) => {
                 self.expr(e);
             }
+            Stmt::Exercise(def) => self.exercise(def, loader, top),
+            Stmt::Param { name, value, .. } => {
+                if self.exercise.is_none() || !top {
+                    self.error(
+                        Diag::error(
+                            "robo::exercise::outside",
+                            "`param` stands at the top of an `exercise` block",
+                            name.span,
+                            "not in an exercise",
+                        )
+                        .with_help("write `exercise \"title\" { param L1 = choose(0.5m..1m, step: 0.1m) … }`"),
+                    );
+                }
+                let dim = match &value.kind {
+                    ExprKind::Call { callee, args, .. } if matches!(&callee.kind, ExprKind::Name(n) if &**n == "choose") => {
+                        for a in args {
+                            self.expr(&a.value);
+                        }
+                        args.first().and_then(|a| crate::exercise::literal_dim(&a.value))
+                    }
+                    _ => self.expr(value).dim,
+                };
+                self.define(&name.name, Info { dim, ..Info::default() });
+            }
+            Stmt::Task(def) => self.task(def, top),
+            Stmt::Answer { id, value, .. } => {
+                if self.exercise.is_some() || !top {
+                    self.error(
+                        Diag::error(
+                            "robo::answer::place",
+                            "`answer` stands at the top level of a student's answers file",
+                            id.span,
+                            "not here",
+                        )
+                        .with_help("the solution sheet holds `task`s; the answers file `answer ID = value` lines"),
+                    );
+                }
+                if let Some(known) = &self.known_tasks {
+                    if !known.iter().any(|k| **k == *id.name) {
+                        let mut d = Diag::error(
+                            "robo::answer::unknown",
+                            format!("there is no task `{}` to answer", id.name),
+                            id.span,
+                            "no such task",
+                        );
+                        d.help = Some(match did_you_mean(&id.name, known.iter().map(|s| s.as_str())) {
+                            Some(s) => format!("did you mean `{s}`? the tasks are {}", known.join(", ")),
+                            None => format!("the tasks are {}", known.join(", ")),
+                        });
+                        self.error(d);
+                    }
+                }
+                self.expr(value);
+            }
+            Stmt::StudentId { span, .. } => {
+                if self.exercise.is_some() || !top {
+                    self.error(Diag::error(
+                        "robo::answer::place",
+                        "`id \"…\"` stands at the top level of a student's answers file",
+                        *span,
+                        "not here",
+                    ));
+                }
+            }
+        }
+    }
+
+    fn exercise(&mut self, def: &ExerciseDef, loader: &mut dyn Loader, top: bool) {
+        if !top || self.exercise.is_some() {
+            self.error(Diag::error(
+                "robo::exercise::nested",
+                "an exercise stands at the top level of a solution file",
+                def.title_span,
+                "inside a block",
+            ));
+            return;
+        }
+        self.exercise = Some(Vec::new());
+        // the block's bindings are the file's: a student's answers see its robots and params
+        for s in &def.body.stmts {
+            self.stmt(s, loader, true);
+        }
+        self.exercise = None;
+    }
+
+    fn task(&mut self, def: &TaskDef, top: bool) {
+        match &mut self.exercise {
+            Some(ids) if top => {
+                if ids.iter().any(|i| **i == *def.id.name) {
+                    self.errors.push(Diag::error(
+                        "robo::task::duplicate",
+                        format!("task `{}` is defined twice in this exercise", def.id.name),
+                        def.id.span,
+                        "again",
+                    ));
+                } else {
+                    ids.push(def.id.name.clone());
+                }
+            }
+            _ => {
+                self.error(
+                    Diag::error(
+                        "robo::exercise::outside",
+                        "`task` stands inside an `exercise` block",
+                        def.id.span,
+                        "not in an exercise",
+                    )
+                    .with_help("write `exercise \"title\" { task a \"what it asks\" points 2 = expected }`"),
+                );
+            }
+        }
+        for e in def.points.iter().chain(&def.tol) {
+            let info = self.expr(e);
+            if info.ty.is_some_and(|t| t != Type::Num) {
+                self.error(Diag::error("robo::task::number", "points and `tol` are numbers", e.span, "not a number"));
+            }
+        }
+        self.expr(&def.expected);
+        for h in &def.hints {
+            self.expr(&h.when);
         }
     }
 

@@ -91,6 +91,8 @@ pub struct Interp {
     fuel: u64,
     /// The value of the last bare expression at the top level (the REPL's `ans`).
     pub last: Option<Value>,
+    /// Exercises, their tasks and parameters, and the answers given (for `robo grade` and `robo sheet`).
+    pub grading: crate::exercise::Grading,
 }
 
 /// What the evaluator needs from its surroundings: output, sources, the checker's facts, `use`d files.
@@ -141,6 +143,7 @@ impl Default for Interp {
             caps: Rc::default(),
             fuel: 0,
             last: None,
+            grading: crate::exercise::Grading::default(),
         }
     }
 }
@@ -294,8 +297,151 @@ impl Interp {
                     self.last = Some(v);
                 }
             }
+            Stmt::Exercise(def) => self.exercise(def, host)?,
+            Stmt::Param { name, value, .. } => {
+                let record = self.param(name, value, host)?;
+                self.bind(&name.name, record.value.clone(), true);
+                host.output().value(&format!("param {}", name.name), &record.value);
+                if let Some(i) = self.grading.current {
+                    self.grading.exercises[i].params.push(record);
+                }
+            }
+            Stmt::Task(def) => {
+                let record = self.task(def, host)?;
+                host.output().value(&format!("task {}", def.id.name), &record.expected);
+                if let Some(i) = self.grading.current {
+                    self.grading.exercises[i].tasks.push(record);
+                }
+            }
+            Stmt::Answer { id, value, span } => {
+                let v = self.eval(value, host)?;
+                host.output().value(&format!("answer {}", id.name), &v);
+                self.grading.answers.push(crate::exercise::AnswerRecord { id: id.name.clone(), value: v, span: *span });
+            }
+            Stmt::StudentId { id, .. } => self.grading.id_line = Some(id.clone()),
         }
         Ok(())
+    }
+
+    fn exercise(&mut self, def: &ExerciseDef, host: &mut dyn Host) -> Flow<()> {
+        if self.grading.answers_only {
+            return Err(Diag::error(
+                "robo::answer::exercise",
+                "an answers file answers the exercise; it does not define one",
+                def.title_span,
+                "an exercise in an answers file",
+            )
+            .with_help("write `answer ID = value` lines; the exercise's robots and params are already in scope")
+            .into());
+        }
+        self.grading.exercises.push(crate::exercise::ExerciseRecord { title: def.title.clone(), ..Default::default() });
+        self.grading.current = Some(self.grading.exercises.len() - 1);
+        let result = def.body.stmts.iter().try_for_each(|s| self.exec(s, host, true));
+        self.grading.current = None;
+        result
+    }
+
+    /// `param NAME = value`, drawing `choose(…)` for the student.
+    fn param(&mut self, name: &Ident, value: &Expr, host: &mut dyn Host) -> Flow<crate::exercise::ParamRecord> {
+        use crate::exercise::{literal_dim, pick, range_choices, ParamRecord};
+        let ExprKind::Call { callee, args, .. } = &value.kind else {
+            let v = self.eval(value, host)?;
+            return Ok(ParamRecord { name: name.name.clone(), value: v, dim: literal_dim(value) });
+        };
+        if !matches!(&callee.kind, ExprKind::Name(n) if &**n == "choose") || self.lookup(&Rc::from("choose")).is_some() {
+            let v = self.eval(value, host)?;
+            return Ok(ParamRecord { name: name.name.clone(), value: v, dim: literal_dim(value) });
+        }
+        let bad = |span: Span, msg: String| -> Stop {
+            Diag::error("robo::exercise::choose", msg, span, "here")
+                .with_help("`choose(0.5m..1m, step: 0.1m)` or `choose([0.5m, 0.8m, 1m])`")
+                .into()
+        };
+        let choices_arg = args.iter().find(|a| a.name.is_none()).ok_or_else(|| bad(value.span, "`choose` needs the choices".into()))?;
+        let step_arg = args.iter().find(|a| a.name.as_ref().is_some_and(|n| &*n.name == "step"));
+        if let Some(other) = args.iter().find(|a| a.name.as_ref().is_some_and(|n| &*n.name != "step")) {
+            return Err(bad(other.value.span, "`choose` takes the choices and `step:`".into()));
+        }
+        let dim = literal_dim(&choices_arg.value);
+        let choices: Vec<Value> = match self.eval(&choices_arg.value, host)? {
+            Value::Range(lo, hi) => {
+                let Some(step_arg) = step_arg else {
+                    return Err(bad(choices_arg.value.span, "a range of choices needs `step:`".into()));
+                };
+                let step = match self.eval(&step_arg.value, host)?.plain() {
+                    Value::Num(x) => x,
+                    other => return Err(bad(step_arg.value.span, format!("`step:` is a number, not {}", other.ty().phrase()))),
+                };
+                let numbers = range_choices(lo, hi, step).map_err(|m| bad(value.span, m))?;
+                numbers.into_iter().map(|x| if dim == Some(Dim::Angle) { Value::Angle(x) } else { Value::Num(x) }).collect()
+            }
+            Value::List(items) => items.to_vec(),
+            Value::Vector(v) => v.iter().map(|x| Value::Num(*x)).collect(),
+            Value::Angles(v) => v.iter().map(|x| Value::Angle(*x)).collect(),
+            other => {
+                return Err(bad(
+                    choices_arg.value.span,
+                    format!("the choices are a range or a list, not {}", other.ty().phrase()),
+                ))
+            }
+        };
+        if choices.is_empty() {
+            return Err(bad(choices_arg.value.span, "there is nothing to choose from".into()));
+        }
+        let title = self.grading.current.map(|i| self.grading.exercises[i].title.clone()).unwrap_or_default();
+        let index = match &self.grading.student {
+            Some(id) => pick(&title, id, &name.name, choices.len()),
+            None => 0,
+        };
+        Ok(ParamRecord { name: name.name.clone(), value: choices[index].clone(), dim })
+    }
+
+    /// A task's expected value, points, tolerance and hints.
+    fn task(&mut self, def: &Rc<TaskDef>, host: &mut dyn Host) -> Flow<crate::exercise::TaskRecord> {
+        use crate::exercise::{comparable, literal_dim, TaskRecord, Tol, COMPARABLE};
+        let number = |this: &mut Self, e: &Expr, what: &str, host: &mut dyn Host| -> Flow<f64> {
+            match this.eval(e, host)?.plain() {
+                Value::Num(x) if x.is_finite() && x > 0.0 => Ok(x),
+                other => Err(Diag::error(
+                    "robo::task::number",
+                    format!("{what} is a positive number"),
+                    e.span,
+                    format!("this is {}", crate::value::Printer::default().format(&other, 0).replace('\n', "; ")),
+                )
+                .into()),
+            }
+        };
+        let points = match &def.points {
+            Some(e) => number(self, e, "`points`", host)?,
+            None => 1.0,
+        };
+        let tol = match &def.tol {
+            Some(e) => {
+                let x = number(self, e, "`tol`", host)?;
+                Tol::given(x, literal_dim(e))
+            }
+            None => Tol::default(),
+        };
+        let value_of = |this: &mut Self, e: &Expr, host: &mut dyn Host| -> Flow<Value> {
+            let v = this.eval(e, host)?;
+            if !comparable(&v) {
+                return Err(Diag::error(
+                    "robo::task::expected",
+                    format!("a task cannot expect {}", v.ty().phrase()),
+                    e.span,
+                    format!("this is {}", v.ty().phrase()),
+                )
+                .with_help(format!("a task expects {COMPARABLE}"))
+                .into());
+            }
+            Ok(v)
+        };
+        let expected = value_of(self, &def.expected, host)?;
+        let mut hints = Vec::with_capacity(def.hints.len());
+        for h in &def.hints {
+            hints.push((h.text.clone(), value_of(self, &h.when, host)?));
+        }
+        Ok(TaskRecord { def: def.clone(), points, tol, expected, hints })
     }
 
     fn for_loop(&mut self, var: &Ident, iter: &Expr, body: &Block, host: &mut dyn Host) -> Flow<()> {

@@ -10,6 +10,8 @@ pub mod check;
 pub mod cli;
 pub mod diag;
 pub mod eval;
+pub mod grade;
+pub mod exercise;
 pub mod help;
 pub mod output;
 pub mod plot;

@@ -1,6 +1,7 @@
 //! Runtime values of the language: numbers, vectors, matrices, rotations, poses, quaternions, …
 
 mod control;
+mod expect;
 mod json;
 mod path;
 mod print;
@@ -14,6 +15,7 @@ use std::rc::Rc;
 use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Rotation3};
 
 pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
+pub use expect::Expectation;
 pub use json::to_json;
 pub use path::{PathValue, PATH_FIELDS};
 pub use print::{format_number, Printer};
@@ -75,6 +77,8 @@ pub enum Value {
     World(Rc<WorldValue>),
     /// A planned path (`plan`, `smooth`).
     Path(Rc<PathValue>),
+    /// An expected value that accepts several answers (`reaches`, `any_of`), for the tasks of an exercise.
+    Expect(Rc<Expectation>),
 }
 
 /// A builtin function by identity: its index in the registry (`builtins::all()`) and its name. Values refer
@@ -139,6 +143,8 @@ pub enum Type {
     World,
     /// path
     Path,
+    /// expectation
+    Expect,
 }
 
 impl Type {
@@ -164,6 +170,7 @@ impl Type {
             Type::Table => "table",
             Type::World => "world",
             Type::Path => "path",
+            Type::Expect => "expectation",
         }
     }
 
@@ -212,6 +219,7 @@ impl Value {
             Value::Table(_) => Type::Table,
             Value::World(_) => Type::World,
             Value::Path(_) => Type::Path,
+            Value::Expect(_) => Type::Expect,
         }
     }
 

@@ -56,8 +56,63 @@ pub enum Stmt {
     Robot(Rc<RobotDef>),
     /// `world NAME { box size: … at: …; … }`
     World(Rc<WorldDef>),
+    /// `exercise "title" { … }`: robots, params and tasks of a solution sheet.
+    Exercise(Rc<ExerciseDef>),
+    /// `param NAME = value` (a personal parameter when the value is `choose(…)`).
+    Param { name: Ident, value: Expr, span: Span },
+    /// `task ID "text" points N tol X hidden = expected` with its hints.
+    Task(Rc<TaskDef>),
+    /// `answer ID = value` in a student's file.
+    Answer { id: Ident, value: Expr, span: Span },
+    /// `id "s1234"` in a student's file: who wrote it.
+    StudentId { id: String, span: Span },
     /// A bare expression: printed as `source = value`.
     Expr(Expr),
+}
+
+/// An exercise: a solution sheet's robots, params and tasks.
+#[derive(Debug)]
+pub struct ExerciseDef {
+    /// The title (part of every personal parameter's seed).
+    pub title: String,
+    /// Where the title is.
+    pub title_span: Span,
+    /// The statements of the block.
+    pub body: Block,
+    /// The whole definition.
+    pub span: Span,
+}
+
+/// A task of an exercise.
+#[derive(Debug)]
+pub struct TaskDef {
+    /// Its id (`answer ID = …` answers it).
+    pub id: Ident,
+    /// What it asks.
+    pub text: String,
+    /// `points N` (1 when left out).
+    pub points: Option<Expr>,
+    /// `tol X`.
+    pub tol: Option<Expr>,
+    /// `hidden`: counts, but feedback shows no expected value.
+    pub hidden: bool,
+    /// The expected value.
+    pub expected: Expr,
+    /// `hint "text" when VALUE`, in order.
+    pub hints: Vec<HintDef>,
+    /// The whole task.
+    pub span: Span,
+}
+
+/// `hint "text" when VALUE`: shown when a wrong answer matches VALUE.
+#[derive(Debug)]
+pub struct HintDef {
+    /// The hint.
+    pub text: String,
+    /// The value a typical wrong answer has.
+    pub when: Expr,
+    /// The whole clause.
+    pub span: Span,
 }
 
 /// A world definition: named obstacles.
@@ -140,7 +195,12 @@ impl Stmt {
             | Stmt::Print { span, .. }
             | Stmt::Check { span, .. }
             | Stmt::Use { span, .. }
-            | Stmt::Set { span, .. } => *span,
+            | Stmt::Set { span, .. }
+            | Stmt::Param { span, .. }
+            | Stmt::Answer { span, .. }
+            | Stmt::StudentId { span, .. } => *span,
+            Stmt::Exercise(e) => e.span,
+            Stmt::Task(t) => t.span,
             Stmt::Fn(f) => f.span,
             Stmt::Robot(r) => r.span,
             Stmt::World(w) => w.span,

@@ -118,6 +118,16 @@ fn rule_phrase(rule: &Rule) -> &'static str {
         Rule::dynamics_block | Rule::ctx_dynamics => "`dynamics { … }`",
         Rule::gravity_item | Rule::ctx_gravity => "`gravity`",
         Rule::collision_item | Rule::ctx_collision => "`collision`",
+        Rule::exercise_stmt | Rule::ctx_exercise => "`exercise`",
+        Rule::param_stmt | Rule::ctx_param => "`param`",
+        Rule::task_stmt | Rule::ctx_task => "`task`",
+        Rule::task_points | Rule::ctx_points => "`points N`",
+        Rule::task_tol => "`tol X`",
+        Rule::ctx_hidden => "`hidden`",
+        Rule::hint_clause | Rule::ctx_hint => "`hint \"text\" when VALUE`",
+        Rule::ctx_when => "`when`",
+        Rule::answer_stmt | Rule::ctx_answer => "`answer`",
+        Rule::student_stmt | Rule::ctx_id => "`id \"…\"`",
         _ => "something else",
     }
 }
@@ -474,6 +484,58 @@ impl Builder {
                     }
                 }
                 Stmt::Robot(Rc::new(RobotDef { name, title, from, items, span }))
+            }
+            Rule::exercise_stmt => {
+                inner.next(); // `exercise`
+                let t = inner.next().unwrap();
+                let title_span = self.span(&t);
+                let title = self.string(t);
+                let body = self.block(inner.next().unwrap());
+                Stmt::Exercise(Rc::new(ExerciseDef { title, title_span, body, span }))
+            }
+            Rule::param_stmt => {
+                inner.next();
+                let name = self.ident(inner.next().unwrap());
+                let value = self.expr(inner.next().unwrap());
+                Stmt::Param { name, value, span }
+            }
+            Rule::task_stmt => {
+                inner.next(); // `task`
+                let id = self.ident(inner.next().unwrap());
+                let text = self.string(inner.next().unwrap());
+                let (mut points, mut tol, mut hidden, mut expected, mut hints) = (None, None, false, None, Vec::new());
+                for p in inner {
+                    match p.as_rule() {
+                        Rule::task_points => {
+                            let n = p.into_inner().nth(1).unwrap();
+                            points = Some(self.number(n));
+                        }
+                        Rule::task_tol => tol = Some(self.expr(p.into_inner().nth(1).unwrap())),
+                        Rule::ctx_hidden => hidden = true,
+                        Rule::hint_clause => {
+                            let hspan = self.span(&p);
+                            let mut h = p.into_inner();
+                            h.next(); // `hint`
+                            let text = self.string(h.next().unwrap());
+                            h.next(); // `when`
+                            let when = self.expr(h.next().unwrap());
+                            hints.push(HintDef { text, when, span: hspan });
+                        }
+                        _ => expected = Some(self.expr(p)),
+                    }
+                }
+                Stmt::Task(Rc::new(TaskDef { id, text, points, tol, hidden, expected: expected.unwrap(), hints, span }))
+            }
+            Rule::answer_stmt => {
+                inner.next();
+                let id = self.ident(inner.next().unwrap());
+                let value = self.expr(inner.next().unwrap());
+                Stmt::Answer { id, value, span }
+            }
+            Rule::student_stmt => {
+                inner.next();
+                let id = self.string(inner.next().unwrap());
+                Stmt::StudentId { id, span }
             }
             Rule::expr_stmt => Stmt::Expr(self.expr(inner.next().unwrap())),
             r => unreachable!("statement rule {r:?}"),

@@ -225,6 +225,33 @@ impl<'a> Checker<'a> {
     }
 }
 
+/// The first edge of a path (by index: waypoints i → i + 1) along which the robot touches an obstacle, or
+/// `None` when every configuration of every straight joint-space edge is free. Edges are stepped as the planners
+/// step them: by at most `step` per joint, and never farther than the clearance allows.
+pub fn first_collision(
+    problem: &Problem,
+    waypoints: &[Vec<f64>],
+    step: f64,
+    budget: Budget,
+) -> Result<Option<usize>, PlanError> {
+    let n = problem.robot.n();
+    if let Some(bad) = waypoints.iter().find(|w| w.len() != n) {
+        let _ = bad;
+        return Err(PlanError::Size { expected: n });
+    }
+    let mut checker = Checker::new(problem, step, budget);
+    if let [only] = waypoints {
+        return Ok((checker.clearance(only)? <= 0.0).then_some(0));
+    }
+    for (i, w) in waypoints.windows(2).enumerate() {
+        let da = checker.clearance(&w[0])?;
+        if da <= 0.0 || !checker.edge(&w[0], &w[1], da)? {
+            return Ok(Some(i));
+        }
+    }
+    Ok(None)
+}
+
 fn extent(shape: &crate::model::link::Shape) -> f64 {
     use crate::model::link::Shape;
     match shape {

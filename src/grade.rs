@@ -1,0 +1,3 @@
+//! Grading: a solution sheet's exercises against students' answer files.
+
+pub mod compare;
