@@ -84,6 +84,10 @@ pub struct Caps {
     pub write_root: Option<PathBuf>,
     /// Every file the session read (the scripts, `use`d files, URDFs): never overwritten by the run.
     pub read_files: Rc<RefCell<HashSet<PathBuf>>>,
+    /// Files never read whatever the policy (canonical paths): the solution sheet while a student's file runs.
+    pub deny_read: Vec<PathBuf>,
+    /// Writes succeed without touching the disk (the solution sheet run once per student by `robo grade`).
+    pub discard_writes: bool,
 }
 
 /// Why a write was refused although the policy allows writing.
@@ -261,6 +265,16 @@ impl Caps {
 
     /// Whether the policy lets a run read `path` (already normalised).
     fn may_read(&self, path: &Path) -> Result<(), FileError> {
+        if !self.deny_read.is_empty() {
+            let resolved = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
+            if self.deny_read.iter().any(|d| *d == resolved) {
+                let roots = match &self.policy {
+                    Policy::Sandbox { roots } => roots.clone(),
+                    Policy::Open => Vec::new(),
+                };
+                return Err(FileError::Refused { path: path.to_path_buf(), write: false, roots });
+            }
+        }
         match &self.policy {
             Policy::Open => Ok(()),
             Policy::Sandbox { roots } => {
@@ -308,6 +322,9 @@ impl Caps {
             None => base,
         };
         let p = normalise(given, base);
+        if self.discard_writes {
+            return Ok(p);
+        }
         if let Policy::Sandbox { roots } = &self.policy {
             return Err(FileError::Refused { path: p, write: true, roots: roots.clone() });
         }
@@ -334,6 +351,25 @@ impl Caps {
     pub fn check_size(&self, elements: f64, span: Span) -> Result<(), Diag> {
         size_check(elements, self.limits.max_elements, span)
     }
+}
+
+/// The entries of a folder, sorted by name, hidden ones (`.name`) left out.
+pub fn list_dir(dir: &Path) -> std::io::Result<Vec<PathBuf>> {
+    let mut entries: Vec<PathBuf> = fs::read_dir(dir)?
+        .filter_map(Result::ok)
+        .map(|e| e.path())
+        .filter(|p| !p.file_name().is_some_and(|n| n.to_string_lossy().starts_with('.')))
+        .collect();
+    entries.sort();
+    Ok(entries)
+}
+
+/// Writes a file the command itself makes (`robo grade --report`), creating its folder.
+pub fn write_output(path: &Path, data: &[u8]) -> std::io::Result<()> {
+    if let Some(dir) = path.parent() {
+        fs::create_dir_all(dir)?;
+    }
+    fs::write(path, data)
 }
 
 /// Reads a regular file of at most [`MAX_READ_BYTES`] as text (the script itself, `:load`).

@@ -97,6 +97,11 @@ impl Checker {
         }
     }
 
+    /// Forgets a top-level name.
+    pub fn remove_global(&mut self, name: &str) {
+        self.globals.retain(|(n, _)| &**n != name);
+    }
+
     /// Names bound at the top level.
     pub fn global_names(&self) -> Vec<String> {
         self.globals.iter().map(|(n, _)| n.to_string()).collect()

@@ -71,6 +71,39 @@ pub enum Command {
         /// Files or folders (default: the current folder).
         paths: Vec<PathBuf>,
     },
+    /// Grade students' answer files against a solution sheet.
+    Grade {
+        /// The solution sheet (`exercise "title" { … task … }`).
+        solution: PathBuf,
+        /// One answers file, or a folder of them (one .robo file or folder per student).
+        answers: PathBuf,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "text")]
+        format: GradeFormatArg,
+        /// Write a class summary (points histogram, pass rates per task, common failures) into DIR.
+        #[arg(long, value_name = "DIR")]
+        report: Option<PathBuf>,
+        /// The student id of a single answers file (else its `id "…"` line, else its file name).
+        #[arg(long, value_name = "ID")]
+        student: Option<String>,
+        /// Exit with 1 when a student scores below this: points (`6`) or a percentage (`75%`).
+        #[arg(long, value_name = "SCORE", value_parser = parse_score)]
+        min_score: Option<(f64, bool)>,
+        /// Wall time each answers file may take (default 10s).
+        #[arg(long, value_name = "TIME", value_parser = parse_duration)]
+        timeout: Option<Duration>,
+        /// Evaluation steps each answers file may take (default 10⁹).
+        #[arg(long, value_name = "N")]
+        max_steps: Option<u64>,
+    },
+    /// A student's personal parameters and the task texts of a solution sheet (never the expected values).
+    Sheet {
+        /// The solution sheet.
+        solution: PathBuf,
+        /// The student id.
+        #[arg(long, value_name = "ID")]
+        student: String,
+    },
     /// The interactive prompt.
     Repl,
     /// The doc entry of a builtin, or the list of builtins.
@@ -113,6 +146,31 @@ fn read_stdin() -> Result<String, i32> {
         );
         2
     })
+}
+
+/// Output formats of `robo grade`.
+#[derive(Clone, Copy, Debug, ValueEnum)]
+pub enum GradeFormatArg {
+    /// Points and feedback for people.
+    Text,
+    /// Gradescope results.json: one object per student, one per line.
+    Json,
+    /// JUnit XML.
+    Junit,
+    /// A gradebook: one row per student, points per task.
+    Csv,
+}
+
+/// `6` (points) or `75%`.
+fn parse_score(s: &str) -> Result<(f64, bool), String> {
+    let (number, percent) = match s.trim().strip_suffix('%') {
+        Some(n) => (n, true),
+        None => (s.trim(), false),
+    };
+    match number.trim().parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok((x, percent)),
+        _ => Err(format!("`{s}` is not a score like 6 or 75%")),
+    }
 }
 
 /// `5s`, `500ms`, `2m`, `1h` or plain seconds.
@@ -200,6 +258,28 @@ pub fn main_with(cli: Cli) -> i32 {
             status.exit_code()
         }
         Some(Command::Test { paths }) => test(paths),
+        Some(Command::Grade { solution, answers, format, report, student, min_score, timeout, max_steps }) => {
+            let mut opts = crate::grade::Options {
+                format: match format {
+                    GradeFormatArg::Text => crate::grade::GradeFormat::Text,
+                    GradeFormatArg::Json => crate::grade::GradeFormat::Json,
+                    GradeFormatArg::Junit => crate::grade::GradeFormat::Junit,
+                    GradeFormatArg::Csv => crate::grade::GradeFormat::Csv,
+                },
+                report,
+                student,
+                min_score,
+                ..Default::default()
+            };
+            if let Some(t) = timeout {
+                opts.timeout = t;
+            }
+            if let Some(n) = max_steps {
+                opts.max_steps = n;
+            }
+            crate::grade::run(&solution, &answers, &opts)
+        }
+        Some(Command::Sheet { solution, student }) => crate::grade::sheet(&solution, &student),
         Some(Command::Help { name }) => help(name.as_deref()),
     }
 }

@@ -173,6 +173,16 @@ impl Interp {
         self.bind(&Rc::from(name), value, true);
     }
 
+    /// Unbinds a top-level name (what a solution sheet keeps from its students' files).
+    pub fn remove_global(&mut self, name: &str) {
+        self.globals.retain(|(n, _)| &**n != name);
+    }
+
+    /// The value bound to a top-level name.
+    pub fn global(&self, name: &str) -> Option<&Value> {
+        self.globals.iter().rev().find(|(n, _)| &**n == name).map(|(_, v)| v)
+    }
+
     /// The field names of every top-level value that has fields (for completion after `name.`).
     pub fn global_fields(&self) -> Vec<(String, Vec<String>)> {
         self.globals.iter().map(|(n, v)| (n.to_string(), v.field_names())).filter(|(_, f)| !f.is_empty()).collect()

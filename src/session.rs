@@ -166,6 +166,31 @@ pub fn parse_checked(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
     parse_program(text, file)
 }
 
+/// The statements before the first syntax error, and that error: the text is cut where the line of the
+/// error begins and parsed again until what is left parses (a statement the error breaks may begin lines
+/// earlier).
+fn parse_prefix(text: &str, file: u32) -> (Program, Option<Diag>) {
+    let mut end = text.len();
+    let mut first: Option<Diag> = None;
+    for _ in 0..64 {
+        match parse_checked(&text[..end], file) {
+            Ok(p) => return (p, first),
+            Err(mut errs) => {
+                let d = errs.remove(0);
+                let at = d.labels.first().map_or(0, |l| l.span.start as usize).min(end);
+                let cut = text[..at].rfind('\n').map_or(0, |i| i + 1);
+                first.get_or_insert(d);
+                // no progress: drop the last line
+                end = if cut < end { cut } else { text[..end.saturating_sub(1)].rfind('\n').map_or(0, |i| i + 1) };
+                if end == 0 {
+                    break;
+                }
+            }
+        }
+    }
+    (Program::default(), first)
+}
+
 /// A session of robo: one script run, a REPL, or one file of `robo test`.
 pub struct Session {
     /// Output and sources.
@@ -303,6 +328,36 @@ impl Session {
     pub fn run_source(&mut self, name: &str, text: &str, path: Option<&Path>) -> Status {
         let id = self.add_source(name, text, path);
         self.run_file_id(id)
+    }
+
+    /// Runs a source statement by statement, as a student's answers file is graded: each top-level statement
+    /// is checked and run before the next is looked at, so what ran before a failure stays done. A syntax
+    /// error ends the file where the statement it breaks begins. Returns the diagnostic that stopped the file
+    /// (the step and time limits count the whole file), or `None`; nothing is printed.
+    pub fn run_stepwise(&mut self, name: &str, text: &str, path: Option<&Path>) -> Option<Diag> {
+        let id = self.add_source(name, text, path);
+        let (program, syntax) = parse_prefix(text, id);
+        self.start_run();
+        for stmt in program.stmts {
+            let single = Program { stmts: vec![stmt] };
+            {
+                let mut ctx = LoadCtx { sources: &mut self.output.sources, state: &mut self.loads, caps: &self.caps };
+                self.checker.check_program(&single, &mut ctx);
+            }
+            self.checker.warnings.clear();
+            if !self.checker.errors.is_empty() {
+                let first = self.checker.errors.remove(0);
+                self.checker.errors.clear();
+                return Some(first);
+            }
+            let mut host = HostImpl { output: &mut self.output, loads: &mut self.loads };
+            match self.interp.run(&single, &mut host).map_err(Stop::outside_loop) {
+                Ok(()) | Err(Stop::Closed) => {}
+                Err(Stop::Error(d)) => return Some(*d),
+                Err(Stop::Break(_) | Stop::Continue(_)) => {}
+            }
+        }
+        syntax
     }
 
     /// Parses and checks only (`robo check`).
