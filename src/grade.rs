@@ -312,7 +312,15 @@ fn one_line(d: &Diag, session: &Session) -> (String, Option<usize>) {
 
 /// Grades one submission. `Err` only when the solution itself fails.
 pub fn grade_one(solution: &Solution, sub: &Submission, opts: &Options) -> Result<StudentResult, GradeError> {
-    let Prepared { mut session, title, tasks } = prepare(solution, Some(&sub.student))?;
+    let Prepared { mut session, title, tasks } = prepare(solution, Some(&sub.student)).map_err(|e| match e {
+        GradeError::Solution(text) => GradeError::Solution(format!(
+            "{text}(the solution stops with the parameters of student `{}`: `robo sheet {} --student {}` shows them)\n",
+            sub.student,
+            solution.path.display(),
+            sub.student
+        )),
+        other => other,
+    })?;
     let mut answers: Vec<(String, Value)> = Vec::new();
     let (error, mut error_line) = (None, None);
     let mut error = error;

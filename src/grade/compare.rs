@@ -146,8 +146,8 @@ fn number(e: f64, got: &Value, tol: &Tol, angle: bool) -> Verdict {
             return if (g - e).abs() > PI { Verdict::pass_with("the same angle, a full turn apart") } else { Verdict::pass() };
         }
         let v = Verdict::fail(format!("got {}, expected {} (off by {})", deg(g), deg(e), deg(d.abs())));
-        // a bare number in degrees: `30` where `30deg` (0.5236 rad) was meant
-        if !matches!(got, Value::Angle(_)) && in_degrees(g, e) {
+        // a number in degrees: `30` where `30deg` (0.5236 rad) was meant
+        if in_degrees(g, e) {
             return v.with_note("this looks like degrees where radians were meant: write the angle with `deg` (`30deg`) or in rad");
         }
         return v;
@@ -205,7 +205,7 @@ fn vector(e: &DVector<f64>, angles: bool, got: &Value, tol: &Tol) -> Verdict {
         return Verdict::pass();
     }
     let v = Verdict::fail(differing(&off, angles));
-    if angles && !got.is_angle() && (0..e.len()).all(|i| in_degrees(g[i], e[i]) || angle_diff(g[i], e[i]).abs() <= tol.angle)
+    if angles && (0..e.len()).all(|i| in_degrees(g[i], e[i]) || angle_diff(g[i], e[i]).abs() <= tol.angle)
     {
         return v.with_note("these look like degrees where radians were meant: write the angles with `deg` (`[30deg, 45deg]`) or in rad");
     }
@@ -484,7 +484,7 @@ fn reaches(robot: &RobotValue, target: &Value, got: &Value, tol: &Tol) -> Verdic
     }
     let v = Verdict::fail(parts.join("; "));
     let revolute = robot.robot.joints.iter().all(|j| j.kind == JointKind::Revolute);
-    if revolute && !got.is_angle() {
+    if revolute {
         let radians: Vec<f64> = q.iter().map(|x| x.to_radians()).collect();
         if miss(&radians).is_some_and(|(d, a)| d <= 10.0 * tol.abs && a <= 10.0 * tol.angle) {
             return v.with_note("these look like degrees where radians were meant: write the angles with `deg` (`[30deg, 45deg]`) or in rad");
