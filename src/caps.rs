@@ -267,7 +267,7 @@ impl Caps {
     fn may_read(&self, path: &Path) -> Result<(), FileError> {
         if !self.deny_read.is_empty() {
             let resolved = path.canonicalize().unwrap_or_else(|_| path.to_path_buf());
-            if self.deny_read.iter().any(|d| *d == resolved) {
+            if self.deny_read.contains(&resolved) {
                 let roots = match &self.policy {
                     Policy::Sandbox { roots } => roots.clone(),
                     Policy::Open => Vec::new(),

@@ -388,7 +388,8 @@ impl Checker {
                     );
                 }
                 let dim = match &value.kind {
-                    ExprKind::Call { callee, args, .. } if matches!(&callee.kind, ExprKind::Name(n) if &**n == "choose") => {
+                    ExprKind::Call { callee, args, .. } if matches!(&callee.kind, ExprKind::Name(n) if &**n == "choose") =>
+                    {
                         for a in args {
                             self.expr(&a.value);
                         }

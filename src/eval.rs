@@ -358,7 +358,8 @@ impl Interp {
             let v = self.eval(value, host)?;
             return Ok(ParamRecord { name: name.name.clone(), value: v, dim: literal_dim(value) });
         };
-        if !matches!(&callee.kind, ExprKind::Name(n) if &**n == "choose") || self.lookup(&Rc::from("choose")).is_some() {
+        if !matches!(&callee.kind, ExprKind::Name(n) if &**n == "choose") || self.lookup(&Rc::from("choose")).is_some()
+        {
             let v = self.eval(value, host)?;
             return Ok(ParamRecord { name: name.name.clone(), value: v, dim: literal_dim(value) });
         }
@@ -367,7 +368,10 @@ impl Interp {
                 .with_help("`choose(0.5m..1m, step: 0.1m)` or `choose([0.5m, 0.8m, 1m])`")
                 .into()
         };
-        let choices_arg = args.iter().find(|a| a.name.is_none()).ok_or_else(|| bad(value.span, "`choose` needs the choices".into()))?;
+        let choices_arg = args
+            .iter()
+            .find(|a| a.name.is_none())
+            .ok_or_else(|| bad(value.span, "`choose` needs the choices".into()))?;
         let step_arg = args.iter().find(|a| a.name.as_ref().is_some_and(|n| &*n.name == "step"));
         if let Some(other) = args.iter().find(|a| a.name.as_ref().is_some_and(|n| &*n.name != "step")) {
             return Err(bad(other.value.span, "`choose` takes the choices and `step:`".into()));
@@ -380,10 +384,18 @@ impl Interp {
                 };
                 let step = match self.eval(&step_arg.value, host)?.plain() {
                     Value::Num(x) => x,
-                    other => return Err(bad(step_arg.value.span, format!("`step:` is a number, not {}", other.ty().phrase()))),
+                    other => {
+                        return Err(bad(
+                            step_arg.value.span,
+                            format!("`step:` is a number, not {}", other.ty().phrase()),
+                        ))
+                    }
                 };
                 let numbers = range_choices(lo, hi, step).map_err(|m| bad(value.span, m))?;
-                numbers.into_iter().map(|x| if dim == Some(Dim::Angle) { Value::Angle(x) } else { Value::Num(x) }).collect()
+                numbers
+                    .into_iter()
+                    .map(|x| if dim == Some(Dim::Angle) { Value::Angle(x) } else { Value::Num(x) })
+                    .collect()
             }
             Value::List(items) => items.to_vec(),
             Value::Vector(v) => v.iter().map(|x| Value::Num(*x)).collect(),

@@ -208,7 +208,10 @@ pub fn submissions(target: &Path, solution: &Path, student: Option<&str>) -> Res
         }
     }
     if out.is_empty() {
-        return Err(GradeError::Io(format!("`{}` holds no answers files (.robo files or student folders)", target.display())));
+        return Err(GradeError::Io(format!(
+            "`{}` holds no answers files (.robo files or student folders)",
+            target.display()
+        )));
     }
     Ok(out)
 }

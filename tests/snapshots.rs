@@ -52,3 +52,4 @@ stage!(dynamics, "cases/dynamics/**/*.robo");
 stage!(trajectory, "cases/trajectory/**/*.robo");
 stage!(limits, "cases/limits/**/*.robo");
 stage!(world, "cases/world/**/*.robo");
+stage!(exercise, "cases/exercise/**/*.robo");

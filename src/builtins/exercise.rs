@@ -36,7 +36,9 @@ fn any_of_fn(c: &mut Call) -> Result<Value, Diag> {
 fn choose_fn(c: &mut Call) -> Result<Value, Diag> {
     Err(c
         .error("robo::exercise::choose", "`choose` draws a personal parameter", "not the value of a `param`")
-        .with_help("write it as the whole value of a param inside an exercise: `param L1 = choose(0.5m..1m, step: 0.1m)`"))
+        .with_help(
+            "write it as the whole value of a param inside an exercise: `param L1 = choose(0.5m..1m, step: 0.1m)`",
+        ))
 }
 
 /// The exercise builtins.

@@ -143,12 +143,18 @@ fn number(e: f64, got: &Value, tol: &Tol, angle: bool) -> Verdict {
     if angle {
         let d = angle_diff(g, e);
         if d.abs() <= tol.angle {
-            return if (g - e).abs() > PI { Verdict::pass_with("the same angle, a full turn apart") } else { Verdict::pass() };
+            return if (g - e).abs() > PI {
+                Verdict::pass_with("the same angle, a full turn apart")
+            } else {
+                Verdict::pass()
+            };
         }
         let v = Verdict::fail(format!("got {}, expected {} (off by {})", deg(g), deg(e), deg(d.abs())));
         // a number in degrees: `30` where `30deg` (0.5236 rad) was meant
         if in_degrees(g, e) {
-            return v.with_note("this looks like degrees where radians were meant: write the angle with `deg` (`30deg`) or in rad");
+            return v.with_note(
+                "this looks like degrees where radians were meant: write the angle with `deg` (`30deg`) or in rad",
+            );
         }
         return v;
     }
@@ -168,7 +174,9 @@ fn as_vector(got: &Value) -> Option<DVector<f64>> {
     match got {
         Value::Vector(v) | Value::Angles(v) => Some((**v).clone()),
         Value::Num(x) | Value::Angle(x) => Some(DVector::from_element(1, *x)),
-        Value::Matrix(m) if m.nrows() == 1 || m.ncols() == 1 => Some(DVector::from_iterator(m.len(), m.iter().copied())),
+        Value::Matrix(m) if m.nrows() == 1 || m.ncols() == 1 => {
+            Some(DVector::from_iterator(m.len(), m.iter().copied()))
+        }
         _ => None,
     }
 }
@@ -205,8 +213,7 @@ fn vector(e: &DVector<f64>, angles: bool, got: &Value, tol: &Tol) -> Verdict {
         return Verdict::pass();
     }
     let v = Verdict::fail(differing(&off, angles));
-    if angles && (0..e.len()).all(|i| in_degrees(g[i], e[i]) || angle_diff(g[i], e[i]).abs() <= tol.angle)
-    {
+    if angles && (0..e.len()).all(|i| in_degrees(g[i], e[i]) || angle_diff(g[i], e[i]).abs() <= tol.angle) {
         return v.with_note("these look like degrees where radians were meant: write the angles with `deg` (`[30deg, 45deg]`) or in rad");
     }
     v
@@ -217,7 +224,12 @@ fn entries(e: &DMatrix<f64>, g: &DMatrix<f64>, tol: &Tol) -> Vec<(String, f64, f
     for i in 0..e.nrows() {
         for j in 0..e.ncols() {
             if !tol.close(g[(i, j)], e[(i, j)]) {
-                off.push((format!("entry ({}, {})", i + 1, j + 1), g[(i, j)], e[(i, j)], (g[(i, j)] - e[(i, j)]).abs()));
+                off.push((
+                    format!("entry ({}, {})", i + 1, j + 1),
+                    g[(i, j)],
+                    e[(i, j)],
+                    (g[(i, j)] - e[(i, j)]).abs(),
+                ));
             }
         }
     }
@@ -226,9 +238,11 @@ fn entries(e: &DMatrix<f64>, g: &DMatrix<f64>, tol: &Tol) -> Vec<(String, f64, f
 
 fn matrix(e: &DMatrix<f64>, got: &Value, tol: &Tol) -> Verdict {
     let g = match got {
-        Value::Vector(v) | Value::Angles(v) if e.ncols() == 1 || e.nrows() == 1 => {
-            DMatrix::from_iterator(e.nrows(), e.ncols(), v.iter().copied().chain(std::iter::repeat(f64::NAN)).take(e.len()))
-        }
+        Value::Vector(v) | Value::Angles(v) if e.ncols() == 1 || e.nrows() == 1 => DMatrix::from_iterator(
+            e.nrows(),
+            e.ncols(),
+            v.iter().copied().chain(std::iter::repeat(f64::NAN)).take(e.len()),
+        ),
         other => match other.as_dmatrix() {
             Some(m) => m,
             None => return mismatch(&format!("a {}×{} matrix", e.nrows(), e.ncols()), other),
@@ -444,9 +458,7 @@ fn reaches(robot: &RobotValue, target: &Value, got: &Value, tol: &Tol) -> Verdic
         Some(match target {
             Value::Vector(t) if t.len() == 2 => (((p.x - t[0]).powi(2) + (p.y - t[1]).powi(2)).sqrt(), 0.0),
             Value::Vector(t) => (((p.x - t[0]).powi(2) + (p.y - t[1]).powi(2) + (p.z - t[2]).powi(2)).sqrt(), 0.0),
-            Value::Pose(t) => {
-                ((p - t.translation.vector).norm(), (t.rotation.transpose() * tool.rotation).angle())
-            }
+            Value::Pose(t) => ((p - t.translation.vector).norm(), (t.rotation.transpose() * tool.rotation).angle()),
             _ => return None,
         })
     };
@@ -528,7 +540,9 @@ fn path(e: &PathValue, got: &Value, tol: &Tol) -> Verdict {
             for item in items.iter() {
                 match as_vector(item) {
                     Some(q) => w.push(q.as_slice().to_vec()),
-                    None => return Verdict::note(format!("a path is a list of joint vectors; one item is {}", what(item))),
+                    None => {
+                        return Verdict::note(format!("a path is a list of joint vectors; one item is {}", what(item)))
+                    }
                 }
             }
             w
@@ -540,7 +554,12 @@ fn path(e: &PathValue, got: &Value, tol: &Tol) -> Verdict {
         return Verdict::note("a path has at least two waypoints, the start and the goal");
     }
     if let Some(bad) = waypoints.iter().position(|w| w.len() != n) {
-        return Verdict::note(format!("waypoint {} has {} values; `{}` has {n} joints", bad + 1, waypoints[bad].len(), e.robot.robot.name));
+        return Verdict::note(format!(
+            "waypoint {} has {} values; `{}` has {n} joints",
+            bad + 1,
+            waypoints[bad].len(),
+            e.robot.robot.name
+        ));
     }
     let close = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| (x - y).abs() <= tol.angle.max(tol.abs));
     let (start, goal) = (&e.path.waypoints[0], e.path.waypoints.last().expect("a path has waypoints"));
@@ -557,11 +576,7 @@ fn path(e: &PathValue, got: &Value, tol: &Tol) -> Verdict {
     };
     match robo_engine::planning::first_collision(&problem, &waypoints, e.step, Default::default()) {
         Ok(None) => Verdict::pass(),
-        Ok(Some(i)) => Verdict::fail(format!(
-            "the robot collides between waypoints {} and {}",
-            i + 1,
-            i + 2
-        )),
+        Ok(Some(i)) => Verdict::fail(format!("the robot collides between waypoints {} and {}", i + 1, i + 2)),
         Err(_) => Verdict::note("the path cannot be checked against the world"),
     }
 }
@@ -598,7 +613,7 @@ mod tests {
         let f = compare(&e, &Value::Num(30.0), &t);
         assert!(!f.pass && f.note.as_deref().is_some_and(|n| n.contains("degrees")), "{f:?}");
         // an angle literal in degrees is right, not the mistake
-        assert!(!compare(&e, &Value::Angle(31f64.to_radians()), &t).note.is_some());
+        assert!(compare(&e, &Value::Angle(31f64.to_radians()), &t).note.is_none());
     }
 
     #[test]

@@ -140,7 +140,10 @@ fn junit(results: &[StudentResult]) -> String {
     let failures: usize = results.iter().flat_map(|r| &r.tasks).filter(|t| t.outcome != Outcome::Passed).count();
     let title = results.first().map(|r| r.title.as_str()).unwrap_or("robo grade");
     let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-    out.push_str(&format!("<testsuites name=\"{}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\">\n", xml(title)));
+    out.push_str(&format!(
+        "<testsuites name=\"{}\" tests=\"{tests}\" failures=\"{failures}\" errors=\"0\">\n",
+        xml(title)
+    ));
     for r in results {
         let failed = r.tasks.iter().filter(|t| t.outcome != Outcome::Passed).count();
         out.push_str(&format!(

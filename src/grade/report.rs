@@ -45,7 +45,8 @@ fn bars(s: &mut String, values: &[(String, f64)], max: f64, y_label: &str, perce
     for k in 0..=ticks {
         let v = max * k as f64 / ticks as f64;
         let y = base - plot_h * k as f64 / ticks as f64;
-        let label = if percent { format!("{}%", format_number(v.round())) } else { format_number((v * 10.0).round() / 10.0) };
+        let label =
+            if percent { format!("{}%", format_number(v.round())) } else { format_number((v * 10.0).round() / 10.0) };
         let _ = write!(s, r##"<line x1="{}" y1="{y}" x2="{LEFT}" y2="{y}" stroke="#333"/>"##, LEFT - 4.0);
         let _ = write!(s, r#"<text x="{}" y="{}" text-anchor="end">{label}</text>"#, LEFT - 7.0, y + 4.0);
     }
@@ -61,8 +62,19 @@ fn bars(s: &mut String, values: &[(String, f64)], max: f64, y_label: &str, perce
     for (i, (label, v)) in values.iter().enumerate() {
         let h = if max > 0.0 { plot_h * v / max } else { 0.0 };
         let x = LEFT + slot * i as f64 + slot * 0.15;
-        let _ = write!(s, r##"<rect x="{x:.1}" y="{:.1}" width="{:.1}" height="{h:.1}" fill="#4c78a8"/>"##, base - h, slot * 0.7);
-        let _ = write!(s, r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#, x + slot * 0.35, base + 16.0, escape(label));
+        let _ = write!(
+            s,
+            r##"<rect x="{x:.1}" y="{:.1}" width="{:.1}" height="{h:.1}" fill="#4c78a8"/>"##,
+            base - h,
+            slot * 0.7
+        );
+        let _ = write!(
+            s,
+            r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#,
+            x + slot * 0.35,
+            base + 16.0,
+            escape(label)
+        );
     }
 }
 
@@ -76,8 +88,11 @@ fn histogram(results: &[StudentResult]) -> String {
         let b = ((r.score() / width).round() as usize).min(bins - 1);
         counts[b] += 1;
     }
-    let values: Vec<(String, f64)> =
-        counts.iter().enumerate().map(|(i, c)| (format_number((i as f64 * width * 10.0).round() / 10.0), *c as f64)).collect();
+    let values: Vec<(String, f64)> = counts
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (format_number((i as f64 * width * 10.0).round() / 10.0), *c as f64))
+        .collect();
     let tallest = counts.iter().copied().max().unwrap_or(0).max(1) as f64;
     let mut s = svg_open(&format!("points of {} students (of {})", results.len(), format_number(max)));
     bars(&mut s, &values, tallest, "students", false);
@@ -91,8 +106,10 @@ fn task_stats(results: &[StudentResult]) -> Vec<(String, f64, f64, f64)> {
     let Some(first) = results.first() else { return Vec::new() };
     (0..first.tasks.len())
         .map(|i| {
-            let passed = results.iter().filter(|r| r.tasks.get(i).is_some_and(|t| t.outcome == Outcome::Passed)).count();
-            let mean = results.iter().filter_map(|r| r.tasks.get(i)).map(|t| t.score).sum::<f64>() / results.len() as f64;
+            let passed =
+                results.iter().filter(|r| r.tasks.get(i).is_some_and(|t| t.outcome == Outcome::Passed)).count();
+            let mean =
+                results.iter().filter_map(|r| r.tasks.get(i)).map(|t| t.score).sum::<f64>() / results.len() as f64;
             (first.tasks[i].id.clone(), 100.0 * passed as f64 / results.len() as f64, mean, first.tasks[i].max)
         })
         .collect()

@@ -275,6 +275,26 @@ fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Sp
         }
         return help("`'` transposes the value before it; strings use double quotes");
     }
+    // the statements of exercises and answers files have fixed shapes: say them
+    let line_start = text[..pos].rfind('\n').map_or(0, |i| i + 1);
+    let first_word: String =
+        text[line_start..].trim_start().chars().take_while(|c| c.is_alphanumeric() || *c == '_').collect();
+    match first_word.as_str() {
+        "task" => {
+            return help(
+                "a task reads `task ID \"what it asks\" points N tol X hidden = expected` (points, tol and hidden \
+                 may be left out; N is a positive number)",
+            )
+        }
+        "hint" => return help("a hint follows its task: `hint \"text\" when VALUE`"),
+        "answer" if before.trim_start().starts_with("answer") && !before.contains('=') => {
+            return help("an answer reads `answer ID = value`, ID being the task's id")
+        }
+        "param" if !before.contains('=') => {
+            return help("a parameter reads `param NAME = choose(0.5m..1m, step: 0.1m)` or `param NAME = value`")
+        }
+        _ => {}
+    }
     if let Some((open, at)) = opening_bracket(text, pos) {
         let close = match open {
             '(' => ')',
