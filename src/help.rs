@@ -76,7 +76,7 @@ pub fn listing(width: usize) -> String {
 /// The words that are not builtins and their explanations.
 const TOPICS: &[&str] = &[
     "let", "fn", "for", "while", "break", "continue", "if", "print", "check", "use", "set", "robot", "dh", "dynamics",
-    "config", "units",
+    "config", "units", "exercise", "task", "param", "hint", "answer", "grade", "sheet",
 ];
 
 fn units_text() -> String {
@@ -145,6 +145,21 @@ pub fn topic(name: &str, width: usize) -> Option<String> {
              (revolute) or the d column (prismatic). See docs/language.md §4."
                 .to_string()
         }
+        "exercise" | "task" | "param" | "hint" => {
+            "exercise \"title\" { param L1 = choose(0.5m..1m, step: 0.1m); robot …; task ID \"what it asks\" \
+             points N tol X hidden = EXPECTED; hint \"text\" when VALUE } is a solution sheet: each student's \
+             params are drawn from a hash of their id, each task's expected value is compared with the student's \
+             answer by its type (poses by angle and distance, quaternions up to sign, reaches(robot, target) \
+             for any IK branch, any_of(…)). See docs/language.md §8."
+                .to_string()
+        }
+        "answer" => "answer ID = VALUE, in a student's answers file, answers task ID of the exercise; the \
+                     exercise's robots and params are in scope. id \"s1234\" names the student."
+            .to_string(),
+        "grade" | "sheet" => "robo grade SOLUTION ANSWERS|DIR [--format text|json|junit|csv] [--report DIR] grades \
+                              answers files, each in the sandbox; robo sheet SOLUTION --student ID prints a \
+                              student's parameters and the task texts. See docs/language.md §8."
+            .to_string(),
         "units" | "unit" => units_text(),
         u if UNITS.iter().any(|(n, _, _)| *n == u) => units_text(),
         _ => return None,

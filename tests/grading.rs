@@ -402,3 +402,91 @@ answer c = [60.58deg, -88.21deg]     # the elbow-up branch; [-15.34deg, 88.21deg
         "Sheet 4 — student s1001\n\nL1 = 0.6 m\n\na (2 points): ⁰T₂ at q = (30°, 45°)\nb (1 point): L1 + 1 m\n"
     );
 }
+
+/// Every comparison rule once right and once wrong, through the whole command.
+#[test]
+fn every_rule_both_ways() {
+    let dir = common::empty_dir("grade-rules");
+    std::fs::write(
+        dir.join("solution.robo"),
+        r#"exercise "Rules" {
+  use "robots/planar2"
+  task num "a number" = 2.5
+  task ang "an angle" = 30deg
+  task vec "a vector" = [1, 2, 3]
+  task mat "a matrix" = [[1, 2], [3, 4]]
+  task rot "a rotation" = rotz(30deg)
+  task pose "a pose" tol 1mm = trans(1, 0, 0) * rotz(90deg)
+  task q "a quaternion" = quat(rotz(90deg))
+  task dq "a dual quaternion" = dualquat(trans(1, 0, 0) * rotz(90deg))
+  task yes "a bool" = true
+  task word "a string" = "RR"
+  task list "a list" = [1, rotz(10deg)]
+  task move "a move" = ptp(from: [0, 0], to: [1, 2], vmax: 1, amax: 2)
+  task ik "an IK solution" = reaches(planar2, [1.2, 0.5, 0])
+  task either "either" = any_of(1, 2)
+  task deg "a tolerance in degrees" tol 1deg = 30deg
+}
+"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("right.robo"),
+        r#"answer num = 2.5004
+answer ang = 30deg + 360deg
+answer vec = [1, 2, 3.0004]
+answer mat = [[1, 2], [3, 4]]
+answer rot = [[0.8660, -0.5, 0], [0.5, 0.8660, 0], [0, 0, 1]]
+answer pose = trans(1.0005, 0, 0) * rotz(90deg)
+answer q = -quat(rotz(90deg))
+answer dq = -dualquat(trans(1, 0, 0) * rotz(90deg))
+answer yes = true
+answer word = "RR"
+answer list = [1, rotz(10deg)]
+answer move = ptp(from: [0, 0], to: [1, 2], vmax: 1, amax: 2)
+answer ik = ik_all(planar2, [1.2, 0.5, 0])[2]
+answer either = 2
+answer deg = 30.8deg
+"#,
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("wrong.robo"),
+        r#"answer num = 2.6
+answer ang = 31deg
+answer vec = [1, 2]
+answer mat = [[1, 2], [3, 5]]
+answer rot = rotz(31deg)
+answer pose = trans(1.002, 0, 0) * rotz(90deg)
+answer q = quat(rotz(91deg))
+answer dq = dualquat(trans(1.1, 0, 0) * rotz(90deg))
+answer yes = false
+answer word = "rr"
+answer list = [1, rotz(11deg)]
+answer move = ptp(from: [0, 0], to: [1, 2], vmax: 1, amax: 1)
+answer ik = [0, 0]
+answer either = 3
+answer deg = 31.2deg
+"#,
+    )
+    .unwrap();
+    let all = by_student(&stdout(&robo(&["grade", "solution.robo", ".", "--format", "json"], &dir)));
+    let ids =
+        ["num", "ang", "vec", "mat", "rot", "pose", "q", "dq", "yes", "word", "list", "move", "ik", "either", "deg"];
+    for id in ids {
+        let r = task(&all["right"], id);
+        assert_eq!(r["status"], "passed", "right {id}: {r}");
+        let w = task(&all["wrong"], id);
+        assert_eq!(w["status"], "failed", "wrong {id}: {w}");
+        assert!(!w["output"].as_str().unwrap().is_empty(), "wrong {id} says why");
+    }
+    let out = |id: &str| task(&all["wrong"], id)["output"].as_str().unwrap().to_string();
+    assert_eq!(out("vec"), "expected 3 entries, got 2");
+    assert_eq!(out("mat"), "entry (2, 2) is 5, expected 4 (off by 1)");
+    assert_eq!(out("pose"), "the position is off by 0.002 m");
+    assert!(out("word").contains("case"), "{}", out("word"));
+    assert!(out("list").starts_with("item 2: the orientation is off by 1°"), "{}", out("list"));
+    // 2 rad at 1 rad/s: 0.5 s to accelerate, 1.5 s cruising (2.5 s); with 1 rad/s² 1 s each way, 1 s cruising
+    assert_eq!(out("move"), "it lasts 3 s, expected 2.5 s");
+    assert_eq!(out("either"), "matches none of the 2 accepted answers");
+}

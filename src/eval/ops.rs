@@ -334,6 +334,9 @@ pub fn unary(op: UnOp, v: &Value) -> Result<Value, OpError> {
         (UnOp::Neg, Vector(x)) => Ok(Value::vector(-&**x)),
         (UnOp::Neg, Matrix(x)) => Ok(Value::matrix(-&**x)),
         (UnOp::Neg, Quat(q)) => Ok(Quat(Rc::new(-**q))),
+        (UnOp::Neg, DualQuat(d)) => {
+            Ok(DualQuat(Rc::new(nalgebra::DualQuaternion::from_real_and_dual(-d.real, -d.dual))))
+        }
         (UnOp::Neg, Range(a, b)) => Ok(Range(-b, -a)),
         (UnOp::Neg, _) => Err(err_help(
             "robo::type::operator",
