@@ -41,7 +41,14 @@ fn bars(s: &mut String, values: &[(String, f64)], max: f64, y_label: &str, perce
     let base = H - BOTTOM;
     let _ = write!(s, r##"<line x1="{LEFT}" y1="{base}" x2="{}" y2="{base}" stroke="#333"/>"##, W - 20.0);
     let _ = write!(s, r##"<line x1="{LEFT}" y1="{TOP}" x2="{LEFT}" y2="{base}" stroke="#333"/>"##);
-    let ticks = 5;
+    // counts get whole-number ticks; percentages five of 20 %
+    let (ticks, max) = if percent {
+        (5, max)
+    } else {
+        let step = (max / 5.0).ceil().max(1.0);
+        let ticks = (max / step).ceil().max(1.0);
+        (ticks as usize, ticks * step)
+    };
     for k in 0..=ticks {
         let v = max * k as f64 / ticks as f64;
         let y = base - plot_h * k as f64 / ticks as f64;
