@@ -49,19 +49,27 @@ pub struct Limits {
     pub timeout: Option<Duration>,
     /// Elements of one value (vector, matrix, table, sample).
     pub max_elements: usize,
+    /// Elements of all the large values a run makes together (`zeros`, samples, list literals, products):
+    /// bounds the memory a loop of allocations can take; `None` = no limit.
+    pub max_total: Option<f64>,
 }
 
 impl Default for Limits {
     /// `robo run` and the REPL: no step or time limit (a script may legitimately run long), 10⁸ elements.
     fn default() -> Self {
-        Limits { max_steps: None, timeout: None, max_elements: MAX_ELEMENTS }
+        Limits { max_steps: None, timeout: None, max_elements: MAX_ELEMENTS, max_total: None }
     }
 }
 
 impl Limits {
-    /// The strict limits of the sandbox: 10 s, 10⁹ steps, 10⁷ elements.
+    /// The strict limits of the sandbox: 10 s, 10⁹ steps, 10⁷ elements per value, 2·10⁸ in all (1.6 GB).
     pub fn strict() -> Self {
-        Limits { max_steps: Some(1_000_000_000), timeout: Some(Duration::from_secs(10)), max_elements: 10_000_000 }
+        Limits {
+            max_steps: Some(1_000_000_000),
+            timeout: Some(Duration::from_secs(10)),
+            max_elements: 10_000_000,
+            max_total: Some(2e8),
+        }
     }
 }
 
@@ -88,6 +96,8 @@ pub struct Caps {
     pub deny_read: Vec<PathBuf>,
     /// Writes succeed without touching the disk (the solution sheet run once per student by `robo grade`).
     pub discard_writes: bool,
+    /// The elements made by the run in progress, for [`Limits::max_total`].
+    pub made: Rc<std::cell::Cell<f64>>,
 }
 
 /// Why a write was refused although the policy allows writing.
@@ -255,6 +265,7 @@ impl Caps {
     /// cleared.
     pub fn start_run(&mut self) {
         self.interrupt.store(false, std::sync::atomic::Ordering::Relaxed);
+        self.made = Rc::default();
         self.budget = if self.limits.max_steps.is_none() && self.limits.timeout.is_none() {
             // Ctrl-C still stops an unlimited run
             Budget::new(None, None, self.interrupt.clone())
@@ -349,7 +360,25 @@ impl Caps {
 
     /// Checks that a value of `elements` numbers may be made.
     pub fn check_size(&self, elements: f64, span: Span) -> Result<(), Diag> {
-        size_check(elements, self.limits.max_elements, span)
+        size_check(elements, self.limits.max_elements, span)?;
+        if let Some(total) = self.limits.max_total {
+            let made = self.made.get() + elements;
+            self.made.set(made);
+            if made > total {
+                return Err(Diag::error(
+                    "robo::limit::size",
+                    format!(
+                        "the run has made {} numbers in all, more than the {} a sandboxed run may make",
+                        format_number(made),
+                        format_number(total)
+                    ),
+                    span,
+                    "one value too many",
+                )
+                .with_help("keep fewer large values, or make them smaller"));
+            }
+        }
+        Ok(())
     }
 }
 

@@ -54,7 +54,8 @@ pub enum Command {
         #[arg(long, value_name = "N")]
         max_steps: Option<u64>,
         /// Run under the grading sandbox: reads only in the script's folder and the stdlib, no writes,
-        /// strict limits (10 s, 10⁹ steps, 10⁷ numbers per value) unless --timeout/--max-steps say otherwise.
+        /// strict limits (10 s, 10⁹ steps, 10⁷ numbers per value, 2·10⁸ in all) unless --timeout/--max-steps say
+        /// otherwise.
         #[arg(long)]
         sandbox: bool,
         /// Let the script write files anywhere (by default only next to itself, or under --out).

@@ -279,6 +279,12 @@ fn a_hostile_batch_is_graded_without_harm() {
     let cases = [
         ("loop", "answer b = L1 + 1m\nlet x = 0\nwhile true { x = x + 1 }\n".to_string()),
         ("huge", "answer b = L1 + 1m\nlet m = zeros(100000, 100000)\n".to_string()),
+        // every level of the recursion holds 72 MB: only the cap on all numbers made stops it
+        (
+            "hoard",
+            "answer b = L1 + 1m\nfn f(n) = { let m = zeros(3000, 3000); let r = if n > 0 { f(n - 1) + m[1, 1] } else { 0 }; r }\nanswer a = f(1000)\n"
+                .to_string(),
+        ),
         ("deep", "fn f(n) = f(n + 1)\nanswer a = f(1)\n".to_string()),
         ("deeper", "fn f(n) = if n > 0 { 1 + f(n - 1) } else { 0 }\nanswer a = f(1000000)\n".to_string()),
         ("write", format!("answer b = L1 + 1m\nplot(arm, [0, 0], \"{}\")\n", outside.display())),
@@ -299,6 +305,7 @@ fn a_hostile_batch_is_graded_without_harm() {
     let stopped = |s: &str| all[s]["output"].as_str().unwrap().to_string();
     assert!(stopped("loop").contains("robo::limit::time"), "{}", stopped("loop"));
     assert!(stopped("huge").contains("robo::limit::size"), "{}", stopped("huge"));
+    assert!(stopped("hoard").contains("numbers in all"), "{}", stopped("hoard"));
     assert!(
         stopped("deep").contains("nest too deep") || stopped("deep").contains("robo::call::depth"),
         "{}",
@@ -310,7 +317,7 @@ fn a_hostile_batch_is_graded_without_harm() {
     assert!(stopped("parse").contains("robo::syntax"), "{}", stopped("parse"));
     assert!(stopped("csv").contains("robo::sandbox::write"), "{}", stopped("csv"));
     // what was answered before the failure keeps its points
-    for s in ["loop", "huge", "write", "parse"] {
+    for s in ["loop", "huge", "hoard", "write", "parse"] {
         assert_eq!(task(&all[s], "b")["score"].as_f64(), Some(1.0), "{s}: {}", all[s]);
         assert!(task(&all[s], "a")["output"].as_str().unwrap().starts_with("not answered"), "{s}");
     }
