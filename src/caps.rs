@@ -161,7 +161,7 @@ impl FileError {
                 span,
                 "refused by the sandbox",
             )
-            .with_help("run without --sandbox to write files"),
+            .with_help("`robo grade` and `robo run --sandbox` write no files; outside the sandbox the file is written"),
             FileError::Refused { path, write: false, roots } => Diag::error(
                 "robo::sandbox::read",
                 format!("the sandbox refuses to read `{given}`: it is outside the script's folder"),
