@@ -105,6 +105,11 @@ pub enum Command {
         #[arg(long, value_name = "ID")]
         student: String,
     },
+    /// The long explanation of a diagnostic code, with an example.
+    Explain {
+        /// The code, e.g. robo::name::unknown (the `robo::` may be left out).
+        code: String,
+    },
     /// The interactive prompt.
     Repl,
     /// The doc entry of a builtin, or the list of builtins.
@@ -282,6 +287,20 @@ pub fn main_with(cli: Cli) -> i32 {
         }
         Some(Command::Sheet { solution, student }) => crate::grade::sheet(&solution, &student),
         Some(Command::Help { name }) => help(name.as_deref()),
+        Some(Command::Explain { code }) => {
+            let full =
+                if code.starts_with("robo::") || code == "robo" { code.clone() } else { format!("robo::{code}") };
+            match crate::explain::get(full.trim()) {
+                Some(e) => {
+                    emit(&crate::explain::render(e, crate::help::width()));
+                    0
+                }
+                None => {
+                    eprintln!("{}", crate::explain::unknown(full.trim()));
+                    2
+                }
+            }
+        }
     }
 }
 

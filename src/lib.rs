@@ -11,6 +11,7 @@ pub mod cli;
 pub mod diag;
 pub mod eval;
 pub mod exercise;
+pub mod explain;
 pub mod grade;
 pub mod help;
 pub mod output;

@@ -184,6 +184,7 @@ fn deep_nesting_is_an_error_not_a_crash() {
     let out = robo(&["run", "deep.robo"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("nest deeper"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("robo::syntax::nesting"));
     write(&d, "ok.robo", &format!("{}1{}\n", "(".repeat(150), ")".repeat(150)));
     assert_eq!(robo(&["run", "ok.robo"], &d).status.code(), Some(0));
 }
@@ -293,6 +294,7 @@ fn repl_rejects_input_that_is_not_utf8() {
     let out = repl_with(b"let a = 1\n\xff\xfe\n", &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("not UTF-8"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("robo::io::utf8"));
 }
 
 #[test]
@@ -341,4 +343,5 @@ fn run_reads_standard_input_and_test_names_missing_paths() {
     let out = robo(&["test", "nonexistent"], &d);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("no such file or folder `nonexistent`"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("robo::io::not_found"));
 }

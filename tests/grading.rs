@@ -247,13 +247,17 @@ fn the_solutions_let_values_and_file_stay_out_of_reach() {
     std::fs::write(dir.join("copy.robo"), "use \"solution\"\nanswer b = L1 + 1m\n").unwrap();
     std::fs::write(dir.join("fine.robo"), "answer a = fk(arm, [30deg, 45deg])\nanswer b = L1 + 1m\n").unwrap();
     std::fs::write(dir.join("typo.robo"), "answer bb = 1\n").unwrap();
+    std::fs::write(dir.join("own.robo"), "exercise \"Mine\" {\n  task a \"x\" = 1\n}\n").unwrap();
     let all = by_student(&stdout(&robo(&["grade", "solution.robo", ".", "--format", "json"], &dir)));
-    assert_eq!(all.len(), 4, "the solution itself is not a student");
+    assert_eq!(all.len(), 5, "the solution itself is not a student");
     assert!(all["peek"]["output"].as_str().unwrap().contains("unknown name `secret`"), "{}", all["peek"]);
     assert!(all["copy"]["output"].as_str().unwrap().contains("sandbox refuses to read"), "{}", all["copy"]);
     assert_eq!(all["fine"]["score"].as_f64(), Some(3.0));
     let typo = all["typo"]["output"].as_str().unwrap();
     assert!(typo.contains("no task `bb`") && typo.contains("did you mean `b`?"), "{typo}");
+    assert!(typo.contains("robo::answer::unknown"), "{typo}");
+    let own = all["own"]["output"].as_str().unwrap();
+    assert!(own.contains("robo::answer::exercise"), "an answers file defines no exercise: {own}");
 }
 
 fn files_under(dir: &Path) -> Vec<PathBuf> {
@@ -358,7 +362,11 @@ fn exit_codes_and_report() {
     std::fs::write(dir.join("solution.robo"), "let x = 1\n").unwrap();
     let out = robo(&["grade", "solution.robo", "a.robo"], &dir);
     assert_eq!(out.status.code(), Some(2));
-    assert!(stderr(&out).contains("defines no tasks"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("defines no tasks") && stderr(&out).contains("robo::grade::no_tasks"),
+        "{}",
+        stderr(&out)
+    );
     std::fs::write(dir.join("solution.robo"), "exercise \"S\" {\n  task a \"x\" = 1\n}\n").unwrap();
     let out = robo(&["grade", "solution.robo", "missing"], &dir);
     assert_eq!(out.status.code(), Some(2));
