@@ -17,7 +17,7 @@ use robo_engine::model::chain::Iso;
 use robo_engine::model::Robot;
 use robo_engine::planning::{self, Options, Problem};
 use robo_engine::spatial::{euler, quaternion};
-use robo_engine::trajectory::{Profile, Ptp, PtpSpec, Shape, Sync, Trajectory};
+use robo_engine::trajectory::{Ptp, PtpSpec, Shape, Sync, Trajectory};
 
 const PI: f64 = std::f64::consts::PI;
 
@@ -169,11 +169,10 @@ proptest! {
         let cols = Trajectory::Ptp(m.clone()).sample_at(&times).unwrap();
         for i in 0..n {
             prop_assert!((cols[i][0] - from[i]).abs() < 1e-12 && (cols[i][400] - to[i]).abs() < 1e-12);
-            for k in 0..=400 {
-                prop_assert!(cols[n + i][k].abs() <= vmax[i] * (1.0 + 1e-9) + 1e-12);
-                prop_assert!(cols[2 * n + i][k].abs() <= amax[i] * (1.0 + 1e-9) + 1e-12);
+            for (v, a) in cols[n + i].iter().zip(&cols[2 * n + i]) {
+                prop_assert!(v.abs() <= vmax[i] * (1.0 + 1e-9) + 1e-12);
+                prop_assert!(a.abs() <= amax[i] * (1.0 + 1e-9) + 1e-12);
             }
-            let _: &Profile = &m.profiles[i];
         }
     }
 
