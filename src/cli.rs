@@ -105,6 +105,14 @@ pub enum Command {
         #[arg(long, value_name = "ID")]
         student: String,
     },
+    /// Format .robo files canonically, in place (folders: every .robo file under them).
+    Fmt {
+        /// Rewrite nothing: print what would change and exit 1 if anything would.
+        #[arg(long)]
+        check: bool,
+        /// Files or folders (default: the current folder).
+        paths: Vec<PathBuf>,
+    },
     /// The long explanation of a diagnostic code, with an example.
     Explain {
         /// The code, e.g. robo::name::unknown (the `robo::` may be left out).
@@ -287,6 +295,7 @@ pub fn main_with(cli: Cli) -> i32 {
         }
         Some(Command::Sheet { solution, student }) => crate::grade::sheet(&solution, &student),
         Some(Command::Help { name }) => help(name.as_deref()),
+        Some(Command::Fmt { check, paths }) => fmt(paths, check),
         Some(Command::Explain { code }) => {
             let full =
                 if code.starts_with("robo::") || code == "robo" { code.clone() } else { format!("robo::{code}") };
@@ -328,6 +337,69 @@ fn help(name: Option<&str>) -> i32 {
             emit(&crate::help::listing(width));
             0
         }
+    }
+}
+
+fn fmt(paths: Vec<PathBuf>, check: bool) -> i32 {
+    let paths = if paths.is_empty() { vec![PathBuf::from(".")] } else { paths };
+    let files = match crate::caps::robo_files(&paths) {
+        Ok(files) => files,
+        Err(missing) => {
+            eprintln!("error[robo::io::not_found]: no such file or folder `{}`", missing.display());
+            return 2;
+        }
+    };
+    let (mut changed, mut errors) = (0, 0);
+    for file in &files {
+        let Ok(text) = read(file) else {
+            errors += 1;
+            continue;
+        };
+        match crate::fmt::format(&text) {
+            Ok(formatted) if formatted == text => {}
+            Ok(formatted) => {
+                changed += 1;
+                if check {
+                    let mut report = format!("{} is not formatted:\n", file.display());
+                    for line in crate::fmt::diff(&text, &formatted) {
+                        report.push_str(&line);
+                        report.push('\n');
+                    }
+                    if !emit(&report) {
+                        return 1;
+                    }
+                } else if let Err(e) = crate::caps::write_output(file, formatted.as_bytes()) {
+                    eprintln!("error[robo::io::write]: cannot write `{}`: {e}", file.display());
+                    errors += 1;
+                } else {
+                    emit(&format!("formatted {}\n", file.display()));
+                }
+            }
+            Err(crate::fmt::FmtError::Syntax(diags)) => {
+                errors += 1;
+                let mut output = Output::stdio(Format::Text);
+                output.sources.add(file.display().to_string(), text.as_str());
+                for d in &diags {
+                    output.diag(d);
+                }
+            }
+            Err(crate::fmt::FmtError::Meaning) => {
+                errors += 1;
+                eprintln!(
+                    "error[robo::fmt::meaning]: formatting `{}` would change what it means, so it is left as it is \
+                     (a bug of robo fmt: please report the file)",
+                    file.display()
+                );
+            }
+        }
+    }
+    if errors > 0 {
+        2
+    } else if check && changed > 0 {
+        eprintln!("{changed} of {} files are not formatted (`robo fmt` formats them)", files.len());
+        1
+    } else {
+        0
     }
 }
 

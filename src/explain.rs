@@ -412,6 +412,9 @@ pub static EXPLANATIONS: &[Explanation] = &[
     n("robo::grade::solution", "`robo grade` could not run the solution sheet (its own diagnostic is printed \
        above), so nothing was graded: exit 2. When it fails only with one student's parameters, the message \
        names the student."),
+    n("robo::fmt::meaning", "`robo fmt` would have changed what the file means (its syntax tree after \
+       formatting differs from before), so it left the file as it is. This is a bug of the formatter: please \
+       report the file."),
     n("robo::explain", "`robo explain CODE` was given a code that does not exist; the message suggests the \
        closest. Example: `robo explain robo::name::unknwn`."),
     n("robo::grade::no_tasks", "The solution file given to `robo grade` defines no tasks: a solution sheet holds \

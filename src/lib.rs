@@ -12,6 +12,7 @@ pub mod diag;
 pub mod eval;
 pub mod exercise;
 pub mod explain;
+pub mod fmt;
 pub mod grade;
 pub mod help;
 pub mod output;

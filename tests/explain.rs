@@ -126,4 +126,6 @@ const UNREACHABLE: &[&str] = &[
     "robo::trajectory::follow",
     // the line editor failing to start or to read (not a terminal problem a test can make)
     "robo::repl",
+    // the formatter's own safety net: its tests format every script of the repository without reaching it
+    "robo::fmt::meaning",
 ];

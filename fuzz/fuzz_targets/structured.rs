@@ -7,6 +7,7 @@ use libfuzzer_sys::fuzz_target;
 
 fuzz_target!(|data: &[u8]| {
     let program = robo_fuzz::generate(data);
+    robo_fuzz::check_fmt(&program);
     let printed = robo_fuzz::run(&program);
     robo_fuzz::assert_finite(&program, &printed);
 });

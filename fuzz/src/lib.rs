@@ -51,6 +51,18 @@ pub fn run(text: &str) -> String {
     String::from_utf8_lossy(&bytes).into_owned()
 }
 
+/// Panics when `robo fmt` of a text that parses would change its meaning or is not idempotent.
+pub fn check_fmt(text: &str) {
+    match robo::fmt::format(text) {
+        Ok(once) => {
+            let twice = robo::fmt::format(&once).expect("the formatted text parses");
+            assert_eq!(twice, once, "robo fmt is not idempotent on:\n{text}");
+        }
+        Err(robo::fmt::FmtError::Syntax(_)) => {}
+        Err(robo::fmt::FmtError::Meaning) => panic!("robo fmt would change the meaning of:\n{text}"),
+    }
+}
+
 /// Panics when a printed value is NaN or infinite.
 pub fn assert_finite(program: &str, printed: &str) {
     for line in printed.lines() {

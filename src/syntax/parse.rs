@@ -342,7 +342,7 @@ fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Sp
         return help(&format!("a unit follows its number without a space: `{number}{word}`"));
     }
     if rest.starts_with('*') && before.ends_with('*') {
-        return help("powers are written `x ^ 2`");
+        return help("powers are written `x^2`");
     }
     if rest.starts_with("&&") || rest.starts_with("||") || rest.starts_with('!') && !rest.starts_with("!=") {
         return help("logical operators are written `and`, `or`, `not`");
