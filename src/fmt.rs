@@ -165,7 +165,10 @@ fn op_is(t: &Tok, ops: &[&str]) -> bool {
 /// Whether a space goes between `prev` and `t`. `first`: `prev` is the first token of the line; `inner`: the
 /// innermost open bracket; `after_sign`: `prev` is a unary sign.
 fn space_between(prev: &Tok, t: &Tok, first: bool, inner: Option<char>, after_sign: bool) -> bool {
-    if after_sign || op_is(t, &[",", ";", ")", "]", "'", ".", "..", "^"]) || op_is(prev, &["(", "[", ".", "..", "^", "!"]) {
+    if after_sign
+        || op_is(t, &[",", ";", ")", "]", "'", ".", "..", "^"])
+        || op_is(prev, &["(", "[", ".", "..", "^", "!"])
+    {
         return false;
     }
     if op_is(t, &[":"]) {

@@ -189,6 +189,27 @@ fn deep_nesting_is_an_error_not_a_crash() {
     assert_eq!(robo(&["run", "ok.robo"], &d).status.code(), Some(0));
 }
 
+/// Found by fuzzing: each nested index was parsed twice (as a slice, then as an index), so `x[U[U[U…` took
+/// 2ⁿ steps. Forty levels must parse (and fail) at once.
+#[test]
+fn nested_indices_parse_in_linear_time() {
+    let d = temp_dir("nested-index");
+    write(&d, "n.robo", &format!("let z = x{}\n", "[U".repeat(40)));
+    let mut child = Command::new(env!("CARGO_BIN_EXE_robo")).args(["check", "n.robo"]).current_dir(&d).spawn().unwrap();
+    let started = std::time::Instant::now();
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            assert_eq!(status.code(), Some(2));
+            break;
+        }
+        if started.elapsed() > std::time::Duration::from_secs(20) {
+            child.kill().unwrap();
+            panic!("parsing 40 nested indices hangs");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
 #[test]
 fn help_command() {
     let d = temp_dir("help");

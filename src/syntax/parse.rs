@@ -846,13 +846,14 @@ impl Builder {
         let inner = pair.into_inner().next().unwrap();
         match inner.as_rule() {
             Rule::slice_all => IndexArg::All(self.span(&inner)),
-            Rule::slice => {
+            _ => {
                 let mut it = inner.into_inner();
                 let lo = self.expr(it.next().unwrap());
-                let hi = self.expr(it.next().unwrap());
-                IndexArg::Slice(lo, hi)
+                match it.next() {
+                    Some(hi) => IndexArg::Slice(lo, self.expr(hi)),
+                    None => IndexArg::At(lo),
+                }
             }
-            _ => IndexArg::At(self.expr(inner)),
         }
     }
 
