@@ -175,6 +175,8 @@ impl Diagnostic for Rendered<'_> {
 
 /// Labels at this column or later are not drawn under their line (see [`Renderer::render`]).
 const MAX_COLUMN: usize = 10_000;
+/// Lines longer than this (the label's, or one shown around it) are not echoed whole: an excerpt is shown.
+const MAX_LINE: usize = 1_000;
 
 /// Renders diagnostics as text, with or without colour, at a fixed width.
 pub struct Renderer {
@@ -192,18 +194,33 @@ impl Renderer {
     /// renderer handles columns below 65,536 only) is rendered as the message and its line and column.
     pub fn render(&self, diag: &Diag, sources: &SourceMap) -> String {
         let file = sources.get(diag.file());
-        let far = diag.labels.iter().find_map(|l| {
-            let start = (l.span.start as usize).min(file.text.len());
-            let line_start = file.text[..start].rfind('\n').map(|i| i + 1).unwrap_or(0);
-            let column = file.text[line_start..start].chars().count();
-            (column >= MAX_COLUMN).then(|| (file.text[..start].matches('\n').count() + 1, column + 1))
+        let text = &file.text;
+        // a line around a label that is too long to echo (a file that is not a script, a generated one)
+        let long = diag.labels.iter().filter(|l| l.span.file == diag.file()).find_map(|l| {
+            let start = (l.span.start as usize).min(text.len());
+            let start = (0..=start).rev().find(|i| text.is_char_boundary(*i)).unwrap_or(0);
+            let line_start = text[..start].rfind('\n').map(|i| i + 1).unwrap_or(0);
+            let prev_start = text[..line_start.saturating_sub(1)].rfind('\n').map(|i| i + 1).unwrap_or(0);
+            let line_end = text[start..].find('\n').map_or(text.len(), |i| start + i);
+            let next_end = text.get(line_end + 1..).and_then(|t| t.find('\n')).map_or(text.len(), |i| line_end + 1 + i);
+            let column = text[line_start..start].chars().count();
+            let too_long =
+                column >= MAX_COLUMN || text[prev_start..next_end.min(text.len())].lines().any(|l| l.len() > MAX_LINE);
+            too_long.then(|| (text[..start].matches('\n').count() + 1, column, line_start, start, line_end))
         });
-        if let Some((line, column)) = far {
+        if let Some((line, column, line_start, start, line_end)) = long {
             let help = diag.help.as_ref().map(|h| format!("\n  help: {h}")).unwrap_or_default();
             let kind = if diag.warning { "warning" } else { "error" };
+            // an excerpt of 40 characters each side of the label
+            let before: String =
+                text[line_start..start].chars().rev().take(40).collect::<Vec<_>>().into_iter().rev().collect();
+            let after: String = text[start..line_end].chars().take(40).collect();
+            let lead = if before.chars().count() < column { "…" } else { "" };
+            let tail = if after.chars().count() < text[start..line_end].chars().count() { "…" } else { "" };
+            let caret = " ".repeat(lead.chars().count() + before.chars().count());
             return format!(
-                "{}\n\n  {kind}: {}\n  at {}:{line}:{column} (the line is too long to show){help}\n",
-                diag.code, diag.message, file.name
+                "{}\n\n  {kind}: {}\n  at {}:{line}:{} (the line is too long to show whole)\n    {lead}{before}{after}{tail}\n    {caret}^{help}\n",
+                diag.code, diag.message, file.name, column + 1
             );
         }
         let rendered = Rendered { diag, source: NamedSource::new(file.name.clone(), file.text.clone()) };

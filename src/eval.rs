@@ -798,11 +798,21 @@ impl Interp {
             }
             Value::Trajectory(m) => {
                 let t = self.time_arg(args, span, "a trajectory", host)?;
-                finite(m.at(t, None, span)?, span)
+                let v = m.at(t, None, span)?;
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(not_finite_move(callee.span, t).into())
+                }
             }
             Value::Method(m, which) => {
                 let t = self.time_arg(args, span, "a trajectory's method", host)?;
-                finite(m.at(t, Some(which), span)?, span)
+                let v = m.at(t, Some(which), span)?;
+                if v.is_finite() {
+                    Ok(v)
+                } else {
+                    Err(not_finite_move(callee.span, t).into())
+                }
             }
             other => Err(Diag::error(
                 "robo::type::not_callable",
@@ -1003,6 +1013,15 @@ impl Interp {
             }
         };
         let n_params = b.forms[form].len();
+        // the magnitudes of the inputs, to name the one that makes a result overflow
+        let magnitudes: Vec<(Span, f64, f64)> = values
+            .iter()
+            .zip(args)
+            .map(|(v, a)| {
+                let (big, small) = magnitudes(v);
+                (arg_span(a), big, small)
+            })
+            .collect();
         let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
         let mut rest = Vec::new();
         for ((v, a), slot) in values.into_iter().zip(args).zip(slots) {
@@ -1034,7 +1053,11 @@ impl Interp {
             host.output().warning(&w);
         }
         let angle = b.returns.angle || (b.returns.keeps_angle && angle_args);
-        finite(result?.angle_if(angle), span)
+        let v = result?.angle_if(angle);
+        if v.is_finite() {
+            return Ok(v);
+        }
+        Err(not_finite_call(b.name, span, &magnitudes).into())
     }
 }
 
@@ -1050,6 +1073,75 @@ fn elements_of(v: &Value) -> f64 {
 
 /// The tolerance of `a ≈ b` without `tol`.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
+
+/// The largest magnitude and the smallest non-zero magnitude of the numbers in a value.
+fn magnitudes(v: &Value) -> (f64, f64) {
+    let mut big = 0.0f64;
+    let mut small = f64::INFINITY;
+    let mut see = |x: f64| {
+        let a = x.abs();
+        big = big.max(a);
+        if a > 0.0 {
+            small = small.min(a);
+        }
+    };
+    fn walk(v: &Value, see: &mut dyn FnMut(f64)) {
+        match v {
+            Value::Num(x) | Value::Angle(x) => see(*x),
+            Value::Vector(x) | Value::Angles(x) => x.iter().for_each(|x| see(*x)),
+            Value::Quat(q) => q.coords.iter().for_each(|x| see(*x)),
+            Value::List(items) => items.iter().for_each(|i| walk(i, see)),
+            Value::Range(a, b) => {
+                see(*a);
+                see(*b)
+            }
+            other => {
+                if let Some(m) = other.as_dmatrix() {
+                    m.iter().for_each(|x| see(*x))
+                }
+            }
+        }
+    }
+    walk(v, &mut see);
+    (big, small)
+}
+
+/// A builtin returned a value that is not finite: the error names the input that made it so (the one with
+/// the most extreme magnitude).
+fn not_finite_call(name: &str, span: Span, inputs: &[(Span, f64, f64)]) -> Diag {
+    let message = format!("`{name}` gives a result that is not a finite number for these inputs");
+    let help = "keep the inputs within about 1e-150..1e150 (other units help), or look for a division by a tiny number";
+    // the input farthest from 1 on a log scale
+    let score = |&(_, big, small): &(Span, f64, f64)| -> f64 {
+        let up = if big > 0.0 { big.log10() } else { 0.0 };
+        let down = if small.is_finite() { -small.log10() } else { 0.0 };
+        up.max(down)
+    };
+    match inputs.iter().max_by(|a, b| score(a).total_cmp(&score(b))).filter(|w| score(w) > 100.0) {
+        Some(&(at, big, small)) => {
+            let label = if big.log10() >= -small.log10() {
+                format!("holds {}: numbers this large overflow", crate::value::format_number(big))
+            } else {
+                format!("holds {}: dividing by numbers this small overflows", crate::value::format_number(small))
+            };
+            Diag::error("robo::math::not_finite", message, at, label).with_help(help)
+        }
+        None => Diag::error("robo::math::not_finite", message, span, "not finite").with_help(help),
+    }
+}
+
+/// Evaluating a move gave a value that is not finite.
+fn not_finite_move(callee: Span, t: f64) -> Diag {
+    Diag::error(
+        "robo::math::not_finite",
+        format!("this move gives a value that is not a finite number at t = {}", crate::value::format_number(t)),
+        callee,
+        "this move",
+    )
+    .with_help(
+        "its start, goal or limits are too large or too small to compute with: keep them within about 1e-150..1e150",
+    )
+}
 
 fn finite(v: Value, span: Span) -> Flow<Value> {
     if v.is_finite() {

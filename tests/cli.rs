@@ -189,6 +189,24 @@ fn deep_nesting_is_an_error_not_a_crash() {
     assert_eq!(robo(&["run", "ok.robo"], &d).status.code(), Some(0));
 }
 
+/// A file that is not a script (one long line) is not echoed whole in its diagnostic, by `robo run` or
+/// the REPL's `:load`.
+#[test]
+fn long_lines_are_not_echoed_whole() {
+    let d = temp_dir("long-line");
+    write(&d, "data.txt", &format!("{} + ,\n", "x".repeat(100_000)));
+    let out = robo(&["run", "data.txt"], &d);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.len() < 2_000 && err.contains("too long to show whole") && err.contains("robo::syntax"),
+        "{}",
+        err.len()
+    );
+    let out = repl_with(b":load data.txt\n", &d);
+    assert!(String::from_utf8_lossy(&out.stderr).len() < 2_000);
+}
+
 /// Found by fuzzing: each nested index was parsed twice (as a slice, then as an index), so `x[U[U[U…` took
 /// 2ⁿ steps. Forty levels must parse (and fail) at once.
 #[test]
