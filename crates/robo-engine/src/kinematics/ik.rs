@@ -230,7 +230,11 @@ pub fn solve_with(robot: &Robot, target: &Target, opts: &Options, ws: &mut Works
         Target::Pose(t) => t.translation.vector,
         Target::Position(p) => *p,
     };
-    let beyond = (goal - first).norm() - reach(robot);
+    // scaled, so that a target at 1e308 m is that far, not infinitely
+    let d = goal - first;
+    let scale = d.amax();
+    let distance = if scale > 0.0 { scale * (d / scale).norm() } else { 0.0 };
+    let beyond = distance - reach(robot);
     if beyond > 1e-9 {
         return Err(Failure::OutOfReach { beyond });
     }
