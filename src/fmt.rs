@@ -57,16 +57,19 @@ fn lex(text: &str) -> Vec<Tok> {
                 out.push(Tok::Newline);
                 i += 1;
             }
-            ' ' | '\t' | '\r' | '\u{feff}' => i += 1,
-            '\\' if chars[i + 1..].iter().take_while(|c| **c == '\r').count() + i + 1 < chars.len()
-                && chars[i + 1..].iter().find(|c| **c != '\r') == Some(&'\n') =>
-            {
+            // `\r\n` and a lone `\r` end a line as `\n` does (the grammar's NEWLINE)
+            '\r' => {
+                out.push(Tok::Newline);
+                i += if chars.get(i + 1) == Some(&'\n') { 2 } else { 1 };
+            }
+            ' ' | '\t' | '\u{feff}' => i += 1,
+            // `\` then a line end: the statement goes on (the grammar's `"\\" ~ NEWLINE`)
+            '\\' if matches!(chars.get(i + 1), Some('\n' | '\r')) => {
                 out.push(Tok::Cont);
-                i += 1;
-                while chars[i] == '\r' {
-                    i += 1;
-                }
-                i += 1; // the newline
+                i += match (chars.get(i + 1), chars.get(i + 2)) {
+                    (Some('\r'), Some('\n')) => 3,
+                    _ => 2,
+                };
             }
             '#' => out.push(Tok::Comment(take_while(&mut i, &|c| c != '\n').trim_end().to_string())),
             '"' => {
@@ -571,6 +574,9 @@ mod tests {
             "let s = \"a  #  b\"  # c\n",
             "let v = [[1,2],[3,4]]\nv[1, 2]\n",
             "let x = 1 \\\n + 2\n",
+            // found by fuzzing: a lone carriage return ends a line
+            "an\r\r\u{feff}\rN\r",
+            "let a = 1\r\nlet b = 2 \\\r\n + 1\r\n",
         ] {
             let once = f(src);
             assert_eq!(f(&once), once, "idempotent: {src:?}");
