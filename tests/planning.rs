@@ -16,6 +16,11 @@ const CIRCLES: [(f64, f64, f64); 4] = [
 ];
 
 fn arm6() -> Robot {
+    arm(6)
+}
+
+/// The planar arm of `n` links of 0.25 m.
+fn arm(n: usize) -> Robot {
     let row = |k: usize| DhRow {
         theta: 0.0,
         d: 0.0,
@@ -27,8 +32,8 @@ fn arm6() -> Robot {
         vmax: None,
         amax: None,
     };
-    let rows: Vec<DhRow> = (1..=6).map(row).collect();
-    robot_from_dh("arm6", Convention::Standard, &rows, Iso::identity(), Iso::identity()).unwrap()
+    let rows: Vec<DhRow> = (1..=n).map(row).collect();
+    robot_from_dh(&format!("arm{n}"), Convention::Standard, &rows, Iso::identity(), Iso::identity()).unwrap()
 }
 
 fn world() -> World {
@@ -152,4 +157,48 @@ fn blocked_ends_and_exhausted_budgets_are_errors_that_say_which() {
         planning::rrt_connect(&problem, &[0.0; 6], &[3.0, 0.0, 0.0, 0.0, 0.0, 0.0], &tight),
         Err(planning::PlanError::NotFound { timed_out: false, .. })
     ));
+}
+
+#[test]
+fn rrt_star_paths_are_free_and_never_longer_with_more_samples() {
+    let (robot, world) = (arm(4), world());
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let (start, goal) = ([0.0; 4], [3.0, 0.0, 0.0, 0.0]);
+    let length = |p: &planning::Path| {
+        p.waypoints
+            .windows(2)
+            .map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+            .sum::<f64>()
+    };
+    for seed in 0..2 {
+        let run = |n: usize| {
+            let opts = Options { seed, max_iterations: n, step: 3f64.to_radians(), ..Options::default() };
+            planning::rrt_star(&problem, &start, &goal, &opts).unwrap_or_else(|e| panic!("seed {seed}, {n}: {e:?}"))
+        };
+        let costs: Vec<f64> = [400, 800, 1600]
+            .iter()
+            .map(|&n| {
+                let p = run(n);
+                assert_free(&p, &format!("rrt* seed {seed}, {n} samples"));
+                assert_eq!(
+                    (p.waypoints.first().unwrap().as_slice(), p.waypoints.last().unwrap().as_slice()),
+                    (&start[..], &goal[..])
+                );
+                length(&p)
+            })
+            .collect();
+        assert!(costs[1] <= costs[0] + 1e-12 && costs[2] <= costs[1] + 1e-12, "seed {seed}: {costs:?}");
+        assert_eq!(run(400).waypoints, run(400).waypoints, "the same seed, the same path");
+        // and no longer than the first path RRT-Connect finds on the same problem
+        let opts = Options { seed, step: 3f64.to_radians(), ..Options::default() };
+        let connect = planning::rrt_connect(&problem, &start, &goal, &opts).unwrap();
+        assert!(
+            costs[2] <= length(&connect) + 1e-9,
+            "seed {seed}: rrt* {} vs rrt-connect {}",
+            costs[2],
+            length(&connect)
+        );
+        // the straight line (3 rad) is blocked; the path cannot be shorter than it
+        assert!(costs[2] >= 3.0);
+    }
 }

@@ -11,7 +11,7 @@ use crate::value::{format_number, PathValue, RobotValue, Type, Value};
 use robo_engine::planning::{self, Options, PlanError, Problem};
 
 /// The planners `plan` knows (more come with the planning issue).
-const PLANNERS: &[&str] = &["rrt_connect", "rrt"];
+const PLANNERS: &[&str] = &["rrt_connect", "rrt", "rrt_star"];
 
 fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
     let which = |goal: bool| if goal { ("goal", 3) } else { ("start", 2) };
@@ -96,6 +96,8 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
     }
     if c.has(7) {
         opts.max_iterations = c.int(7, 1)?;
+    } else if planner == "rrt_star" {
+        opts.max_iterations = planning::RRT_STAR_ITERATIONS;
     }
     if c.has(8) {
         let t = c.num(8)?;
@@ -114,6 +116,7 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
     let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
     let found = match planner {
         "rrt" => planning::rrt(&problem, &from, &to, &opts),
+        "rrt_star" => planning::rrt_star(&problem, &from, &to, &opts),
         _ => planning::rrt_connect(&problem, &from, &to, &opts),
     };
     let path = found.map_err(|e| plan_error(c, e, &robot))?;
@@ -162,7 +165,7 @@ pub static BUILTINS: &[Builtin] = &[
             p("in", PTy::World, "the world of obstacles"),
             p("from", PTy::Vector, "the start configuration"),
             p("to", PTy::Vector, "the goal configuration"),
-            opt("planner", PTy::Str, "\"rrt_connect\" (default; two trees) or \"rrt\" (one tree with a goal bias); the other planners of the lecture come later"),
+            opt("planner", PTy::Str, "\"rrt_connect\" (default; two trees), \"rrt\" (one tree with a goal bias) or \"rrt_star\" (rewiring; spends all its samples, 2000 by default, and returns the shortest path found)"),
             opt("seed", PTy::Int, "seed of the random samples (default 0): the same seed gives the same path"),
             optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
             opt("max_iterations", PTy::Int, "samples at most (default 100000)"),

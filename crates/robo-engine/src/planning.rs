@@ -484,6 +484,126 @@ pub fn rrt(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Re
     Err(setup.not_found(opts.max_iterations, false))
 }
 
+/// The default number of samples of RRT*, which uses all of them (it improves its path until they are
+/// spent).
+pub const RRT_STAR_ITERATIONS: usize = 2_000;
+
+/// RRT* (Karaman and Frazzoli 2011): RRT whose new node takes, among the nodes within a shrinking radius
+/// r = min(range, γ (ln n / n)^(1/d)), the parent that gives it the shortest path from the start, and then
+/// rewires those neighbours through itself where that shortens theirs. It spends every sample (or the time)
+/// and returns the shortest path to the goal found; with the same seed, more samples never give a longer
+/// path. γ is chosen so that r equals the range at 100 nodes.
+pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Result<Path, PlanError> {
+    let mut setup = Setup::new(problem, start, goal, opts)?;
+    let (began, range) = (setup.began, setup.range);
+    let dim = start.len().max(1) as f64;
+    let gamma = range * (100.0 / 100f64.ln()).powf(1.0 / dim);
+    let c0 = setup.checker.clearance(start)?;
+    if setup.checker.edge(start, goal, c0)? {
+        return Ok(Path {
+            waypoints: vec![start.to_vec(), goal.to_vec()],
+            iterations: 0,
+            checks: setup.checker.checks,
+            nodes: 2,
+            time: began.elapsed(),
+        });
+    }
+    let mut tree = Tree::new(start.to_vec(), c0);
+    let mut cost = vec![0.0f64];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new()];
+    // nodes joined to the goal by a checked free edge
+    let mut at_goal: Vec<usize> = Vec::new();
+    let mut drawn = 0;
+    for iteration in 1..=opts.max_iterations {
+        if setup.out_of_time(opts) {
+            break;
+        }
+        drawn = iteration;
+        let sample = if setup.rng.random_range(0.0..1.0) < 0.05 { goal.to_vec() } else { setup.sample() };
+        let checker = &mut setup.checker;
+        let nearest = tree.nearest(&sample);
+        let from = &tree.nodes[nearest];
+        let d = distance(from, &sample);
+        let new: Vec<f64> =
+            if d <= range { sample } else { from.iter().zip(&sample).map(|(a, b)| a + (b - a) * range / d).collect() };
+        if !checker.edge(&tree.nodes[nearest].clone(), &new, tree.clearance[nearest])? {
+            continue;
+        }
+        let n = tree.nodes.len() as f64 + 1.0;
+        let radius = range.min(gamma * (n.ln() / n).powf(1.0 / dim));
+        let mut near: Vec<(f64, usize)> = tree
+            .nodes
+            .iter()
+            .enumerate()
+            .filter_map(|(i, q)| {
+                let d = distance(q, &new);
+                (d <= radius || i == nearest).then(|| (cost[i] + d, i))
+            })
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // the cheapest neighbour with a free edge is the parent (the nearest one is known to be free)
+        let mut parent = (cost[nearest] + distance(&tree.nodes[nearest], &new), nearest);
+        for &(c, i) in &near {
+            if c >= parent.0 {
+                break;
+            }
+            if checker.edge(&tree.nodes[i].clone(), &new, tree.clearance[i])? {
+                parent = (c, i);
+                break;
+            }
+        }
+        let clearance = checker.clearance(&new)?;
+        let id = tree.nodes.len();
+        tree.nodes.push(new.clone());
+        tree.parent.push(parent.1);
+        tree.clearance.push(clearance);
+        cost.push(parent.0);
+        children.push(Vec::new());
+        children[parent.1].push(id);
+        // rewire the neighbours through the new node where that is shorter
+        for &(_, i) in &near {
+            if i == parent.1 {
+                continue;
+            }
+            let via = cost[id] + distance(&new, &tree.nodes[i]);
+            if via + 1e-12 < cost[i] && checker.edge(&new, &tree.nodes[i].clone(), clearance)? {
+                let old = tree.parent[i];
+                children[old].retain(|&c| c != i);
+                children[id].push(i);
+                tree.parent[i] = id;
+                let delta = cost[i] - via;
+                // the subtree of i gets shorter by the same amount
+                let mut stack = vec![i];
+                while let Some(k) = stack.pop() {
+                    cost[k] -= delta;
+                    stack.extend(children[k].iter().copied());
+                }
+            }
+        }
+        let to_goal = distance(&new, goal);
+        if to_goal <= range && (new.as_slice() == goal || checker.edge(&new, goal, clearance)?) {
+            at_goal.push(id);
+        }
+    }
+    let best =
+        at_goal.iter().map(|&i| (cost[i] + distance(&tree.nodes[i], goal), i)).min_by(|a, b| a.0.total_cmp(&b.0));
+    let Some((_, end)) = best else {
+        return Err(setup.not_found(drawn, setup.out_of_time(opts)));
+    };
+    let mut waypoints = tree.path_to_root(end);
+    waypoints.reverse();
+    if waypoints.last().map(Vec::as_slice) != Some(goal) {
+        waypoints.push(goal.to_vec());
+    }
+    Ok(Path {
+        waypoints,
+        iterations: drawn,
+        checks: setup.checker.checks,
+        nodes: tree.nodes.len(),
+        time: began.elapsed(),
+    })
+}
+
 /// Shortcutting: `iterations` times, two random points of the path (on its edges) joined directly when the
 /// straight edge between them is free. The length never grows; the ends stay.
 pub fn smooth(
