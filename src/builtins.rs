@@ -63,6 +63,8 @@ pub enum PTy {
     World,
     /// A planned path.
     Path,
+    /// A probabilistic roadmap.
+    Roadmap,
 }
 
 impl PTy {
@@ -85,6 +87,7 @@ impl PTy {
             PTy::Trajectory => "a trajectory (ptp, spline, lin, circ, bezier, sequence)",
             PTy::World => "a world (`world NAME { box … }`)",
             PTy::Path => "a path (what `plan` returns)",
+            PTy::Roadmap => "a roadmap (what `roadmap` returns)",
         }
     }
 
@@ -105,6 +108,7 @@ impl PTy {
             PTy::Trajectory => t == Type::Trajectory,
             PTy::World => t == Type::World,
             PTy::Path => t == Type::Path,
+            PTy::Roadmap => t == Type::Roadmap,
         }
     }
 }

@@ -328,6 +328,10 @@ pub static EXPLANATIONS: &[Explanation] = &[
     e("robo::plan::not_found", "The planner found no path within its iterations or time. Allow more \
        `max_iterations:` or `time:`, try another `seed:`, or check that start and goal are connected at all.",
        "use \"robots/planar2\"\nworld w { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nplan(planar2, in: w, from: [0, 0], to: [90deg, 0], max_iterations: 1)"),
+    e("robo::plan::roadmap", "A roadmap is queried by `planner: \"prm\"` for the robot and world it was built \
+       for; this one was built for another, or is given to another planner. Build one with `roadmap(robot, in: \
+       world)`.",
+       "use \"robots/planar2\"\nworld a { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nworld b { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nlet rm = roadmap(planar2, in: a, samples: 50)\nplan(planar2, in: b, from: [0, 0], to: [1, 0], planner: \"prm\", roadmap: rm)"),
     // ---- plots, files, I/O
     n("robo::plot", "A plot could not be drawn (the engine refused the arm's frames or an ellipse); the \
        message quotes why. Please report the script."),

@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Ro
 pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
 pub use expect::Expectation;
 pub use json::to_json;
-pub use path::{PathValue, PATH_FIELDS};
+pub use path::{PathValue, RoadmapValue, PATH_FIELDS, ROADMAP_FIELDS};
 pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
 pub use table::Table;
@@ -77,6 +77,8 @@ pub enum Value {
     World(Rc<WorldValue>),
     /// A planned path (`plan`, `smooth`).
     Path(Rc<PathValue>),
+    /// A probabilistic roadmap (`roadmap`), queried by `plan(…, planner: "prm", roadmap: …)`.
+    Roadmap(Rc<RoadmapValue>),
     /// An expected value that accepts several answers (`reaches`, `any_of`), for the tasks of an exercise.
     Expect(Rc<Expectation>),
 }
@@ -145,6 +147,8 @@ pub enum Type {
     Path,
     /// expectation
     Expect,
+    /// roadmap
+    Roadmap,
 }
 
 impl Type {
@@ -171,6 +175,7 @@ impl Type {
             Type::World => "world",
             Type::Path => "path",
             Type::Expect => "expectation",
+            Type::Roadmap => "roadmap",
         }
     }
 
@@ -220,6 +225,7 @@ impl Value {
             Value::World(_) => Type::World,
             Value::Path(_) => Type::Path,
             Value::Expect(_) => Type::Expect,
+            Value::Roadmap(_) => Type::Roadmap,
         }
     }
 
@@ -238,6 +244,7 @@ impl Value {
             Value::Table(_) => &["rows", "columns", "data"],
             Value::World(_) => WORLD_FIELDS,
             Value::Path(_) => PATH_FIELDS,
+            Value::Roadmap(_) => ROADMAP_FIELDS,
             _ => &[],
         };
         let mut names: Vec<String> = fixed.iter().map(|s| s.to_string()).collect();

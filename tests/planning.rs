@@ -202,3 +202,61 @@ fn rrt_star_paths_are_free_and_never_longer_with_more_samples() {
         assert!(costs[2] >= 3.0);
     }
 }
+
+#[test]
+fn prm_roadmaps_answer_many_queries_with_free_shortest_paths() {
+    let (robot, world) = (arm(4), world());
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let opts = Options { seed: 5, step: 3f64.to_radians(), ..Options::default() };
+    let map = planning::prm_build(&problem, 400, 10, &opts).unwrap();
+    assert_eq!(map.nodes.len(), 400);
+    assert!(map.nodes.iter().all(|q| free(q)), "every node is free");
+    let edges = map.edge_count();
+    // Dijkstra over the roadmap's own edges, written here
+    let dijkstra = |from: usize, to: usize| -> f64 {
+        let mut best = vec![f64::INFINITY; map.nodes.len()];
+        let mut done = vec![false; map.nodes.len()];
+        best[from] = 0.0;
+        while let Some(i) =
+            (0..best.len()).filter(|&i| !done[i] && best[i].is_finite()).min_by(|&a, &b| best[a].total_cmp(&best[b]))
+        {
+            done[i] = true;
+            for &(j, w) in &map.edges[i] {
+                best[j] = best[j].min(best[i] + w);
+            }
+        }
+        best[to]
+    };
+    let length = |p: &planning::Path| {
+        p.waypoints
+            .windows(2)
+            .map(|w| w[0].iter().zip(&w[1]).map(|(a, b)| (a - b).powi(2)).sum::<f64>().sqrt())
+            .sum::<f64>()
+    };
+    let mut compared = 0;
+    for (i, j) in [(0, 1), (2, 3), (10, 200), (57, 311), (120, 399), (7, 8)] {
+        let (start, goal) = (map.nodes[i].clone(), map.nodes[j].clone());
+        let path = match planning::prm_query(&problem, &map, &start, &goal, &opts) {
+            Ok(p) => p,
+            Err(planning::PlanError::NotFound { .. }) => {
+                assert!(dijkstra(i, j).is_infinite(), "A* missed a connection the roadmap has");
+                continue;
+            }
+            Err(e) => panic!("{e:?}"),
+        };
+        assert_free(&path, &format!("prm {i} → {j}"));
+        assert_eq!((path.waypoints.first().unwrap(), path.waypoints.last().unwrap()), (&start, &goal));
+        if path.waypoints.len() > 2 {
+            // A* with an admissible heuristic finds the shortest path of the graph
+            assert!(
+                (length(&path) - dijkstra(i, j)).abs() < 1e-9,
+                "{i} → {j}: {} vs {}",
+                length(&path),
+                dijkstra(i, j)
+            );
+            compared += 1;
+        }
+    }
+    assert!(compared >= 3);
+    assert_eq!(map.edge_count(), edges, "queries do not change the roadmap");
+}

@@ -7,11 +7,15 @@ use std::time::Duration;
 use super::{opt, optd, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
-use crate::value::{format_number, PathValue, RobotValue, Type, Value};
+use crate::value::{format_number, PathValue, RoadmapValue, RobotValue, Type, Value};
 use robo_engine::planning::{self, Options, PlanError, Problem};
 
 /// The planners `plan` knows (more come with the planning issue).
-const PLANNERS: &[&str] = &["rrt_connect", "rrt", "rrt_star"];
+const PLANNERS: &[&str] = &["rrt_connect", "rrt", "rrt_star", "prm"];
+
+/// The samples and neighbours of a roadmap built by `plan(…, planner: "prm")` without one.
+const PRM_SAMPLES: usize = 500;
+const PRM_K: usize = 10;
 
 fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
     let which = |goal: bool| if goal { ("goal", 3) } else { ("start", 2) };
@@ -114,6 +118,53 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
         opts.range = Some(r);
     }
     let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
+    if c.has(10) && planner != "prm" {
+        return Err(c
+            .error_at(10, "robo::plan::roadmap", "a roadmap is queried by `planner: \"prm\"`", "not used")
+            .with_help("write `plan(robot, in: world, from: …, to: …, planner: \"prm\", roadmap: rm)`"));
+    }
+    if planner == "prm" {
+        let built;
+        let mut seed = opts.seed;
+        let map = if c.has(10) {
+            let Value::Roadmap(rm) = c.value(10)? else { return Err(c.type_error(10, c.value(10)?)) };
+            if !Rc::ptr_eq(&rm.world, &world)
+                || rm.robot.robot.name != robot.robot.name
+                || rm.robot.robot.n() != robot.robot.n()
+            {
+                return Err(c
+                    .error_at(
+                        10,
+                        "robo::plan::roadmap",
+                        format!(
+                            "this roadmap was built for `{}` in `{}`, not for `{}` in `{}`",
+                            rm.robot.robot.name, rm.world.name, robot.robot.name, world.name
+                        ),
+                        "another robot or world",
+                    )
+                    .with_help("build a roadmap for this robot and world: `roadmap(robot, in: world)`"));
+            }
+            seed = rm.seed;
+            &rm.map
+        } else {
+            built = planning::prm_build(&problem, PRM_SAMPLES, PRM_K, &opts).map_err(|e| plan_error(c, e, &robot))?;
+            &built
+        };
+        let path = planning::prm_query(&problem, map, &from, &to, &opts).map_err(|e| match e {
+            PlanError::NotFound { .. } => c
+                .error("robo::plan::not_found", "the roadmap does not connect the start to the goal", "no path")
+                .with_help("build a denser roadmap (`roadmap(…, samples: 2000)`) or use another planner"),
+            other => plan_error(c, other, &robot),
+        })?;
+        return Ok(Value::Path(Rc::new(PathValue {
+            path,
+            robot: robot.clone(),
+            world: world.clone(),
+            planner: "prm".to_string(),
+            seed,
+            step: map.step,
+        })));
+    }
     let found = match planner {
         "rrt" => planning::rrt(&problem, &from, &to, &opts),
         "rrt_star" => planning::rrt_star(&problem, &from, &to, &opts),
@@ -128,6 +179,28 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
         seed: opts.seed,
         step: opts.step,
     })))
+}
+
+fn roadmap_fn(c: &mut Call) -> Result<Value, Diag> {
+    let robot = c.robot(0)?;
+    let world = c.world(1)?;
+    let samples = if c.has(2) { c.int(2, 1)? } else { PRM_SAMPLES };
+    let k = if c.has(3) { c.int(3, 1)? } else { PRM_K };
+    let mut opts = Options { budget: c.budget(), ..Options::default() };
+    if c.has(4) {
+        opts.seed = c.int(4, 0)? as u64;
+    }
+    if c.has(5) {
+        let step = c.num(5)?;
+        if !(step > 0.0 && step.is_finite()) {
+            return Err(c.error_at(5, "robo::value::range", "the step is an angle > 0", "not > 0"));
+        }
+        opts.step = step;
+    }
+    c.check_size(samples as f64 * (robot.robot.n() + k) as f64)?;
+    let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
+    let map = planning::prm_build(&problem, samples, k, &opts).map_err(|e| plan_error(c, e, &robot))?;
+    Ok(Value::Roadmap(Rc::new(RoadmapValue { map, robot, world, seed: opts.seed })))
 }
 
 fn path_arg(c: &Call, i: usize) -> Result<Rc<PathValue>, Diag> {
@@ -171,12 +244,30 @@ pub static BUILTINS: &[Builtin] = &[
             opt("max_iterations", PTy::Int, "samples at most (default 100000)"),
             optd("time", PTy::Num, Dim::Time, "wall time at most (default: none)"),
             opt("range", PTy::Num, "the longest edge a tree grows by at once, in joint space (default: a fifth of the space's diagonal)"),
+            opt("roadmap", PTy::Roadmap, "for `planner: \"prm\"`: the roadmap to query (default: one of 500 samples built for this query)"),
         ]],
         returns: ret(Type::Path),
-        summary: "A collision-free path from one configuration to another by RRT-Connect (two trees grown towards random samples and towards each other) or RRT (one tree, one sample in twenty the goal). Every edge is free at every configuration on it (checked with a clearance bound, at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
+        summary: "A collision-free path from one configuration to another by RRT-Connect (two trees grown towards random samples and towards each other), RRT (one tree, one sample in twenty the goal), RRT* (rewiring: the shortest path within its samples) or PRM (A* through a roadmap). Every edge is free at every configuration on it (checked with a clearance bound, at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
         example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; plan(planar2, in: w, from: [0, 0], to: [90deg, 0], seed: 1, step: 5deg).n",
         reference: "lecture 7, RRT-Connect (Kuffner & LaValle 2000)",
         func: plan_fn,
+    },
+    Builtin {
+        name: "roadmap",
+        family: "planning",
+        forms: &[&[
+            p("robot", PTy::Robot, "the robot"),
+            p("in", PTy::World, "the world of obstacles"),
+            opt("samples", PTy::Int, "free configurations to keep (default 500; at most 20 draws each)"),
+            opt("k", PTy::Int, "neighbours each node tries to join (default 10)"),
+            opt("seed", PTy::Int, "seed of the samples (default 0)"),
+            optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
+        ]],
+        returns: ret(Type::Roadmap),
+        summary: "A probabilistic roadmap (PRM): free configurations sampled uniformly, each joined to its k nearest neighbours where the straight edge is free. Built once, it answers any number of `plan(…, planner: \"prm\", roadmap: rm)` queries by A*. Fields .nodes, .edges, .samples, .checks.",
+        example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; roadmap(planar2, in: w, samples: 200, seed: 1).nodes",
+        reference: "lecture 7, probabilistic roadmaps (Kavraki, Švestka, Latombe, Overmars 1996)",
+        func: roadmap_fn,
     },
     Builtin {
         name: "smooth",

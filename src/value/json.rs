@@ -37,6 +37,9 @@ pub fn to_json(value: &Value) -> Json {
         Value::Builtin(b) => json!({"name": b.name, "builtin": true}),
         Value::Controller(c) => json!({"controller": c.describe()}),
         Value::World(w) => json!({"world": w.name, "obstacles": w.world.obstacles.len()}),
+        Value::Roadmap(r) => {
+            json!({"nodes": r.map.nodes.len(), "edges": r.map.edge_count(), "samples": r.map.samples, "checks": r.map.checks})
+        }
         Value::Expect(e) => json!({"expect": e.describe(&super::Printer::default())}),
         Value::Path(p) => json!({
             "planner": p.planner,

@@ -24,6 +24,52 @@ pub struct PathValue {
     pub step: f64,
 }
 
+/// A probabilistic roadmap as the script sees it (`roadmap(robot, in: world)`).
+#[derive(Debug)]
+pub struct RoadmapValue {
+    /// The roadmap.
+    pub map: robo_engine::planning::Roadmap,
+    /// The robot it was built for.
+    pub robot: Rc<RobotValue>,
+    /// The world it avoids.
+    pub world: Rc<WorldValue>,
+    /// The seed of its samples.
+    pub seed: u64,
+}
+
+/// The fields of a roadmap.
+pub const ROADMAP_FIELDS: &[&str] = &["nodes", "edges", "samples", "checks", "time"];
+
+impl RoadmapValue {
+    /// One line for printing (the wall time left out).
+    pub fn describe(&self) -> String {
+        let m = &self.map;
+        format!(
+            "roadmap of {} in {}: {} nodes, {} edges ({} samples, seed {}: {} collision checks)",
+            self.robot.robot.name,
+            self.world.name,
+            m.nodes.len(),
+            m.edge_count(),
+            m.samples,
+            self.seed,
+            m.checks
+        )
+    }
+
+    /// A field as a value.
+    pub fn field(&self, name: &str) -> Option<Value> {
+        let m = &self.map;
+        Some(match name {
+            "nodes" => Value::Num(m.nodes.len() as f64),
+            "edges" => Value::Num(m.edge_count() as f64),
+            "samples" => Value::Num(m.samples as f64),
+            "checks" => Value::Num(m.checks as f64),
+            "time" => Value::Num(m.time.as_secs_f64()),
+            _ => return None,
+        })
+    }
+}
+
 /// The fields of a path.
 pub const PATH_FIELDS: &[&str] = &["waypoints", "length", "n", "iterations", "checks", "nodes", "time", "planner"];
 

@@ -604,6 +604,190 @@ pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) 
     })
 }
 
+/// A probabilistic roadmap (Kavraki et al. 1996): free configurations joined to their nearest neighbours by
+/// free straight edges, built once and queried for many start–goal pairs.
+#[derive(Clone, Debug)]
+pub struct Roadmap {
+    /// The configurations.
+    pub nodes: Vec<Vec<f64>>,
+    /// Their clearances.
+    pub clearance: Vec<f64>,
+    /// For each node, its neighbours and the lengths of the edges to them (both directions listed).
+    pub edges: Vec<Vec<(usize, f64)>>,
+    /// Samples drawn to build it (free and not).
+    pub samples: usize,
+    /// Collision checks spent building it.
+    pub checks: usize,
+    /// The neighbours each node tried to join.
+    pub k: usize,
+    /// The joint step of its edge checks.
+    pub step: f64,
+    /// Wall time of the build.
+    pub time: Duration,
+}
+
+impl Roadmap {
+    /// The number of (undirected) edges.
+    pub fn edge_count(&self) -> usize {
+        self.edges.iter().map(Vec::len).sum::<usize>() / 2
+    }
+}
+
+/// The `k` nearest of `nodes` to `q` (closest first), optionally leaving one index out.
+fn k_nearest(nodes: &[Vec<f64>], q: &[f64], k: usize, skip: Option<usize>) -> Vec<(f64, usize)> {
+    let mut d: Vec<(f64, usize)> =
+        nodes.iter().enumerate().filter(|(i, _)| Some(*i) != skip).map(|(i, n)| (distance(n, q), i)).collect();
+    let k = k.min(d.len());
+    if k == 0 {
+        return Vec::new();
+    }
+    d.select_nth_unstable_by(k - 1, |a, b| a.0.total_cmp(&b.0));
+    d.truncate(k);
+    d.sort_by(|a, b| a.0.total_cmp(&b.0));
+    d
+}
+
+/// Builds a roadmap of `samples` free configurations (uniform in the sampling box; at most 20 draws per
+/// node), each joined to its `k` nearest neighbours where the straight edge is free.
+pub fn prm_build(problem: &Problem, samples: usize, k: usize, opts: &Options) -> Result<Roadmap, PlanError> {
+    let began = Instant::now();
+    let bounds = bounds(problem.robot)?;
+    let mut checker = Checker::new(problem, opts.step, opts.budget.clone());
+    let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
+    let (mut nodes, mut clearance) = (Vec::with_capacity(samples), Vec::with_capacity(samples));
+    let mut drawn = 0;
+    while nodes.len() < samples && drawn < samples.saturating_mul(20) {
+        if opts.time.is_some_and(|t| began.elapsed() > t) {
+            break;
+        }
+        drawn += 1;
+        let q: Vec<f64> = bounds.iter().map(|(lo, hi)| rng.random_range(*lo..=*hi)).collect();
+        let c = checker.clearance(&q)?;
+        if c > 0.0 {
+            nodes.push(q);
+            clearance.push(c);
+        }
+    }
+    let mut edges: Vec<Vec<(usize, f64)>> = vec![Vec::new(); nodes.len()];
+    for i in 0..nodes.len() {
+        for (d, j) in k_nearest(&nodes, &nodes[i], k, Some(i)) {
+            if edges[i].iter().any(|&(m, _)| m == j) {
+                continue; // tried from the other end
+            }
+            if checker.edge(&nodes[i], &nodes[j], clearance[i])? {
+                edges[i].push((j, d));
+                edges[j].push((i, d));
+            }
+        }
+    }
+    Ok(Roadmap {
+        nodes,
+        clearance,
+        edges,
+        samples: drawn,
+        checks: checker.checks,
+        k,
+        step: opts.step,
+        time: began.elapsed(),
+    })
+}
+
+/// A path through a roadmap: start and goal joined to their nearest nodes over free edges, then A* (with
+/// the straight-line distance as its admissible heuristic) over the roadmap's edges. The roadmap is not
+/// changed, so it serves any number of queries.
+pub fn prm_query(
+    problem: &Problem,
+    map: &Roadmap,
+    start: &[f64],
+    goal: &[f64],
+    opts: &Options,
+) -> Result<Path, PlanError> {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    let began = Instant::now();
+    let bounds = bounds(problem.robot)?;
+    check_end(problem, start, false, &bounds)?;
+    check_end(problem, goal, true, &bounds)?;
+    let mut checker = Checker::new(problem, map.step, opts.budget.clone());
+    let (cs, cg) = (checker.clearance(start)?, checker.clearance(goal)?);
+    if checker.edge(start, goal, cs)? {
+        return Ok(Path {
+            waypoints: vec![start.to_vec(), goal.to_vec()],
+            iterations: 0,
+            checks: checker.checks,
+            nodes: map.nodes.len(),
+            time: began.elapsed(),
+        });
+    }
+    // the free edges from an end to its nearest roadmap nodes
+    let attach = |q: &[f64], c: f64, checker: &mut Checker| -> Result<Vec<(usize, f64)>, PlanError> {
+        let mut out = Vec::new();
+        for (d, j) in k_nearest(&map.nodes, q, map.k.max(10), None) {
+            if checker.edge(q, &map.nodes[j], c)? {
+                out.push((j, d));
+            }
+        }
+        Ok(out)
+    };
+    let from_start = attach(start, cs, &mut checker)?;
+    let to_goal = attach(goal, cg, &mut checker)?;
+    let n = map.nodes.len();
+    // node n is the start, n + 1 the goal
+    let (s, g) = (n, n + 1);
+    let pos = |i: usize| -> &[f64] {
+        if i == s {
+            start
+        } else if i == g {
+            goal
+        } else {
+            &map.nodes[i]
+        }
+    };
+    let neighbours = |i: usize| -> Vec<(usize, f64)> {
+        if i == s {
+            return from_start.clone();
+        }
+        let mut out = if i < n { map.edges[i].clone() } else { Vec::new() };
+        if let Some(&(_, d)) = to_goal.iter().find(|(j, _)| *j == i) {
+            out.push((g, d));
+        }
+        out
+    };
+    let mut best = vec![f64::INFINITY; n + 2];
+    let mut came = vec![usize::MAX; n + 2];
+    let mut heap = BinaryHeap::new();
+    best[s] = 0.0;
+    // f64 ordered by its bits (all values ≥ 0)
+    heap.push(Reverse((distance(start, goal).to_bits(), s)));
+    let mut expanded = 0;
+    while let Some(Reverse((_, i))) = heap.pop() {
+        if i == g {
+            break;
+        }
+        expanded += 1;
+        for (j, w) in neighbours(i) {
+            let c = best[i] + w;
+            if c < best[j] {
+                best[j] = c;
+                came[j] = i;
+                heap.push(Reverse(((c + distance(pos(j), goal)).to_bits(), j)));
+            }
+        }
+    }
+    if !best[g].is_finite() {
+        return Err(PlanError::NotFound { iterations: expanded, checks: checker.checks, timed_out: false });
+    }
+    let mut waypoints = Vec::new();
+    let mut i = g;
+    while i != usize::MAX {
+        waypoints.push(pos(i).to_vec());
+        i = came[i];
+    }
+    waypoints.reverse();
+    waypoints.dedup();
+    Ok(Path { waypoints, iterations: expanded, checks: checker.checks, nodes: n, time: began.elapsed() })
+}
+
 /// Shortcutting: `iterations` times, two random points of the path (on its edges) joined directly when the
 /// straight edge between them is free. The length never grows; the ends stay.
 pub fn smooth(
