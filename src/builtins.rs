@@ -12,7 +12,7 @@ mod exercise;
 mod kinematics;
 mod linalg;
 mod math;
-mod planning;
+pub(crate) mod planning;
 mod plot;
 mod spatial;
 pub mod trajectory;

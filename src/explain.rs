@@ -332,6 +332,10 @@ pub static EXPLANATIONS: &[Explanation] = &[
        for; this one was built for another, or is given to another planner. Build one with `roadmap(robot, in: \
        world)`.",
        "use \"robots/planar2\"\nworld a { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nworld b { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nlet rm = roadmap(planar2, in: a, samples: 50)\nplan(planar2, in: b, from: [0, 0], to: [1, 0], planner: \"prm\", roadmap: rm)"),
+    e("robo::plan::cspace", "`cspace` draws the configuration space of a two-joint arm (a plane of joint values); \
+       for more joints it would be a grid of too many dimensions to draw. Plan with `plan`, and ask single \
+       configurations with `collides`.",
+       "use \"robots/puma560\"\nworld w { sphere radius: 0.1 at: trans(1, 0, 0) }\ncspace(puma560, w)"),
     // ---- plots, files, I/O
     n("robo::plot", "A plot could not be drawn (the engine refused the arm's frames or an ellipse); the \
        message quotes why. Please report the script."),

@@ -562,3 +562,109 @@ fn path_view(svg: &mut String, points: &[[f64; 3]], a: usize, b: usize, x0: f64,
         ly
     );
 }
+
+/// The configuration space of a two-joint arm: obstacle cells filled, free cells white, with paths drawn over
+/// it (each a polyline of joint values, start marked by a circle, goal by a square). Revolute axes in degrees.
+pub fn cspace_svg(
+    grid: &robo_engine::planning::CSpace,
+    title: &str,
+    degrees: [bool; 2],
+    paths: &[&[Vec<f64>]],
+) -> String {
+    let (w, h) = (480.0, 480.0);
+    let (left, top) = (70.0, 40.0);
+    let (width, height) = (left + w + 30.0, top + h + 60.0);
+    let [(x0, x1), (y0, y1)] = grid.bounds;
+    let sx = |x: f64| left + (x - x0) / (x1 - x0) * w;
+    let sy = |y: f64| top + h - (y - y0) / (y1 - y0) * h;
+    let mut s = String::new();
+    let _ = write!(
+        s,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="12">"#
+    );
+    let _ = write!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = write!(
+        s,
+        r#"<text x="{}" y="22" text-anchor="middle" font-size="14">{}</text>"#,
+        left + w / 2.0,
+        escape(title)
+    );
+    // obstacle cells, merged into runs along each row
+    let (cw, ch) = (w / grid.cells[0] as f64, h / grid.cells[1] as f64);
+    for j in 0..grid.cells[1] {
+        let mut i = 0;
+        while i < grid.cells[0] {
+            if grid.free[j * grid.cells[0] + i] {
+                i += 1;
+                continue;
+            }
+            let start = i;
+            while i < grid.cells[0] && !grid.free[j * grid.cells[0] + i] {
+                i += 1;
+            }
+            let _ = write!(
+                s,
+                r##"<rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}" fill="#888"/>"##,
+                left + start as f64 * cw,
+                top + h - (j + 1) as f64 * ch,
+                (i - start) as f64 * cw + 0.3,
+                ch + 0.3
+            );
+        }
+    }
+    let _ = write!(s, r##"<rect x="{left}" y="{top}" width="{w}" height="{h}" fill="none" stroke="#333"/>"##);
+    // ticks: five per axis
+    let show = |v: f64, deg: bool| if deg { format!("{}°", format_tick(v.to_degrees())) } else { format_tick(v) };
+    for k in 0..=4 {
+        let (x, y) = (x0 + (x1 - x0) * k as f64 / 4.0, y0 + (y1 - y0) * k as f64 / 4.0);
+        let _ = write!(
+            s,
+            r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#,
+            sx(x),
+            top + h + 16.0,
+            show(x, degrees[0])
+        );
+        let _ = write!(
+            s,
+            r#"<text x="{}" y="{:.1}" text-anchor="end">{}</text>"#,
+            left - 6.0,
+            sy(y) + 4.0,
+            show(y, degrees[1])
+        );
+    }
+    let _ = write!(s, r#"<text x="{}" y="{}" text-anchor="middle">q1</text>"#, left + w / 2.0, top + h + 36.0);
+    let _ = write!(s, r#"<text x="18" y="{}" text-anchor="middle">q2</text>"#, top + h / 2.0);
+    let colours = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd"];
+    for (k, path) in paths.iter().enumerate() {
+        let colour = colours[k % colours.len()];
+        let points: Vec<String> =
+            path.iter().filter(|q| q.len() == 2).map(|q| format!("{:.2},{:.2}", sx(q[0]), sy(q[1]))).collect();
+        let _ =
+            write!(s, r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"/>"#, points.join(" "));
+        if let (Some(a), Some(b)) = (path.first(), path.last()) {
+            let _ = write!(s, r#"<circle cx="{:.2}" cy="{:.2}" r="5" fill="{colour}"/>"#, sx(a[0]), sy(a[1]));
+            let _ = write!(
+                s,
+                r#"<rect x="{:.2}" y="{:.2}" width="10" height="10" fill="{colour}"/>"#,
+                sx(b[0]) - 5.0,
+                sy(b[1]) - 5.0
+            );
+        }
+    }
+    let _ = write!(
+        s,
+        r##"<text x="{}" y="{}" text-anchor="middle" fill="#555">grey: C_obs, white: C_free; ● start, ■ goal</text>"##,
+        left + w / 2.0,
+        top + h + 52.0
+    );
+    s.push_str("</svg>\n");
+    s
+}
+
+fn format_tick(x: f64) -> String {
+    crate::value::format_number((x * 100.0).round() / 100.0)
+}
+
+fn escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}

@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Ro
 pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
 pub use expect::Expectation;
 pub use json::to_json;
-pub use path::{PathValue, RoadmapValue, PATH_FIELDS, ROADMAP_FIELDS};
+pub use path::{CSpaceValue, PathValue, RoadmapValue, CSPACE_FIELDS, PATH_FIELDS, ROADMAP_FIELDS};
 pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
 pub use table::Table;
@@ -77,6 +77,8 @@ pub enum Value {
     World(Rc<WorldValue>),
     /// A planned path (`plan`, `smooth`).
     Path(Rc<PathValue>),
+    /// The configuration space of a two-joint arm (`cspace`), drawable.
+    CSpace(Rc<CSpaceValue>),
     /// A probabilistic roadmap (`roadmap`), queried by `plan(…, planner: "prm", roadmap: …)`.
     Roadmap(Rc<RoadmapValue>),
     /// An expected value that accepts several answers (`reaches`, `any_of`), for the tasks of an exercise.
@@ -149,6 +151,8 @@ pub enum Type {
     Expect,
     /// roadmap
     Roadmap,
+    /// C-space grid
+    CSpace,
 }
 
 impl Type {
@@ -176,6 +180,7 @@ impl Type {
             Type::Path => "path",
             Type::Expect => "expectation",
             Type::Roadmap => "roadmap",
+            Type::CSpace => "cspace",
         }
     }
 
@@ -226,6 +231,7 @@ impl Value {
             Value::Path(_) => Type::Path,
             Value::Expect(_) => Type::Expect,
             Value::Roadmap(_) => Type::Roadmap,
+            Value::CSpace(_) => Type::CSpace,
         }
     }
 
@@ -245,6 +251,7 @@ impl Value {
             Value::World(_) => WORLD_FIELDS,
             Value::Path(_) => PATH_FIELDS,
             Value::Roadmap(_) => ROADMAP_FIELDS,
+            Value::CSpace(_) => CSPACE_FIELDS,
             _ => &[],
         };
         let mut names: Vec<String> = fixed.iter().map(|s| s.to_string()).collect();

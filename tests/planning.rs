@@ -260,3 +260,48 @@ fn prm_roadmaps_answer_many_queries_with_free_shortest_paths() {
     assert!(compared >= 3);
     assert_eq!(map.edge_count(), edges, "queries do not change the roadmap");
 }
+
+/// The C-space grid of a two-link arm against the test's own segment–disc geometry at every cell centre.
+#[test]
+fn cspace_cells_agree_with_an_independent_check() {
+    let robot = arm(2);
+    let discs = [(0.35, 0.1, 0.06), (-0.2, 0.3, 0.08)];
+    let world = World {
+        obstacles: discs
+            .iter()
+            .map(|&(x, y, r)| Obstacle {
+                solid: Solid::Capsule { radius: r, height: 1.0 },
+                pose: Iso::translation(x, y, 0.0),
+            })
+            .collect(),
+    };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let grid = planning::cspace(&problem, 3f64.to_radians(), &Default::default()).unwrap();
+    assert_eq!(grid.cells, [120, 120]);
+    let mut disagree = 0;
+    for j in 0..grid.cells[1] {
+        for i in 0..grid.cells[0] {
+            let q = [grid.centre(0, i), grid.centre(1, j)];
+            let p = points(&q);
+            // the smallest clearance of the two links to the discs, computed here
+            let clearance = p
+                .windows(2)
+                .flat_map(|s| {
+                    discs.iter().map(move |&(cx, cy, r)| {
+                        let (a, b) = (Vector3::new(s[0].0, s[0].1, 0.0), Vector3::new(s[1].0, s[1].1, 0.0));
+                        let c = Vector3::new(cx, cy, 0.0);
+                        let ab = b - a;
+                        let t = ((c - a).dot(&ab) / ab.norm_squared()).clamp(0.0, 1.0);
+                        (a + ab * t - c).norm() - r
+                    })
+                })
+                .fold(f64::INFINITY, f64::min);
+            if clearance.abs() > 1e-9 && (clearance > 0.0) != grid.free[j * grid.cells[0] + i] {
+                disagree += 1;
+            }
+        }
+    }
+    assert_eq!(disagree, 0);
+    let f = grid.free_fraction();
+    assert!(f > 0.5 && f < 0.99, "both discs are in reach: {f}");
+}

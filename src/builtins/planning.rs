@@ -203,6 +203,38 @@ fn roadmap_fn(c: &mut Call) -> Result<Value, Diag> {
     Ok(Value::Roadmap(Rc::new(RoadmapValue { map, robot, world, seed: opts.seed })))
 }
 
+fn cspace_fn(c: &mut Call) -> Result<Value, Diag> {
+    let robot = c.robot(0)?;
+    let world = c.world(1)?;
+    if robot.robot.n() != 2 {
+        return Err(c
+            .error_at(
+                0,
+                "robo::plan::cspace",
+                format!("cspace draws two-joint arms; `{}` has {} joints", robot.robot.name, robot.robot.n()),
+                "not two joints",
+            )
+            .with_help("for more joints, plan with `plan` and check configurations with `collides`"));
+    }
+    let resolution = if c.has(2) { c.num(2)? } else { 2f64.to_radians() };
+    if !(resolution > 0.0 && resolution.is_finite()) {
+        return Err(c.error_at(2, "robo::value::range", "the resolution is a joint step > 0", "not > 0"));
+    }
+    let grid = cspace_grid(c, &robot, &world, resolution)?;
+    Ok(Value::CSpace(Rc::new(crate::value::CSpaceValue { grid, robot, world })))
+}
+
+/// The C-space grid of a two-joint arm (at most 4000 cells per joint).
+pub(super) fn cspace_grid(
+    c: &Call,
+    robot: &Rc<RobotValue>,
+    world: &Rc<crate::value::WorldValue>,
+    resolution: f64,
+) -> Result<planning::CSpace, Diag> {
+    let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
+    planning::cspace(&problem, resolution, &c.budget()).map_err(|e| plan_error(c, e, robot))
+}
+
 fn path_arg(c: &Call, i: usize) -> Result<Rc<PathValue>, Diag> {
     match c.value(i)? {
         Value::Path(p) => Ok(p.clone()),
@@ -268,6 +300,20 @@ pub static BUILTINS: &[Builtin] = &[
         example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; roadmap(planar2, in: w, samples: 200, seed: 1).nodes",
         reference: "lecture 7, probabilistic roadmaps (Kavraki, Švestka, Latombe, Overmars 1996)",
         func: roadmap_fn,
+    },
+    Builtin {
+        name: "cspace",
+        family: "planning",
+        forms: &[&[
+            p("robot", PTy::Robot, "a two-joint arm"),
+            p("world", PTy::World, "the obstacles"),
+            optd("resolution", PTy::Num, Dim::Angle, "the largest cell side per joint (default 2°)"),
+        ]],
+        returns: ret(Type::CSpace),
+        summary: "The configuration space of a two-joint arm on a grid: each cell free (C_free) or colliding at its centre (C_obs). `plot(cs, \"c.svg\")` draws it; fields .free (a matrix, rows q2, columns q1, 1 where free), .q1, .q2 (the cell centres) and .free_fraction.",
+        example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; cspace(planar2, w, resolution: 5deg).free_fraction",
+        reference: "lecture 7, Konfigurationsraum",
+        func: cspace_fn,
     },
     Builtin {
         name: "smooth",

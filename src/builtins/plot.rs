@@ -37,6 +37,36 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
                 )
             }
             Value::Trajectory(m) => trajectory_svg(c, m)?,
+            Value::CSpace(cs) => crate::plot::cspace_svg(&cs.grid, &cs.describe(), degrees(&cs.robot), &[]),
+            Value::Path(p) if p.robot.robot.n() == 2 => {
+                // the path over the C-space it was planned in
+                let (lo0, hi0) =
+                    p.robot.robot.joints[0].limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                let (lo1, hi1) =
+                    p.robot.robot.joints[1].limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                let resolution = ((hi0 - lo0).max(hi1 - lo1) / 240.0).max(1e-6);
+                let grid = super::planning::cspace_grid(c, &p.robot, &p.world, resolution)?;
+                let title = format!(
+                    "{} in {}: a {} path of length {}",
+                    p.robot.robot.name,
+                    p.world.name,
+                    p.planner,
+                    crate::value::format_number(p.path.length())
+                );
+                crate::plot::cspace_svg(&grid, &title, degrees(&p.robot), &[&p.path.waypoints])
+            }
+            Value::Path(p) => {
+                // more joints: the joint values along the path, by waypoint
+                let t: Vec<f64> = (0..p.path.waypoints.len()).map(|k| k as f64).collect();
+                let u = crate::plot::Units::of(Some(&p.robot.structure()));
+                crate::plot::time_series_with_path_svg(
+                    &p.describe(),
+                    &t,
+                    &[(&u.label("q", 0), &p.path.waypoints)],
+                    None,
+                    None,
+                )
+            }
             other => return Err(c.type_error(0, other)),
         }
     };
@@ -84,6 +114,12 @@ fn trajectory_svg(c: &Call, m: &crate::value::TrajValue) -> Result<String, Diag>
         None,
         path.as_deref(),
     ))
+}
+
+/// Which joints of a robot are revolute (their axes are drawn in degrees).
+fn degrees(r: &crate::value::RobotValue) -> [bool; 2] {
+    let rev = |i: usize| r.robot.joints.get(i).is_some_and(|j| j.kind == robo_engine::model::JointKind::Revolute);
+    [rev(0), rev(1)]
 }
 
 fn e_code() -> &'static str {

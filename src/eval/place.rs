@@ -202,6 +202,7 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::World(w), _) => w.field(f),
         (Value::Path(p), _) => p.field(f),
         (Value::Roadmap(r), _) => r.field(f),
+        (Value::CSpace(s), _) => s.field(f),
         (Value::Vector(v), "x" | "y" | "z") => {
             let k = (f.as_bytes()[0] - b'x') as usize;
             if k < v.len() {

@@ -37,6 +37,7 @@ pub fn to_json(value: &Value) -> Json {
         Value::Builtin(b) => json!({"name": b.name, "builtin": true}),
         Value::Controller(c) => json!({"controller": c.describe()}),
         Value::World(w) => json!({"world": w.name, "obstacles": w.world.obstacles.len()}),
+        Value::CSpace(c) => json!({"cells": c.grid.cells, "free_fraction": num(c.grid.free_fraction())}),
         Value::Roadmap(r) => {
             json!({"nodes": r.map.nodes.len(), "edges": r.map.edge_count(), "samples": r.map.samples, "checks": r.map.checks})
         }

@@ -37,6 +37,59 @@ pub struct RoadmapValue {
     pub seed: u64,
 }
 
+/// The configuration space of a two-joint arm in a world (`cspace`).
+#[derive(Debug)]
+pub struct CSpaceValue {
+    /// The grid.
+    pub grid: robo_engine::planning::CSpace,
+    /// The robot.
+    pub robot: Rc<RobotValue>,
+    /// The world.
+    pub world: Rc<WorldValue>,
+}
+
+/// The fields of a C-space.
+pub const CSPACE_FIELDS: &[&str] = &["free", "q1", "q2", "free_fraction"];
+
+impl CSpaceValue {
+    /// One line for printing.
+    pub fn describe(&self) -> String {
+        let g = &self.grid;
+        format!(
+            "C-space of {} in {}: {} × {} cells, {} % free",
+            self.robot.robot.name,
+            self.world.name,
+            g.cells[0],
+            g.cells[1],
+            format_number((g.free_fraction() * 1000.0).round() / 10.0)
+        )
+    }
+
+    /// A field as a value.
+    pub fn field(&self, name: &str) -> Option<Value> {
+        let g = &self.grid;
+        let axis = |a: usize| {
+            let v = DVector::from_iterator(g.cells[a], (0..g.cells[a]).map(|i| g.centre(a, i)));
+            let revolute = self.robot.robot.joints[a].kind == robo_engine::model::JointKind::Revolute;
+            Value::vector(v).angle_if(revolute)
+        };
+        Some(match name {
+            // rows: joint 2, columns: joint 1; 1 free, 0 an obstacle
+            "free" => Value::matrix(nalgebra::DMatrix::from_fn(g.cells[1], g.cells[0], |j, i| {
+                if g.free[j * g.cells[0] + i] {
+                    1.0
+                } else {
+                    0.0
+                }
+            })),
+            "q1" => axis(0),
+            "q2" => axis(1),
+            "free_fraction" => Value::Num(g.free_fraction()),
+            _ => return None,
+        })
+    }
+}
+
 /// The fields of a roadmap.
 pub const ROADMAP_FIELDS: &[&str] = &["nodes", "edges", "samples", "checks", "time"];
 

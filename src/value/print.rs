@@ -108,6 +108,7 @@ impl Printer {
             Value::Path(p) => p.describe(),
             Value::Expect(e) => e.describe(self),
             Value::Roadmap(r) => r.describe(),
+            Value::CSpace(c) => c.describe(),
             Value::World(w) => w.describe().replace("\n", &format!("\n{}", " ".repeat(indent))),
             Value::Func(f) => {
                 let params: Vec<&str> = f.params.iter().map(|p| &*p.name).collect();
