@@ -82,6 +82,22 @@ fn json_contract() {
     assert_eq!(lines[8]["value"]["real"], serde_json::json!([1.0, 0.0, 0.0, 0.0]));
     assert_eq!(lines[8]["value"]["dual"], serde_json::json!([0.0, 1.0, 0.0, 0.0]));
     assert_eq!(lines[10]["source"], "\"x\"");
+    // the planning and exercise values
+    write(
+        &d,
+        "p.robo",
+        "use \"robots/planar2\"\nworld w { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\n\
+         roadmap(planar2, in: w, samples: 20)\ncspace(planar2, w, resolution: 20deg)\nreaches(planar2, [1, 1, 0])\nw\n",
+    );
+    let out = robo(&["run", "p.robo", "--format", "json"], &d);
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8_lossy(&out.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let types: Vec<&str> = lines.iter().map(|l| l["type"].as_str().unwrap()).collect();
+    assert_eq!(types, ["roadmap", "cspace", "expectation", "world"]);
+    assert_eq!(lines[0]["value"]["nodes"], 20);
+    assert_eq!(lines[1]["value"]["cells"], serde_json::json!([17, 16]));
+    assert_eq!(lines[2]["value"]["expect"], "reaches(planar2, [1, 1, 0])");
+    assert_eq!(lines[3]["value"]["obstacles"], 1);
 }
 
 #[test]
