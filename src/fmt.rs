@@ -576,6 +576,8 @@ mod tests {
             "let x = 1 \\\n + 2\n",
             // found by fuzzing: a lone carriage return ends a line
             "an\r\r\u{feff}\rN\r",
+            // found by fuzzing: `- 180deg` is the literal `-180deg`
+            "let q = [0, 45deg,- 180deg, 1 - - 2]\n",
             "let a = 1\r\nlet b = 2 \\\r\n + 1\r\n",
         ] {
             let once = f(src);

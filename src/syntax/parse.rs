@@ -697,9 +697,8 @@ impl Builder {
                     let s = self.span(&op).to(e.span);
                     if op.as_str() == "-" {
                         e = match e.kind {
-                            ExprKind::Num { value, dim } if e.span.start == s.start + 1 => {
-                                self.mk(ExprKind::Num { value: -value, dim }, s)
-                            }
+                            // `-2` and `- 2` are the same literal (so formatting either gives one tree)
+                            ExprKind::Num { value, dim } => self.mk(ExprKind::Num { value: -value, dim }, s),
                             kind => self
                                 .mk(ExprKind::Unary { op: UnOp::Neg, expr: Box::new(Expr { kind, span: e.span }) }, s),
                         };
