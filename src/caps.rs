@@ -152,6 +152,16 @@ pub enum FileError {
 }
 
 impl FileError {
+    /// Why a file could not be read, in a few words (for the command line's own messages).
+    pub fn reason(&self) -> String {
+        match self {
+            FileError::Io { error, .. } => error.to_string(),
+            FileError::NotAFile { .. } => "not a regular file".to_string(),
+            FileError::TooLarge { size, .. } => format!("{size} bytes, more than a script may have"),
+            FileError::Refused { .. } | FileError::WriteRefused { .. } => "refused".to_string(),
+        }
+    }
+
     /// The diagnostic at `span`, the path argument, which the script wrote as `given`.
     pub fn diag(&self, span: Span, given: &str) -> Diag {
         match self {

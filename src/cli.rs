@@ -6,7 +6,7 @@ use std::time::Duration;
 
 use clap::{Parser, Subcommand, ValueEnum};
 
-use crate::caps::{Caps, FileError};
+use crate::caps::Caps;
 
 use crate::output::{Format, Output};
 use crate::session::{Session, Status};
@@ -129,13 +129,7 @@ pub enum Command {
 
 fn read(path: &Path) -> Result<String, i32> {
     crate::caps::read_regular(path).map_err(|e| {
-        let why = match e {
-            FileError::Io { error, .. } => error.to_string(),
-            FileError::NotAFile { .. } => "not a regular file".to_string(),
-            FileError::TooLarge { size, .. } => format!("{size} bytes, more than a script may have"),
-            FileError::Refused { .. } | FileError::WriteRefused { .. } => "refused".to_string(),
-        };
-        eprintln!("error[robo::io]: cannot read `{}`: {why}", path.display());
+        eprintln!("error[robo::io]: cannot read `{}`: {}", path.display(), e.reason());
         2
     })
 }
@@ -340,14 +334,20 @@ fn help(name: Option<&str>) -> i32 {
     }
 }
 
-fn fmt(paths: Vec<PathBuf>, check: bool) -> i32 {
+/// The .robo files under the paths a command was given (the current folder when none), or the exit code
+/// after saying which path does not exist.
+fn files_of(paths: Vec<PathBuf>) -> Result<Vec<PathBuf>, i32> {
     let paths = if paths.is_empty() { vec![PathBuf::from(".")] } else { paths };
-    let files = match crate::caps::robo_files(&paths) {
+    crate::caps::robo_files(&paths).map_err(|missing| {
+        eprintln!("error[robo::io::not_found]: no such file or folder `{}`", missing.display());
+        2
+    })
+}
+
+fn fmt(paths: Vec<PathBuf>, check: bool) -> i32 {
+    let files = match files_of(paths) {
         Ok(files) => files,
-        Err(missing) => {
-            eprintln!("error[robo::io::not_found]: no such file or folder `{}`", missing.display());
-            return 2;
-        }
+        Err(code) => return code,
     };
     let (mut changed, mut errors) = (0, 0);
     for file in &files {
@@ -404,13 +404,9 @@ fn fmt(paths: Vec<PathBuf>, check: bool) -> i32 {
 }
 
 fn test(paths: Vec<PathBuf>) -> i32 {
-    let paths = if paths.is_empty() { vec![PathBuf::from(".")] } else { paths };
-    let files = match crate::caps::robo_files(&paths) {
+    let files = match files_of(paths) {
         Ok(files) => files,
-        Err(missing) => {
-            eprintln!("error[robo::io::not_found]: no such file or folder `{}`", missing.display());
-            return 2;
-        }
+        Err(code) => return code,
     };
     if files.is_empty() {
         eprintln!("error[robo::test::none]: no .robo files found");

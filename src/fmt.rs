@@ -143,14 +143,6 @@ fn text(t: &Tok) -> &str {
     }
 }
 
-fn is_op(t: Option<&Tok>, ops: &[&str]) -> bool {
-    match t {
-        Some(Tok::Op(s)) => ops.contains(&s.as_str()),
-        Some(Tok::Word(s)) => ops.contains(&s.as_str()),
-        _ => false,
-    }
-}
-
 /// Whether the token ends a value (so a following `-` is binary and a following `(` a call).
 fn ends_value(t: Option<&Tok>) -> bool {
     match t {
@@ -441,18 +433,10 @@ fn format_tokens(source: &str) -> String {
         let first = text(&line.code[0]).to_string();
         let closes_first = matches!(first.as_str(), ")" | "]" | "}");
         let mut indent = match open.last() {
-            Some(&(_, cont, opened)) if closes_first => {
-                let _ = cont;
-                opened
-            }
+            Some(&(_, _, opened)) if closes_first => opened,
             Some(&(kind, cont, _)) if kind != '{' => cont,
-            _ => {
-                if closes_first {
-                    block_indent.saturating_sub(2)
-                } else {
-                    block_indent
-                }
-            }
+            _ if closes_first => block_indent.saturating_sub(2),
+            _ => block_indent,
         };
         if continues && !closes_first {
             indent += 4;
@@ -462,7 +446,7 @@ fn format_tokens(source: &str) -> String {
         } else if first == "task" {
             task_indent = Some(indent);
         } else if !continues {
-            task_indent = if first == "hint" { task_indent } else { None };
+            task_indent = None;
         }
         let mut kinds: Vec<char> = open.iter().map(|o| o.0).collect();
         let (code, cols) = space_line_cols(&line.code, &mut kinds);
@@ -502,7 +486,8 @@ fn format_tokens(source: &str) -> String {
         block_indent = open.iter().rev().find(|o| o.0 == '{').map_or(0, |o| o.1);
         let last = line.code.last();
         continues = line.cont
-            || (is_op(last, BINARY) && open.last().is_none_or(|o| o.0 == '{'))
+            || (matches!(last, Some(Tok::Op(s) | Tok::Word(s)) if BINARY.contains(&s.as_str()))
+                && open.last().is_none_or(|o| o.0 == '{'))
             || matches!(last, Some(Tok::Op(o)) if o == "=");
         out.push(s);
         k += 1;

@@ -238,7 +238,9 @@ struct Prepared {
 }
 
 /// Runs the solution for `student` (`None`: first choices); `Err` holds its rendered diagnostics.
-fn prepare(solution: &Solution, student: Option<&str>) -> Result<Prepared, GradeError> {
+/// A session that has run the solution for `student` (`None`: first choices) and holds its exercises;
+/// `Err` holds the rendered diagnostics, or says that the sheet has no tasks.
+fn run_solution(solution: &Solution, student: Option<&str>) -> Result<Session, GradeError> {
     let errors = Buffer::default();
     let output = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(errors.clone()), false);
     // the solution is the instructor's: it reads what it likes, and its plots are not drawn once per student
@@ -251,13 +253,26 @@ fn prepare(solution: &Solution, student: Option<&str>) -> Result<Prepared, Grade
         let text = String::from_utf8_lossy(&errors.0.borrow()).into_owned();
         return Err(GradeError::Solution(text));
     }
-    let exercises = std::mem::take(&mut session.interp.grading.exercises);
-    if exercises.iter().all(|e| e.tasks.is_empty()) {
+    if session.interp.grading.exercises.iter().all(|e| e.tasks.is_empty()) {
         return Err(GradeError::Solution(format!(
             "error[robo::grade::no_tasks]: `{}` defines no tasks: a solution sheet holds `exercise \"title\" {{ task a \"…\" = expected }}`\n",
             solution.path.display()
         )));
     }
+    Ok(session)
+}
+
+/// The solution file, read; `Err` is the exit code after saying why it cannot be read.
+fn read_solution(path: &Path) -> Result<Solution, i32> {
+    crate::caps::read_regular(path).map(|text| Solution { path: path.to_path_buf(), text }).map_err(|e| {
+        eprintln!("error[robo::io]: cannot read `{}`: {}", path.display(), e.reason());
+        2
+    })
+}
+
+fn prepare(solution: &Solution, student: Option<&str>) -> Result<Prepared, GradeError> {
+    let mut session = run_solution(solution, student)?;
+    let exercises = std::mem::take(&mut session.interp.grading.exercises);
     let title = exercises.iter().map(|e| e.title.clone()).collect::<Vec<_>>().join(", ");
     let tasks: Vec<TaskRecord> = exercises.into_iter().flat_map(|e| e.tasks).collect();
     // the solution's own `let` values stay private (they often hold the answers); robots, worlds and
@@ -330,7 +345,7 @@ pub fn grade_one(solution: &Solution, sub: &Submission, opts: &Options) -> Resul
     match &sub.file {
         None => error = Some(format!("no answers file in `{}` (expected answers.robo)", sub.origin.display())),
         Some(file) => match crate::caps::read_regular(file) {
-            Err(e) => error = Some(format!("cannot read `{}`: {}", file.display(), read_error(&e))),
+            Err(e) => error = Some(format!("cannot read `{}`: {}", file.display(), e.reason())),
             Ok(text) => {
                 let folder = file.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
                 let mut caps = Caps::sandbox(folder);
@@ -367,16 +382,6 @@ pub fn grade_one(solution: &Solution, sub: &Submission, opts: &Options) -> Resul
         error,
         error_line,
     })
-}
-
-fn read_error(e: &crate::caps::FileError) -> String {
-    use crate::caps::FileError;
-    match e {
-        FileError::Io { error, .. } => error.to_string(),
-        FileError::NotAFile { .. } => "not a regular file".into(),
-        FileError::TooLarge { size, .. } => format!("{size} bytes, more than a script may have"),
-        FileError::Refused { .. } | FileError::WriteRefused { .. } => "refused".into(),
-    }
 }
 
 /// One task's points and feedback for an answer (or none).
@@ -462,12 +467,9 @@ pub fn grade_all(solution: &Solution, subs: &[Submission], opts: &Options) -> Re
 
 /// `robo grade SOLUTION TARGET`: grades, prints in the chosen format, writes the report; the exit code.
 pub fn run(solution_path: &Path, target: &Path, opts: &Options) -> i32 {
-    let solution = match crate::caps::read_regular(solution_path) {
-        Ok(text) => Solution { path: solution_path.to_path_buf(), text },
-        Err(e) => {
-            eprintln!("error[robo::io]: cannot read `{}`: {}", solution_path.display(), read_error(&e));
-            return 2;
-        }
+    let solution = match read_solution(solution_path) {
+        Ok(s) => s,
+        Err(code) => return code,
     };
     // the solution must run before any student is looked at
     if let Err(e) = prepare(&solution, None) {
@@ -519,22 +521,14 @@ fn grade_error(e: GradeError) -> i32 {
 
 /// `robo sheet SOLUTION --student ID`: the student's parameters and the task texts; the exit code.
 pub fn sheet(solution_path: &Path, student: &str) -> i32 {
-    let solution = match crate::caps::read_regular(solution_path) {
-        Ok(text) => Solution { path: solution_path.to_path_buf(), text },
-        Err(e) => {
-            eprintln!("error[robo::io]: cannot read `{}`: {}", solution_path.display(), read_error(&e));
-            return 2;
-        }
+    let solution = match read_solution(solution_path) {
+        Ok(s) => s,
+        Err(code) => return code,
     };
-    let errors = Buffer::default();
-    let output = Output::new(Format::Text, Box::new(std::io::sink()), Box::new(errors.clone()), false);
-    let mut session = Session::with_caps(output, Caps { discard_writes: true, ..Caps::default() });
-    session.interp.stack_budget = GRADING_STACK_BUDGET;
-    session.interp.grading.student = Some(student.to_string());
-    let status = session.run_source(&solution.path.display().to_string(), &solution.text, Some(&solution.path));
-    if matches!(status, Status::Error | Status::Interrupted) {
-        return grade_error(GradeError::Solution(String::from_utf8_lossy(&errors.0.borrow()).into_owned()));
-    }
+    let session = match run_solution(&solution, Some(student)) {
+        Ok(s) => s,
+        Err(e) => return grade_error(e),
+    };
     let printer = session.output.printer;
     let mut out = String::new();
     for ex in &session.interp.grading.exercises {

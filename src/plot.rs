@@ -665,6 +665,7 @@ fn format_tick(x: f64) -> String {
     crate::value::format_number((x * 100.0).round() / 100.0)
 }
 
-fn escape(s: &str) -> String {
+/// Text escaped for SVG.
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }

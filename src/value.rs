@@ -17,7 +17,7 @@ use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Ro
 pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
 pub use expect::Expectation;
 pub use json::to_json;
-pub use path::{CSpaceValue, PathValue, RoadmapValue, CSPACE_FIELDS, PATH_FIELDS, ROADMAP_FIELDS};
+pub use path::{problem, CSpaceValue, PathValue, RoadmapValue, CSPACE_FIELDS, PATH_FIELDS, ROADMAP_FIELDS};
 pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
 pub use table::Table;

@@ -367,6 +367,10 @@ fn exit_codes_and_report() {
         "{}",
         stderr(&out)
     );
+    // and no sheet either
+    let out = robo(&["sheet", "solution.robo", "--student", "a"], &dir);
+    assert_eq!(out.status.code(), Some(2));
+    assert!(stderr(&out).contains("robo::grade::no_tasks"));
     std::fs::write(dir.join("solution.robo"), "exercise \"S\" {\n  task a \"x\" = 1\n}\n").unwrap();
     let out = robo(&["grade", "solution.robo", "missing"], &dir);
     assert_eq!(out.status.code(), Some(2));

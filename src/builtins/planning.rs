@@ -7,8 +7,8 @@ use std::time::Duration;
 use super::{opt, optd, p, ret, Builtin, Call, PTy};
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
-use crate::value::{format_number, PathValue, RoadmapValue, RobotValue, Type, Value};
-use robo_engine::planning::{self, Options, PlanError, Problem};
+use crate::value::{format_number, problem, PathValue, RoadmapValue, RobotValue, Type, Value};
+use robo_engine::planning::{self, Options, PlanError};
 
 /// The planners `plan` knows (more come with the planning issue).
 const PLANNERS: &[&str] = &["rrt_connect", "rrt", "rrt_star", "prm"];
@@ -82,22 +82,28 @@ fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
     }
 }
 
+/// Planner options with the call's budget, and its `seed:` and `step:` (argument positions given) when set.
+fn seeded_options(c: &Call, seed: usize, step: usize) -> Result<Options, Diag> {
+    let mut opts = Options { budget: c.budget(), ..Options::default() };
+    if c.has(seed) {
+        opts.seed = c.int(seed, 0)? as u64;
+    }
+    if c.has(step) {
+        let x = c.num(step)?;
+        if !(x > 0.0 && x.is_finite()) {
+            return Err(c.error_at(step, "robo::value::range", "the step is an angle > 0", "not > 0"));
+        }
+        opts.step = x;
+    }
+    Ok(opts)
+}
+
 fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
     let robot = c.robot(0)?;
     let world = c.world(1)?;
     let (from, to) = (c.joints(2, &robot)?, c.joints(3, &robot)?);
     let planner = c.choice(4, PLANNERS, "rrt_connect")?;
-    let mut opts = Options { budget: c.budget(), ..Options::default() };
-    if c.has(5) {
-        opts.seed = c.int(5, 0)? as u64;
-    }
-    if c.has(6) {
-        let step = c.num(6)?;
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(c.error_at(6, "robo::value::range", "the step is an angle > 0", "not > 0"));
-        }
-        opts.step = step;
-    }
+    let mut opts = seeded_options(c, 5, 6)?;
     if c.has(7) {
         opts.max_iterations = c.int(7, 1)?;
     } else if planner == "rrt_star" {
@@ -117,7 +123,7 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
         }
         opts.range = Some(r);
     }
-    let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
+    let problem = problem(&robot, &world);
     if c.has(10) && planner != "prm" {
         return Err(c
             .error_at(10, "robo::plan::roadmap", "a roadmap is queried by `planner: \"prm\"`", "not used")
@@ -186,19 +192,9 @@ fn roadmap_fn(c: &mut Call) -> Result<Value, Diag> {
     let world = c.world(1)?;
     let samples = if c.has(2) { c.int(2, 1)? } else { PRM_SAMPLES };
     let k = if c.has(3) { c.int(3, 1)? } else { PRM_K };
-    let mut opts = Options { budget: c.budget(), ..Options::default() };
-    if c.has(4) {
-        opts.seed = c.int(4, 0)? as u64;
-    }
-    if c.has(5) {
-        let step = c.num(5)?;
-        if !(step > 0.0 && step.is_finite()) {
-            return Err(c.error_at(5, "robo::value::range", "the step is an angle > 0", "not > 0"));
-        }
-        opts.step = step;
-    }
+    let opts = seeded_options(c, 4, 5)?;
     c.check_size(samples as f64 * (robot.robot.n() + k) as f64)?;
-    let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
+    let problem = problem(&robot, &world);
     let map = planning::prm_build(&problem, samples, k, &opts).map_err(|e| plan_error(c, e, &robot))?;
     Ok(Value::Roadmap(Rc::new(RoadmapValue { map, robot, world, seed: opts.seed })))
 }
@@ -231,7 +227,7 @@ pub(super) fn cspace_grid(
     world: &Rc<crate::value::WorldValue>,
     resolution: f64,
 ) -> Result<planning::CSpace, Diag> {
-    let problem = Problem { robot: &robot.robot, radius: robot.collision_radius.unwrap_or(0.0), world: &world.world };
+    let problem = problem(robot, world);
     planning::cspace(&problem, resolution, &c.budget()).map_err(|e| plan_error(c, e, robot))
 }
 
@@ -246,8 +242,7 @@ fn smooth_fn(c: &mut Call) -> Result<Value, Diag> {
     let p = path_arg(c, 0)?;
     let iterations = if c.has(1) { c.int(1, 0)? } else { 100 };
     let seed = if c.has(2) { c.int(2, 0)? as u64 } else { p.seed };
-    let problem =
-        Problem { robot: &p.robot.robot, radius: p.robot.collision_radius.unwrap_or(0.0), world: &p.world.world };
+    let problem = problem(&p.robot, &p.world);
     let path = planning::smooth(&problem, &p.path, iterations, seed, p.step, &c.budget())
         .map_err(|e| plan_error(c, e, &p.robot))?;
     Ok(Value::Path(Rc::new(PathValue {

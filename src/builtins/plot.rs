@@ -40,11 +40,13 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
             Value::CSpace(cs) => crate::plot::cspace_svg(&cs.grid, &cs.describe(), degrees(&cs.robot), &[]),
             Value::Path(p) if p.robot.robot.n() == 2 => {
                 // the path over the C-space it was planned in
-                let (lo0, hi0) =
-                    p.robot.robot.joints[0].limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-                let (lo1, hi1) =
-                    p.robot.robot.joints[1].limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
-                let resolution = ((hi0 - lo0).max(hi1 - lo1) / 240.0).max(1e-6);
+                // 240 cells along the longer range of the planner's sampling box (a path exists, so it has one)
+                let widest = robo_engine::planning::bounds(&p.robot.robot)
+                    .unwrap_or_default()
+                    .iter()
+                    .map(|(lo, hi)| hi - lo)
+                    .fold(0.0, f64::max);
+                let resolution = (widest / 240.0).max(1e-6);
                 let grid = super::planning::cspace_grid(c, &p.robot, &p.world, resolution)?;
                 let title = format!(
                     "{} in {}: a {} path of length {}",

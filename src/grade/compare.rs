@@ -569,11 +569,7 @@ fn path(e: &PathValue, got: &Value, tol: &Tol) -> Verdict {
     if !close(waypoints.last().expect("checked"), goal) {
         return Verdict::fail("the path does not end at the goal configuration");
     }
-    let problem = robo_engine::planning::Problem {
-        robot: &e.robot.robot,
-        radius: e.robot.collision_radius.unwrap_or(0.0),
-        world: &e.world.world,
-    };
+    let problem = crate::value::problem(&e.robot, &e.world);
     match robo_engine::planning::first_collision(&problem, &waypoints, e.step, Default::default()) {
         Ok(None) => Verdict::pass(),
         Ok(Some(i)) => Verdict::fail(format!("the robot collides between waypoints {} and {}", i + 1, i + 2)),

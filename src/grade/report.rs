@@ -26,12 +26,13 @@ fn svg_open(title: &str) -> String {
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{W}" height="{H}" viewBox="0 0 {W} {H}" font-family="sans-serif" font-size="12">"#
     );
     let _ = write!(s, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = write!(s, r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#, W / 2.0, escape(title));
+    let _ = write!(
+        s,
+        r#"<text x="{}" y="22" text-anchor="middle" font-size="15">{}</text>"#,
+        W / 2.0,
+        crate::plot::escape(title)
+    );
     s
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
 
 /// Bars at x positions with labels; heights as fractions of the tallest (`max`), y-axis ticks labelled.
@@ -62,7 +63,7 @@ fn bars(s: &mut String, values: &[(String, f64)], max: f64, y_label: &str, perce
         r#"<text x="16" y="{}" text-anchor="middle" transform="rotate(-90 16 {})">{}</text>"#,
         TOP + plot_h / 2.0,
         TOP + plot_h / 2.0,
-        escape(y_label)
+        crate::plot::escape(y_label)
     );
     let n = values.len().max(1) as f64;
     let slot = plot_w / n;
@@ -80,7 +81,7 @@ fn bars(s: &mut String, values: &[(String, f64)], max: f64, y_label: &str, perce
             r#"<text x="{:.1}" y="{}" text-anchor="middle">{}</text>"#,
             x + slot * 0.35,
             base + 16.0,
-            escape(label)
+            crate::plot::escape(label)
         );
     }
 }

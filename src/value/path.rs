@@ -123,6 +123,15 @@ impl RoadmapValue {
     }
 }
 
+/// The planning problem of a robot among the obstacles of a world: its collision radius comes with it.
+pub fn problem<'a>(robot: &'a RobotValue, world: &'a WorldValue) -> robo_engine::planning::Problem<'a> {
+    robo_engine::planning::Problem {
+        robot: &robot.robot,
+        radius: robot.collision_radius.unwrap_or(0.0),
+        world: &world.world,
+    }
+}
+
 /// The fields of a path.
 pub const PATH_FIELDS: &[&str] = &["waypoints", "length", "n", "iterations", "checks", "nodes", "time", "planner"];
 

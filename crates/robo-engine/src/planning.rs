@@ -127,7 +127,7 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// The sampling box: the joint limits, [−π, π] for revolute joints without limits.
-fn bounds(robot: &Robot) -> Result<Vec<(f64, f64)>, PlanError> {
+pub fn bounds(robot: &Robot) -> Result<Vec<(f64, f64)>, PlanError> {
     robot
         .joints
         .iter()
@@ -235,8 +235,7 @@ pub fn first_collision(
     budget: Budget,
 ) -> Result<Option<usize>, PlanError> {
     let n = problem.robot.n();
-    if let Some(bad) = waypoints.iter().find(|w| w.len() != n) {
-        let _ = bad;
+    if waypoints.iter().any(|w| w.len() != n) {
         return Err(PlanError::Size { expected: n });
     }
     let mut checker = Checker::new(problem, step, budget);
