@@ -46,7 +46,10 @@ fn bench(c: &mut Criterion) {
     let (robot, world) = (arm6(), world());
     let problem = Problem { robot: &robot, radius: 0.0, world: &world };
     let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
-    let opts = |seed: u64| Options { seed, range: Some(1.0), step: 3f64.to_radians(), ..Options::default() };
+    // OMPL's settings of the recorded runs: the range a fifth of the space's diagonal (robo's default too)
+    // and states checked at 1 % of the space's extent (the diagonal, 2π√6)
+    let resolution = 0.01 * (6.0f64).sqrt() * std::f64::consts::TAU;
+    let opts = |seed: u64| Options { seed, step: resolution, ..Options::default() };
     let checks = |f: &dyn Fn(u64) -> planning::Path| {
         let mut v: Vec<usize> = (0..21).map(|s| f(s).checks).collect();
         v.sort_unstable();

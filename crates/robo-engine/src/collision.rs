@@ -200,6 +200,15 @@ pub fn nearest(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<O
     Ok(best)
 }
 
+/// Four sphere or capsule obstacles, coordinate by coordinate.
+#[derive(Clone, Debug)]
+struct Pack {
+    p: [[f64; 4]; 3],
+    d: [[f64; 4]; 3],
+    e: [f64; 4],
+    r: [f64; 4],
+}
+
 /// A world prepared for many clearance queries (a planner's): the obstacles' parry shapes made once, and
 /// spheres and capsules also as segments (a point is a segment of length 0), for the closed-form
 /// segment–segment distance of link capsules against them.
@@ -207,6 +216,9 @@ pub struct Scene {
     obstacles: Vec<(Box<dyn Shape>, Pose)>,
     /// (a, b, radius) of each sphere and capsule obstacle, in world coordinates.
     segments: Vec<(Vector3<f64>, Vector3<f64>, f64)>,
+    /// `segments` four at a time, coordinate by coordinate (start, direction, radius), padded with points
+    /// far away: the lanes of [`Scene::capsule_clearances`].
+    packs: Vec<Pack>,
     /// The other obstacles (boxes, cylinders), for parry.
     others: Vec<usize>,
 }
@@ -259,49 +271,102 @@ impl Scene {
                 _ => others.push(k),
             }
         }
-        Scene { obstacles: world.obstacles.iter().map(|o| placed(&o.solid, &o.pose)).collect(), segments, others }
+        let packs = segments
+            .chunks(4)
+            .map(|group| {
+                let mut pack = Pack { p: [[1e100; 4]; 3], d: [[0.0; 4]; 3], e: [0.0; 4], r: [0.0; 4] };
+                for (l, (a, b, r)) in group.iter().enumerate() {
+                    for c in 0..3 {
+                        pack.p[c][l] = a[c];
+                        pack.d[c][l] = b[c] - a[c];
+                    }
+                    pack.e[l] = (b - a).norm_squared();
+                    pack.r[l] = *r;
+                }
+                pack
+            })
+            .collect();
+        Scene {
+            obstacles: world.obstacles.iter().map(|o| placed(&o.solid, &o.pose)).collect(),
+            segments,
+            packs,
+            others,
+        }
     }
 
     /// The clearance at q, the distance only (no closest points): 0 when touching or penetrating, infinite
-    /// without obstacles. Link capsules are made on the stack; URDF shapes through [`robot_shapes`].
+    /// without obstacles.
     pub fn clearance(&self, robot: &Robot, radius: f64, q: &[f64]) -> Result<f64, CollisionError> {
-        if self.obstacles.is_empty() {
-            return Ok(f64::INFINITY);
+        let mut out = Vec::new();
+        Ok(if self.clearances(robot, radius, q, &mut out)? {
+            out.iter().fold(f64::INFINITY, |m, d| m.min(*d))
+        } else {
+            0.0
+        })
+    }
+
+    /// The clearance of every body of the robot at q (the bodies of [`bodies`], in that order) into `out`;
+    /// `false` as soon as one touches or penetrates an obstacle (`out` is then incomplete). Link capsules are
+    /// made on the stack and spheres and capsules measured in closed form; URDF shapes go through parry.
+    pub fn clearances(
+        &self,
+        robot: &Robot,
+        radius: f64,
+        q: &[f64],
+        out: &mut Vec<f64>,
+    ) -> Result<bool, CollisionError> {
+        out.clear();
+        if q.len() != robot.n() {
+            return Err(CollisionError::Size { expected: robot.n() });
         }
-        let mut best = f64::INFINITY;
-        let mut check = |shape: &dyn Shape, p1: &Pose| -> bool {
-            for (obstacle, p2) in &self.obstacles {
-                // (only reached for URDF shapes: every obstacle through parry)
-                if let Ok(d) = query::distance(p1, shape, p2, obstacle.as_ref()) {
-                    best = best.min(d.distance);
-                    if best <= 0.0 {
-                        return true;
+        if robot.links().iter().any(|l| !l.collision.is_empty()) {
+            let shapes = robot_shapes(robot, radius, q)?;
+            for frame in bodies(robot) {
+                let mut best = f64::INFINITY;
+                for (_, shape, p1) in shapes.iter().filter(|s| s.0 == frame) {
+                    for (obstacle, p2) in &self.obstacles {
+                        if let Ok(d) = query::distance(p1, shape.as_ref(), p2, obstacle.as_ref()) {
+                            if d.distance <= 0.0 {
+                                return Ok(false);
+                            }
+                            best = best.min(d.distance);
+                        }
                     }
                 }
+                out.push(best);
             }
-            false
-        };
-        if robot.links().iter().all(|l| l.collision.is_empty()) {
-            if q.len() != robot.n() {
-                return Err(CollisionError::Size { expected: robot.n() });
+            return Ok(true);
+        }
+        let mut origins = Vec::with_capacity(robot.n() + 1);
+        self.capsule_clearances(robot, radius, q, out, &mut origins)
+    }
+
+    /// [`Scene::clearances`] of a robot without collision shapes (its link capsules), with the frame origins
+    /// in a buffer of the caller's. `q` must have one entry per joint.
+    pub fn capsule_clearances(
+        &self,
+        robot: &Robot,
+        radius: f64,
+        q: &[f64],
+        out: &mut Vec<f64>,
+        origins: &mut Vec<[f64; 3]>,
+    ) -> Result<bool, CollisionError> {
+        out.clear();
+        fk::origins(robot, q, origins);
+        for pair in origins.windows(2) {
+            let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
+            let half = (b - a).norm() * 0.5;
+            // spheres and capsules: the closed form, four obstacles side by side
+            let mut best = self.packed(&a, &(b - a), radius);
+            if best <= 0.0 {
+                return Ok(false);
             }
-            let frames = fk::frames(robot, q).map_err(|_| CollisionError::Size { expected: robot.n() })?;
-            let mut best = f64::INFINITY;
-            for pair in frames.windows(2) {
-                let (a, b) = (pair[0].translation.vector, pair[1].translation.vector);
-                // spheres and capsules: the closed form
-                for (p, q2, r) in &self.segments {
-                    let d = segment_segment_squared(&a, &b, p, q2).sqrt() - radius - r;
-                    if d <= 0.0 {
-                        return Ok(0.0);
-                    }
-                    best = best.min(d);
-                }
-                // boxes and cylinders: parry
+            // boxes and cylinders: parry
+            if !self.others.is_empty() {
                 let (ga, gb) = (vector(&a), vector(&b));
                 let ball;
                 let capsule;
-                let (shape, pose): (&dyn Shape, Pose) = if (b - a).norm() < 1e-12 {
+                let (shape, pose): (&dyn Shape, Pose) = if half < 1e-12 {
                     ball = Ball::new(radius);
                     (&ball, Pose::from_translation(ga))
                 } else {
@@ -312,21 +377,293 @@ impl Scene {
                     let (obstacle, p2) = &self.obstacles[k];
                     if let Ok(d) = query::distance(&pose, shape, p2, obstacle.as_ref()) {
                         if d.distance <= 0.0 {
-                            return Ok(0.0);
+                            return Ok(false);
                         }
                         best = best.min(d.distance);
                     }
                 }
             }
-            return Ok(best);
+            out.push(best);
         }
-        for (_, shape, p1) in robot_shapes(robot, radius, q)? {
-            if check(shape.as_ref(), &p1) {
-                return Ok(0.0);
+        Ok(true)
+    }
+
+    /// [`Scene::capsule_clearances`] of up to four configurations at once, the link–obstacle distances of
+    /// the four computed side by side in the lanes of 256-bit registers (AVX2 where the CPU has it), as
+    /// VAMP batches its checks. Configuration l's clearances go to `out[l]`; `free[l]` says whether it is
+    /// free (its clearances are then complete). Boxes and cylinders go through parry, one configuration at
+    /// a time.
+    pub fn capsule_clearances4(
+        &self,
+        robot: &Robot,
+        radius: f64,
+        qs: &[&[f64]],
+        out: &mut [Vec<f64>; 4],
+        origins: &mut [Vec<[f64; 3]>; 4],
+    ) -> [bool; 4] {
+        let lanes = qs.len().min(4);
+        for l in 0..4 {
+            // the unused lanes repeat the first configuration
+            fk::origins(robot, qs[if l < lanes { l } else { 0 }], &mut origins[l]);
+            out[l].clear();
+        }
+        let mut free = [true; 4];
+        #[cfg(target_arch = "x86_64")]
+        if crate::spatial::trig::has_fma() {
+            // SAFETY: the CPU has FMA and AVX2 (checked just above)
+            unsafe { self.lanes_fused(radius, origins, out, &mut free) };
+        } else {
+            self.lanes(radius, origins, out, &mut free);
+        }
+        #[cfg(not(target_arch = "x86_64"))]
+        self.lanes(radius, origins, out, &mut free);
+        if !self.others.is_empty() {
+            for l in 0..lanes {
+                if !free[l] {
+                    continue;
+                }
+                for (k, pair) in origins[l].windows(2).enumerate() {
+                    let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
+                    let (ga, gb) = (vector(&a), vector(&b));
+                    let ball;
+                    let capsule;
+                    let (shape, pose): (&dyn Shape, Pose) = if (b - a).norm() < 1e-12 {
+                        ball = Ball::new(radius);
+                        (&ball, Pose::from_translation(ga))
+                    } else {
+                        capsule = Capsule::new(ga, gb, radius);
+                        (&capsule, Pose::IDENTITY)
+                    };
+                    for &o in &self.others {
+                        let (obstacle, p2) = &self.obstacles[o];
+                        if let Ok(d) = query::distance(&pose, shape, p2, obstacle.as_ref()) {
+                            out[l][k] = out[l][k].min(d.distance);
+                        }
+                    }
+                    if out[l][k] <= 0.0 {
+                        free[l] = false;
+                        break;
+                    }
+                }
             }
         }
-        Ok(best)
+        free
     }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma,avx2")]
+    unsafe fn lanes_fused(
+        &self,
+        radius: f64,
+        origins: &[Vec<[f64; 3]>; 4],
+        out: &mut [Vec<f64>; 4],
+        free: &mut [bool; 4],
+    ) {
+        self.lanes(radius, origins, out, free);
+    }
+
+    /// The four-lane kernel: for each link, its distance to every sphere and capsule obstacle in all four
+    /// configurations, branch-free (Ericson's segment–segment closest points with selects for the clamps).
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
+    fn lanes(&self, radius: f64, origins: &[Vec<[f64; 3]>; 4], out: &mut [Vec<f64>; 4], free: &mut [bool; 4]) {
+        type L = [f64; 4];
+        let links = origins[0].len().saturating_sub(1);
+        let eps = 1e-18;
+        for k in 0..links {
+            let mut p1 = [[0.0; 4]; 3];
+            let mut d1 = [[0.0; 4]; 3];
+            for l in 0..4 {
+                for c in 0..3 {
+                    p1[c][l] = origins[l][k][c];
+                    d1[c][l] = origins[l][k + 1][c] - origins[l][k][c];
+                }
+            }
+            let a: L = std::array::from_fn(|l| d1[0][l] * d1[0][l] + d1[1][l] * d1[1][l] + d1[2][l] * d1[2][l]);
+            let a_safe: L = std::array::from_fn(|l| a[l].max(1e-300));
+            let mut best: L = [f64::INFINITY; 4];
+            for (p2, q2, r2) in &self.segments {
+                let d2 = q2 - p2;
+                let e = d2.dot(&d2);
+                let point = e <= eps;
+                let e_safe = e.max(1e-300);
+                let mut dist: L = [0.0; 4];
+                for l in 0..4 {
+                    let r = [p1[0][l] - p2.x, p1[1][l] - p2.y, p1[2][l] - p2.z];
+                    let (dx, dy, dz) = (d1[0][l], d1[1][l], d1[2][l]);
+                    let b = dx * d2.x + dy * d2.y + dz * d2.z;
+                    let c = dx * r[0] + dy * r[1] + dz * r[2];
+                    let f = d2.x * r[0] + d2.y * r[1] + d2.z * r[2];
+                    let denom = a[l] * e - b * b;
+                    let s0 = if denom > eps * a[l] * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+                    let t0 = (b * s0 + f) / e_safe;
+                    let s_lo = (-c / a_safe[l]).clamp(0.0, 1.0);
+                    let s_hi = ((b - c) / a_safe[l]).clamp(0.0, 1.0);
+                    let s = if point || t0 < 0.0 {
+                        s_lo
+                    } else if t0 > 1.0 {
+                        s_hi
+                    } else {
+                        s0
+                    };
+                    let t = if point { 0.0 } else { t0.clamp(0.0, 1.0) };
+                    let w = [r[0] + dx * s - d2.x * t, r[1] + dy * s - d2.y * t, r[2] + dz * s - d2.z * t];
+                    dist[l] = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt() - radius - r2;
+                }
+                for l in 0..4 {
+                    best[l] = best[l].min(dist[l]);
+                }
+            }
+            for l in 0..4 {
+                if best[l] <= 0.0 {
+                    free[l] = false;
+                }
+                out[l].push(best[l]);
+            }
+        }
+    }
+
+    /// The distance of the capsule from p1 along d1 (radius `radius`) to the nearest sphere or capsule
+    /// obstacle, the obstacles four at a time in SIMD lanes.
+    #[inline]
+    fn packed(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if crate::spatial::trig::has_fma() {
+            // SAFETY: the CPU has FMA and AVX2 (checked just above)
+            return unsafe { self.packed_fused(p1, d1, radius) };
+        }
+        self.packed_body(p1, d1, radius)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma,avx2")]
+    unsafe fn packed_fused(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
+        self.packed_body(p1, d1, radius)
+    }
+
+    /// Ericson's segment–segment closest points, branch-free (selects for the clamps), per lane.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
+    fn packed_body(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
+        let eps = 1e-18;
+        let a = d1.norm_squared();
+        let mut best = [f64::INFINITY; 4];
+        for pack in &self.packs {
+            for l in 0..4 {
+                let (e, r2) = (pack.e[l], pack.r[l]);
+                let d2 = [pack.d[0][l], pack.d[1][l], pack.d[2][l]];
+                let r = [p1.x - pack.p[0][l], p1.y - pack.p[1][l], p1.z - pack.p[2][l]];
+                let b = d1.x * d2[0] + d1.y * d2[1] + d1.z * d2[2];
+                let c = d1.x * r[0] + d1.y * r[1] + d1.z * r[2];
+                let f = d2[0] * r[0] + d2[1] * r[1] + d2[2] * r[2];
+                let point = e <= eps;
+                let denom = a * e - b * b;
+                let s0 = if denom > eps * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+                let t0 = (b * s0 + f) / e.max(1e-300);
+                let s_lo = (-c / a.max(1e-300)).clamp(0.0, 1.0);
+                let s_hi = ((b - c) / a.max(1e-300)).clamp(0.0, 1.0);
+                let s = if point || t0 < 0.0 {
+                    s_lo
+                } else if t0 > 1.0 {
+                    s_hi
+                } else {
+                    s0
+                };
+                let t = if point { 0.0 } else { t0.clamp(0.0, 1.0) };
+                let w = [r[0] + d1.x * s - d2[0] * t, r[1] + d1.y * s - d2[1] * t, r[2] + d1.z * s - d2[2] * t];
+                let d = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt() - radius - r2;
+                best[l] = best[l].min(d);
+            }
+        }
+        best[0].min(best[1]).min(best[2].min(best[3]))
+    }
+
+    /// Whether the robot is checked through its link capsules (it has no collision shapes).
+    pub fn capsules(robot: &Robot) -> bool {
+        robot.links().iter().all(|l| l.collision.is_empty())
+    }
+}
+
+/// The bodies a robot is checked as, each named by the frame it moves with (an index into
+/// [`fk::frames`]): the links with `<collision>` shapes when there are any, else the n link capsules, body k
+/// between frames k − 1 and k.
+pub fn bodies(robot: &Robot) -> Vec<usize> {
+    let links = robot.links();
+    if links.iter().any(|l| !l.collision.is_empty()) {
+        (0..=robot.n()).filter(|&i| links.get(i).is_some_and(|l| !l.collision.is_empty())).collect()
+    } else {
+        (1..=robot.n()).collect()
+    }
+}
+
+/// A voxel of a sparse grid of cubes of one edge length, by its integer coordinates (the cube
+/// [i·size, (i + 1)·size) × … ).
+pub type Voxel = [i32; 3];
+
+/// The voxels of side `size` whose centres lie within `margin` + half a voxel diagonal of a shape: every
+/// voxel that holds a point within `margin` of it, and a few more.
+fn voxels_near(shape: &dyn Shape, at: &Pose, size: f64, margin: f64, out: &mut Vec<Voxel>) {
+    let reach = margin + 0.5 * size * 3f64.sqrt();
+    let aabb = shape.compute_aabb(at);
+    let lo = |x: f64| ((x - reach) / size).floor() as i32;
+    let hi = |x: f64| ((x + reach) / size).floor() as i32;
+    for i in lo(aabb.mins.x)..=hi(aabb.maxs.x) {
+        for j in lo(aabb.mins.y)..=hi(aabb.maxs.y) {
+            for k in lo(aabb.mins.z)..=hi(aabb.maxs.z) {
+                let c = Vector::new((i as f64 + 0.5) * size, (j as f64 + 0.5) * size, (k as f64 + 0.5) * size);
+                if shape.distance_to_point(at, c, true) <= reach {
+                    out.push([i, j, k]);
+                }
+            }
+        }
+    }
+}
+
+/// The voxels the robot's bodies at q come within `margin` of (see [`voxels_near`]), appended to `out`.
+pub fn robot_voxels(
+    robot: &Robot,
+    radius: f64,
+    q: &[f64],
+    size: f64,
+    margin: f64,
+    out: &mut Vec<Voxel>,
+) -> Result<(), CollisionError> {
+    for (_, shape, at) in robot_shapes(robot, radius, q)? {
+        voxels_near(shape.as_ref(), &at, size, margin, out);
+    }
+    Ok(())
+}
+
+/// The voxels within `margin` of the world's obstacles (see [`voxels_near`]) inside the box of voxels
+/// `within` (an obstacle as large as a floor has more voxels than a roadmap ever sweeps: the caller names the
+/// region it cares about), sorted.
+pub fn world_voxels(world: &World, size: f64, margin: f64, within: ([i32; 3], [i32; 3])) -> Vec<Voxel> {
+    let mut out = Vec::new();
+    let (lo, hi) = within;
+    let reach = margin + 0.5 * size * 3f64.sqrt();
+    for o in &world.obstacles {
+        let (shape, at) = placed(&o.solid, &o.pose);
+        let aabb = shape.compute_aabb(&at);
+        let clip = |a: f64, b: f64, l: i32, h: i32| {
+            ((((a - reach) / size).floor() as i32).max(l), (((b + reach) / size).floor() as i32).min(h))
+        };
+        let (x0, x1) = clip(aabb.mins.x, aabb.maxs.x, lo[0], hi[0]);
+        let (y0, y1) = clip(aabb.mins.y, aabb.maxs.y, lo[1], hi[1]);
+        let (z0, z1) = clip(aabb.mins.z, aabb.maxs.z, lo[2], hi[2]);
+        for i in x0..=x1 {
+            for j in y0..=y1 {
+                for k in z0..=z1 {
+                    let c = Vector::new((i as f64 + 0.5) * size, (j as f64 + 0.5) * size, (k as f64 + 0.5) * size);
+                    if shape.distance_to_point(&at, c, true) <= reach {
+                        out.push([i, j, k]);
+                    }
+                }
+            }
+        }
+    }
+    out.sort_unstable();
+    out.dedup();
+    out
 }
 
 /// Whether the robot at q touches or penetrates an obstacle (clearance ≤ 0).
@@ -447,12 +784,37 @@ mod tests {
             ],
         };
         let scene = Scene::new(&world);
-        for k in 0..200 {
-            let q = [k as f64 * 0.031 - 3.0, (k as f64 * 0.057).sin() * 2.5];
-            let exact = nearest(&robot, 0.05, &world, &q).unwrap().unwrap().distance.max(0.0);
-            let fast = scene.clearance(&robot, 0.05, &q).unwrap();
-            // parry's GJK (behind `nearest`) is accurate to about 1e-9 m
-            assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
+        let qs: Vec<[f64; 2]> = (0..200).map(|k| [k as f64 * 0.031 - 3.0, (k as f64 * 0.057).sin() * 2.5]).collect();
+        let (mut out4, mut origins4) = (Default::default(), Default::default());
+        for four in qs.chunks(4) {
+            let refs: Vec<&[f64]> = four.iter().map(|q| q.as_slice()).collect();
+            let free4 = scene.capsule_clearances4(&robot, 0.05, &refs, &mut out4, &mut origins4);
+            for (l, q) in four.iter().enumerate() {
+                let exact = nearest(&robot, 0.05, &world, q).unwrap().unwrap().distance.max(0.0);
+                let fast = scene.clearance(&robot, 0.05, q).unwrap();
+                // parry's GJK (behind `nearest`) is accurate to about 1e-9 m
+                assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
+                assert_eq!(free4[l], exact > 0.0, "q = {q:?}");
+                // per body: each link's own distance, by parry on that link alone
+                let mut bodies = Vec::new();
+                if scene.clearances(&robot, 0.05, q, &mut bodies).unwrap() {
+                    let frames = fk::frames(&robot, q).unwrap();
+                    for (b, pair) in frames.windows(2).enumerate() {
+                        let (a, c) = (vector(&pair[0].translation.vector), vector(&pair[1].translation.vector));
+                        let link = Capsule::new(a, c, 0.05);
+                        let own = world
+                            .obstacles
+                            .iter()
+                            .map(|o| {
+                                let (shape, at) = placed(&o.solid, &o.pose);
+                                query::distance(&Pose::IDENTITY, &link, &at, shape.as_ref()).unwrap().distance
+                            })
+                            .fold(f64::INFINITY, f64::min);
+                        assert!((own - bodies[b]).abs() < 1e-7, "q = {q:?}, link {b}: {own} vs {}", bodies[b]);
+                        assert!((own - out4[l][b]).abs() < 1e-7, "four lanes, q = {q:?}, link {b}");
+                    }
+                }
+            }
         }
     }
 

@@ -153,6 +153,40 @@ pub fn frames(robot: &Robot, q: &[f64]) -> Result<Vec<Iso>, RobotError> {
     Ok(out)
 }
 
+/// The origins of frames 0..=n (the positions of ⁰T₀ … ⁰Tₙ) into `out`, without building the frames: what
+/// a collision check of link capsules needs. `q` must have one entry per joint (unchecked).
+pub fn origins(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
+    out.clear();
+    let b = robot.base.translation.vector;
+    out.push([b.x, b.y, b.z]);
+    #[cfg(target_arch = "x86_64")]
+    if has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        unsafe { origins_fused(robot, q, out) };
+        return;
+    }
+    origins_body::<Plain>(robot, q, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2")]
+unsafe fn origins_fused(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
+    origins_body::<Fused>(robot, q, out);
+}
+
+#[inline(always)]
+fn origins_body<A: Arith>(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
+    // frame i + 1 is the pose just after joint i moves, times its fixed `post`
+    fk_walk::<A>(robot, q, &mut |_, _, _| {}, &mut |i, r, p| {
+        let t = robot.joints[i].post.translation.vector;
+        out.push([
+            A::madd(r[0][0], t.x, A::madd(r[0][1], t.y, A::madd(r[0][2], t.z, p[0]))),
+            A::madd(r[1][0], t.x, A::madd(r[1][1], t.y, A::madd(r[1][2], t.z, p[1]))),
+            A::madd(r[2][0], t.x, A::madd(r[2][1], t.y, A::madd(r[2][2], t.z, p[2]))),
+        ]);
+    });
+}
+
 /// Frame k (0..=n) in the world frame: ⁰Tₖ = base·A₁⋯Aₖ.
 pub fn frame(robot: &Robot, q: &[f64], k: usize) -> Result<Iso, RobotError> {
     if k > robot.n() {

@@ -1,0 +1,275 @@
+//! The collision checker of a planning problem: the clearance of every body of the arm at a configuration,
+//! and the edge check that proves a straight joint-space edge free at every configuration on it.
+//!
+//! **The certificate.** Joint j turning by Δqⱼ moves no point of body b farther than |Δqⱼ|·R_bj, where R_bj
+//! bounds the distance of the body's points from the joint's axis (the lengths of the fixed transforms from
+//! the joint to the body's frame, the strokes of prismatic joints between, the capsule radius and the extent
+//! of the body's shapes; 1 for a prismatic joint). Along an edge piece from s₀ to s₁ the body moves at most
+//! λ_b·(s₁ − s₀) with λ_b = Σⱼ |Δqⱼ|·R_bj. It is free at every s of the piece when its clearances at the two
+//! ends add up to more than that: the body cannot reach an obstacle before leaving the ball of free motion
+//! of one end or the other. A piece that this does not prove, or that is longer than `step` in some joint,
+//! is split at its middle, which is checked; pieces are split breadth first, so a blocked edge is found
+//! after few checks (as OMPL's discrete motion validator orders its states).
+
+use std::collections::VecDeque;
+
+use super::{PlanError, Problem};
+use crate::budget::Budget;
+use crate::collision;
+use crate::model::JointKind;
+
+/// The clearances of the bodies at one configuration.
+pub(super) type Clearances = Vec<f64>;
+
+/// Clearances, checks made and the edge certificate of one problem.
+pub(super) struct Checker<'a> {
+    problem: &'a Problem<'a>,
+    scene: collision::Scene,
+    /// Body b, joint j: the lever R_bj at `lever[b * n + j]` (0 for joints that do not move the body).
+    lever: Vec<f64>,
+    bodies: usize,
+    step: f64,
+    pub checks: usize,
+    budget: Budget,
+    scratch: Vec<f64>,
+    /// Whether the robot is checked as link capsules, and a buffer for their frame origins.
+    capsules: bool,
+    origins: Vec<[f64; 3]>,
+    /// Buffers of the four-lane check.
+    lanes: [Vec<f64>; 4],
+    qs: [Vec<f64>; 4],
+}
+
+/// The largest distance from its frame's origin of a point of a link shape.
+pub(super) fn extent(shape: &crate::model::link::Shape) -> f64 {
+    use crate::model::link::Shape;
+    match shape {
+        Shape::Box { size } => size.norm() / 2.0,
+        Shape::Cylinder { radius, length } | Shape::Capsule { radius, length } => {
+            (radius * radius + length * length / 4.0).sqrt() + radius
+        }
+        Shape::Sphere { radius } => *radius,
+        Shape::Mesh { .. } => 0.0,
+    }
+}
+
+impl<'a> Checker<'a> {
+    pub fn new(problem: &'a Problem<'a>, step: f64, budget: Budget) -> Self {
+        let robot = problem.robot;
+        let n = robot.n();
+        // the fixed transforms from the axis of joint m to the axis of joint m + 1
+        let lengths: Vec<f64> = (0..n)
+            .map(|m| {
+                robot.joints[m].post.translation.vector.norm()
+                    + robot.joints.get(m + 1).map_or(0.0, |j| j.pre.translation.vector.norm())
+            })
+            .collect();
+        let stroke = |m: usize| match (robot.joints[m].kind, robot.joints[m].limits) {
+            (JointKind::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
+            _ => 0.0,
+        };
+        let links = robot.links();
+        let frames = collision::bodies(robot);
+        let mut lever = vec![0.0; frames.len() * n];
+        for (b, &frame) in frames.iter().enumerate() {
+            // the shapes of the body reach this far from its frame's origin
+            let reach = problem.radius
+                + links.get(frame).map_or(0.0, |l| {
+                    l.collision
+                        .iter()
+                        .map(|c| c.origin.translation.vector.norm() + extent(&c.shape))
+                        .fold(0.0, f64::max)
+                });
+            // joints 0..frame move the body's frame
+            for j in 0..frame.min(n) {
+                lever[b * n + j] = match robot.joints[j].kind {
+                    JointKind::Prismatic => 1.0,
+                    JointKind::Revolute => {
+                        lengths[j..frame].iter().sum::<f64>() + (j + 1..frame).map(stroke).sum::<f64>() + reach
+                    }
+                };
+            }
+        }
+        Checker {
+            problem,
+            scene: collision::Scene::new(problem.world),
+            lever,
+            bodies: frames.len(),
+            step,
+            checks: 0,
+            budget,
+            scratch: Vec::new(),
+            capsules: collision::Scene::capsules(robot),
+            origins: Vec::new(),
+            lanes: Default::default(),
+            qs: Default::default(),
+        }
+    }
+
+    /// The farthest any point of the robot moves along the straight edge from a to b (a bound).
+    pub fn motion(&self, a: &[f64], b: &[f64]) -> f64 {
+        let n = a.len();
+        (0..self.bodies)
+            .map(|body| {
+                let lever = &self.lever[body * n..(body + 1) * n];
+                a.iter().zip(b).zip(lever).map(|((x, y), r)| (y - x).abs() * r).sum::<f64>()
+            })
+            .fold(0.0, f64::max)
+    }
+
+    /// The clearances of the bodies at q, or `None` when the arm touches or penetrates an obstacle there.
+    pub fn clearances(&mut self, q: &[f64]) -> Result<Option<Clearances>, PlanError> {
+        let mut out = Vec::with_capacity(self.bodies);
+        Ok(self.clearances_into(q, &mut out)?.then_some(out))
+    }
+
+    /// The clearances of the bodies at q into `out`; false in collision.
+    fn clearances_into(&mut self, q: &[f64], out: &mut Vec<f64>) -> Result<bool, PlanError> {
+        self.checks += 1;
+        self.budget.spend(1).map_err(PlanError::Stopped)?;
+        let p = self.problem;
+        if self.capsules && q.len() == p.robot.n() {
+            return self
+                .scene
+                .capsule_clearances(p.robot, p.radius, q, out, &mut self.origins)
+                .map_err(PlanError::Collision);
+        }
+        self.scene.clearances(p.robot, p.radius, q, out).map_err(PlanError::Collision)
+    }
+
+    /// The clearances of the first `count` (≤ 4) configurations of `qs` into `self.lanes`, until one collides.
+    /// Each is a check. (The four configurations of a batch could also share SIMD lanes, as
+    /// [`collision::Scene::capsule_clearances4`] does; with the obstacles in the lanes instead, a check that
+    /// finds a collision early stops early, which measured faster on the peer problem.)
+    fn clearances_batch(&mut self, qs: &[Vec<f64>; 4], count: usize) -> Result<[bool; 4], PlanError> {
+        self.checks += count;
+        self.budget.spend(count as u64).map_err(PlanError::Stopped)?;
+        let p = self.problem;
+        let mut free = [true; 4];
+        for l in 0..count {
+            free[l] = if self.capsules && qs[l].len() == p.robot.n() {
+                self.scene.capsule_clearances(p.robot, p.radius, &qs[l], &mut self.lanes[l], &mut self.origins)
+            } else {
+                self.scene.clearances(p.robot, p.radius, &qs[l], &mut self.lanes[l])
+            }
+            .map_err(PlanError::Collision)?;
+            if !free[l] {
+                break;
+            }
+        }
+        Ok(free)
+    }
+
+    /// Whether the straight edge from a to b, both free with the clearances `ca` and `cb`, is free at every
+    /// configuration on it.
+    pub fn edge(&mut self, a: &[f64], ca: &[f64], b: &[f64], cb: &[f64]) -> Result<bool, PlanError> {
+        let n = a.len();
+        let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        let biggest = delta.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
+        if biggest == 0.0 || self.bodies == 0 {
+            return Ok(true);
+        }
+        // how far each body moves at most over the whole edge
+        self.scratch.clear();
+        for body in 0..self.bodies {
+            let lever = &self.lever[body * n..(body + 1) * n];
+            self.scratch.push(delta.iter().zip(lever).map(|(d, r)| d.abs() * r).sum());
+        }
+        let motion = std::mem::take(&mut self.scratch);
+        let step = self.step;
+        let proven = |c0: &[f64], c1: &[f64], length: f64| -> bool {
+            length * biggest <= step
+                && motion.iter().zip(c0.iter().zip(c1)).all(|(m, (x, y))| x + y > m * length * (1.0 + 1e-9) + 1e-12)
+        };
+        // the clearances of the proven ends, flat: end i at [i * bodies, (i + 1) * bodies)
+        let m = self.bodies;
+        let mut ends: Vec<f64> = Vec::with_capacity(8 * m);
+        ends.extend_from_slice(ca);
+        ends.extend_from_slice(cb);
+        // pieces (s₀, end, s₁, end) still to prove; their middles are checked four at a time
+        let mut pieces = VecDeque::from([(0.0, 0usize, 1.0, 1usize)]);
+        let mut qs = std::mem::take(&mut self.qs);
+        for q in &mut qs {
+            q.resize(n, 0.0);
+        }
+        let mut free = true;
+        'prove: while !pieces.is_empty() {
+            let mut batch = [(0.0, 0, 0.0, 0); 4];
+            let mut count = 0;
+            while count < 4 {
+                let Some((s0, i0, s1, i1)) = pieces.pop_front() else { break };
+                if proven(&ends[i0 * m..(i0 + 1) * m], &ends[i1 * m..(i1 + 1) * m], s1 - s0) {
+                    continue;
+                }
+                if s1 - s0 < 1e-12 {
+                    // clearance shrinking to nothing: count it as touching
+                    free = false;
+                    break 'prove;
+                }
+                batch[count] = (s0, i0, s1, i1);
+                count += 1;
+            }
+            if count == 0 {
+                break;
+            }
+            for (q, &(s0, _, s1, _)) in qs.iter_mut().zip(&batch[..count]) {
+                let s = 0.5 * (s0 + s1);
+                for (k, x) in q.iter_mut().enumerate() {
+                    *x = a[k] + s * delta[k];
+                }
+            }
+            let found = self.clearances_batch(&qs, count)?;
+            if found[..count].iter().any(|f| !f) {
+                free = false;
+                break;
+            }
+            for (l, &(s0, i0, s1, i1)) in batch[..count].iter().enumerate() {
+                ends.extend_from_slice(&self.lanes[l]);
+                let i = ends.len() / m - 1;
+                let s = 0.5 * (s0 + s1);
+                pieces.push_back((s0, i0, s, i));
+                pieces.push_back((s, i, s1, i1));
+            }
+        }
+        self.scratch = motion;
+        self.qs = qs;
+        Ok(free)
+    }
+
+    /// Whether the edge from a (free, with clearances `ca`) to b is free; b is checked first. Returns b's
+    /// clearances when it is.
+    pub fn edge_to(&mut self, a: &[f64], ca: &[f64], b: &[f64]) -> Result<Option<Clearances>, PlanError> {
+        let Some(cb) = self.clearances(b)? else { return Ok(None) };
+        Ok(self.edge(a, ca, b, &cb)?.then_some(cb))
+    }
+}
+
+/// The first edge of a path (by index: waypoints i → i + 1) along which the robot touches an obstacle, or
+/// `None` when every configuration of every straight joint-space edge is free. Edges are proven as the
+/// planners prove them: by the clearance certificate, with checked states at most `step` apart in every
+/// joint.
+pub fn first_collision(
+    problem: &Problem,
+    waypoints: &[Vec<f64>],
+    step: f64,
+    budget: Budget,
+) -> Result<Option<usize>, PlanError> {
+    let n = problem.robot.n();
+    if waypoints.iter().any(|w| w.len() != n) {
+        return Err(PlanError::Size { expected: n });
+    }
+    let mut checker = Checker::new(problem, step, budget);
+    let Some(mut previous) = (match waypoints.first() {
+        Some(w) => checker.clearances(w)?,
+        None => return Ok(None),
+    }) else {
+        return Ok(Some(0));
+    };
+    for (i, w) in waypoints.windows(2).enumerate() {
+        match checker.edge_to(&w[0], &previous, &w[1])? {
+            Some(c) => previous = c,
+            None => return Ok(Some(i)),
+        }
+    }
+    Ok(None)
+}
