@@ -329,9 +329,19 @@ pub static EXPLANATIONS: &[Explanation] = &[
        `max_iterations:` or `time:`, try another `seed:`, or check that start and goal are connected at all.",
        "use \"robots/planar2\"\nworld w { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nplan(planar2, in: w, from: [0, 0], to: [90deg, 0], max_iterations: 1)"),
     e("robo::plan::roadmap", "A roadmap is queried by `planner: \"prm\"` for the robot and world it was built \
-       for; this one was built for another, or is given to another planner. Build one with `roadmap(robot, in: \
-       world)`.",
+       for, and a dynamic one (`roadmap(…, voxel: 5cm)`) by `planner: \"drm\"` for its robot in any world; this \
+       one was built for another robot or world, has no voxel map, or is given to another planner. Build one \
+       with `roadmap(robot, in: world)`.",
        "use \"robots/planar2\"\nworld a { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nworld b { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nlet rm = roadmap(planar2, in: a, samples: 50)\nplan(planar2, in: b, from: [0, 0], to: [1, 0], planner: \"prm\", roadmap: rm)"),
+    e("robo::plan::constraint", "`planner: \"constrained\"` keeps what the start holds (its tool height or another \
+       coordinate with `hold: \"x\"`, or its orientation with `hold: \"orientation\"`) at every waypoint, within \
+       `tol:`. A goal that does not hold it cannot be reached on the constraint: give one whose tool has the \
+       start's height or orientation (inverse kinematics with that pose finds one).",
+       "use \"robots/planar2\"\nworld w { sphere radius: 0.1 at: trans(-1.2, -0.9, 0) }\nplan(planar2, in: w, from: [0, 0], to: [20deg, 40deg], planner: \"constrained\", hold: \"orientation\")"),
+    e("robo::plan::option", "Some options of `plan` belong to one planner: `hold:`, `projection:` and `tol:` to \
+       `\"constrained\"`, `margin:` to `\"drm\"`. Given to another planner they would do nothing, so they are \
+       refused: name the planner, or leave the option out.",
+       "use \"robots/planar2\"\nworld w { sphere radius: 0.1 at: trans(1.2, 0.9, 0) }\nplan(planar2, in: w, from: [0, 0], to: [1, 0], margin: 5cm)"),
     e("robo::plan::cspace", "`cspace` draws the configuration space of a two-joint arm (a plane of joint values); \
        for more joints it would be a grid of too many dimensions to draw. Plan with `plan`, and ask single \
        configurations with `collides`.",

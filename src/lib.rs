@@ -19,6 +19,7 @@ pub mod output;
 pub mod plot;
 pub mod repl;
 pub mod robots;
+pub mod scene;
 pub mod session;
 pub mod stdlib;
 pub mod syntax;

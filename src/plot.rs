@@ -570,6 +570,7 @@ pub fn cspace_svg(
     title: &str,
     degrees: [bool; 2],
     paths: &[&[Vec<f64>]],
+    graph: Option<&robo_engine::planning::Graph>,
 ) -> String {
     let (w, h) = (480.0, 480.0);
     let (left, top) = (70.0, 40.0);
@@ -634,6 +635,24 @@ pub fn cspace_svg(
     }
     let _ = write!(s, r#"<text x="{}" y="{}" text-anchor="middle">q1</text>"#, left + w / 2.0, top + h + 36.0);
     let _ = write!(s, r#"<text x="18" y="{}" text-anchor="middle">q2</text>"#, top + h / 2.0);
+    // the tree or roadmap the planner grew, thin, under the paths
+    if let Some(g) = graph {
+        let _ = write!(s, r##"<g stroke="#6baed6" stroke-width="0.7">"##);
+        for &(a, b) in &g.edges {
+            let (p, q) = (&g.nodes[a], &g.nodes[b]);
+            if p.len() == 2 && q.len() == 2 {
+                let _ = write!(
+                    s,
+                    r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}"/>"#,
+                    sx(p[0]),
+                    sy(p[1]),
+                    sx(q[0]),
+                    sy(q[1])
+                );
+            }
+        }
+        s.push_str("</g>");
+    }
     let colours = ["#d62728", "#1f77b4", "#2ca02c", "#9467bd"];
     for (k, path) in paths.iter().enumerate() {
         let colour = colours[k % colours.len()];
@@ -653,7 +672,7 @@ pub fn cspace_svg(
     }
     let _ = write!(
         s,
-        r##"<text x="{}" y="{}" text-anchor="middle" fill="#555">grey: C_obs, white: C_free; ● start, ■ goal</text>"##,
+        r##"<text x="{}" y="{}" text-anchor="middle" fill="#555">grey: C_obs, white: C_free, blue: the planner's tree or roadmap; ● start, ■ goal</text>"##,
         left + w / 2.0,
         top + h + 52.0
     );

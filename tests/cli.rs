@@ -400,3 +400,50 @@ fn run_reads_standard_input_and_test_names_missing_paths() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("no such file or folder `nonexistent`"));
     assert!(String::from_utf8_lossy(&out.stderr).contains("robo::io::not_found"));
 }
+
+/// The pictures of planning: the path over the C-space beside the workspace, and the animation, whose
+/// link ends must be the arm's joint positions (computed here for the planar arm) at the path's ends.
+#[test]
+fn path_pictures_and_the_animation_show_the_arm_where_it_is() {
+    let d = temp_dir("animate");
+    write(
+        &d,
+        "a.robo",
+        "use \"robots/planar2\"\nworld w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }\n\
+         let p = plan(planar2, in: w, from: [0, 0], to: [90deg, 30deg], seed: 1, step: 5deg)\n\
+         plot(p, \"path.svg\")\nanimate(planar2, p, \"move.svg\", duration: 3s)\n\
+         animate(planar2, spline(p.waypoints), \"timed.svg\", in: w)\n\
+         plot(roadmap(planar2, in: w, samples: 40), \"map.svg\")\n",
+    );
+    let out = robo(&["run", "a.robo"], &d);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let path = std::fs::read_to_string(d.join("path.svg")).unwrap();
+    // the C-space (with the tree) and the workspace (with the obstacle) in one picture
+    assert!(path.contains("C_obs") && path.contains("x–y") && path.contains("<circle"), "{path}");
+    assert!(std::fs::read_to_string(d.join("map.svg")).unwrap().matches("<line").count() > 40);
+    let svg = std::fs::read_to_string(d.join("move.svg")).unwrap();
+    // two links, four animated coordinates each, 121 frames, 3 s
+    assert_eq!(svg.matches("<animate ").count(), 8);
+    assert!(svg.contains(r#"dur="3.000s""#) && svg.contains(r#"repeatCount="indefinite""#));
+    let values = |attr: &str| -> Vec<Vec<f64>> {
+        svg.split(&format!(r#"attributeName="{attr}" values=""#))
+            .skip(1)
+            .map(|rest| rest.split('"').next().unwrap().split(';').map(|v| v.parse().unwrap()).collect())
+            .collect()
+    };
+    let (x2, y2) = (values("x2"), values("y2"));
+    assert!(x2.iter().all(|v| v.len() == 121));
+    // page coordinates are an affine map of the world's: the elbow and the tool at the start (q = 0: at
+    // (1, 0) and (1.8, 0)) and at the goal (q = (90°, 30°): at (0, 1) and (−0.4, 1.69282)) must map alike
+    let (elbow, tool) = (0, 1);
+    let (sx, ox) = ((x2[tool][0] - x2[elbow][0]) / 0.8, x2[elbow][0] - (x2[tool][0] - x2[elbow][0]) / 0.8);
+    let last = 120;
+    let world_x = |page: f64| (page - ox) / sx;
+    assert!((world_x(x2[elbow][last]) - 0.0).abs() < 0.02, "elbow x at the goal: {}", world_x(x2[elbow][last]));
+    assert!((world_x(x2[tool][last]) + 0.4).abs() < 0.02, "tool x at the goal: {}", world_x(x2[tool][last]));
+    // y: the start has both at 0, the goal's elbow at 1 (up is −y on the page)
+    let (y0, sy) = (y2[elbow][0], y2[elbow][0] - y2[elbow][last]);
+    assert!((y2[tool][0] - y0).abs() < 0.02 * sy.abs());
+    assert!(((y0 - y2[tool][last]) / sy - 1.69282).abs() < 0.02);
+    assert!(std::fs::read_to_string(d.join("timed.svg")).unwrap().contains("<animate "));
+}

@@ -305,3 +305,330 @@ fn cspace_cells_agree_with_an_independent_check() {
     let f = grid.free_fraction();
     assert!(f > 0.5 && f < 0.99, "both discs are in reach: {f}");
 }
+
+// ---------------------------------------------------------------------------------------------------
+// The 2-D peer problem: a point in [0, 1]² among three discs and two boxes, as a robot of two prismatic
+// joints (x, then y) whose only collision shape is a sphere of radius 0 at its tool.
+
+const DISCS_2D: [(f64, f64, f64); 3] = [(0.5, 0.5, 0.15), (0.25, 0.72, 0.1), (0.75, 0.28, 0.1)];
+const BOXES_2D: [(f64, f64, f64, f64); 2] = [(0.2, 0.15, 0.4, 0.35), (0.6, 0.62, 0.8, 0.82)];
+
+fn point_robot() -> Robot {
+    use robo_engine::model::chain::Joint;
+    use robo_engine::model::link::{Collision, Link, Shape};
+    let joint = |name: &str, axis: Vector3<f64>| Joint {
+        name: name.into(),
+        kind: JointKind::Prismatic,
+        pre: Iso::identity(),
+        axis: nalgebra::Unit::new_normalize(axis),
+        post: Iso::identity(),
+        offset: 0.0,
+        limits: Some((0.0, 1.0)),
+        vmax: None,
+        amax: None,
+    };
+    let joints = vec![joint("x", Vector3::x()), joint("y", Vector3::y())];
+    let point = Link {
+        collision: vec![Collision { origin: Iso::identity(), shape: Shape::Sphere { radius: 0.0 } }],
+        ..Link::default()
+    };
+    Robot::new("point", joints, Iso::identity(), Iso::identity()).unwrap().with_links(vec![
+        Link::default(),
+        Link::default(),
+        point,
+    ])
+}
+
+fn world_2d(extra: &[(f64, f64, f64, f64)]) -> World {
+    let discs = DISCS_2D.iter().map(|&(x, y, r)| Obstacle {
+        solid: Solid::Cylinder { radius: r, height: 1.0 },
+        pose: Iso::translation(x, y, 0.0),
+    });
+    let boxes = BOXES_2D.iter().chain(extra).map(|&(x0, y0, x1, y1)| Obstacle {
+        solid: Solid::Box { size: Vector3::new(x1 - x0, y1 - y0, 1.0) },
+        pose: Iso::translation((x0 + x1) / 2.0, (y0 + y1) / 2.0, 0.0),
+    });
+    World { obstacles: discs.chain(boxes).collect() }
+}
+
+/// Whether the point is outside every disc and box (and the extra boxes), written here.
+fn free_2d(p: &[f64], extra: &[(f64, f64, f64, f64)]) -> bool {
+    DISCS_2D.iter().all(|&(x, y, r)| (p[0] - x).hypot(p[1] - y) > r)
+        && BOXES_2D.iter().chain(extra).all(|&(x0, y0, x1, y1)| !(p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1))
+}
+
+/// Every edge free by a dense sweep (steps of 1e-4).
+fn assert_free_2d(path: &planning::Path, extra: &[(f64, f64, f64, f64)], what: &str) {
+    for w in path.waypoints.windows(2) {
+        let n = ((planning_distance(&w[0], &w[1]) / 1e-4).ceil() as usize).max(1);
+        for k in 0..=n {
+            let s = k as f64 / n as f64;
+            let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+            assert!(free_2d(&q, extra), "{what}: the edge is blocked at {q:?}");
+        }
+    }
+}
+
+fn planning_distance(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+}
+
+#[test]
+fn rrt_connect_solves_the_2d_problem_on_50_of_50_seeds() {
+    let (robot, world) = (point_robot(), world_2d(&[]));
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let (start, goal) = ([0.05, 0.05], [0.95, 0.95]);
+    // OMPL's settings: range 0.2 × √2, states 1 % of the extent apart
+    for seed in 0..50 {
+        let opts = Options { seed, range: Some(0.28284271247461906), step: 0.01 * 2f64.sqrt(), ..Options::default() };
+        let path =
+            planning::rrt_connect(&problem, &start, &goal, &opts).unwrap_or_else(|e| panic!("seed {seed}: {e:?}"));
+        assert_eq!((path.waypoints[0].as_slice(), path.waypoints.last().unwrap().as_slice()), (&start[..], &goal[..]));
+        assert_free_2d(&path, &[], &format!("seed {seed}"));
+    }
+}
+
+#[test]
+fn rrt_connect_solves_the_6d_problem_on_50_of_50_seeds_with_dynamic_domains_too() {
+    let (robot, world) = (arm6(), world());
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let resolution = 0.01 * 6f64.sqrt() * std::f64::consts::TAU;
+    for seed in 0..50 {
+        let sampler =
+            if seed % 2 == 0 { planning::Sampler::Uniform } else { planning::Sampler::DynamicDomain { radius: 6.0 } };
+        let opts = Options { seed, step: resolution, sampler, ..Options::default() };
+        let path = planning::rrt_connect(&problem, &start, &goal, &opts)
+            .unwrap_or_else(|e| panic!("seed {seed}, {sampler:?}: {e:?}"));
+        assert_free(&path, &format!("seed {seed}, {sampler:?}"));
+    }
+}
+
+#[test]
+fn rrt_star_stops_at_its_first_path_when_asked() {
+    let (robot, world) = (arm6(), world());
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
+    let resolution = 0.01 * 6f64.sqrt() * std::f64::consts::TAU;
+    let mut solved = 0;
+    for seed in 0..6 {
+        let opts = Options { seed, step: resolution, first: true, max_iterations: 20_000, ..Options::default() };
+        if let Ok(path) = planning::rrt_star(&problem, &start, &goal, &opts) {
+            assert_free(&path, &format!("seed {seed}"));
+            // it stopped at the first path: a longer run of the same seed draws more samples
+            let more = planning::rrt_star(
+                &problem,
+                &start,
+                &goal,
+                &Options { first: false, max_iterations: path.iterations + 200, ..opts },
+            )
+            .unwrap();
+            assert!(more.iterations > path.iterations && more.length() <= path.length() + 1e-9);
+            solved += 1;
+        }
+    }
+    assert!(solved >= 5, "{solved} of 6");
+}
+
+/// A narrow passage: two big discs (cylinders) at x = 0.5 leaving a gap of 0.004 between them, and two
+/// boxes closing the ways around them.
+const PASS_DISCS: [(f64, f64, f64); 2] = [(0.5, 0.25, 0.248), (0.5, 0.75, 0.248)];
+const PASS_BOXES: [(f64, f64, f64, f64); 2] = [(0.45, -0.1, 0.55, 0.25), (0.45, 0.75, 0.55, 1.1)];
+
+#[test]
+fn bridge_sampling_finds_a_narrow_passage_that_uniform_sampling_misses() {
+    let robot = point_robot();
+    let discs = PASS_DISCS.iter().map(|&(x, y, r)| Obstacle {
+        solid: Solid::Cylinder { radius: r, height: 1.0 },
+        pose: Iso::translation(x, y, 0.0),
+    });
+    let boxes = PASS_BOXES.iter().map(|&(x0, y0, x1, y1)| Obstacle {
+        solid: Solid::Box { size: Vector3::new(x1 - x0, y1 - y0, 1.0) },
+        pose: Iso::translation((x0 + x1) / 2.0, (y0 + y1) / 2.0, 0.0),
+    });
+    let world = World { obstacles: discs.chain(boxes).collect() };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let blocked =
+        |p: &[f64]| PASS_DISCS.iter().any(|&(x, y, r)| (p[0] - x).hypot(p[1] - y) <= r) || !free_box(p, &PASS_BOXES);
+    let (start, goal) = ([0.1, 0.3], [0.9, 0.8]);
+    let (mut bridged, mut uniform) = (0, 0);
+    for seed in 0..6 {
+        let bridge =
+            Options { seed, step: 0.005, sampler: planning::Sampler::Bridge { sigma: 0.1 }, ..Options::default() };
+        let map = planning::prm_build(&problem, 200, 10, &bridge).unwrap();
+        if let Ok(path) = planning::prm_query(&problem, &map, &start, &goal, &bridge) {
+            bridged += 1;
+            for w in path.waypoints.windows(2) {
+                for k in 0..=4000 {
+                    let s = k as f64 / 4000.0;
+                    let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+                    assert!(!blocked(&q), "seed {seed}: blocked at {q:?}");
+                }
+            }
+        }
+        // as many nodes drawn uniformly
+        let plain = Options { seed, step: 0.005, ..Options::default() };
+        let map = planning::prm_build(&problem, 200, 10, &plain).unwrap();
+        if planning::prm_query(&problem, &map, &start, &goal, &plain).is_ok() {
+            uniform += 1;
+        }
+    }
+    assert!(bridged >= 5 && uniform <= 1, "bridge sampling solves {bridged} of 6, uniform {uniform} of 6");
+}
+
+#[test]
+fn a_dynamic_roadmap_stops_using_the_edges_a_new_obstacle_blocks() {
+    let robot = point_robot();
+    let empty = World::default();
+    let built = Problem { robot: &robot, radius: 0.0, world: &empty };
+    let opts = Options { seed: 5, step: 0.01, ..Options::default() };
+    let map = planning::drm_build(&built, 300, 10, 0.02, &opts).unwrap();
+    assert!(map.voxels.as_ref().unwrap().voxel_count() > 100);
+    let (start, goal) = ([0.1, 0.5], [0.9, 0.5]);
+    // in the empty world the way is (nearly) straight through the middle
+    let (open, blocked) = planning::drm_query(&built, &map, &start, &goal, 0.0, &opts).unwrap();
+    assert_eq!(blocked, 0);
+    let block = [(0.35, 0.3, 0.65, 0.7)];
+    let crosses = |p: &planning::Path| {
+        p.waypoints.windows(2).any(|w| {
+            (0..=1000).any(|k| {
+                let s = k as f64 / 1000.0;
+                let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+                !free_box(&q, &block)
+            })
+        })
+    };
+    assert!(crosses(&open), "the open-world path goes through where the box will be");
+    // a box appears: the same roadmap answers around it, without rebuilding
+    let world = World {
+        obstacles: vec![Obstacle {
+            solid: Solid::Box { size: Vector3::new(0.3, 0.4, 1.0) },
+            pose: Iso::translation(0.5, 0.5, 0.0),
+        }],
+    };
+    let now = Problem { robot: &robot, radius: 0.0, world: &world };
+    let (around, blocked) = planning::drm_query(&now, &map, &start, &goal, 0.0, &opts).unwrap();
+    assert!(blocked > 10, "{blocked} edges invalidated");
+    assert!(!crosses(&around), "the new path avoids the box");
+    // several queries from the one roadmap
+    for (s, g) in [([0.1, 0.1], [0.9, 0.9]), ([0.2, 0.9], [0.8, 0.1]), ([0.5, 0.1], [0.5, 0.9])] {
+        let (p, _) = planning::drm_query(&now, &map, &s, &g, 0.0, &opts).unwrap();
+        assert!(!crosses(&p), "{s:?} → {g:?}");
+    }
+    // distance-aware: with a margin of 0.05 the path keeps 0.05 from the box along the roadmap
+    let (wide, more) = planning::drm_query(&now, &map, &start, &goal, 0.05, &opts).unwrap();
+    assert!(more > blocked);
+    let grown = [(0.3, 0.25, 0.7, 0.75)];
+    let inner = &wide.waypoints[1..wide.waypoints.len() - 1];
+    for w in inner.windows(2) {
+        for k in 0..=1000 {
+            let s = k as f64 / 1000.0;
+            let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+            assert!(free_box(&q, &grown), "closer than the margin at {q:?}");
+        }
+    }
+}
+
+fn free_box(p: &[f64], boxes: &[(f64, f64, f64, f64)]) -> bool {
+    boxes.iter().all(|&(x0, y0, x1, y1)| !(p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1))
+}
+
+/// A planar 3R arm (1, 0.8, 0.5 m) standing in the world's xz plane: base turned about x by 90°.
+fn standing_3r() -> Robot {
+    let row = |k: usize, a: f64| DhRow {
+        theta: 0.0,
+        d: 0.0,
+        a,
+        alpha: 0.0,
+        joint: Some(JointKind::Revolute),
+        name: format!("q{k}"),
+        limits: None,
+        vmax: None,
+        amax: None,
+    };
+    let base = Iso::from_parts(
+        nalgebra::Translation3::identity(),
+        nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
+    );
+    robot_from_dh("standing", Convention::Standard, &[row(1, 1.0), row(2, 0.8), row(3, 0.5)], base, Iso::identity())
+        .unwrap()
+}
+
+/// The tool height and the tool angle in the arm's plane, written here.
+fn height_and_angle(q: &[f64]) -> (f64, f64) {
+    let (l, mut a, mut z) = ([1.0, 0.8, 0.5], 0.0, 0.0);
+    for i in 0..3 {
+        a += q[i];
+        z += l[i] * a.sin();
+    }
+    (z, a)
+}
+
+#[test]
+fn constrained_paths_hold_the_tool_height_or_orientation_at_every_waypoint() {
+    use planning::{Constrained, Constraint, Projection};
+    let robot = standing_3r();
+    // a ball the straight joint-space motion would sweep through
+    let world = World {
+        obstacles: vec![Obstacle { solid: Solid::Sphere { radius: 0.2 }, pose: Iso::translation(0.9, 0.0, 1.3) }],
+    };
+    let problem = Problem { robot: &robot, radius: 0.02, world: &world };
+    let start = [0.4, 0.6, -1.2];
+    let (h, phi) = height_and_angle(&start);
+    // goals on the constraint, solved here: height through q3, angle through q3 = φ − q1 − q2
+    let (q1, q2) = (-0.3, 1.9);
+    let s123 = (h - 1.0 * f64::sin(q1) - 0.8 * f64::sin(q1 + q2)) / 0.5;
+    let height_goal = [q1, q2, s123.asin() - q1 - q2];
+    let angle_goal = [-0.2, 0.9, phi + 0.2 - 0.9];
+    for projection in [Projection::Retraction, Projection::Gradient] {
+        for (constraint, goal, tol) in [
+            (Constraint::Coordinate { axis: 2, value: h }, height_goal, 1e-3),
+            (
+                Constraint::Orientation { rotation: robo_engine::kinematics::fk::fk(&robot, &start).unwrap().rotation },
+                angle_goal,
+                1e-3,
+            ),
+        ] {
+            let height = matches!(constraint, Constraint::Coordinate { .. });
+            let task = Constrained { constraint, tolerance: tol, projection, step_size: 0.05 };
+            let opts = Options { seed: 2, step: 0.02, max_iterations: 2000, ..Options::default() };
+            let path = planning::constrained_rrt(&problem, &start, &goal, &task, &opts)
+                .unwrap_or_else(|e| panic!("{projection:?}, height {height}: {e:?}"));
+            assert_eq!(path.waypoints.last().unwrap(), &goal.to_vec());
+            for q in &path.waypoints {
+                let (z, a) = height_and_angle(q);
+                let err = if height { (z - h).abs() } else { (a - phi).sin().abs() };
+                assert!(err <= tol + 1e-12, "{projection:?}: off the constraint by {err} at {q:?}");
+            }
+            for w in path.waypoints.windows(2) {
+                assert!(planning_distance(&w[0], &w[1]) <= 0.1 + 1e-9, "waypoints at most two steps apart");
+            }
+            // collision-free everywhere, by a dense sweep of the link segments against the ball
+            let frames = |q: &[f64]| robo_engine::kinematics::fk::frames(&robot, q).unwrap();
+            for w in path.waypoints.windows(2) {
+                for k in 0..=50 {
+                    let s = k as f64 / 50.0;
+                    let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+                    let f = frames(&q);
+                    for p in f.windows(2) {
+                        let (a, b) = (p[0].translation.vector, p[1].translation.vector);
+                        let c = Vector3::new(0.9, 0.0, 1.3);
+                        let t = ((c - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
+                        assert!((a + (b - a) * t - c).norm() > 0.22, "{projection:?}: hits the ball at {q:?}");
+                    }
+                }
+            }
+        }
+    }
+    // a goal off the constraint is refused, saying by how much
+    let task = Constrained {
+        constraint: Constraint::Coordinate { axis: 2, value: h },
+        tolerance: 1e-3,
+        projection: Projection::Retraction,
+        step_size: 0.05,
+    };
+    match planning::constrained_rrt(&problem, &start, &[0.0, 0.0, 0.0], &task, &Options::default()) {
+        Err(planning::PlanError::Constraint { goal: true, violation }) => assert!((violation - h).abs() < 1e-9),
+        other => panic!("{other:?}"),
+    }
+}

@@ -11,7 +11,13 @@ use crate::value::{format_number, problem, PathValue, RoadmapValue, RobotValue, 
 use robo_engine::planning::{self, Options, PlanError};
 
 /// The planners `plan` knows (more come with the planning issue).
-const PLANNERS: &[&str] = &["rrt_connect", "rrt", "rrt_star", "prm"];
+const PLANNERS: &[&str] = &["rrt_connect", "rrt", "rrt_star", "prm", "drm", "constrained"];
+
+/// The samplers of `plan` and `roadmap`.
+const SAMPLERS: &[&str] = &["uniform", "bridge", "dynamic_domain"];
+
+/// What `planner: "constrained"` can hold.
+const HOLDS: &[&str] = &["height", "x", "y", "z", "orientation"];
 
 /// The samples and neighbours of a roadmap built by `plan(…, planner: "prm")` without one.
 const PRM_SAMPLES: usize = 500;
@@ -65,6 +71,16 @@ fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
             "the robot has mesh collision shapes, which are not supported yet",
             "meshes",
         ),
+        PlanError::Constraint { goal, violation } => {
+            let (what, arg) = which(goal);
+            c.error_at(
+                arg,
+                "robo::plan::constraint",
+                format!("the {what} does not keep the constraint: it is off by {}", format_number(violation)),
+                "off the constraint",
+            )
+            .with_help("the constraint is what the start holds (its tool height or orientation); give a goal that holds it too, within `tol:`")
+        }
         PlanError::NotFound { iterations, checks, timed_out } => c
             .error(
                 "robo::plan::not_found",
@@ -98,6 +114,59 @@ fn seeded_options(c: &Call, seed: usize, step: usize) -> Result<Options, Diag> {
     Ok(opts)
 }
 
+/// The `sampler:` at argument i (uniform when not given); `range` scales the defaults of the others.
+fn sampler_opt(c: &Call, i: usize, range: f64, samplers: &[&'static str]) -> Result<planning::Sampler, Diag> {
+    Ok(match c.choice(i, samplers, "uniform")? {
+        "bridge" => planning::Sampler::Bridge { sigma: 0.05 * range },
+        // twice the default range (a fifth of the diagonal)
+        "dynamic_domain" => planning::Sampler::DynamicDomain { radius: 0.4 * range },
+        _ => planning::Sampler::Uniform,
+    })
+}
+
+/// The diagonal of a robot's sampling box (joint space), or 1 when it has none.
+fn diagonal(robot: &RobotValue) -> f64 {
+    planning::bounds(&robot.robot)
+        .map(|b| b.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt())
+        .unwrap_or(1.0)
+}
+
+/// A bool argument.
+fn flag(c: &Call, i: usize) -> Result<bool, Diag> {
+    match c.value(i)? {
+        Value::Bool(b) => Ok(*b),
+        v => Err(c.type_error(i, v)),
+    }
+}
+
+/// The constrained task of `plan(…, planner: "constrained", hold: …)`: what the start holds.
+fn constrained_task(c: &Call, robot: &RobotValue, from: &[f64]) -> Result<planning::Constrained, Diag> {
+    use planning::{Constraint, Projection};
+    let hold = c.choice(13, HOLDS, "height")?;
+    let pose = robo_engine::kinematics::fk::fk(&robot.robot, from)
+        .map_err(|_| c.error("robo::value::size", "`from:` needs one value per joint", "here"))?;
+    let constraint = match hold {
+        "orientation" => Constraint::Orientation { rotation: pose.rotation },
+        axis => {
+            let axis = match axis {
+                "x" => 0,
+                "y" => 1,
+                _ => 2,
+            };
+            Constraint::Coordinate { axis, value: pose.translation.vector[axis] }
+        }
+    };
+    let projection = match c.choice(14, &["retraction", "gradient"], "retraction")? {
+        "gradient" => Projection::Gradient,
+        _ => Projection::Retraction,
+    };
+    let tolerance = if c.has(15) { c.num(15)? } else { 1e-3 };
+    if !(tolerance > 0.0 && tolerance.is_finite()) {
+        return Err(c.error_at(15, "robo::value::range", "the tolerance is a distance or an angle > 0", "not > 0"));
+    }
+    Ok(planning::Constrained { constraint, tolerance, projection, step_size: 0.05 })
+}
+
 fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
     let robot = c.robot(0)?;
     let world = c.world(1)?;
@@ -123,11 +192,105 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
         }
         opts.range = Some(r);
     }
+    opts.sampler = sampler_opt(c, 11, diagonal(&robot), SAMPLERS)?;
+    if c.has(12) {
+        opts.first = flag(c, 12)?;
+    }
+    for (i, name, only) in [
+        (13, "hold", "constrained"),
+        (14, "projection", "constrained"),
+        (15, "tol", "constrained"),
+        (16, "margin", "drm"),
+    ] {
+        if c.has(i) && planner != only {
+            return Err(c
+                .error_at(
+                    i,
+                    "robo::plan::option",
+                    format!("`{name}:` belongs to `planner: \"{only}\"`"),
+                    "not used by this planner",
+                )
+                .with_help(format!("write `planner: \"{only}\"`, or leave `{name}:` out")));
+        }
+    }
     let problem = problem(&robot, &world);
-    if c.has(10) && planner != "prm" {
+    if c.has(10) && planner != "prm" && planner != "drm" {
         return Err(c
-            .error_at(10, "robo::plan::roadmap", "a roadmap is queried by `planner: \"prm\"`", "not used")
+            .error_at(10, "robo::plan::roadmap", "a roadmap is queried by `planner: \"prm\"` or `\"drm\"`", "not used")
             .with_help("write `plan(robot, in: world, from: …, to: …, planner: \"prm\", roadmap: rm)`"));
+    }
+    if planner == "constrained" {
+        let task = constrained_task(c, &robot, &from)?;
+        let angle = matches!(task.constraint, planning::Constraint::Orientation { .. });
+        let path = planning::constrained_rrt(&problem, &from, &to, &task, &opts).map_err(|e| match e {
+            PlanError::Constraint { goal, violation } => {
+                let by = if angle {
+                    format!("{}°", format_number(violation.to_degrees()))
+                } else {
+                    format!("{} m", format_number(violation))
+                };
+                let what = if goal { "goal" } else { "start" };
+                c.error_at(
+                    if goal { 3 } else { 2 },
+                    "robo::plan::constraint",
+                    format!("the {what} does not keep the constraint: its tool is off by {by}"),
+                    "off the constraint",
+                )
+                .with_help("the constraint is what the start holds (its tool height or orientation); give a goal that holds it too, within `tol:`")
+            }
+            other => plan_error(c, other, &robot),
+        })?;
+        return Ok(Value::Path(Rc::new(PathValue {
+            path,
+            robot: robot.clone(),
+            world: world.clone(),
+            planner: "constrained".to_string(),
+            seed: opts.seed,
+            step: opts.step,
+        })));
+    }
+    if planner == "drm" {
+        if !c.has(10) {
+            return Err(c
+                .error("robo::plan::roadmap", "`planner: \"drm\"` queries a dynamic roadmap", "no `roadmap:`")
+                .with_help("build one with `roadmap(robot, in: world, voxel: 5cm)` and pass it as `roadmap: rm`"));
+        }
+        let Value::Roadmap(rm) = c.value(10)? else { return Err(c.type_error(10, c.value(10)?)) };
+        if rm.map.voxels.is_none() || rm.robot.robot.name != robot.robot.name || rm.robot.robot.n() != robot.robot.n() {
+            return Err(c
+                .error_at(
+                    10,
+                    "robo::plan::roadmap",
+                    format!("this is not a dynamic roadmap of `{}`", robot.robot.name),
+                    "no voxel map for this robot",
+                )
+                .with_help(
+                    "build one for this robot with `roadmap(robot, in: world, voxel: 5cm)`; `voxel:` makes it dynamic",
+                ));
+        }
+        let margin = if c.has(16) { c.num(16)? } else { 0.0 };
+        if !(margin >= 0.0 && margin.is_finite()) {
+            return Err(c.error_at(16, "robo::value::range", "the margin is a distance ≥ 0", "negative"));
+        }
+        let (path, _) = planning::drm_query(&problem, &rm.map, &from, &to, margin, &opts).map_err(|e| match e {
+            PlanError::NotFound { .. } => {
+                c.error(
+                    "robo::plan::not_found",
+                    "the roadmap's free edges do not connect the start to the goal",
+                    "no path",
+                )
+                .with_help("the new obstacles cut the roadmap: build a denser one (`samples:`), or a smaller `margin:`")
+            }
+            other => plan_error(c, other, &robot),
+        })?;
+        return Ok(Value::Path(Rc::new(PathValue {
+            path,
+            robot: robot.clone(),
+            world: world.clone(),
+            planner: "drm".to_string(),
+            seed: rm.seed,
+            step: rm.map.step,
+        })));
     }
     if planner == "prm" {
         let built;
@@ -177,11 +340,16 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
         _ => planning::rrt_connect(&problem, &from, &to, &opts),
     };
     let path = found.map_err(|e| plan_error(c, e, &robot))?;
+    let name = match opts.sampler {
+        planning::Sampler::Uniform => planner.to_string(),
+        planning::Sampler::Bridge { .. } => format!("{planner}, bridge sampling"),
+        planning::Sampler::DynamicDomain { .. } => format!("{planner}, dynamic domain"),
+    };
     Ok(Value::Path(Rc::new(PathValue {
         path,
         robot: robot.clone(),
         world: world.clone(),
-        planner: planner.to_string(),
+        planner: name,
         seed: opts.seed,
         step: opts.step,
     })))
@@ -192,10 +360,26 @@ fn roadmap_fn(c: &mut Call) -> Result<Value, Diag> {
     let world = c.world(1)?;
     let samples = if c.has(2) { c.int(2, 1)? } else { PRM_SAMPLES };
     let k = if c.has(3) { c.int(3, 1)? } else { PRM_K };
-    let opts = seeded_options(c, 4, 5)?;
+    let mut opts = seeded_options(c, 4, 5)?;
+    // a roadmap has no tree to keep domains for
+    opts.sampler = sampler_opt(c, 6, diagonal(&robot), &SAMPLERS[..2])?;
     c.check_size(samples as f64 * (robot.robot.n() + k) as f64)?;
     let problem = problem(&robot, &world);
-    let map = planning::prm_build(&problem, samples, k, &opts).map_err(|e| plan_error(c, e, &robot))?;
+    let map = if c.has(7) {
+        let voxel = c.num(7)?;
+        if !(voxel > 1e-4 && voxel.is_finite()) {
+            return Err(c.error_at(
+                7,
+                "robo::value::range",
+                "the voxel side is a length of at least 0.1 mm",
+                "too small",
+            ));
+        }
+        planning::drm_build(&problem, samples, k, voxel, &opts)
+    } else {
+        planning::prm_build(&problem, samples, k, &opts)
+    }
+    .map_err(|e| plan_error(c, e, &robot))?;
     Ok(Value::Roadmap(Rc::new(RoadmapValue { map, robot, world, seed: opts.seed })))
 }
 
@@ -265,16 +449,22 @@ pub static BUILTINS: &[Builtin] = &[
             p("in", PTy::World, "the world of obstacles"),
             p("from", PTy::Vector, "the start configuration"),
             p("to", PTy::Vector, "the goal configuration"),
-            opt("planner", PTy::Str, "\"rrt_connect\" (default; two trees), \"rrt\" (one tree with a goal bias) or \"rrt_star\" (rewiring; spends all its samples, 2000 by default, and returns the shortest path found)"),
+            opt("planner", PTy::Str, "\"rrt_connect\" (default; two trees), \"rrt\" (one tree with a goal bias), \"rrt_star\" (rewiring; spends all its samples, 2000 by default, and returns the shortest path found), \"prm\" (A* through a roadmap), \"drm\" (a dynamic roadmap among new obstacles) or \"constrained\" (every waypoint holds the start's tool height or orientation)"),
             opt("seed", PTy::Int, "seed of the random samples (default 0): the same seed gives the same path"),
             optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
             opt("max_iterations", PTy::Int, "samples at most (default 100000)"),
             optd("time", PTy::Num, Dim::Time, "wall time at most (default: none)"),
             opt("range", PTy::Num, "the longest edge a tree grows by at once, in joint space (default: a fifth of the space's diagonal)"),
-            opt("roadmap", PTy::Roadmap, "for `planner: \"prm\"`: the roadmap to query (default: one of 500 samples built for this query)"),
+            opt("roadmap", PTy::Roadmap, "for `planner: \"prm\"`: the roadmap to query (default: one of 500 samples built for this query); for `\"drm\"`: the dynamic roadmap (`roadmap(…, voxel:)`), queried among this call's world"),
+            opt("sampler", PTy::Str, "\"uniform\" (default), \"bridge\" (the bridge test: points between two colliding ones, in narrow passages) or \"dynamic_domain\" (samples only near nodes that were blocked before, where they help)"),
+            opt("first", PTy::Any, "for `\"rrt_star\"`: `true` stops at the first path instead of spending every sample"),
+            opt("hold", PTy::Str, "for `\"constrained\"`: what the start holds and every waypoint keeps: \"height\" (default; the tool's z), \"x\", \"y\", \"z\" or \"orientation\""),
+            opt("projection", PTy::Str, "for `\"constrained\"`: \"retraction\" (default; first-order Newton steps with the Jacobian) or \"gradient\" (randomized gradient descent)"),
+            opt("tol", PTy::Num, "for `\"constrained\"`: how far a waypoint may be off the constraint (default 1 mm, or 0.001 rad for an orientation)"),
+            optd("margin", PTy::Num, Dim::Length, "for `\"drm\"`: the clearance the roadmap's edges keep from the obstacles (default 0; > 0 is the distance-aware variant)"),
         ]],
         returns: ret(Type::Path),
-        summary: "A collision-free path from one configuration to another by RRT-Connect (two trees grown towards random samples and towards each other), RRT (one tree, one sample in twenty the goal), RRT* (rewiring: the shortest path within its samples) or PRM (A* through a roadmap). Every edge is free at every configuration on it (checked with a clearance bound, at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
+        summary: "A collision-free path from one configuration to another by RRT-Connect (two trees grown towards random samples and towards each other), RRT (one tree, one sample in twenty the goal), RRT* (rewiring: the shortest path within its samples), PRM (A* through a roadmap), DRM (a dynamic roadmap that leaves out the edges new obstacles block) or constrained RRT (the tool's height or orientation held, by first-order retraction or randomized gradient descent). Every edge is free at every configuration on it (proven with a clearance bound, checked states at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
         example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; plan(planar2, in: w, from: [0, 0], to: [90deg, 0], seed: 1, step: 5deg).n",
         reference: "lecture 7, RRT-Connect (Kuffner & LaValle 2000)",
         func: plan_fn,
@@ -289,6 +479,8 @@ pub static BUILTINS: &[Builtin] = &[
             opt("k", PTy::Int, "neighbours each node tries to join (default 10)"),
             opt("seed", PTy::Int, "seed of the samples (default 0)"),
             optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
+            opt("sampler", PTy::Str, "\"uniform\" (default) or \"bridge\" (nodes in narrow passages)"),
+            optd("voxel", PTy::Num, Dim::Length, "makes it a dynamic roadmap (DRM): the side of the voxels each edge's sweep is recorded in, so that `plan(…, planner: \"drm\", roadmap: rm)` in another world leaves out the edges its obstacles block"),
         ]],
         returns: ret(Type::Roadmap),
         summary: "A probabilistic roadmap (PRM): free configurations sampled uniformly, each joined to its k nearest neighbours where the straight edge is free. Built once, it answers any number of `plan(…, planner: \"prm\", roadmap: rm)` queries by A*. Fields .nodes, .edges, .samples, .checks.",

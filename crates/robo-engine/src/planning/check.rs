@@ -117,6 +117,11 @@ impl<'a> Checker<'a> {
             .fold(0.0, f64::max)
     }
 
+    /// Spends steps of the caller's budget on work that is not a collision check (a projection step).
+    pub fn spend(&self, steps: u64) -> Result<(), PlanError> {
+        self.budget.spend(steps).map_err(PlanError::Stopped)
+    }
+
     /// The clearances of the bodies at q, or `None` when the arm touches or penetrates an obstacle there.
     pub fn clearances(&mut self, q: &[f64]) -> Result<Option<Clearances>, PlanError> {
         let mut out = Vec::with_capacity(self.bodies);

@@ -15,6 +15,7 @@ use crate::collision::{self, World};
 use crate::model::{JointKind, Robot};
 
 mod check;
+mod constrained;
 mod cspace;
 mod nn;
 mod prm;
@@ -23,6 +24,7 @@ mod smooth;
 
 pub use check::first_collision;
 use check::{Checker, Clearances};
+pub use constrained::{constrained_rrt, Constrained, Constraint, Projection};
 pub use cspace::{cspace, CSpace};
 pub use prm::{drm_build, drm_query, prm_build, prm_query, Roadmap, VoxelMap};
 pub use rrt::{rrt, rrt_connect, rrt_star, RRT_STAR_ITERATIONS};
@@ -73,8 +75,9 @@ pub enum Sampler {
         sigma: f64,
     },
     /// Dynamic domain (Yershova et al. 2005): a sample counts only within its nearest node's domain; a node
-    /// whose extension was blocked gets a domain of this radius, the others keep an unbounded one, so the
-    /// trees stop drawing samples that only push them against obstacles.
+    /// whose extension was blocked gets a domain of this radius (the others keep an unbounded one), widened
+    /// by a tenth each time it grows again, so the trees stop drawing samples that only push them against
+    /// obstacles. A radius of a few times the range works well.
     DynamicDomain {
         /// the domain radius of a node next to an obstacle (joint-space distance)
         radius: f64,
@@ -158,6 +161,13 @@ pub enum PlanError {
     },
     /// The robot's geometry cannot be checked.
     Collision(collision::CollisionError),
+    /// The start or the goal does not keep the constraint of a constrained plan.
+    Constraint {
+        /// the goal (else the start)
+        goal: bool,
+        /// its error (m or rad)
+        violation: f64,
+    },
     /// No path within the iterations or the time.
     NotFound {
         /// samples drawn
@@ -260,12 +270,12 @@ impl<'a> Setup<'a> {
         }
     }
 
-    /// A bridge-test sample: up to 50 tries, then a uniform one; one draw in ten uniform.
+    /// A bridge-test sample: up to 200 tries, then a uniform one; one draw in ten uniform.
     fn bridge(&mut self, sigma: f64) -> Result<Vec<f64>, PlanError> {
         if self.rng.random_range(0.0..1.0) < 0.1 {
             return Ok(self.uniform());
         }
-        for _ in 0..50 {
+        for _ in 0..200 {
             let a = self.uniform();
             if self.checker.clearances(&a)?.is_some() {
                 continue;

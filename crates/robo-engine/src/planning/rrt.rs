@@ -50,7 +50,7 @@ impl Tree {
     }
 
     /// The tree as a graph; `offset` is added to its node indices (a second tree after a first).
-    fn append_to(self, graph: &mut Graph) {
+    pub fn append_to(self, graph: &mut Graph) {
         let offset = graph.nodes.len();
         graph.edges.extend(
             self.parent.iter().enumerate().filter(|(_, p)| **p != usize::MAX).map(|(i, p)| (p + offset, i + offset)),
@@ -92,6 +92,10 @@ fn extend(
         }
         return Ok(Grow::Trapped);
     };
+    // a node whose domain was bounded and that grows again widens it (Yershova et al.'s adaptive variant)
+    if tree.domain[near].is_finite() {
+        tree.domain[near] *= 1.1;
+    }
     let i = tree.push(to, near, c);
     Ok(if reached { Grow::Reached(i) } else { Grow::Advanced(i) })
 }
