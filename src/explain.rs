@@ -338,6 +338,10 @@ pub static EXPLANATIONS: &[Explanation] = &[
        `tol:`. A goal that does not hold it cannot be reached on the constraint: give one whose tool has the \
        start's height or orientation (inverse kinematics with that pose finds one).",
        "use \"robots/planar2\"\nworld w { sphere radius: 0.1 at: trans(-1.2, -0.9, 0) }\nplan(planar2, in: w, from: [0, 0], to: [20deg, 40deg], planner: \"constrained\", hold: \"orientation\")"),
+    e("robo::plan::self_collision", "With `self_collision: true`, links that are not neighbours in the chain (and \
+       do not already touch at q = 0) must keep apart, at the start and the goal as everywhere between. This \
+       start or goal folds the arm onto itself: the two links named meet.",
+       "use \"robots/planar3\"\nworld w { sphere radius: 0.1 at: trans(3, 3, 0) }\nplan(planar3, in: w, from: [0, 150deg, 150deg], to: [1, 0, 0], self_collision: true)"),
     e("robo::plan::option", "Some options of `plan` belong to one planner: `hold:`, `projection:` and `tol:` to \
        `\"constrained\"`, `margin:` to `\"drm\"`. Given to another planner they would do nothing, so they are \
        refused: name the planner, or leave the option out.",

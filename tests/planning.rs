@@ -79,7 +79,7 @@ fn free(q: &[f64]) -> bool {
 #[test]
 fn rrt_connect_solves_the_6d_problem_on_every_seed_with_edges_free_everywhere() {
     let (robot, world) = (arm6(), world());
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let mut checks = Vec::new();
     // 12 seeds here (a debug build is slow); the benchmark runs 50
@@ -124,7 +124,7 @@ fn assert_free(path: &planning::Path, what: &str) {
 #[test]
 fn rrt_solves_the_6d_problem_too() {
     let (robot, world) = (arm6(), world());
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     for seed in 0..3 {
         let opts = Options { seed, range: Some(1.0), step: 3f64.to_radians(), ..Options::default() };
@@ -141,7 +141,7 @@ fn rrt_solves_the_6d_problem_too() {
 #[test]
 fn blocked_ends_and_exhausted_budgets_are_errors_that_say_which() {
     let (robot, world) = (arm6(), world());
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     // q1 = 45° lays the arm through the disc at (0.57, 0.57)
     let blocked = [45f64.to_radians(), 0.0, 0.0, 0.0, 0.0, 0.0];
     match planning::rrt_connect(&problem, &blocked, &[3.0, 0.0, 0.0, 0.0, 0.0, 0.0], &Options::default()) {
@@ -162,7 +162,7 @@ fn blocked_ends_and_exhausted_budgets_are_errors_that_say_which() {
 #[test]
 fn rrt_star_paths_are_free_and_never_longer_with_more_samples() {
     let (robot, world) = (arm(4), world());
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let (start, goal) = ([0.0; 4], [3.0, 0.0, 0.0, 0.0]);
     let length = |p: &planning::Path| {
         p.waypoints
@@ -206,7 +206,7 @@ fn rrt_star_paths_are_free_and_never_longer_with_more_samples() {
 #[test]
 fn prm_roadmaps_answer_many_queries_with_free_shortest_paths() {
     let (robot, world) = (arm(4), world());
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let opts = Options { seed: 5, step: 3f64.to_radians(), ..Options::default() };
     let map = planning::prm_build(&problem, 400, 10, &opts).unwrap();
     assert_eq!(map.nodes.len(), 400);
@@ -275,7 +275,7 @@ fn cspace_cells_agree_with_an_independent_check() {
             })
             .collect(),
     };
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let grid = planning::cspace(&problem, 3f64.to_radians(), &Default::default()).unwrap();
     assert_eq!(grid.cells, [120, 120]);
     let mut disagree = 0;
@@ -376,7 +376,7 @@ fn planning_distance(a: &[f64], b: &[f64]) -> f64 {
 #[test]
 fn rrt_connect_solves_the_2d_problem_on_50_of_50_seeds() {
     let (robot, world) = (point_robot(), world_2d(&[]));
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let (start, goal) = ([0.05, 0.05], [0.95, 0.95]);
     // OMPL's settings: range 0.2 × √2, states 1 % of the extent apart
     for seed in 0..50 {
@@ -391,7 +391,7 @@ fn rrt_connect_solves_the_2d_problem_on_50_of_50_seeds() {
 #[test]
 fn rrt_connect_solves_the_6d_problem_on_50_of_50_seeds_with_dynamic_domains_too() {
     let (robot, world) = (arm6(), world());
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let resolution = 0.01 * 6f64.sqrt() * std::f64::consts::TAU;
     for seed in 0..50 {
@@ -407,7 +407,7 @@ fn rrt_connect_solves_the_6d_problem_on_50_of_50_seeds_with_dynamic_domains_too(
 #[test]
 fn rrt_star_stops_at_its_first_path_when_asked() {
     let (robot, world) = (arm6(), world());
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let (start, goal) = ([0.0; 6], [3.0, 0.0, 0.0, 0.0, 0.0, 0.0]);
     let resolution = 0.01 * 6f64.sqrt() * std::f64::consts::TAU;
     let mut solved = 0;
@@ -447,7 +447,7 @@ fn bridge_sampling_finds_a_narrow_passage_that_uniform_sampling_misses() {
         pose: Iso::translation((x0 + x1) / 2.0, (y0 + y1) / 2.0, 0.0),
     });
     let world = World { obstacles: discs.chain(boxes).collect() };
-    let problem = Problem { robot: &robot, radius: 0.0, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let blocked =
         |p: &[f64]| PASS_DISCS.iter().any(|&(x, y, r)| (p[0] - x).hypot(p[1] - y) <= r) || !free_box(p, &PASS_BOXES);
     let (start, goal) = ([0.1, 0.3], [0.9, 0.8]);
@@ -480,7 +480,7 @@ fn bridge_sampling_finds_a_narrow_passage_that_uniform_sampling_misses() {
 fn a_dynamic_roadmap_stops_using_the_edges_a_new_obstacle_blocks() {
     let robot = point_robot();
     let empty = World::default();
-    let built = Problem { robot: &robot, radius: 0.0, world: &empty };
+    let built = Problem { robot: &robot, radius: 0.0, world: &empty, self_collision: false };
     let opts = Options { seed: 5, step: 0.01, ..Options::default() };
     let map = planning::drm_build(&built, 300, 10, 0.02, &opts).unwrap();
     assert!(map.voxels.as_ref().unwrap().voxel_count() > 100);
@@ -506,7 +506,7 @@ fn a_dynamic_roadmap_stops_using_the_edges_a_new_obstacle_blocks() {
             pose: Iso::translation(0.5, 0.5, 0.0),
         }],
     };
-    let now = Problem { robot: &robot, radius: 0.0, world: &world };
+    let now = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
     let (around, blocked) = planning::drm_query(&now, &map, &start, &goal, 0.0, &opts).unwrap();
     assert!(blocked > 10, "{blocked} edges invalidated");
     assert!(!crosses(&around), "the new path avoids the box");
@@ -572,7 +572,7 @@ fn constrained_paths_hold_the_tool_height_or_orientation_at_every_waypoint() {
     let world = World {
         obstacles: vec![Obstacle { solid: Solid::Sphere { radius: 0.2 }, pose: Iso::translation(0.9, 0.0, 1.3) }],
     };
-    let problem = Problem { robot: &robot, radius: 0.02, world: &world };
+    let problem = Problem { robot: &robot, radius: 0.02, world: &world, self_collision: false };
     let start = [0.4, 0.6, -1.2];
     let (h, phi) = height_and_angle(&start);
     // goals on the constraint, solved here: height through q3, angle through q3 = φ − q1 − q2
@@ -629,6 +629,96 @@ fn constrained_paths_hold_the_tool_height_or_orientation_at_every_waypoint() {
     };
     match planning::constrained_rrt(&problem, &start, &[0.0, 0.0, 0.0], &task, &Options::default()) {
         Err(planning::PlanError::Constraint { goal: true, violation }) => assert!((violation - h).abs() < 1e-9),
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The planar 3R arm of 1, 0.8 and 0.5 m.
+fn planar3() -> Robot {
+    let row = |k: usize, a: f64| DhRow {
+        theta: 0.0,
+        d: 0.0,
+        a,
+        alpha: 0.0,
+        joint: Some(JointKind::Revolute),
+        name: format!("q{k}"),
+        limits: Some((-2.6, 2.6)),
+        vmax: None,
+        amax: None,
+    };
+    robot_from_dh(
+        "planar3",
+        Convention::Standard,
+        &[row(1, 1.0), row(2, 0.8), row(3, 0.5)],
+        Iso::identity(),
+        Iso::identity(),
+    )
+    .unwrap()
+}
+
+/// The distance between the first and the third link of the planar 3R arm, written here.
+fn link1_link3(q: &[f64]) -> f64 {
+    let (a1, a2, a3) = (q[0], q[0] + q[1], q[0] + q[1] + q[2]);
+    let p1 = Vector3::new(a1.cos(), a1.sin(), 0.0);
+    let p2 = p1 + Vector3::new(0.8 * a2.cos(), 0.8 * a2.sin(), 0.0);
+    let p3 = p2 + Vector3::new(0.5 * a3.cos(), 0.5 * a3.sin(), 0.0);
+    segments_2d([p1.x, p1.y], [0.0, 0.0], [p2.x, p2.y], [p3.x, p3.y])
+}
+
+/// The distance between two segments of the plane: 0 when they cross, else the least of the four
+/// end-to-segment distances.
+fn segments_2d(a: [f64; 2], b: [f64; 2], c: [f64; 2], d: [f64; 2]) -> f64 {
+    let cross = |o: [f64; 2], p: [f64; 2], q: [f64; 2]| (p[0] - o[0]) * (q[1] - o[1]) - (p[1] - o[1]) * (q[0] - o[0]);
+    let (d1, d2, d3, d4) = (cross(c, d, a), cross(c, d, b), cross(a, b, c), cross(a, b, d));
+    if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+        return 0.0;
+    }
+    let point = |p: [f64; 2], a: [f64; 2], b: [f64; 2]| {
+        let (ab, ap) = ([b[0] - a[0], b[1] - a[1]], [p[0] - a[0], p[1] - a[1]]);
+        let t = ((ap[0] * ab[0] + ap[1] * ab[1]) / (ab[0] * ab[0] + ab[1] * ab[1])).clamp(0.0, 1.0);
+        (ap[0] - t * ab[0]).hypot(ap[1] - t * ab[1])
+    };
+    point(a, c, d).min(point(b, c, d)).min(point(c, a, b)).min(point(d, a, b))
+}
+
+#[test]
+fn self_collision_keeps_links_that_are_not_neighbours_apart() {
+    use rand::{RngExt, SeedableRng};
+    let robot = planar3();
+    let world = World::default();
+    let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: true };
+    assert_eq!(robo_engine::collision::self_pairs(&robot, 0.0), vec![(0, 2)]);
+    // a start and goal apart whose straight edge folds link 3 across link 1
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(4);
+    let mut draw = || [0.0, rng.random_range(1.9..2.6), rng.random_range(-2.6..2.6)];
+    let crosses = |a: &[f64; 3], b: &[f64; 3]| {
+        (0..=100).any(|k| {
+            let s = k as f64 / 100.0;
+            let q: Vec<f64> = a.iter().zip(b).map(|(x, y)| x + s * (y - x)).collect();
+            link1_link3(&q) < 1e-3
+        })
+    };
+    let (start, goal) = loop {
+        let (a, b) = (draw(), draw());
+        if link1_link3(&a) > 0.05 && link1_link3(&b) > 0.05 && crosses(&a, &b) {
+            break (a, b);
+        }
+    };
+    let opts = Options { seed: 3, step: 0.02, ..Options::default() };
+    let path = planning::rrt_connect(&problem, &start, &goal, &opts).unwrap();
+    assert!(path.waypoints.len() > 2, "the straight edge folds the arm onto itself");
+    for w in path.waypoints.windows(2) {
+        for k in 0..=40 {
+            let s = k as f64 / 40.0;
+            let q: Vec<f64> = w[0].iter().zip(&w[1]).map(|(a, b)| a + s * (b - a)).collect();
+            assert!(link1_link3(&q) > 0.0, "links 1 and 3 meet at {q:?}");
+        }
+    }
+    // a folded start is refused, naming the links
+    let folded = [0.0, 2.6, 2.6];
+    assert!(link1_link3(&folded) < 1e-2);
+    match planning::rrt_connect(&problem, &folded, &goal, &opts) {
+        Err(planning::PlanError::SelfCollision { goal: false, links: (1, 3) }) => {}
         other => panic!("{other:?}"),
     }
 }

@@ -183,7 +183,7 @@ proptest! {
         let (start, goal) = ([-0.3, 0.2], [2.0, -0.4]);
         let free = |q: &[f64]| !collision::collides(robot, 0.0, &world, q).unwrap();
         prop_assume!(free(&start) && free(&goal));
-        let problem = Problem { robot, radius: 0.0, world: &world };
+        let problem = Problem { robot, radius: 0.0, world: &world, self_collision: false };
         let opts = Options { seed, max_iterations: 20_000, ..Options::default() };
         if let Ok(path) = planning::rrt_connect(&problem, &start, &goal, &opts) {
             prop_assert_eq!(&path.waypoints[0], &start.to_vec());

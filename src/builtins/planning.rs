@@ -57,6 +57,16 @@ fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
             )
             .with_help("start and goal must be free: `collides(robot, world, q)` tells")
         }
+        PlanError::SelfCollision { goal, links } => {
+            let (what, arg) = which(goal);
+            c.error_at(
+                arg,
+                "robo::plan::self_collision",
+                format!("the {what} collides with itself: links {} and {} meet", links.0, links.1),
+                "self-collision",
+            )
+            .with_help("with `self_collision: true` links that are not neighbours must keep apart; fold the arm differently, or leave the option out")
+        }
         PlanError::Unbounded { joint } => c
             .error_at(
                 0,
@@ -213,7 +223,10 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
                 .with_help(format!("write `planner: \"{only}\"`, or leave `{name}:` out")));
         }
     }
-    let problem = problem(&robot, &world);
+    let mut problem = problem(&robot, &world);
+    if c.has(17) {
+        problem.self_collision = flag(c, 17)?;
+    }
     if c.has(10) && planner != "prm" && planner != "drm" {
         return Err(c
             .error_at(10, "robo::plan::roadmap", "a roadmap is queried by `planner: \"prm\"` or `\"drm\"`", "not used")
@@ -364,7 +377,10 @@ fn roadmap_fn(c: &mut Call) -> Result<Value, Diag> {
     // a roadmap has no tree to keep domains for
     opts.sampler = sampler_opt(c, 6, diagonal(&robot), &SAMPLERS[..2])?;
     c.check_size(samples as f64 * (robot.robot.n() + k) as f64)?;
-    let problem = problem(&robot, &world);
+    let mut problem = problem(&robot, &world);
+    if c.has(8) {
+        problem.self_collision = flag(c, 8)?;
+    }
     let map = if c.has(7) {
         let voxel = c.num(7)?;
         if !(voxel > 1e-4 && voxel.is_finite()) {
@@ -462,6 +478,7 @@ pub static BUILTINS: &[Builtin] = &[
             opt("projection", PTy::Str, "for `\"constrained\"`: \"retraction\" (default; first-order Newton steps with the Jacobian) or \"gradient\" (randomized gradient descent)"),
             opt("tol", PTy::Num, "for `\"constrained\"`: how far a waypoint may be off the constraint (default 1 mm, or 0.001 rad for an orientation)"),
             optd("margin", PTy::Num, Dim::Length, "for `\"drm\"`: the clearance the roadmap's edges keep from the obstacles (default 0; > 0 is the distance-aware variant)"),
+            opt("self_collision", PTy::Any, "`true`: links that are not neighbours (and do not touch at q = 0) must also keep apart from each other (default `false`)"),
         ]],
         returns: ret(Type::Path),
         summary: "A collision-free path from one configuration to another by RRT-Connect (two trees grown towards random samples and towards each other), RRT (one tree, one sample in twenty the goal), RRT* (rewiring: the shortest path within its samples), PRM (A* through a roadmap), DRM (a dynamic roadmap that leaves out the edges new obstacles block) or constrained RRT (the tool's height or orientation held, by first-order retraction or randomized gradient descent). Every edge is free at every configuration on it (proven with a clearance bound, checked states at most `step` apart). The path has .waypoints, .length and the iterations, collision checks and nodes it took.",
@@ -481,6 +498,7 @@ pub static BUILTINS: &[Builtin] = &[
             optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
             opt("sampler", PTy::Str, "\"uniform\" (default) or \"bridge\" (nodes in narrow passages)"),
             optd("voxel", PTy::Num, Dim::Length, "makes it a dynamic roadmap (DRM): the side of the voxels each edge's sweep is recorded in, so that `plan(…, planner: \"drm\", roadmap: rm)` in another world leaves out the edges its obstacles block"),
+            opt("self_collision", PTy::Any, "`true`: nodes and edges also keep non-neighbouring links apart (default `false`)"),
         ]],
         returns: ret(Type::Roadmap),
         summary: "A probabilistic roadmap (PRM): free configurations sampled uniformly, each joined to its k nearest neighbours where the straight edge is free. Built once, it answers any number of `plan(…, planner: \"prm\", roadmap: rm)` queries by A*. Fields .nodes, .edges, .samples, .checks.",

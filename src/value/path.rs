@@ -129,6 +129,7 @@ pub fn problem<'a>(robot: &'a RobotValue, world: &'a WorldValue) -> robo_engine:
         robot: &robot.robot,
         radius: robot.collision_radius.unwrap_or(0.0),
         world: &world.world,
+        self_collision: false,
     }
 }
 

@@ -596,6 +596,61 @@ pub fn bodies(robot: &Robot) -> Vec<usize> {
     }
 }
 
+/// The pairs of bodies (indices into [`bodies`]) a self-collision check measures: every pair that is not
+/// neighbours in the chain and does not already touch at q = 0 (bodies joined through a link of zero
+/// length, or built overlapping: pairs that could never be apart, as a collision matrix leaves them out).
+pub fn self_pairs(robot: &Robot, radius: f64) -> Vec<(usize, usize)> {
+    let pairs = all_pairs(bodies(robot).len());
+    let mut d = Vec::new();
+    if self_distances_of(robot, radius, &vec![0.0; robot.n()], &pairs, &mut d).is_err() {
+        return Vec::new();
+    }
+    pairs.into_iter().zip(d).filter(|&(_, dist)| dist > 1e-9).map(|(p, _)| p).collect()
+}
+
+fn all_pairs(count: usize) -> Vec<(usize, usize)> {
+    (0..count).flat_map(|i| (i + 2..count).map(move |j| (i, j))).collect()
+}
+
+/// The distances between the given pairs of bodies at q, appended to `out` (negative: the depth of an
+/// overlap). Link capsules in closed form; URDF shapes through parry.
+pub fn self_distances_of(
+    robot: &Robot,
+    radius: f64,
+    q: &[f64],
+    pairs: &[(usize, usize)],
+    out: &mut Vec<f64>,
+) -> Result<(), CollisionError> {
+    if Scene::capsules(robot) {
+        if q.len() != robot.n() {
+            return Err(CollisionError::Size { expected: robot.n() });
+        }
+        let mut o = Vec::new();
+        fk::origins(robot, q, &mut o);
+        for &(i, j) in pairs {
+            let (a, b) = (Vector3::from(o[i]), Vector3::from(o[i + 1]));
+            let (c, d) = (Vector3::from(o[j]), Vector3::from(o[j + 1]));
+            // crossing segments come out a rounding above 0: within a nanometre counts as touching
+            out.push(segment_segment_squared(&a, &b, &c, &d).sqrt() - 2.0 * radius - 1e-9);
+        }
+        return Ok(());
+    }
+    let frames = bodies(robot);
+    let shapes = robot_shapes(robot, radius, q)?;
+    for &(i, j) in pairs {
+        let mut best = f64::INFINITY;
+        for (_, s1, p1) in shapes.iter().filter(|s| s.0 == frames[i]) {
+            for (_, s2, p2) in shapes.iter().filter(|s| s.0 == frames[j]) {
+                if let Ok(d) = query::distance(p1, s1.as_ref(), p2, s2.as_ref()) {
+                    best = best.min(d.distance);
+                }
+            }
+        }
+        out.push(best);
+    }
+    Ok(())
+}
+
 /// A voxel of a sparse grid of cubes of one edge length, by its integer coordinates (the cube
 /// [i·size, (i + 1)·size) × … ).
 pub type Voxel = [i32; 3];

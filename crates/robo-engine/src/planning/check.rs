@@ -7,9 +7,10 @@
 //! of the body's shapes; 1 for a prismatic joint). Along an edge piece from s₀ to s₁ the body moves at most
 //! λ_b·(s₁ − s₀) with λ_b = Σⱼ |Δqⱼ|·R_bj. It is free at every s of the piece when its clearances at the two
 //! ends add up to more than that: the body cannot reach an obstacle before leaving the ball of free motion
-//! of one end or the other. A piece that this does not prove, or that is longer than `step` in some joint,
-//! is split at its middle, which is checked; pieces are split breadth first, so a blocked edge is found
-//! after few checks (as OMPL's discrete motion validator orders its states).
+//! of one end or the other. A piece that this does not prove is split at its middle, which is checked; one
+//! longer than `step` in some joint (m steps) after ⌊m/2⌋ steps, so that the step alone costs m − 1 checks.
+//! Pieces are split breadth first, so a blocked edge is found after few checks (as OMPL's discrete motion
+//! validator orders its states).
 
 use std::collections::VecDeque;
 
@@ -35,6 +36,9 @@ pub(super) struct Checker<'a> {
     /// Whether the robot is checked as link capsules, and a buffer for their frame origins.
     capsules: bool,
     origins: Vec<[f64; 3]>,
+    /// The pairs of bodies kept apart from each other (self-collision), after the bodies in each
+    /// clearance vector.
+    pairs: Vec<(usize, usize)>,
     /// Buffers of the four-lane check.
     lanes: [Vec<f64>; 4],
     qs: [Vec<f64>; 4],
@@ -90,11 +94,18 @@ impl<'a> Checker<'a> {
                 };
             }
         }
+        // self-collision: a pair's distance shrinks by at most the motion of both bodies
+        let pairs = if problem.self_collision { collision::self_pairs(robot, problem.radius) } else { Vec::new() };
+        for &(i, j) in &pairs {
+            let row: Vec<f64> = (0..n).map(|k| lever[i * n + k] + lever[j * n + k]).collect();
+            lever.extend(row);
+        }
         Checker {
             problem,
             scene: collision::Scene::new(problem.world),
             lever,
-            bodies: frames.len(),
+            bodies: frames.len() + pairs.len(),
+            pairs,
             step,
             checks: 0,
             budget,
@@ -133,13 +144,24 @@ impl<'a> Checker<'a> {
         self.checks += 1;
         self.budget.spend(1).map_err(PlanError::Stopped)?;
         let p = self.problem;
-        if self.capsules && q.len() == p.robot.n() {
-            return self
-                .scene
-                .capsule_clearances(p.robot, p.radius, q, out, &mut self.origins)
-                .map_err(PlanError::Collision);
+        let free = if self.capsules && q.len() == p.robot.n() {
+            self.scene.capsule_clearances(p.robot, p.radius, q, out, &mut self.origins)
+        } else {
+            self.scene.clearances(p.robot, p.radius, q, out)
         }
-        self.scene.clearances(p.robot, p.radius, q, out).map_err(PlanError::Collision)
+        .map_err(PlanError::Collision)?;
+        self.apart(q, free, out)
+    }
+
+    /// With self-collision: the distances of the pairs appended to a free state's clearances; false when
+    /// two bodies touch.
+    fn apart(&self, q: &[f64], free: bool, out: &mut Vec<f64>) -> Result<bool, PlanError> {
+        if !free || self.pairs.is_empty() {
+            return Ok(free);
+        }
+        let p = self.problem;
+        collision::self_distances_of(p.robot, p.radius, q, &self.pairs, out).map_err(PlanError::Collision)?;
+        Ok(out.iter().all(|d| *d > 0.0))
     }
 
     /// The clearances of the first `count` (≤ 4) configurations of `qs` into `self.lanes`, until one collides.
@@ -158,6 +180,9 @@ impl<'a> Checker<'a> {
                 self.scene.clearances(p.robot, p.radius, &qs[l], &mut self.lanes[l])
             }
             .map_err(PlanError::Collision)?;
+            let mut lane = std::mem::take(&mut self.lanes[l]);
+            free[l] = self.apart(&qs[l], free[l], &mut lane)?;
+            self.lanes[l] = lane;
             if !free[l] {
                 break;
             }
@@ -217,8 +242,18 @@ impl<'a> Checker<'a> {
             if count == 0 {
                 break;
             }
+            // where a piece is split: at its middle, or, when it spans m > 1 steps, after ⌊m/2⌋ of them, so
+            // that the step alone needs m − 1 checks (as a discrete validator's), not the next power of two
+            let split = |s0: f64, s1: f64| -> f64 {
+                let steps = ((s1 - s0) * biggest / step * (1.0 - 1e-9)).ceil();
+                if steps >= 2.0 {
+                    s0 + (steps / 2.0).floor() / steps * (s1 - s0)
+                } else {
+                    0.5 * (s0 + s1)
+                }
+            };
             for (q, &(s0, _, s1, _)) in qs.iter_mut().zip(&batch[..count]) {
-                let s = 0.5 * (s0 + s1);
+                let s = split(s0, s1);
                 for (k, x) in q.iter_mut().enumerate() {
                     *x = a[k] + s * delta[k];
                 }
@@ -231,7 +266,7 @@ impl<'a> Checker<'a> {
             for (l, &(s0, i0, s1, i1)) in batch[..count].iter().enumerate() {
                 ends.extend_from_slice(&self.lanes[l]);
                 let i = ends.len() / m - 1;
-                let s = 0.5 * (s0 + s1);
+                let s = split(s0, s1);
                 pieces.push_back((s0, i0, s, i));
                 pieces.push_back((s, i, s1, i1));
             }

@@ -38,6 +38,9 @@ pub struct Problem<'a> {
     pub radius: f64,
     /// The obstacles.
     pub world: &'a World,
+    /// Whether links that are not neighbours must also keep apart from each other (see
+    /// [`collision::self_pairs`]).
+    pub self_collision: bool,
 }
 
 /// How to plan.
@@ -154,6 +157,13 @@ pub enum PlanError {
         /// the closest pair there
         nearest: collision::Nearest,
     },
+    /// The start or the goal collides with itself (self-collision on).
+    SelfCollision {
+        /// the goal (else the start)
+        goal: bool,
+        /// the two links that meet (1-based as in [`collision::Nearest::link`])
+        links: (usize, usize),
+    },
     /// A joint the planner cannot sample: a prismatic joint without limits.
     Unbounded {
         /// the joint (0-based)
@@ -206,6 +216,16 @@ fn check_end(problem: &Problem, q: &[f64], goal: bool, bounds: &[(f64, f64)]) ->
     }
     if let Some(joint) = q.iter().zip(bounds).position(|(x, (lo, hi))| *x < lo - 1e-12 || *x > hi + 1e-12) {
         return Err(PlanError::OutsideLimits { goal, joint });
+    }
+    if problem.self_collision {
+        let pairs = collision::self_pairs(problem.robot, problem.radius);
+        let mut d = Vec::new();
+        collision::self_distances_of(problem.robot, problem.radius, q, &pairs, &mut d).map_err(PlanError::Collision)?;
+        if let Some(k) = d.iter().position(|x| *x <= 0.0) {
+            let frames = collision::bodies(problem.robot);
+            let (i, j) = pairs[k];
+            return Err(PlanError::SelfCollision { goal, links: (frames[i], frames[j]) });
+        }
     }
     // the fast clearance first; the closest pair only to explain a collision
     let scene = collision::Scene::new(problem.world);
