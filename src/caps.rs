@@ -327,6 +327,24 @@ impl Caps {
         Ok((p, text))
     }
 
+    /// Reads a binary file a script names (a mesh), as [`Caps::read_text`] reads text.
+    pub fn read_bytes(&self, path: &str, base: Option<&Path>) -> Result<(PathBuf, Vec<u8>), FileError> {
+        let p = self.read_path(path, base)?;
+        let meta = fs::metadata(&p).map_err(|error| FileError::Io { path: p.clone(), error })?;
+        if !meta.is_file() {
+            return Err(FileError::NotAFile { path: p });
+        }
+        if meta.len() > MAX_READ_BYTES {
+            return Err(FileError::TooLarge { path: p, size: meta.len() });
+        }
+        let mut data = Vec::new();
+        fs::File::open(&p)
+            .and_then(|f| f.take(MAX_READ_BYTES + 1).read_to_end(&mut data))
+            .map_err(|error| FileError::Io { path: p.clone(), error })?;
+        self.note_read(&p);
+        Ok((p, data))
+    }
+
     /// Records that the session read `path` (so no run overwrites it).
     pub fn note_read(&self, path: &Path) {
         let p = normalise(path, None);

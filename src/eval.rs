@@ -127,6 +127,18 @@ impl crate::robots::Cells for RobotCells<'_, '_> {
     fn warn(&mut self, d: &Diag) {
         self.host.output().warning(d);
     }
+
+    fn read_bytes(&mut self, path: &str, span: crate::syntax::Span) -> Result<Vec<u8>, Diag> {
+        let dir = self.interp.dir_of(span.file, self.host);
+        let caps = self.interp.caps.clone();
+        caps.read_bytes(path, dir.as_deref()).map(|(_, data)| data).map_err(|e| match e {
+            crate::caps::FileError::Io { error, .. } => {
+                Diag::error("robo::world::mesh", format!("cannot read `{path}`: {error}"), span, "here")
+                    .with_help("the path is relative to the script's folder")
+            }
+            other => other.diag(span, path),
+        })
+    }
 }
 
 impl Default for Interp {

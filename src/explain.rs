@@ -311,13 +311,19 @@ pub static EXPLANATIONS: &[Explanation] = &[
        "world w { sphere radius: 1 size: [1, 1, 1] }"),
     e("robo::world::size", "A solid's size, radius or height is a length > 0 (a box's size three of them).",
        "world w { box size: [1, -1, 1] }"),
-    e("robo::world::mesh", "Mesh obstacles are not supported yet; approximate the part with boxes, cylinders \
-       and spheres.", "world w { mesh \"part.stl\" }"),
+    e("robo::world::mesh", "A mesh obstacle is read from an STL file (binary or ASCII) next to the script, \
+       `mesh \"part.stl\" at: POSE scale: 0.001` (a number or [x, y, z], for files in millimetres), and counts as \
+       the convex hull of its vertices. The file must exist, be STL, and span a volume (a flat mesh has no \
+       hull).", "world w { mesh \"part.obj\" }"),
     e("robo::collision::empty", "A world without obstacles has no clearance and nothing closest.",
        "use \"robots/planar2\"\nworld w { }\ndistance(planar2, w, [0, 0])"),
-    n("robo::collision::mesh", "The robot's URDF has mesh collision shapes, which are not supported yet. \
-       Example: `collides(urdf(\"arm_with_meshes.urdf\"), w, q)`. Replace the meshes by boxes, cylinders or \
-       spheres in the URDF's <collision> elements."),
+    n("robo::collision::mesh", "The robot's URDF names a collision mesh that `urdf` could not read (it warned \
+       which: a missing file, or neither STL nor COLLADA). The robot serves kinematics and dynamics, but a \
+       collision check would miss that link, so it is refused. Example: `collides(urdf(\"arm.urdf\"), w, q)` \
+       with `arm.urdf` naming a mesh that is not there. Put the file where the URDF names it."),
+    n("robo::urdf::mesh", "A warning of `urdf`: a collision mesh of the URDF could not be read (a missing file, \
+       an unreadable one, neither STL nor COLLADA, or a flat one). Collision checks with the robot are then \
+       refused (robo::collision::mesh); meshes that are read count as their convex hulls."),
     e("robo::plan::collision", "The start or the goal of a plan collides: the message says which link meets \
        which obstacle, where and how deep.",
        "use \"robots/planar2\"\nworld w { sphere radius: 0.3 at: trans(1.8, 0, 0) }\nplan(planar2, in: w, from: [0, 0], to: [90deg, 0])"),

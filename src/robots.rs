@@ -315,6 +315,9 @@ pub trait Cells {
     fn lookup(&self, name: &str) -> Option<Value>;
     /// Reports a warning found while building.
     fn warn(&mut self, d: &Diag);
+    /// Reads a binary file the definition names (a mesh), relative to the script, through the capability
+    /// boundary; `span` is where it is named.
+    fn read_bytes(&mut self, path: &str, span: crate::syntax::Span) -> Result<Vec<u8>, Diag>;
 }
 
 /// Evaluates a robot definition into a robot value (the checker has validated its shape).

@@ -5,7 +5,7 @@
 //! Views: an arm whose joints all turn about the base's z axis moves in a plane and gets the top view (x–y);
 //! any other arm a top view and a side view (x–z). Obstacles are drawn as their outlines in the view: a
 //! sphere as a circle, a cylinder or capsule as a thick stroke along its axis (a circle seen end-on), a box
-//! as the outline of its corners.
+//! or a mesh's hull as the outline of its corners.
 
 use std::fmt::Write;
 
@@ -95,6 +95,7 @@ fn obstacle_points(solid: &Solid, pose: &robo_engine::model::Iso) -> Vec<Vector3
             p
         }
         Solid::Box { size } => corners(size, pose),
+        Solid::Hull { points } => points.iter().map(|p| pose * nalgebra::Point3::from(*p)).map(|p| p.coords).collect(),
     }
 }
 
@@ -173,8 +174,8 @@ fn draw_obstacles(s: &mut String, world: &World, v: View, place: &Place) {
                     );
                 }
             }
-            Solid::Box { size } => {
-                let outline = hull(corners(size, &o.pose).iter().map(|p| place.at(v, p)).collect());
+            Solid::Box { .. } | Solid::Hull { .. } => {
+                let outline = hull(obstacle_points(&o.solid, &o.pose).iter().map(|p| place.at(v, p)).collect());
                 let points: Vec<String> = outline.iter().map(|(x, y)| format!("{x:.2},{y:.2}")).collect();
                 let _ = write!(s, r##"<polygon points="{}" fill="#bbb" stroke="#777"/>"##, points.join(" "));
             }

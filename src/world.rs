@@ -19,16 +19,18 @@ pub const SOLIDS: &[(&str, &[&str])] = &[
     ("sphere", &["radius"]),
     ("cylinder", &["radius", "height"]),
     ("capsule", &["radius", "height"]),
+    ("mesh", &[]),
 ];
 
-/// Every setting a solid may have besides its required ones.
-const OPTIONAL: &[&str] = &["at"];
+/// Every setting a solid may have besides its required ones (`scale` only a mesh).
+const OPTIONAL: &[&str] = &["at", "scale"];
 
 fn settings_help(kind: &str) -> String {
     match kind {
         "box" => "a box takes `size: [x, y, z]` (full side lengths) and `at: POSE`".into(),
         "sphere" => "a sphere takes `radius: r` and `at: POSE`".into(),
         "cylinder" => "a cylinder (along its z axis) takes `radius: r`, `height: h` and `at: POSE`".into(),
+        "mesh" => "a mesh takes its STL file, `at: POSE` and `scale:` (a number or [x, y, z]; default 1): `mesh \"part.stl\" at: trans(1, 0, 0)`; it counts as its convex hull".into(),
         _ => "a capsule (a segment along z, thickened) takes `radius: r`, `height: h` and `at: POSE`".into(),
     }
 }
@@ -38,11 +40,22 @@ pub fn check_item(item: &WorldItem) -> Vec<Diag> {
     let kind = &*item.kind.name;
     let mut out = Vec::new();
     if kind == "mesh" {
-        out.push(
-            Diag::error("robo::world::mesh", "mesh obstacles are not supported yet", item.kind.span, "a mesh")
-                .with_help("approximate it by boxes, spheres, cylinders and capsules"),
-        );
-        return out;
+        match &item.file {
+            None => out.push(
+                Diag::error(
+                    "robo::world::missing",
+                    "a mesh needs its file: `mesh \"part.stl\" at: …`",
+                    item.span,
+                    "no file",
+                )
+                .with_help(settings_help(kind)),
+            ),
+            Some((f, span)) if !f.to_ascii_lowercase().ends_with(".stl") => out.push(
+                Diag::error("robo::world::mesh", format!("`{f}` is not an STL file"), *span, "not .stl")
+                    .with_help("mesh obstacles are read from STL files (binary or ASCII)"),
+            ),
+            _ => {}
+        }
     }
     let Some((_, required)) = SOLIDS.iter().find(|(n, _)| *n == kind) else {
         let names = SOLIDS.iter().map(|(n, _)| *n);
@@ -54,13 +67,13 @@ pub fn check_item(item: &WorldItem) -> Vec<Diag> {
         out.push(d);
         return out;
     };
-    if let Some((_, span)) = &item.file {
+    if let (Some((_, span)), false) = (&item.file, kind == "mesh") {
         out.push(Diag::error("robo::world::setting", format!("a {kind} takes no file name"), *span, "not expected"));
     }
     let mut seen: Vec<&str> = Vec::new();
     for (key, _) in &item.args {
         let k = &*key.name;
-        if !required.contains(&k) && !OPTIONAL.contains(&k) {
+        if !required.contains(&k) && (!OPTIONAL.contains(&k) || (k == "scale" && kind != "mesh")) {
             let known = required.iter().chain(OPTIONAL).copied();
             let mut d = Diag::error(
                 "robo::world::setting",
@@ -96,6 +109,7 @@ pub fn build<C: Cells>(cx: &mut C, def: &WorldDef) -> Result<WorldValue, C::Stop
         let kind = &*item.kind.name;
         let mut size: Option<Vector3<f64>> = None;
         let (mut radius, mut height, mut at) = (None, None, Iso::identity());
+        let mut scale = Vector3::repeat(1.0);
         for (key, e) in &item.args {
             let v = cx.eval(e)?;
             let positive = |x: f64, what: &str| -> Result<f64, Diag> {
@@ -120,10 +134,18 @@ pub fn build<C: Cells>(cx: &mut C, def: &WorldDef) -> Result<WorldValue, C::Stop
                 ("radius", Value::Num(x)) => radius = Some(positive(x, "radius")?),
                 ("height", Value::Num(x)) => height = Some(positive(x, "height")?),
                 ("at", Value::Pose(p)) => at = *p,
+                ("scale", Value::Num(x)) => scale = Vector3::repeat(positive(x, "scale")?),
+                ("scale", Value::Vector(v)) if v.len() == 3 => {
+                    for x in v.iter() {
+                        positive(*x, "scale")?;
+                    }
+                    scale = Vector3::new(v[0], v[1], v[2]);
+                }
                 (k, other) => {
                     let wanted = match k {
                         "size" => "a vector [x, y, z] of side lengths",
                         "at" => "a pose, e.g. trans(1, 0, 0.5)",
+                        "scale" => "a number or a vector [x, y, z] of scale factors",
                         _ => "a length",
                     };
                     return Err(Diag::error(
@@ -141,6 +163,7 @@ pub fn build<C: Cells>(cx: &mut C, def: &WorldDef) -> Result<WorldValue, C::Stop
             ("sphere", _, Some(radius), _) => Solid::Sphere { radius },
             ("cylinder", _, Some(radius), Some(height)) => Solid::Cylinder { radius, height },
             ("capsule", _, Some(radius), Some(height)) => Solid::Capsule { radius, height },
+            ("mesh", ..) => mesh(cx, item, &scale)?,
             // the checker reports unknown solids and missing settings before anything runs
             _ => {
                 return Err(Diag::error("robo::world::missing", format!("this {kind} is incomplete"), item.span, "")
@@ -151,6 +174,42 @@ pub fn build<C: Cells>(cx: &mut C, def: &WorldDef) -> Result<WorldValue, C::Stop
         obstacles.push(Obstacle { solid, pose: at });
     }
     Ok(WorldValue { name: def.name.name.to_string(), world: World { obstacles } })
+}
+
+/// A mesh obstacle: the STL file's vertices, scaled, as their convex hull.
+fn mesh<C: Cells>(cx: &mut C, item: &WorldItem, scale: &Vector3<f64>) -> Result<Solid, C::Stop> {
+    let Some((file, span)) = &item.file else {
+        return Err(Diag::error("robo::world::missing", "a mesh needs its file", item.span, "no file").into());
+    };
+    let data = cx.read_bytes(file, *span)?;
+    let scene = mesh_loader::stl::from_slice(&data).map_err(|e| {
+        Diag::error("robo::world::mesh", format!("`{file}` is not a readable STL file: {e}"), *span, "here")
+    })?;
+    let points: Vec<Vector3<f64>> = scene
+        .meshes
+        .iter()
+        .flat_map(|m| m.vertices.iter())
+        .map(|v| Vector3::new(v[0] as f64 * scale.x, v[1] as f64 * scale.y, v[2] as f64 * scale.z))
+        .collect();
+    if points.iter().any(|p| !p.iter().all(|x| x.is_finite())) {
+        return Err(Diag::error(
+            "robo::world::mesh",
+            format!("`{file}` has vertices that are not finite"),
+            *span,
+            "here",
+        )
+        .into());
+    }
+    Solid::hull(&points).ok_or_else(|| {
+        Diag::error(
+            "robo::world::mesh",
+            format!("the mesh `{file}` has no volume ({} vertices, all on one plane or fewer than four)", points.len()),
+            *span,
+            "flat",
+        )
+        .with_help("a mesh obstacle counts as its convex hull, which needs points off one plane")
+        .into()
+    })
 }
 
 /// A world as a value.

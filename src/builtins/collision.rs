@@ -19,10 +19,12 @@ fn nearest(c: &Call) -> Result<Option<Nearest>, Diag> {
             .error_at(
                 0,
                 "robo::collision::mesh",
-                format!("link {link} of `{}` has a mesh collision shape", r.robot.name),
-                "meshes",
+                format!("link {link} of `{}` has a collision mesh that could not be read", r.robot.name),
+                "an unread mesh",
             )
-            .with_help("mesh collision shapes are not supported yet; give the URDF boxes, cylinders or spheres"),
+            .with_help(
+                "`urdf` warned which file it could not read; put the mesh where the URDF names it (STL or COLLADA)",
+            ),
     })?;
     Ok(found)
 }

@@ -75,12 +75,16 @@ fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
                 "no limits",
             )
             .with_help("give the joint a `limits` column"),
-        PlanError::Collision(_) => c.error_at(
-            0,
-            "robo::collision::mesh",
-            "the robot has mesh collision shapes, which are not supported yet",
-            "meshes",
-        ),
+        PlanError::Collision(_) => c
+            .error_at(
+                0,
+                "robo::collision::mesh",
+                "the robot has a collision mesh that could not be read",
+                "an unread mesh",
+            )
+            .with_help(
+                "`urdf` warned which file it could not read; put the mesh where the URDF names it (STL or COLLADA)",
+            ),
         PlanError::Constraint { goal, violation } => {
             let (what, arg) = which(goal);
             c.error_at(

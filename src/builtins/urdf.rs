@@ -37,6 +37,64 @@ pub fn resolve_package(name: &str, urdf_dir: &Path) -> String {
     name.to_string()
 }
 
+/// The collision meshes of a URDF robot read (STL or COLLADA, through the capability boundary) and turned
+/// into their convex hulls; a mesh that cannot be read stays a file name, with a warning (the robot still
+/// serves kinematics and dynamics; collision checks then refuse it).
+fn read_meshes(c: &mut Call, mut robot: robo_engine::model::Robot) -> robo_engine::model::Robot {
+    use robo_engine::model::link::Shape;
+    let mut links = robot.links().to_vec();
+    let mut changed = false;
+    for link in &mut links {
+        for col in &mut link.collision {
+            let Shape::Mesh { path, scale } = &col.shape else { continue };
+            match mesh_hull(c, path, scale) {
+                Ok(points) => {
+                    col.shape = Shape::Hull { points };
+                    changed = true;
+                }
+                Err(why) => c.warn(
+                    "robo::urdf::mesh",
+                    format!(
+                        "the collision mesh `{}` of link `{}` {why}",
+                        Path::new(path).file_name().map_or(path.clone(), |n| n.to_string_lossy().into_owned()),
+                        link.name
+                    ),
+                    "collision checks with this robot are refused; put the mesh file where the URDF names it",
+                ),
+            }
+        }
+    }
+    if changed {
+        robot = robot.with_links(links);
+    }
+    robot
+}
+
+/// The convex hull's vertices of a mesh file, scaled; why not, as words after the file name.
+fn mesh_hull(c: &Call, path: &str, scale: &nalgebra::Vector3<f64>) -> Result<Vec<nalgebra::Vector3<f64>>, String> {
+    let (_, data) =
+        c.caps.read_bytes(path, c.dir.as_deref()).map_err(|e| format!("cannot be read ({})", e.reason()))?;
+    let lower = path.to_ascii_lowercase();
+    let scene = if lower.ends_with(".stl") {
+        mesh_loader::stl::from_slice(&data)
+    } else if lower.ends_with(".dae") {
+        mesh_loader::collada::from_slice(&data)
+    } else {
+        return Err("is neither STL nor COLLADA (.dae)".into());
+    }
+    .map_err(|e| format!("is not readable: {e}"))?;
+    let points: Vec<nalgebra::Vector3<f64>> = scene
+        .meshes
+        .iter()
+        .flat_map(|m| m.vertices.iter())
+        .map(|v| nalgebra::Vector3::new(v[0] as f64 * scale.x, v[1] as f64 * scale.y, v[2] as f64 * scale.z))
+        .collect();
+    match robo_engine::collision::Solid::hull(&points) {
+        Some(robo_engine::collision::Solid::Hull { points }) => Ok(points),
+        _ => Err("has no volume".into()),
+    }
+}
+
 fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
     let file = c.str(0)?;
     // a stdlib URDF (`robots/ur5.urdf`) when no file of that name is next to the script
@@ -119,6 +177,7 @@ fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
             "not finite",
         ),
     })?;
+    let robot = read_meshes(c, robot);
     let n = robot.n();
     Ok(Value::Robot(Rc::new(RobotValue {
         robot,

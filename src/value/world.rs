@@ -33,6 +33,7 @@ impl WorldValue {
                 Solid::Capsule { radius, height } => {
                     format!("capsule of radius {}, height {}", format_number(*radius), format_number(*height))
                 }
+                Solid::Hull { points } => format!("mesh (its convex hull, {} vertices)", points.len()),
             };
             out.push_str(&format!(
                 "\n  {what} at [{}, {}, {}]",

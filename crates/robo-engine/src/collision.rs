@@ -10,7 +10,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::query;
-use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, Shape};
+use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Shape};
 
 use crate::kinematics::fk;
 use crate::model::link::Shape as LinkShape;
@@ -43,6 +43,34 @@ pub enum Solid {
         /// length of the segment (m)
         height: f64,
     },
+    /// The convex hull of points (a mesh's vertices), in the solid's frame: a mesh obstacle counts as its
+    /// hull, which holds every point of it, so no contact is missed (a concave part is best split into
+    /// convex pieces). Made by [`Solid::hull`], which refuses points without volume.
+    Hull {
+        /// the hull's vertices
+        points: Vec<Vector3<f64>>,
+    },
+}
+
+impl Solid {
+    /// The convex hull of `points`, or `None` when they span no volume (fewer than four points off one
+    /// plane).
+    pub fn hull(points: &[Vector3<f64>]) -> Option<Solid> {
+        // a volume: the tetrahedron of greedily farthest points is not flat
+        let a = *points.first()?;
+        let far = |f: &dyn Fn(&Vector3<f64>) -> f64| points.iter().copied().max_by(|x, y| f(x).total_cmp(&f(y)));
+        let b = far(&|p| (p - a).norm())?;
+        let c = far(&|p| (b - a).cross(&(p - a)).norm())?;
+        let normal = (b - a).cross(&(c - a));
+        let d = far(&|p| normal.dot(&(p - a)).abs())?;
+        let extent = (b - a).norm();
+        if normal.dot(&(d - a)).abs() <= 1e-9 * extent.powi(3) {
+            return None;
+        }
+        let v: Vec<Vector> = points.iter().map(vector).collect();
+        let shape = ConvexPolyhedron::from_convex_hull(&v)?;
+        Some(Solid::Hull { points: shape.points().iter().map(|p| point(*p)).collect() })
+    }
 }
 
 /// A solid placed in the world.
@@ -122,6 +150,14 @@ fn placed(solid: &Solid, at: &Iso) -> (Box<dyn Shape>, Pose) {
             let h = Vector::new(0.0, 0.0, height / 2.0);
             (Box::new(Capsule::new(-h, h, *radius)), pose(at))
         }
+        Solid::Hull { points } => {
+            let v: Vec<Vector> = points.iter().map(vector).collect();
+            // a hull's own vertices make a hull again (Solid::hull made them); a ball of radius 0 otherwise
+            match ConvexPolyhedron::from_convex_hull(&v) {
+                Some(h) => (Box::new(h), pose(at)),
+                None => (Box::new(Ball::new(0.0)), pose(at)),
+            }
+        }
     }
 }
 
@@ -146,6 +182,7 @@ fn robot_shapes(robot: &Robot, radius: f64, q: &[f64]) -> Result<Vec<LinkSolid>,
                     LinkShape::Sphere { radius } => Solid::Sphere { radius: *radius },
                     LinkShape::Cylinder { radius, length } => Solid::Cylinder { radius: *radius, height: *length },
                     LinkShape::Capsule { radius, length } => Solid::Capsule { radius: *radius, height: *length },
+                    LinkShape::Hull { points } => Solid::Hull { points: points.clone() },
                     LinkShape::Mesh { .. } => return Err(CollisionError::Mesh { link: i }),
                 };
                 let (shape, p) = placed(&solid, &at);

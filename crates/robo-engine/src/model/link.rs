@@ -68,7 +68,12 @@ pub enum Shape {
         /// m
         radius: f64,
     },
-    /// A mesh file (resolved path), with a scale per axis.
+    /// A mesh read from its file, as the convex hull of its (scaled) vertices, in the shape's frame.
+    Hull {
+        /// the hull's vertices
+        points: Vec<Vector3<f64>>,
+    },
+    /// A mesh file (resolved path), with a scale per axis, not read (yet).
     Mesh {
         /// the file
         path: String,

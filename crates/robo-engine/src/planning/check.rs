@@ -53,6 +53,7 @@ pub(super) fn extent(shape: &crate::model::link::Shape) -> f64 {
             (radius * radius + length * length / 4.0).sqrt() + radius
         }
         Shape::Sphere { radius } => *radius,
+        Shape::Hull { points } => points.iter().map(|p| p.norm()).fold(0.0, f64::max),
         Shape::Mesh { .. } => 0.0,
     }
 }
