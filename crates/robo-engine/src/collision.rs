@@ -256,8 +256,10 @@ pub struct Scene {
     /// `segments` four at a time, coordinate by coordinate (start, direction, radius), padded with points
     /// far away: the lanes of [`Scene::capsule_clearances`].
     packs: Vec<Pack>,
-    /// The other obstacles (boxes, cylinders), for parry.
+    /// The other obstacles (boxes, cylinders, hulls), for parry.
     others: Vec<usize>,
+    /// The obstacles as given.
+    world_obstacles: Vec<Obstacle>,
 }
 
 /// The squared distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision
@@ -328,6 +330,7 @@ impl Scene {
             segments,
             packs,
             others,
+            world_obstacles: world.obstacles.clone(),
         }
     }
 
@@ -357,6 +360,9 @@ impl Scene {
             return Err(CollisionError::Size { expected: robot.n() });
         }
         if robot.links().iter().any(|l| !l.collision.is_empty()) {
+            if robot.links().iter().flat_map(|l| &l.collision).all(|c| matches!(c.shape, LinkShape::Sphere { .. })) {
+                return self.sphere_clearances(robot, q, out);
+            }
             let shapes = robot_shapes(robot, radius, q)?;
             for frame in bodies(robot) {
                 let mut best = f64::INFINITY;
@@ -376,6 +382,55 @@ impl Scene {
         }
         let mut origins = Vec::with_capacity(robot.n() + 1);
         self.capsule_clearances(robot, radius, q, out, &mut origins)
+    }
+
+    /// [`Scene::clearances`] of a robot whose collision shapes are all spheres (a point robot, a sphere
+    /// model of an arm): sphere and capsule obstacles in closed form four at a time, boxes and cylinders by
+    /// the closed-form distance of a point (the sphere's centre), hulls through parry.
+    fn sphere_clearances(&self, robot: &Robot, q: &[f64], out: &mut Vec<f64>) -> Result<bool, CollisionError> {
+        let frames = fk::frames(robot, q).map_err(|_| CollisionError::Size { expected: robot.n() })?;
+        let links = robot.links();
+        for frame in bodies(robot) {
+            let mut best = f64::INFINITY;
+            for c in &links[frame].collision {
+                let LinkShape::Sphere { radius } = c.shape else { continue };
+                let centre = (frames[frame] * c.origin).translation.vector;
+                best = best.min(self.packed(&centre, &Vector3::zeros(), radius));
+                for &k in &self.others {
+                    let o = &self.world_obstacles[k];
+                    let local = o.pose.inverse_transform_point(&nalgebra::Point3::from(centre)).coords;
+                    let d = match &o.solid {
+                        Solid::Box { size } => {
+                            let h = size * 0.5;
+                            let outside = Vector3::new(
+                                (local.x.abs() - h.x).max(0.0),
+                                (local.y.abs() - h.y).max(0.0),
+                                (local.z.abs() - h.z).max(0.0),
+                            );
+                            outside.norm()
+                        }
+                        Solid::Cylinder { radius: r, height } => {
+                            // (sqrt, not hypot: libm's hypot is several times slower)
+                            let radial = ((local.x * local.x + local.y * local.y).sqrt() - r).max(0.0);
+                            let axial = (local.z.abs() - height / 2.0).max(0.0);
+                            (radial * radial + axial * axial).sqrt()
+                        }
+                        _ => {
+                            let (shape, at) = &self.obstacles[k];
+                            let ball = Ball::new(0.0);
+                            query::distance(&Pose::from_translation(vector(&centre)), &ball, at, shape.as_ref())
+                                .map_or(f64::INFINITY, |d| d.distance)
+                        }
+                    } - radius;
+                    best = best.min(d);
+                }
+            }
+            if best <= 0.0 {
+                return Ok(false);
+            }
+            out.push(best);
+        }
+        Ok(true)
     }
 
     /// [`Scene::clearances`] of a robot without collision shapes (its link capsules), with the frame origins
@@ -906,6 +961,46 @@ mod tests {
                         assert!((own - out4[l][b]).abs() < 1e-7, "four lanes, q = {q:?}, link {b}");
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn sphere_bodies_get_the_clearance_parry_gives() {
+        use crate::model::link::{Collision, Link};
+        // planar2 with a sphere of radius 0.05 at its elbow and one at its tool: a sphere model of the arm
+        let ball =
+            |x: f64| Collision { origin: Iso::translation(x, 0.0, 0.0), shape: LinkShape::Sphere { radius: 0.05 } };
+        let robot = planar2().with_links(vec![
+            Link::default(),
+            Link { collision: vec![ball(0.0)], ..Link::default() },
+            Link { collision: vec![ball(0.0), ball(-0.4)], ..Link::default() },
+        ]);
+        let turned = Iso::from_parts(
+            nalgebra::Translation3::new(0.3, -1.1, 0.1),
+            nalgebra::Rotation3::from_euler_angles(0.3, -0.2, 0.7),
+        );
+        let world = World {
+            obstacles: vec![
+                Obstacle { solid: Solid::Sphere { radius: 0.2 }, pose: Iso::translation(1.2, 0.9, 0.0) },
+                Obstacle { solid: Solid::Capsule { radius: 0.1, height: 1.0 }, pose: Iso::translation(-0.8, 0.5, 0.0) },
+                Obstacle { solid: Solid::Box { size: Vector3::new(0.3, 0.4, 0.3) }, pose: turned },
+                Obstacle {
+                    solid: Solid::Cylinder { radius: 0.1, height: 0.4 },
+                    pose: turned * Iso::translation(1.0, 1.0, 0.0),
+                },
+            ],
+        };
+        let scene = Scene::new(&world);
+        let mut out = Vec::new();
+        for k in 0..300 {
+            let q = [k as f64 * 0.021 - 3.1, (k as f64 * 0.057).sin() * 2.5];
+            let exact = nearest(&robot, 0.0, &world, &q).unwrap().unwrap().distance;
+            let free = scene.clearances(&robot, 0.0, &q, &mut out).unwrap();
+            assert_eq!(free, exact > 0.0, "q = {q:?}: {exact}");
+            if free {
+                let fast = out.iter().fold(f64::INFINITY, |m, d| m.min(*d));
+                assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
             }
         }
     }

@@ -42,6 +42,10 @@ pub(super) struct Checker<'a> {
     /// Buffers of the four-lane check.
     lanes: [Vec<f64>; 4],
     qs: [Vec<f64>; 4],
+    /// Buffers of the edge check, kept between edges.
+    delta: Vec<f64>,
+    ends: Vec<f64>,
+    pieces: VecDeque<(f64, usize, f64, usize)>,
 }
 
 /// The largest distance from its frame's origin of a point of a link shape.
@@ -115,6 +119,9 @@ impl<'a> Checker<'a> {
             origins: Vec::new(),
             lanes: Default::default(),
             qs: Default::default(),
+            delta: Vec::new(),
+            ends: Vec::new(),
+            pieces: VecDeque::new(),
         }
     }
 
@@ -195,7 +202,9 @@ impl<'a> Checker<'a> {
     /// configuration on it.
     pub fn edge(&mut self, a: &[f64], ca: &[f64], b: &[f64], cb: &[f64]) -> Result<bool, PlanError> {
         let n = a.len();
-        let delta: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+        let mut delta = std::mem::take(&mut self.delta);
+        delta.clear();
+        delta.extend(a.iter().zip(b).map(|(x, y)| y - x));
         let biggest = delta.iter().fold(0.0, |m: f64, d| m.max(d.abs()));
         if biggest == 0.0 || self.bodies == 0 {
             return Ok(true);
@@ -214,11 +223,14 @@ impl<'a> Checker<'a> {
         };
         // the clearances of the proven ends, flat: end i at [i * bodies, (i + 1) * bodies)
         let m = self.bodies;
-        let mut ends: Vec<f64> = Vec::with_capacity(8 * m);
+        let mut ends = std::mem::take(&mut self.ends);
+        ends.clear();
         ends.extend_from_slice(ca);
         ends.extend_from_slice(cb);
         // pieces (s₀, end, s₁, end) still to prove; their middles are checked four at a time
-        let mut pieces = VecDeque::from([(0.0, 0usize, 1.0, 1usize)]);
+        let mut pieces = std::mem::take(&mut self.pieces);
+        pieces.clear();
+        pieces.push_back((0.0, 0usize, 1.0, 1usize));
         let mut qs = std::mem::take(&mut self.qs);
         for q in &mut qs {
             q.resize(n, 0.0);
@@ -274,6 +286,7 @@ impl<'a> Checker<'a> {
         }
         self.scratch = motion;
         self.qs = qs;
+        (self.delta, self.ends, self.pieces) = (delta, ends, pieces);
         Ok(free)
     }
 
