@@ -112,6 +112,25 @@ fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
     }
 }
 
+/// A path value of the robot in the world.
+fn path_value(
+    path: planning::Path,
+    robot: &Rc<RobotValue>,
+    world: &Rc<crate::value::WorldValue>,
+    planner: impl Into<String>,
+    seed: u64,
+    step: f64,
+) -> Value {
+    Value::Path(Rc::new(PathValue {
+        path,
+        robot: robot.clone(),
+        world: world.clone(),
+        planner: planner.into(),
+        seed,
+        step,
+    }))
+}
+
 /// Planner options with the call's budget, and its `seed:` and `step:` (argument positions given) when set.
 fn seeded_options(c: &Call, seed: usize, step: usize) -> Result<Options, Diag> {
     let mut opts = Options { budget: c.budget(), ..Options::default() };
@@ -257,14 +276,7 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
             }
             other => plan_error(c, other, &robot),
         })?;
-        return Ok(Value::Path(Rc::new(PathValue {
-            path,
-            robot: robot.clone(),
-            world: world.clone(),
-            planner: "constrained".to_string(),
-            seed: opts.seed,
-            step: opts.step,
-        })));
+        return Ok(path_value(path, &robot, &world, "constrained", opts.seed, opts.step));
     }
     if planner == "drm" {
         if !c.has(10) {
@@ -300,14 +312,7 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
             }
             other => plan_error(c, other, &robot),
         })?;
-        return Ok(Value::Path(Rc::new(PathValue {
-            path,
-            robot: robot.clone(),
-            world: world.clone(),
-            planner: "drm".to_string(),
-            seed: rm.seed,
-            step: rm.map.step,
-        })));
+        return Ok(path_value(path, &robot, &world, "drm", rm.seed, rm.map.step));
     }
     if planner == "prm" {
         let built;
@@ -342,14 +347,7 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
                 .with_help("build a denser roadmap (`roadmap(…, samples: 2000)`) or use another planner"),
             other => plan_error(c, other, &robot),
         })?;
-        return Ok(Value::Path(Rc::new(PathValue {
-            path,
-            robot: robot.clone(),
-            world: world.clone(),
-            planner: "prm".to_string(),
-            seed,
-            step: map.step,
-        })));
+        return Ok(path_value(path, &robot, &world, "prm", seed, map.step));
     }
     let found = match planner {
         "rrt" => planning::rrt(&problem, &from, &to, &opts),
@@ -362,14 +360,7 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
         planning::Sampler::Bridge { .. } => format!("{planner}, bridge sampling"),
         planning::Sampler::DynamicDomain { .. } => format!("{planner}, dynamic domain"),
     };
-    Ok(Value::Path(Rc::new(PathValue {
-        path,
-        robot: robot.clone(),
-        world: world.clone(),
-        planner: name,
-        seed: opts.seed,
-        step: opts.step,
-    })))
+    Ok(path_value(path, &robot, &world, name, opts.seed, opts.step))
 }
 
 fn roadmap_fn(c: &mut Call) -> Result<Value, Diag> {
@@ -449,14 +440,7 @@ fn smooth_fn(c: &mut Call) -> Result<Value, Diag> {
     let problem = problem(&p.robot, &p.world);
     let path = planning::smooth(&problem, &p.path, iterations, seed, p.step, &c.budget())
         .map_err(|e| plan_error(c, e, &p.robot))?;
-    Ok(Value::Path(Rc::new(PathValue {
-        path,
-        robot: p.robot.clone(),
-        world: p.world.clone(),
-        planner: format!("{}, smoothed", p.planner),
-        seed,
-        step: p.step,
-    })))
+    Ok(path_value(path, &p.robot, &p.world, format!("{}, smoothed", p.planner), seed, p.step))
 }
 
 /// The planning builtins.

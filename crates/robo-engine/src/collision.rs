@@ -237,6 +237,33 @@ pub fn nearest(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<O
     Ok(best)
 }
 
+/// The distance between the segments p1 + s·d1 and p2 + t·d2 (s, t in [0, 1]) with r = p1 − p2, a = |d1|²
+/// and e = |d2|²: Ericson's closest points (Real-Time Collision Detection, 5.1.9) without branches on the
+/// data (selects for the clamps, degenerate segments included), so that loops over SIMD lanes of it
+/// vectorize.
+#[inline(always)]
+fn segment_gap(r: [f64; 3], d1: [f64; 3], a: f64, d2: [f64; 3], e: f64) -> f64 {
+    let eps = 1e-18;
+    let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
+    let (b, c, f) = (dot(d1, d2), dot(d1, r), dot(d2, r));
+    let point = e <= eps;
+    let denom = a * e - b * b;
+    let s0 = if denom > eps * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
+    let t0 = (b * s0 + f) / e.max(1e-300);
+    let s_lo = (-c / a.max(1e-300)).clamp(0.0, 1.0);
+    let s_hi = ((b - c) / a.max(1e-300)).clamp(0.0, 1.0);
+    let s = if point || t0 < 0.0 {
+        s_lo
+    } else if t0 > 1.0 {
+        s_hi
+    } else {
+        s0
+    };
+    let t = if point { 0.0 } else { t0.clamp(0.0, 1.0) };
+    let w = [r[0] + d1[0] * s - d2[0] * t, r[1] + d1[1] * s - d2[1] * t, r[2] + d1[2] * s - d2[2] * t];
+    dot(w, w).sqrt()
+}
+
 /// Four sphere or capsule obstacles, coordinate by coordinate.
 #[derive(Clone, Debug)]
 struct Pack {
@@ -447,37 +474,45 @@ impl Scene {
         fk::origins(robot, q, origins);
         for pair in origins.windows(2) {
             let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
-            let half = (b - a).norm() * 0.5;
             // spheres and capsules: the closed form, four obstacles side by side
             let mut best = self.packed(&a, &(b - a), radius);
             if best <= 0.0 {
                 return Ok(false);
             }
-            // boxes and cylinders: parry
-            if !self.others.is_empty() {
-                let (ga, gb) = (vector(&a), vector(&b));
-                let ball;
-                let capsule;
-                let (shape, pose): (&dyn Shape, Pose) = if half < 1e-12 {
-                    ball = Ball::new(radius);
-                    (&ball, Pose::from_translation(ga))
-                } else {
-                    capsule = Capsule::new(ga, gb, radius);
-                    (&capsule, Pose::IDENTITY)
-                };
-                for &k in &self.others {
-                    let (obstacle, p2) = &self.obstacles[k];
-                    if let Ok(d) = query::distance(&pose, shape, p2, obstacle.as_ref()) {
-                        if d.distance <= 0.0 {
-                            return Ok(false);
-                        }
-                        best = best.min(d.distance);
-                    }
-                }
+            // boxes, cylinders and hulls: parry
+            best = best.min(self.others_distance(&a, &b, radius));
+            if best <= 0.0 {
+                return Ok(false);
             }
             out.push(best);
         }
         Ok(true)
+    }
+
+    /// The distance of the link capsule from a to b (a ball when they coincide) to the nearest box, cylinder
+    /// or hull obstacle, by parry (infinite without them).
+    fn others_distance(&self, a: &Vector3<f64>, b: &Vector3<f64>, radius: f64) -> f64 {
+        if self.others.is_empty() {
+            return f64::INFINITY;
+        }
+        let (ga, gb) = (vector(a), vector(b));
+        let ball;
+        let capsule;
+        let (shape, pose): (&dyn Shape, Pose) = if (b - a).norm() < 1e-12 {
+            ball = Ball::new(radius);
+            (&ball, Pose::from_translation(ga))
+        } else {
+            capsule = Capsule::new(ga, gb, radius);
+            (&capsule, Pose::IDENTITY)
+        };
+        let mut best = f64::INFINITY;
+        for &k in &self.others {
+            let (obstacle, p2) = &self.obstacles[k];
+            if let Ok(d) = query::distance(&pose, shape, p2, obstacle.as_ref()) {
+                best = best.min(d.distance);
+            }
+        }
+        best
     }
 
     /// [`Scene::capsule_clearances`] of up to four configurations at once, the link–obstacle distances of
@@ -516,22 +551,7 @@ impl Scene {
                 }
                 for (k, pair) in origins[l].windows(2).enumerate() {
                     let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
-                    let (ga, gb) = (vector(&a), vector(&b));
-                    let ball;
-                    let capsule;
-                    let (shape, pose): (&dyn Shape, Pose) = if (b - a).norm() < 1e-12 {
-                        ball = Ball::new(radius);
-                        (&ball, Pose::from_translation(ga))
-                    } else {
-                        capsule = Capsule::new(ga, gb, radius);
-                        (&capsule, Pose::IDENTITY)
-                    };
-                    for &o in &self.others {
-                        let (obstacle, p2) = &self.obstacles[o];
-                        if let Ok(d) = query::distance(&pose, shape, p2, obstacle.as_ref()) {
-                            out[l][k] = out[l][k].min(d.distance);
-                        }
-                    }
+                    out[l][k] = out[l][k].min(self.others_distance(&a, &b, radius));
                     if out[l][k] <= 0.0 {
                         free[l] = false;
                         break;
@@ -561,7 +581,6 @@ impl Scene {
     fn lanes(&self, radius: f64, origins: &[Vec<[f64; 3]>; 4], out: &mut [Vec<f64>; 4], free: &mut [bool; 4]) {
         type L = [f64; 4];
         let links = origins[0].len().saturating_sub(1);
-        let eps = 1e-18;
         for k in 0..links {
             let mut p1 = [[0.0; 4]; 3];
             let mut d1 = [[0.0; 4]; 3];
@@ -572,35 +591,15 @@ impl Scene {
                 }
             }
             let a: L = std::array::from_fn(|l| d1[0][l] * d1[0][l] + d1[1][l] * d1[1][l] + d1[2][l] * d1[2][l]);
-            let a_safe: L = std::array::from_fn(|l| a[l].max(1e-300));
             let mut best: L = [f64::INFINITY; 4];
             for (p2, q2, r2) in &self.segments {
                 let d2 = q2 - p2;
                 let e = d2.dot(&d2);
-                let point = e <= eps;
-                let e_safe = e.max(1e-300);
                 let mut dist: L = [0.0; 4];
                 for l in 0..4 {
                     let r = [p1[0][l] - p2.x, p1[1][l] - p2.y, p1[2][l] - p2.z];
-                    let (dx, dy, dz) = (d1[0][l], d1[1][l], d1[2][l]);
-                    let b = dx * d2.x + dy * d2.y + dz * d2.z;
-                    let c = dx * r[0] + dy * r[1] + dz * r[2];
-                    let f = d2.x * r[0] + d2.y * r[1] + d2.z * r[2];
-                    let denom = a[l] * e - b * b;
-                    let s0 = if denom > eps * a[l] * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
-                    let t0 = (b * s0 + f) / e_safe;
-                    let s_lo = (-c / a_safe[l]).clamp(0.0, 1.0);
-                    let s_hi = ((b - c) / a_safe[l]).clamp(0.0, 1.0);
-                    let s = if point || t0 < 0.0 {
-                        s_lo
-                    } else if t0 > 1.0 {
-                        s_hi
-                    } else {
-                        s0
-                    };
-                    let t = if point { 0.0 } else { t0.clamp(0.0, 1.0) };
-                    let w = [r[0] + dx * s - d2.x * t, r[1] + dy * s - d2.y * t, r[2] + dz * s - d2.z * t];
-                    dist[l] = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt() - radius - r2;
+                    let d1l = [d1[0][l], d1[1][l], d1[2][l]];
+                    dist[l] = segment_gap(r, d1l, a[l], [d2.x, d2.y, d2.z], e) - radius - r2;
                 }
                 for l in 0..4 {
                     best[l] = best[l].min(dist[l]);
@@ -637,7 +636,6 @@ impl Scene {
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
     fn packed_body(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
-        let eps = 1e-18;
         let a = d1.norm_squared();
         let mut best = [f64::INFINITY; 4];
         for pack in &self.packs {
@@ -645,25 +643,7 @@ impl Scene {
                 let (e, r2) = (pack.e[l], pack.r[l]);
                 let d2 = [pack.d[0][l], pack.d[1][l], pack.d[2][l]];
                 let r = [p1.x - pack.p[0][l], p1.y - pack.p[1][l], p1.z - pack.p[2][l]];
-                let b = d1.x * d2[0] + d1.y * d2[1] + d1.z * d2[2];
-                let c = d1.x * r[0] + d1.y * r[1] + d1.z * r[2];
-                let f = d2[0] * r[0] + d2[1] * r[1] + d2[2] * r[2];
-                let point = e <= eps;
-                let denom = a * e - b * b;
-                let s0 = if denom > eps * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
-                let t0 = (b * s0 + f) / e.max(1e-300);
-                let s_lo = (-c / a.max(1e-300)).clamp(0.0, 1.0);
-                let s_hi = ((b - c) / a.max(1e-300)).clamp(0.0, 1.0);
-                let s = if point || t0 < 0.0 {
-                    s_lo
-                } else if t0 > 1.0 {
-                    s_hi
-                } else {
-                    s0
-                };
-                let t = if point { 0.0 } else { t0.clamp(0.0, 1.0) };
-                let w = [r[0] + d1.x * s - d2[0] * t, r[1] + d1.y * s - d2[1] * t, r[2] + d1.z * s - d2[2] * t];
-                let d = (w[0] * w[0] + w[1] * w[1] + w[2] * w[2]).sqrt() - radius - r2;
+                let d = segment_gap(r, [d1.x, d1.y, d1.z], a, d2, e) - radius - r2;
                 best[l] = best[l].min(d);
             }
         }

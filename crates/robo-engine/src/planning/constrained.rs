@@ -15,8 +15,8 @@
 use nalgebra::{DMatrix, DVector, Rotation3};
 use rand::RngExt;
 
-use super::rrt::Tree;
-use super::{distance, Clearances, Graph, Options, Path, PlanError, Problem, Setup};
+use super::rrt::{joined, Tree};
+use super::{distance, Clearances, Options, Path, PlanError, Problem, Setup};
 use crate::kinematics::jacobian::{fk_jacobian, JacobianFrame};
 
 /// What the arm keeps while it moves.
@@ -223,32 +223,7 @@ pub fn constrained_rrt(
         };
         let target = trees[a].nodes[new].clone();
         if let Grow::Reached(j) = extend(problem, task, &mut trees[b], &target, &mut setup, &bounds)? {
-            let mut from_a = trees[a].path_to_root(new);
-            let mut from_b = trees[b].path_to_root(j);
-            from_b.remove(0);
-            let mut waypoints = if a == 0 {
-                from_a.reverse();
-                from_a.extend(from_b);
-                from_a
-            } else {
-                from_b.reverse();
-                from_b.extend(from_a);
-                from_b
-            };
-            waypoints.dedup();
-            let nodes = trees[0].nodes.len() + trees[1].nodes.len();
-            let mut graph = Graph::default();
-            let [t0, t1] = trees;
-            t0.append_to(&mut graph);
-            t1.append_to(&mut graph);
-            return Ok(Path {
-                waypoints,
-                iterations: iteration,
-                checks: setup.checker.checks,
-                nodes,
-                time: setup.began.elapsed(),
-                graph,
-            });
+            return Ok(joined(trees, a, new, j, iteration, &setup));
         }
     }
     Err(setup.not_found(opts.max_iterations, false))

@@ -59,6 +59,42 @@ impl Tree {
     }
 }
 
+/// The path where tree `a`'s node `new` met the other tree's node `j` (the start tree is `trees[0]`), with
+/// both trees as its graph.
+pub(super) fn joined(trees: [Tree; 2], a: usize, new: usize, j: usize, iterations: usize, setup: &Setup) -> Path {
+    let from_a = trees[a].path_to_root(new);
+    let mut from_b = trees[1 - a].path_to_root(j);
+    from_b.remove(0); // the meeting node, once
+    let (mut first, second) = if a == 0 { (from_a, from_b) } else { (from_b, from_a) };
+    first.reverse();
+    first.extend(second);
+    first.dedup();
+    let nodes = trees[0].nodes.len() + trees[1].nodes.len();
+    let mut graph = Graph::default();
+    let [t0, t1] = trees;
+    t0.append_to(&mut graph);
+    t1.append_to(&mut graph);
+    Path { waypoints: first, iterations, checks: setup.checker.checks, nodes, time: setup.began.elapsed(), graph }
+}
+
+/// The path from the root of a one-tree planner to its node `end`, then to the goal when `end` is not it.
+fn to_goal(tree: Tree, end: usize, goal: &[f64], iterations: usize, setup: &Setup) -> Path {
+    let mut waypoints = tree.path_to_root(end);
+    waypoints.reverse();
+    let reached = waypoints.last().map(Vec::as_slice) == Some(goal);
+    if !reached {
+        waypoints.push(goal.to_vec());
+    }
+    let nodes = tree.nodes.len();
+    let mut graph = Graph::default();
+    tree.append_to(&mut graph);
+    if !reached {
+        graph.nodes.push(goal.to_vec());
+        graph.edges.push((end, graph.nodes.len() - 1));
+    }
+    Path { waypoints, iterations, checks: setup.checker.checks, nodes, time: setup.began.elapsed(), graph }
+}
+
 enum Grow {
     /// blocked (or the sample was outside the nearest node's dynamic domain)
     Trapped,
@@ -149,34 +185,7 @@ pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Option
                 match extend(&mut trees[b], &target, range, checker, Sampler::Uniform)? {
                     Grow::Advanced(_) => continue,
                     Grow::Trapped => break,
-                    Grow::Reached(j) => {
-                        let mut from_a = trees[a].path_to_root(new);
-                        let mut from_b = trees[b].path_to_root(j);
-                        from_b.remove(0); // the meeting node, once
-                        let mut waypoints = if a == 0 {
-                            from_a.reverse();
-                            from_a.extend(from_b);
-                            from_a
-                        } else {
-                            from_b.reverse();
-                            from_b.extend(from_a);
-                            from_b
-                        };
-                        waypoints.dedup();
-                        let nodes = trees[0].nodes.len() + trees[1].nodes.len();
-                        let mut graph = Graph::default();
-                        let [t0, t1] = trees;
-                        t0.append_to(&mut graph);
-                        t1.append_to(&mut graph);
-                        return Ok(Path {
-                            waypoints,
-                            iterations: iteration,
-                            checks: setup.checker.checks,
-                            nodes,
-                            time: setup.began.elapsed(),
-                            graph,
-                        });
-                    }
+                    Grow::Reached(j) => return Ok(joined(trees, a, new, j, iteration, &setup)),
                 }
             }
         }
@@ -204,26 +213,7 @@ pub fn rrt(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Re
         };
         let at = &tree.nodes[new];
         if distance(at, goal) <= range && (at == goal || checker.edge(at, &tree.clearance[new], goal, &cg)?) {
-            let mut waypoints = tree.path_to_root(new);
-            waypoints.reverse();
-            if waypoints.last().map(Vec::as_slice) != Some(goal) {
-                waypoints.push(goal.to_vec());
-            }
-            let nodes = tree.nodes.len();
-            let mut graph = Graph::default();
-            tree.append_to(&mut graph);
-            if graph.nodes[new] != goal {
-                graph.nodes.push(goal.to_vec());
-                graph.edges.push((new, graph.nodes.len() - 1));
-            }
-            return Ok(Path {
-                waypoints,
-                iterations: iteration,
-                checks: setup.checker.checks,
-                nodes,
-                time: setup.began.elapsed(),
-                graph,
-            });
+            return Ok(to_goal(tree, new, goal, iteration, &setup));
         }
     }
     Err(setup.not_found(opts.max_iterations, false))
@@ -326,13 +316,5 @@ pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) 
     let Some((_, end)) = best else {
         return Err(setup.not_found(drawn, setup.out_of_time(opts)));
     };
-    let mut waypoints = tree.path_to_root(end);
-    waypoints.reverse();
-    if waypoints.last().map(Vec::as_slice) != Some(goal) {
-        waypoints.push(goal.to_vec());
-    }
-    let nodes = tree.nodes.len();
-    let mut graph = Graph::default();
-    tree.append_to(&mut graph);
-    Ok(Path { waypoints, iterations: drawn, checks: setup.checker.checks, nodes, time: setup.began.elapsed(), graph })
+    Ok(to_goal(tree, end, goal, drawn, &setup))
 }
