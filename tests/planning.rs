@@ -628,7 +628,9 @@ fn constrained_paths_hold_the_tool_height_or_orientation_at_every_waypoint() {
         step_size: 0.05,
     };
     match planning::constrained_rrt(&problem, &start, &[0.0, 0.0, 0.0], &task, &Options::default()) {
-        Err(planning::PlanError::Constraint { goal: true, violation }) => assert!((violation - h).abs() < 1e-9),
+        Err(planning::PlanError::Constraint { goal: true, violation, angle: false }) => {
+            assert!((violation - h).abs() < 1e-9)
+        }
         other => panic!("{other:?}"),
     }
 }

@@ -85,12 +85,17 @@ fn plan_error(c: &Call, e: PlanError, robot: &RobotValue) -> Diag {
             .with_help(
                 "`urdf` warned which file it could not read; put the mesh where the URDF names it (STL or COLLADA)",
             ),
-        PlanError::Constraint { goal, violation } => {
+        PlanError::Constraint { goal, violation, angle } => {
             let (what, arg) = which(goal);
+            let by = if angle {
+                format!("{}°", format_number(violation.to_degrees()))
+            } else {
+                format!("{} m", format_number(violation))
+            };
             c.error_at(
                 arg,
                 "robo::plan::constraint",
-                format!("the {what} does not keep the constraint: it is off by {}", format_number(violation)),
+                format!("the {what} does not keep the constraint: its tool is off by {by}"),
                 "off the constraint",
             )
             .with_help("the constraint is what the start holds (its tool height or orientation); give a goal that holds it too, within `tol:`")
@@ -159,9 +164,7 @@ fn sampler_opt(c: &Call, i: usize, range: f64, samplers: &[&'static str]) -> Res
 
 /// The diagonal of a robot's sampling box (joint space), or 1 when it has none.
 fn diagonal(robot: &RobotValue) -> f64 {
-    planning::bounds(&robot.robot)
-        .map(|b| b.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt())
-        .unwrap_or(1.0)
+    planning::bounds(&robot.robot).map(|b| planning::diagonal(&b)).unwrap_or(1.0)
 }
 
 /// A bool argument.
@@ -257,25 +260,8 @@ fn plan_fn(c: &mut Call) -> Result<Value, Diag> {
     }
     if planner == "constrained" {
         let task = constrained_task(c, &robot, &from)?;
-        let angle = matches!(task.constraint, planning::Constraint::Orientation { .. });
-        let path = planning::constrained_rrt(&problem, &from, &to, &task, &opts).map_err(|e| match e {
-            PlanError::Constraint { goal, violation } => {
-                let by = if angle {
-                    format!("{}°", format_number(violation.to_degrees()))
-                } else {
-                    format!("{} m", format_number(violation))
-                };
-                let what = if goal { "goal" } else { "start" };
-                c.error_at(
-                    if goal { 3 } else { 2 },
-                    "robo::plan::constraint",
-                    format!("the {what} does not keep the constraint: its tool is off by {by}"),
-                    "off the constraint",
-                )
-                .with_help("the constraint is what the start holds (its tool height or orientation); give a goal that holds it too, within `tol:`")
-            }
-            other => plan_error(c, other, &robot),
-        })?;
+        let path =
+            planning::constrained_rrt(&problem, &from, &to, &task, &opts).map_err(|e| plan_error(c, e, &robot))?;
         return Ok(path_value(path, &robot, &world, "constrained", opts.seed, opts.step));
     }
     if planner == "drm" {

@@ -200,7 +200,11 @@ pub fn constrained_rrt(
     for (q, is_goal) in [(start, false), (goal, true)] {
         let e = task.constraint.violation(problem, q)?;
         if e > task.tolerance {
-            return Err(PlanError::Constraint { goal: is_goal, violation: e });
+            return Err(PlanError::Constraint {
+                goal: is_goal,
+                violation: e,
+                angle: matches!(task.constraint, Constraint::Orientation { .. }),
+            });
         }
     }
     let bounds = setup.bounds.clone();

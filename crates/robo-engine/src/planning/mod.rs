@@ -175,8 +175,10 @@ pub enum PlanError {
     Constraint {
         /// the goal (else the start)
         goal: bool,
-        /// its error (m or rad)
+        /// its error (m, or rad when `angle`)
         violation: f64,
+        /// whether the constraint is an orientation (the error an angle)
+        angle: bool,
     },
     /// No path within the iterations or the time.
     NotFound {
@@ -193,6 +195,11 @@ pub enum PlanError {
 
 fn distance(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum::<f64>().sqrt()
+}
+
+/// The diagonal of a sampling box (joint-space distance): the default range is a fifth of it.
+pub fn diagonal(bounds: &[(f64, f64)]) -> f64 {
+    bounds.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt()
 }
 
 /// The sampling box: the joint limits, [−π, π] for revolute joints without limits.
@@ -257,8 +264,7 @@ impl<'a> Setup<'a> {
     /// The setup of a planner without fixed ends (a roadmap's).
     fn open(problem: &'a Problem<'a>, opts: &Options) -> Result<Self, PlanError> {
         let bounds = bounds(problem.robot)?;
-        let diagonal = bounds.iter().map(|(lo, hi)| (hi - lo).powi(2)).sum::<f64>().sqrt();
-        let range = opts.range.unwrap_or(0.2 * diagonal).max(1e-9);
+        let range = opts.range.unwrap_or(0.2 * diagonal(&bounds)).max(1e-9);
         let checker = Checker::new(problem, opts.step, opts.budget.clone());
         Ok(Setup {
             began: Instant::now(),
