@@ -176,15 +176,42 @@ pub fn build<C: Cells>(cx: &mut C, def: &WorldDef) -> Result<WorldValue, C::Stop
     Ok(WorldValue { name: def.name.name.to_string(), world: World { obstacles } })
 }
 
-/// A mesh obstacle: the STL file's vertices, scaled, as their convex hull.
-fn mesh<C: Cells>(cx: &mut C, item: &WorldItem, scale: &Vector3<f64>) -> Result<Solid, C::Stop> {
-    let Some((file, span)) = &item.file else {
-        return Err(Diag::error("robo::world::missing", "a mesh needs its file", item.span, "no file").into());
-    };
-    let data = cx.read_bytes(file, *span)?;
-    let scene = mesh_loader::stl::from_slice(&data).map_err(|e| {
-        Diag::error("robo::world::mesh", format!("`{file}` is not a readable STL file: {e}"), *span, "here")
-    })?;
+/// Why a mesh file gives no hull, in words after its name.
+#[derive(Debug)]
+pub enum MeshError {
+    /// Neither STL nor COLLADA.
+    Format,
+    /// The parser refused it.
+    Unreadable(String),
+    /// A vertex is NaN or infinite.
+    NotFinite,
+    /// Its vertices span no volume.
+    Flat(usize),
+}
+
+impl std::fmt::Display for MeshError {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        match self {
+            MeshError::Format => write!(f, "is neither STL nor COLLADA (.dae)"),
+            MeshError::Unreadable(e) => write!(f, "is not readable: {e}"),
+            MeshError::NotFinite => write!(f, "has vertices that are not finite"),
+            MeshError::Flat(n) => write!(f, "has no volume ({n} vertices, all on one plane or fewer than four)"),
+        }
+    }
+}
+
+/// The convex hull of a mesh file's vertices, scaled per axis: what a mesh obstacle and a URDF collision
+/// mesh count as. `name` picks the format by its extension (`.stl`, `.dae`).
+pub fn mesh_hull(name: &str, data: &[u8], scale: &Vector3<f64>) -> Result<Vec<Vector3<f64>>, MeshError> {
+    let lower = name.to_ascii_lowercase();
+    let scene = if lower.ends_with(".stl") {
+        mesh_loader::stl::from_slice(data)
+    } else if lower.ends_with(".dae") {
+        mesh_loader::collada::from_slice(data)
+    } else {
+        return Err(MeshError::Format);
+    }
+    .map_err(|e| MeshError::Unreadable(e.to_string()))?;
     let points: Vec<Vector3<f64>> = scene
         .meshes
         .iter()
@@ -192,24 +219,28 @@ fn mesh<C: Cells>(cx: &mut C, item: &WorldItem, scale: &Vector3<f64>) -> Result<
         .map(|v| Vector3::new(v[0] as f64 * scale.x, v[1] as f64 * scale.y, v[2] as f64 * scale.z))
         .collect();
     if points.iter().any(|p| !p.iter().all(|x| x.is_finite())) {
-        return Err(Diag::error(
-            "robo::world::mesh",
-            format!("`{file}` has vertices that are not finite"),
-            *span,
-            "here",
-        )
-        .into());
+        return Err(MeshError::NotFinite);
     }
-    Solid::hull(&points).ok_or_else(|| {
-        Diag::error(
-            "robo::world::mesh",
-            format!("the mesh `{file}` has no volume ({} vertices, all on one plane or fewer than four)", points.len()),
-            *span,
-            "flat",
-        )
-        .with_help("a mesh obstacle counts as its convex hull, which needs points off one plane")
-        .into()
-    })
+    robo_engine::collision::hull_points(&points).ok_or(MeshError::Flat(points.len()))
+}
+
+/// A mesh obstacle: the STL file's vertices, scaled, as their convex hull.
+fn mesh<C: Cells>(cx: &mut C, item: &WorldItem, scale: &Vector3<f64>) -> Result<Solid, C::Stop> {
+    let Some((file, span)) = &item.file else {
+        return Err(Diag::error("robo::world::missing", "a mesh needs its file", item.span, "no file").into());
+    };
+    let data = cx.read_bytes(file, *span)?;
+    let points = mesh_hull(file, &data, scale).map_err(|e| {
+        let label = if matches!(e, MeshError::Flat(_)) { "flat" } else { "here" };
+        let d = Diag::error("robo::world::mesh", format!("the mesh `{file}` {e}"), *span, label);
+        match e {
+            MeshError::Flat(_) => {
+                d.with_help("a mesh obstacle counts as its convex hull, which needs points off one plane")
+            }
+            _ => d,
+        }
+    })?;
+    Ok(Solid::Hull { points })
 }
 
 /// A world as a value.

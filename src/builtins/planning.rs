@@ -429,6 +429,10 @@ fn smooth_fn(c: &mut Call) -> Result<Value, Diag> {
     Ok(path_value(path, &p.robot, &p.world, format!("{}, smoothed", p.planner), seed, p.step))
 }
 
+/// The `step:` of `plan` and `roadmap`.
+const STEP: super::Param =
+    optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)");
+
 /// The planning builtins.
 pub static BUILTINS: &[Builtin] = &[
     Builtin {
@@ -441,7 +445,7 @@ pub static BUILTINS: &[Builtin] = &[
             p("to", PTy::Vector, "the goal configuration"),
             opt("planner", PTy::Str, "\"rrt_connect\" (default; two trees), \"rrt\" (one tree with a goal bias), \"rrt_star\" (rewiring; spends all its samples, 2000 by default, and returns the shortest path found), \"prm\" (A* through a roadmap), \"drm\" (a dynamic roadmap among new obstacles) or \"constrained\" (every waypoint holds the start's tool height or orientation)"),
             opt("seed", PTy::Int, "seed of the random samples (default 0): the same seed gives the same path"),
-            optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
+            STEP,
             opt("max_iterations", PTy::Int, "samples at most (default 100000)"),
             optd("time", PTy::Num, Dim::Time, "wall time at most (default: none)"),
             opt("range", PTy::Num, "the longest edge a tree grows by at once, in joint space (default: a fifth of the space's diagonal)"),
@@ -469,13 +473,13 @@ pub static BUILTINS: &[Builtin] = &[
             opt("samples", PTy::Int, "free configurations to keep (default 500; at most 20 draws each)"),
             opt("k", PTy::Int, "neighbours each node tries to join (default 10)"),
             opt("seed", PTy::Int, "seed of the samples (default 0)"),
-            optd("step", PTy::Num, Dim::Angle, "the largest joint step between two checked states of an edge (default 1°)"),
+            STEP,
             opt("sampler", PTy::Str, "\"uniform\" (default) or \"bridge\" (nodes in narrow passages)"),
             optd("voxel", PTy::Num, Dim::Length, "makes it a dynamic roadmap (DRM): the side of the voxels each edge's sweep is recorded in, so that `plan(…, planner: \"drm\", roadmap: rm)` in another world leaves out the edges its obstacles block"),
             opt("self_collision", PTy::Any, "`true`: nodes and edges also keep non-neighbouring links apart (default `false`)"),
         ]],
         returns: ret(Type::Roadmap),
-        summary: "A probabilistic roadmap (PRM): free configurations sampled uniformly, each joined to its k nearest neighbours where the straight edge is free. Built once, it answers any number of `plan(…, planner: \"prm\", roadmap: rm)` queries by A*. Fields .nodes, .edges, .samples, .checks.",
+        summary: "A probabilistic roadmap (PRM): free configurations sampled uniformly (or by the bridge test), each joined to its k nearest neighbours where the straight edge is free. Built once, it answers any number of `plan(…, planner: \"prm\", roadmap: rm)` queries by A*; with `voxel:` it is a dynamic roadmap that `plan(…, planner: \"drm\", roadmap: rm)` queries among obstacles added later. Fields .nodes, .edges, .samples, .checks.",
         example: "use \"robots/planar2\"; world w { sphere radius: 0.3 at: trans(1.2, 0.6, 0) }; roadmap(planar2, in: w, samples: 200, seed: 1).nodes",
         reference: "lecture 7, probabilistic roadmaps (Kavraki, Švestka, Latombe, Overmars 1996)",
         func: roadmap_fn,

@@ -74,25 +74,7 @@ fn read_meshes(c: &mut Call, mut robot: robo_engine::model::Robot) -> robo_engin
 fn mesh_hull(c: &Call, path: &str, scale: &nalgebra::Vector3<f64>) -> Result<Vec<nalgebra::Vector3<f64>>, String> {
     let (_, data) =
         c.caps.read_bytes(path, c.dir.as_deref()).map_err(|e| format!("cannot be read ({})", e.reason()))?;
-    let lower = path.to_ascii_lowercase();
-    let scene = if lower.ends_with(".stl") {
-        mesh_loader::stl::from_slice(&data)
-    } else if lower.ends_with(".dae") {
-        mesh_loader::collada::from_slice(&data)
-    } else {
-        return Err("is neither STL nor COLLADA (.dae)".into());
-    }
-    .map_err(|e| format!("is not readable: {e}"))?;
-    let points: Vec<nalgebra::Vector3<f64>> = scene
-        .meshes
-        .iter()
-        .flat_map(|m| m.vertices.iter())
-        .map(|v| nalgebra::Vector3::new(v[0] as f64 * scale.x, v[1] as f64 * scale.y, v[2] as f64 * scale.z))
-        .collect();
-    match robo_engine::collision::Solid::hull(&points) {
-        Some(robo_engine::collision::Solid::Hull { points }) => Ok(points),
-        _ => Err("has no volume".into()),
-    }
+    crate::world::mesh_hull(path, &data, scale).map_err(|e| e.to_string())
 }
 
 fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {

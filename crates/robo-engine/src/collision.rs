@@ -45,32 +45,29 @@ pub enum Solid {
     },
     /// The convex hull of points (a mesh's vertices), in the solid's frame: a mesh obstacle counts as its
     /// hull, which holds every point of it, so no contact is missed (a concave part is best split into
-    /// convex pieces). Made by [`Solid::hull`], which refuses points without volume.
+    /// convex pieces). Its points come from [`hull_points`], which refuses points without volume.
     Hull {
         /// the hull's vertices
         points: Vec<Vector3<f64>>,
     },
 }
 
-impl Solid {
-    /// The convex hull of `points`, or `None` when they span no volume (fewer than four points off one
-    /// plane).
-    pub fn hull(points: &[Vector3<f64>]) -> Option<Solid> {
-        // a volume: the tetrahedron of greedily farthest points is not flat
-        let a = *points.first()?;
-        let far = |f: &dyn Fn(&Vector3<f64>) -> f64| points.iter().copied().max_by(|x, y| f(x).total_cmp(&f(y)));
-        let b = far(&|p| (p - a).norm())?;
-        let c = far(&|p| (b - a).cross(&(p - a)).norm())?;
-        let normal = (b - a).cross(&(c - a));
-        let d = far(&|p| normal.dot(&(p - a)).abs())?;
-        let extent = (b - a).norm();
-        if normal.dot(&(d - a)).abs() <= 1e-9 * extent.powi(3) {
-            return None;
-        }
-        let v: Vec<Vector> = points.iter().map(vector).collect();
-        let shape = ConvexPolyhedron::from_convex_hull(&v)?;
-        Some(Solid::Hull { points: shape.points().iter().map(|p| point(*p)).collect() })
+/// The vertices of the convex hull of `points`, or `None` when they span no volume.
+pub fn hull_points(points: &[Vector3<f64>]) -> Option<Vec<Vector3<f64>>> {
+    // a volume: the tetrahedron of greedily farthest points is not flat
+    let a = *points.first()?;
+    let far = |f: &dyn Fn(&Vector3<f64>) -> f64| points.iter().copied().max_by(|x, y| f(x).total_cmp(&f(y)));
+    let b = far(&|p| (p - a).norm())?;
+    let c = far(&|p| (b - a).cross(&(p - a)).norm())?;
+    let normal = (b - a).cross(&(c - a));
+    let d = far(&|p| normal.dot(&(p - a)).abs())?;
+    let extent = (b - a).norm();
+    if normal.dot(&(d - a)).abs() <= 1e-9 * extent.powi(3) {
+        return None;
     }
+    let v: Vec<Vector> = points.iter().map(vector).collect();
+    let shape = ConvexPolyhedron::from_convex_hull(&v)?;
+    Some(shape.points().iter().map(|p| point(*p)).collect())
 }
 
 /// A solid placed in the world.
@@ -152,7 +149,7 @@ fn placed(solid: &Solid, at: &Iso) -> (Box<dyn Shape>, Pose) {
         }
         Solid::Hull { points } => {
             let v: Vec<Vector> = points.iter().map(vector).collect();
-            // a hull's own vertices make a hull again (Solid::hull made them); a ball of radius 0 otherwise
+            // a hull's own vertices make a hull again (hull_points made them); a ball of radius 0 otherwise
             match ConvexPolyhedron::from_convex_hull(&v) {
                 Some(h) => (Box::new(h), pose(at)),
                 None => (Box::new(Ball::new(0.0)), pose(at)),
