@@ -9,6 +9,7 @@ pub mod control;
 pub mod dynamics;
 pub mod kinematics;
 pub mod linalg;
+pub mod map;
 pub mod model;
 pub mod planning;
 #[cfg(target_arch = "x86_64")]
