@@ -11,6 +11,7 @@ mod dynamics;
 mod exercise;
 mod kinematics;
 mod linalg;
+mod maps;
 mod math;
 pub(crate) mod planning;
 mod plot;
@@ -63,6 +64,8 @@ pub enum PTy {
     World,
     /// A planned path.
     Path,
+    /// A 2-D map.
+    Map,
     /// A probabilistic roadmap.
     Roadmap,
 }
@@ -87,6 +90,7 @@ impl PTy {
             PTy::Trajectory => "a trajectory (ptp, spline, lin, circ, bezier, sequence)",
             PTy::World => "a world (`world NAME { box … }`)",
             PTy::Path => "a path (what `plan` returns)",
+            PTy::Map => "a map (`map NAME { size [w, h]; … }`)",
             PTy::Roadmap => "a roadmap (what `roadmap` returns)",
         }
     }
@@ -108,6 +112,7 @@ impl PTy {
             PTy::Trajectory => t == Type::Trajectory,
             PTy::World => t == Type::World,
             PTy::Path => t == Type::Path,
+            PTy::Map => t == Type::Map,
             PTy::Roadmap => t == Type::Roadmap,
         }
     }
@@ -281,6 +286,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(trajectory::BUILTINS.iter());
         v.extend(collision::BUILTINS.iter());
         v.extend(planning::BUILTINS.iter());
+        v.extend(maps::BUILTINS.iter());
         v.extend(plot::BUILTINS.iter());
         v.extend(exercise::BUILTINS.iter());
         v.extend(linalg::BUILTINS.iter());

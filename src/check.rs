@@ -371,6 +371,37 @@ impl Checker {
                 }
                 self.define(&def.name.name, Info { ty: Some(Type::World), ..Info::default() });
             }
+            Stmt::Map(def) => {
+                if !top {
+                    self.error(Diag::error(
+                        "robo::world::nested",
+                        "maps are defined at the top level of a script",
+                        def.name.span,
+                        "inside a block",
+                    ));
+                }
+                for d in crate::map::check_def(def) {
+                    self.error(d);
+                }
+                for item in &def.items {
+                    for d in crate::map::check_item(item) {
+                        self.error(d);
+                    }
+                    for e in item.value.iter().chain(item.args.iter().map(|(_, e)| e)) {
+                        let info = self.expr(e);
+                        // a map's numbers are lengths: `radius: 30deg` is a slip
+                        if let Some(d) = info.dim.filter(|d| *d != Dim::Length) {
+                            self.error(Diag::error(
+                                "robo::unit::mismatch",
+                                format!("a map's coordinates and radii are lengths, this is {}", d.phrase()),
+                                e.span,
+                                "not a length",
+                            ));
+                        }
+                    }
+                }
+                self.define(&def.name.name, Info { ty: Some(Type::Map), ..Info::default() });
+            }
             Stmt::Expr(e) => {
                 self.expr(e);
             }

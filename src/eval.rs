@@ -271,6 +271,10 @@ impl Interp {
                 let w = crate::world::build(&mut RobotCells { interp: self, host }, def)?;
                 self.bind(&def.name.name, crate::world::value(w), top);
             }
+            Stmt::Map(def) => {
+                let m = crate::map::build(&mut RobotCells { interp: self, host }, def)?;
+                self.bind(&def.name.name, crate::map::value(m), top);
+            }
             Stmt::Robot(def) => {
                 let r = crate::robots::build(&mut RobotCells { interp: self, host }, def)?;
                 self.bind(&def.name.name, Value::Robot(Rc::new(r)), top);

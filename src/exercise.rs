@@ -184,6 +184,7 @@ pub fn comparable(v: &Value) -> bool {
         | Value::DualQuat(_)
         | Value::Trajectory(_)
         | Value::Path(_)
+        | Value::MapPath(_)
         | Value::Expect(_) => true,
         Value::List(items) => items.iter().all(comparable),
         _ => false,

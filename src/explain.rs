@@ -356,6 +356,37 @@ pub static EXPLANATIONS: &[Explanation] = &[
        for more joints it would be a grid of too many dimensions to draw. Plan with `plan`, and ask single \
        configurations with `collides`.",
        "use \"robots/puma560\"\nworld w { sphere radius: 0.1 at: trans(1, 0, 0) }\ncspace(puma560, w)"),
+    // ---- 2-D maps
+    e("robo::map::item", "A map holds `size [w, h]` (once: the map is the rectangle [0, w] × [0, h]), \
+       `polygon [[x1, y1], [x2, y2], …]` (three corners or more, in order) and `circle center: [x, y] radius: r`. \
+       This item is none of them, lacks its value or a setting, or has one it does not take.",
+       "map m { size [10, 10]; square [[1, 1], [2, 2]] }"),
+    e("robo::map::shape", "A map's shape is not a shape: a size or radius that is not > 0, a polygon of fewer \
+       than three corners, with no area (its corners on one line) or whose sides cross each other (split it \
+       into two polygons).", "map m { size [10, 10]; polygon [[1, 1], [3, 3], [3, 1], [1, 3]] }"),
+    e("robo::map::outside", "The start or goal of a map method lies outside the map: a map is the rectangle \
+       [0, w] × [0, h] of its `size [w, h]`.",
+       "map m { size [10, 10] }\nastar(m, from: [1, 1], to: [12, 5])"),
+    e("robo::map::blocked", "The start or goal of a map method is not free: it lies inside an obstacle, or (with \
+       `inflate: r`, a disc robot) closer than r to an obstacle or the map's border. The message names which.",
+       "map m { size [10, 10]; circle center: [5, 5] radius: 1 }\nvisibility_graph(m, from: [5, 5.5], to: [9, 9])"),
+    e("robo::map::coarse", "The start or goal is free, but the grid cell (or smallest quadtree cell) it lies in \
+       touches an obstacle, so the cells cannot reach it. Smaller cells (`resolution:`, `min_size:`) can.",
+       "map m { size [10, 10]; polygon [[2, 2], [4, 2], [4, 4], [2, 4]] }\nastar(m, from: [1.95, 3], to: [9, 9], resolution: 0.3)"),
+    e("robo::map::unreachable", "The map method found no way from the start to the goal: the obstacles (grown by \
+       `inflate:`) wall the goal off, or the cells are too coarse to pass a narrow gap.",
+       "map m { size [10, 10]; polygon [[6, 6], [10, 6], [10, 7], [6, 7]]; polygon [[6, 6], [7, 6], [7, 10], [6, 10]] }\nastar(m, from: [1, 1], to: [9, 9])"),
+    e("robo::map::resolution", "The resolution asks for more cells than robo builds (a slip such as `resolution: \
+       1e-6` would take the machine's memory). Use coarser cells.",
+       "map m { size [10, 10] }\nastar(m, from: [1, 1], to: [9, 9], resolution: 0.0001)"),
+    e("robo::map::inflate", "The exact cell decomposition (vertical trapezoids) is built for a point robot. For a \
+       disc robot use the approximate one, which grows the obstacles: `resolution:` with `inflate:`.",
+       "map m { size [10, 10] }\ncell_decomposition(m, from: [1, 1], to: [9, 9], inflate: 0.2)"),
+    e("robo::map::local_minimum", "A warning: the potential field stopped before the goal, in a local minimum \
+       of the potential (the obstacles push back as hard as the goal pulls, as in front of a U), or after \
+       `max_steps:`. The path so far is returned with `.reached` false and the script goes on. Methods that \
+       search (astar, visibility_graph, voronoi, cells) do not get stuck.",
+       "map m { size [10, 10]; polygon [[4, 3], [7, 3], [7, 7], [4, 7], [4, 6], [6, 6], [6, 4], [4, 4]] }\npotential_field(m, from: [5, 5], to: [9, 5]).reached"),
     // ---- plots, files, I/O
     n("robo::plot", "A plot could not be drawn (the engine refused the arm's frames or an ellipse); the \
        message quotes why. Please report the script."),

@@ -131,8 +131,8 @@ fn lex(text: &str) -> Vec<Tok> {
 const KEYWORDS: &[&str] = &[
     "let", "fn", "for", "in", "if", "else", "print", "check", "tol", "use", "set", "and", "or", "not", "while", "when",
 ];
-/// Words that begin a robot block's items: what follows them is their value, not an index or call.
-const ITEM_WORDS: &[&str] = &["base", "tool", "gravity", "collision"];
+/// Words that begin a robot or map block's items: what follows them is their value, not an index or call.
+const ITEM_WORDS: &[&str] = &["base", "tool", "gravity", "collision", "size", "polygon"];
 const BINARY: &[&str] = &["+", "-", "*", "/", "==", "!=", "<", "<=", ">", ">=", "≈", "~=", "=", "and", "or"];
 
 fn text(t: &Tok) -> &str {

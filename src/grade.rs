@@ -280,7 +280,7 @@ fn prepare(solution: &Solution, student: Option<&str>) -> Result<Prepared, Grade
     for name in private_names(&solution.text) {
         let keep = matches!(
             session.interp.global(&name),
-            Some(Value::Robot(_) | Value::World(_) | Value::Func(_) | Value::Builtin(_))
+            Some(Value::Robot(_) | Value::World(_) | Value::Map(_) | Value::Func(_) | Value::Builtin(_))
         );
         if !keep {
             session.interp.remove_global(&name);

@@ -15,6 +15,8 @@ pub mod explain;
 pub mod fmt;
 pub mod grade;
 pub mod help;
+pub mod map;
+pub mod mapplot;
 pub mod output;
 pub mod plot;
 pub mod repl;

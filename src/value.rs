@@ -3,6 +3,7 @@
 mod control;
 mod expect;
 mod json;
+mod map;
 mod path;
 mod print;
 mod robot;
@@ -17,6 +18,7 @@ use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Ro
 pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
 pub use expect::Expectation;
 pub use json::to_json;
+pub use map::{point, MapPathValue, MapValue, MAP_FIELDS, MAP_PATH_FIELDS};
 pub use path::{problem, CSpaceValue, PathValue, RoadmapValue, CSPACE_FIELDS, PATH_FIELDS, ROADMAP_FIELDS};
 pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
@@ -77,6 +79,10 @@ pub enum Value {
     World(Rc<WorldValue>),
     /// A planned path (`plan`, `smooth`).
     Path(Rc<PathValue>),
+    /// A 2-D map of obstacles (`map NAME { … }`).
+    Map(Rc<MapValue>),
+    /// A path on a map (`astar`, `visibility_graph`, …): its type is `path` too.
+    MapPath(Rc<MapPathValue>),
     /// The configuration space of a two-joint arm (`cspace`), drawable.
     CSpace(Rc<CSpaceValue>),
     /// A probabilistic roadmap (`roadmap`), queried by `plan(…, planner: "prm", roadmap: …)`.
@@ -147,6 +153,8 @@ pub enum Type {
     World,
     /// path
     Path,
+    /// 2-D map
+    Map,
     /// expectation
     Expect,
     /// roadmap
@@ -178,6 +186,7 @@ impl Type {
             Type::Table => "table",
             Type::World => "world",
             Type::Path => "path",
+            Type::Map => "map",
             Type::Expect => "expectation",
             Type::Roadmap => "roadmap",
             Type::CSpace => "cspace",
@@ -228,7 +237,8 @@ impl Value {
             Value::Trajectory(_) => Type::Trajectory,
             Value::Table(_) => Type::Table,
             Value::World(_) => Type::World,
-            Value::Path(_) => Type::Path,
+            Value::Path(_) | Value::MapPath(_) => Type::Path,
+            Value::Map(_) => Type::Map,
             Value::Expect(_) => Type::Expect,
             Value::Roadmap(_) => Type::Roadmap,
             Value::CSpace(_) => Type::CSpace,
@@ -250,6 +260,8 @@ impl Value {
             Value::Table(_) => &["rows", "columns", "data"],
             Value::World(_) => WORLD_FIELDS,
             Value::Path(_) => PATH_FIELDS,
+            Value::Map(_) => MAP_FIELDS,
+            Value::MapPath(_) => MAP_PATH_FIELDS,
             Value::Roadmap(_) => ROADMAP_FIELDS,
             Value::CSpace(_) => CSPACE_FIELDS,
             _ => &[],

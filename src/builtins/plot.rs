@@ -85,6 +85,8 @@ fn plot_fn(c: &mut Call) -> Result<Value, Diag> {
                 );
                 crate::scene::beside(&left, 580.0, &right, w, h.max(540.0) + 40.0)
             }
+            Value::Map(m) => crate::mapplot::map_svg(m),
+            Value::MapPath(p) => crate::mapplot::path_svg(p),
             Value::Path(p) => {
                 workspace_page(&p.robot.robot, &p.world.world, &p.path.waypoints, Some(&p.path.graph), &p.describe())
             }
@@ -289,10 +291,10 @@ Builtin {
                 "the manipulability ellipse at the tool: \"velocity\" (default), \"force\" or \"none\"; spatial arms get its projection in each view",
             ),
         ],
-        &[p("value", PTy::Any, "a simulation, trajectory, path, roadmap or C-space"), p("file", PTy::Str, "the SVG file to write, relative to the script's folder")],
+        &[p("value", PTy::Any, "a simulation, trajectory, path, roadmap, C-space or map"), p("file", PTy::Str, "the SVG file to write, relative to the script's folder")],
     ],
     returns: ret(Type::Str),
-    summary: "Draws into an SVG file: plot(robot, q, file) the arm at q as a stick figure with its joints and frames (x red, y green, z blue), one x–y view with the velocity manipulability ellipse for planar arms, top and side views for spatial ones; plot(simulation, file) q, q̇ and τ of every joint over time; plot(trajectory, file) q, q̇ and q̈ per joint over time, and for moves of a robot the tool path in a top and a side view; plot(path, file) for a two-joint arm the C-space with the planner's tree or roadmap and the path beside the workspace with the obstacles, the tree's tool positions, the tool's way and the arm at start (blue) and goal (red), for other arms the workspace views; plot(roadmap, file) likewise; plot(cspace, file) C_free and C_obs. Returns the file name.",
+    summary: "Draws into an SVG file: plot(robot, q, file) the arm at q as a stick figure with its joints and frames (x red, y green, z blue), one x–y view with the velocity manipulability ellipse for planar arms, top and side views for spatial ones; plot(simulation, file) q, q̇ and τ of every joint over time; plot(trajectory, file) q, q̇ and q̈ per joint over time, and for moves of a robot the tool path in a top and a side view; plot(path, file) for a two-joint arm the C-space with the planner's tree or roadmap and the path beside the workspace with the obstacles, the tree's tool positions, the tool's way and the arm at start (blue) and goal (red), for other arms the workspace views; plot(roadmap, file) likewise; plot(cspace, file) C_free and C_obs; plot(map, file) a map's obstacles; plot(path on a map, file) the map, the obstacles grown by the robot's radius, what the method built (the grid and the cells A* expanded, the roadmap, the cells and the channel the path runs through, the force field and its local minimum) and the path. Returns the file name.",
     example: "use \"robots/planar2\"; plot(planar2, [30deg, 45deg], \"doc-example-arm.svg\")",
     reference: "",
     func: plot_fn,

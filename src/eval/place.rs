@@ -201,6 +201,8 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::Table(t), _) => t.field(f),
         (Value::World(w), _) => w.field(f),
         (Value::Path(p), _) => p.field(f),
+        (Value::Map(m), _) => m.field(f),
+        (Value::MapPath(p), _) => p.field(f),
         (Value::Roadmap(r), _) => r.field(f),
         (Value::CSpace(s), _) => s.field(f),
         (Value::Vector(v), "x" | "y" | "z") => {

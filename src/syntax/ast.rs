@@ -56,6 +56,8 @@ pub enum Stmt {
     Robot(Rc<RobotDef>),
     /// `world NAME { box size: … at: …; … }`
     World(Rc<WorldDef>),
+    /// `map NAME { size [w, h]; polygon […]; circle center: … radius: … }`
+    Map(Rc<WorldDef>),
     /// `exercise "title" { … }`: robots, params and tasks of a solution sheet.
     Exercise(Rc<ExerciseDef>),
     /// `param NAME = value` (a personal parameter when the value is `choose(…)`).
@@ -115,7 +117,7 @@ pub struct HintDef {
     pub span: Span,
 }
 
-/// A world definition: named obstacles.
+/// A world definition (`world`, and the 2-D `map`): named obstacles.
 #[derive(Debug)]
 pub struct WorldDef {
     /// Its name.
@@ -133,6 +135,8 @@ pub struct WorldItem {
     pub kind: Ident,
     /// A file name after the kind (`mesh "part.stl"`).
     pub file: Option<(String, Span)>,
+    /// A map item's value after the kind (`size [10, 10]`, `polygon [[0, 0], …]`).
+    pub value: Option<Expr>,
     /// Its settings, `name: value`.
     pub args: Vec<(Ident, Expr)>,
     /// The whole item.
@@ -203,7 +207,7 @@ impl Stmt {
             Stmt::Task(t) => t.span,
             Stmt::Fn(f) => f.span,
             Stmt::Robot(r) => r.span,
-            Stmt::World(w) => w.span,
+            Stmt::World(w) | Stmt::Map(w) => w.span,
             Stmt::Block(b) => b.span,
             Stmt::Break(span) | Stmt::Continue(span) => *span,
             Stmt::Expr(e) => e.span,

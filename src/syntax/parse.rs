@@ -104,6 +104,7 @@ fn rule_phrase(rule: &Rule) -> &'static str {
         Rule::keyword => "a keyword",
         Rule::robot_stmt | Rule::ctx_robot => "`robot`",
         Rule::world_stmt | Rule::ctx_world => "`world`",
+        Rule::map_stmt | Rule::ctx_map => "`map`",
         Rule::world_body => "a world block `{ … }`",
         Rule::world_item => "an obstacle such as `box size: [x, y, z] at: POSE`",
         Rule::robot_body => "a robot block `{ … }`",
@@ -481,9 +482,32 @@ impl Builder {
                             }
                         }
                     }
-                    items.push(WorldItem { kind, file, args, span });
+                    items.push(WorldItem { kind, file, value: None, args, span });
                 }
                 Stmt::World(Rc::new(WorldDef { name, items, span }))
+            }
+            Rule::map_stmt => {
+                inner.next(); // `map`
+                let name = self.ident(inner.next().unwrap());
+                let mut items = Vec::new();
+                for item in inner.next().map(|b| b.into_inner()).into_iter().flatten() {
+                    let span = self.span(&item);
+                    let mut parts = item.into_inner();
+                    let kind = self.ident(parts.next().unwrap());
+                    let (mut value, mut args) = (None, Vec::new());
+                    for part in parts {
+                        if part.as_rule() == Rule::kwarg {
+                            let mut kv = part.into_inner();
+                            let key = kv.next().unwrap();
+                            let key = Ident { name: self.intern(key.as_str()), span: self.span(&key) };
+                            args.push((key, self.expr(kv.next().unwrap())));
+                        } else {
+                            value = Some(self.expr(part));
+                        }
+                    }
+                    items.push(WorldItem { kind, file: None, value, args, span });
+                }
+                Stmt::Map(Rc::new(WorldDef { name, items, span }))
             }
             Rule::robot_stmt => {
                 inner.next(); // `robot`

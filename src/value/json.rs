@@ -37,6 +37,17 @@ pub fn to_json(value: &Value) -> Json {
         Value::Builtin(b) => json!({"name": b.name, "builtin": true}),
         Value::Controller(c) => json!({"controller": c.describe()}),
         Value::World(w) => json!({"world": w.name, "obstacles": w.world.obstacles.len()}),
+        Value::Map(m) => {
+            json!({"map": m.name, "size": [num(m.map.size.x), num(m.map.size.y)], "obstacles": m.map.obstacles.len()})
+        }
+        Value::MapPath(p) => json!({
+            "planner": p.method,
+            "waypoints": p.path.waypoints.iter().map(|q| [num(q.x), num(q.y)]).collect::<Vec<_>>(),
+            "length": num(p.path.length()),
+            "reached": p.path.reached,
+            "expanded": p.path.expanded,
+            "nodes": p.path.nodes,
+        }),
         Value::CSpace(c) => json!({"cells": c.grid.cells, "free_fraction": num(c.grid.free_fraction())}),
         Value::Roadmap(r) => {
             json!({"nodes": r.map.nodes.len(), "edges": r.map.edge_count(), "samples": r.map.samples, "checks": r.map.checks})

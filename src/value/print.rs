@@ -106,6 +106,8 @@ impl Printer {
             }
             Value::Range(a, b) => format!("{}..{}", num(*a), num(*b)),
             Value::Path(p) => p.describe(),
+            Value::MapPath(p) => p.describe(),
+            Value::Map(m) => m.describe().replace("\n", &format!("\n{}", " ".repeat(indent))),
             Value::Expect(e) => e.describe(self),
             Value::Roadmap(r) => r.describe(),
             Value::CSpace(c) => c.describe(),
