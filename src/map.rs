@@ -132,9 +132,6 @@ fn corners(v: &Value, span: Span) -> Result<Vec<P2>, Diag> {
     if pts.iter().any(|p| !p.iter().all(|x| x.is_finite())) {
         return Err(shape_error("a polygon's corners must be finite numbers", span, "not finite", help));
     }
-    if robo_engine::map::signed_area(&pts).abs() <= 1e-12 * pts.iter().map(|p| p.norm_squared()).fold(1.0, f64::max) {
-        return Err(shape_error("this polygon has no area: its corners lie on one line", span, "no area", help));
-    }
     let n = pts.len();
     for i in 0..n {
         for j in i + 1..n {
@@ -152,6 +149,9 @@ fn corners(v: &Value, span: Span) -> Result<Vec<P2>, Diag> {
                 ));
             }
         }
+    }
+    if robo_engine::map::signed_area(&pts).abs() <= 1e-12 * pts.iter().map(|p| p.norm_squared()).fold(1.0, f64::max) {
+        return Err(shape_error("this polygon has no area: its corners lie on one line", span, "no area", help));
     }
     Ok(pts)
 }

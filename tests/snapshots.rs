@@ -52,4 +52,5 @@ stage!(dynamics, "cases/dynamics/**/*.robo");
 stage!(trajectory, "cases/trajectory/**/*.robo");
 stage!(limits, "cases/limits/**/*.robo");
 stage!(world, "cases/world/**/*.robo");
+stage!(map, "cases/map/**/*.robo");
 stage!(exercise, "cases/exercise/**/*.robo");

@@ -129,7 +129,7 @@ fn map_error(c: &Call, e: MapError, m: &MapValue, from: P2, to: P2, inflate: f64
             .error(
                 "robo::map::unreachable",
                 format!(
-                    "no path from {} to {} on `{}`: they are not connected ({expanded} searched)",
+                    "no path from {} to {} on `{}`: they are not connected ({expanded} nodes searched)",
                     pair(from),
                     pair(to),
                     m.name
