@@ -509,3 +509,48 @@ answer deg = 31.2deg
     assert_eq!(out("move"), "it lasts 3 s, expected 2.5 s");
     assert_eq!(out("either"), "matches none of the 2 accepted answers");
 }
+
+#[test]
+fn a_path_on_a_map_passes_when_it_is_free_from_start_to_goal() {
+    let dir = common::empty_dir("grade-map");
+    std::fs::write(
+        dir.join("solution.robo"),
+        r#"map floor {
+  size [10, 10]
+  polygon [[2, 2], [4, 2], [4, 6], [2, 6]]
+  circle center: [7, 7] radius: 1
+}
+exercise "Maps" {
+  task route "any free route" = astar(floor, from: [0.5, 0.5], to: [9, 9], resolution: 0.1)
+  task wide "a route for a disc of 0.5" = visibility_graph(floor, from: [0.5, 0.5], to: [9, 9], inflate: 0.5)
+}
+"#,
+    )
+    .unwrap();
+    // another route than the solution's, as points and as a method's path (it keeps 0.5 along the border)
+    std::fs::write(
+        dir.join("right.robo"),
+        "answer route = astar(floor, from: [0.5, 0.5], to: [9, 9], connect: 4)\nanswer wide = [[0.5, 0.5], [9, 0.5], [9, 9]]\n",
+    )
+    .unwrap();
+    // straight through both obstacles; a route too close to the square for the disc; the wrong goal
+    std::fs::write(
+        dir.join("wrong.robo"),
+        "answer route = [[0.5, 0.5], [9, 9]]\nanswer wide = [[0.5, 0.5], [4.2, 1.8], [9, 9]]\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.join("late.robo"),
+        "answer route = [[0.5, 0.5], [9, 0.5], [9, 8]]\nanswer wide = [[0.5, 0.5]]\n",
+    )
+    .unwrap();
+    let all = by_student(&stdout(&robo(&["grade", "solution.robo", ".", "--format", "json"], &dir)));
+    for id in ["route", "wide"] {
+        assert_eq!(task(&all["right"], id)["status"], "passed", "{}", task(&all["right"], id));
+        assert_eq!(task(&all["wrong"], id)["status"], "failed", "{}", task(&all["wrong"], id));
+    }
+    let out = |who: &str, id: &str| task(&all[who], id)["output"].as_str().unwrap().to_string();
+    assert_eq!(out("wrong", "route"), "the path runs into an obstacle between waypoints 1 and 2");
+    assert_eq!(out("late", "route"), "the path does not end at (9, 9)");
+    assert!(out("late", "wide").contains("at least two waypoints"), "{}", out("late", "wide"));
+}

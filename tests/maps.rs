@@ -221,6 +221,25 @@ fn the_potential_field_reports_the_local_minimum_of_a_u() {
 }
 
 #[test]
+fn shortcutting_shortens_and_stays_free() {
+    let m = floor();
+    let (from, to) = (p(0.5, 0.5), p(9.0, 9.0));
+    let grid = GridOptions { resolution: 0.1, connect: 4, inflate: 0.2, heuristic: true };
+    let a = grid_search(&m, from, to, &grid, &b()).unwrap();
+    let w = robo_engine::map::shortcut(&m, &a.waypoints, 0.2, 500, 3, &b()).unwrap();
+    let short = MapPath { waypoints: w, ..a.clone() };
+    ends(&short, from, to);
+    assert_free(&m, &short, 0.2, "shortcut");
+    let best = visibility_graph(&m, from, to, 0.2, &b()).unwrap().length();
+    assert!(
+        short.length() < a.length() - 1.0 && short.length() >= best - 1e-9,
+        "{} {} {best}",
+        short.length(),
+        a.length()
+    );
+}
+
+#[test]
 fn blocked_outside_and_unreachable_are_errors() {
     let m = floor();
     let grid = GridOptions { resolution: 0.1, connect: 8, inflate: 0.0, heuristic: true };

@@ -157,7 +157,7 @@ fn map_error(c: &Call, e: MapError, m: &MapValue, from: P2, to: P2, inflate: f64
 
 /// The path value of a method's result.
 fn value(path: MapPath, m: &Rc<MapValue>, method: &'static str, inflate: f64, goal: P2) -> Value {
-    Value::MapPath(Rc::new(MapPathValue { path, map: m.clone(), method, inflate, goal }))
+    Value::MapPath(Rc::new(MapPathValue { path, map: m.clone(), method: method.into(), inflate, goal }))
 }
 
 /// The map, start and goal of every method (arguments 0, 1, 2).

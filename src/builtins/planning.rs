@@ -420,6 +420,20 @@ fn path_arg(c: &Call, i: usize) -> Result<Rc<PathValue>, Diag> {
 }
 
 fn smooth_fn(c: &mut Call) -> Result<Value, Diag> {
+    if let Value::MapPath(m) = c.value(0)? {
+        let m = m.clone();
+        let iterations = if c.has(1) { c.int(1, 0)? } else { 100 };
+        let seed = if c.has(2) { c.int(2, 0)? as u64 } else { 0 };
+        let t0 = std::time::Instant::now();
+        let waypoints =
+            robo_engine::map::shortcut(&m.map.map, &m.path.waypoints, m.inflate, iterations, seed, &c.budget())
+                .map_err(|e| c.limit_error(e))?;
+        let mut path = m.path.clone();
+        path.waypoints = waypoints;
+        path.time += t0.elapsed();
+        let method = format!("{}, smoothed", m.method);
+        return Ok(Value::MapPath(Rc::new(crate::value::MapPathValue { path, method, ..(*m).clone() })));
+    }
     let p = path_arg(c, 0)?;
     let iterations = if c.has(1) { c.int(1, 0)? } else { 100 };
     let seed = if c.has(2) { c.int(2, 0)? as u64 } else { p.seed };
@@ -502,9 +516,9 @@ pub static BUILTINS: &[Builtin] = &[
         name: "smooth",
         family: "planning",
         forms: &[&[
-            p("path", PTy::Path, "a path from `plan`"),
+            p("path", PTy::Path, "a path from `plan`, or one on a map (`astar`, `voronoi`, …)"),
             opt("iterations", PTy::Int, "shortcut attempts (default 100)"),
-            opt("seed", PTy::Int, "seed of the shortcut points (default: the path's)"),
+            opt("seed", PTy::Int, "seed of the shortcut points (default: the path's; 0 for a path on a map)"),
         ]],
         returns: ret(Type::Path),
         summary: "A path shortened by shortcutting: two random points of it joined directly where that edge is free. The ends stay and the length never grows.",

@@ -11,7 +11,7 @@ use std::f64::consts::{PI, TAU};
 use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion};
 
 use crate::exercise::Tol;
-use crate::value::{format_number, Expectation, PathValue, RobotValue, TrajValue, Value};
+use crate::value::{format_number, Expectation, MapPathValue, PathValue, RobotValue, TrajValue, Value};
 use robo_engine::model::chain::Iso;
 use robo_engine::model::JointKind;
 
@@ -126,6 +126,7 @@ pub fn compare(expected: &Value, got: &Value, tol: &Tol) -> Verdict {
         Value::List(items) => list(items, got, tol),
         Value::Trajectory(e) => trajectory(e, got, tol),
         Value::Path(e) => path(e, got, tol),
+        Value::MapPath(e) => map_path(e, got, tol),
         other => Verdict::note(format!("{} cannot be compared", other.ty().phrase())),
     }
 }
@@ -574,6 +575,47 @@ fn path(e: &PathValue, got: &Value, tol: &Tol) -> Verdict {
         Ok(None) => Verdict::pass(),
         Ok(Some(i)) => Verdict::fail(format!("the robot collides between waypoints {} and {}", i + 1, i + 2)),
         Err(_) => Verdict::note("the path cannot be checked against the world"),
+    }
+}
+
+/// A path on a map: it starts at the expected start, ends at the expected end, and every segment is free
+/// for the expected robot radius. Any free path passes (the shortest is not asked for).
+fn map_path(e: &MapPathValue, got: &Value, tol: &Tol) -> Verdict {
+    use robo_engine::map::P2;
+    let points: Vec<P2> = match got {
+        Value::MapPath(p) => p.path.waypoints.clone(),
+        Value::List(items) => {
+            let mut w = Vec::with_capacity(items.len());
+            for item in items.iter() {
+                match as_vector(item) {
+                    Some(q) if q.len() == 2 => w.push(P2::new(q[0], q[1])),
+                    _ => {
+                        return Verdict::note(format!(
+                            "a path on a map is a list of points [x, y]; one item is {}",
+                            what(item)
+                        ))
+                    }
+                }
+            }
+            w
+        }
+        Value::Matrix(m) if m.ncols() == 2 => (0..m.nrows()).map(|i| P2::new(m[(i, 0)], m[(i, 1)])).collect(),
+        other => return mismatch("a path on a map (or a list of points [x, y])", other),
+    };
+    if points.len() < 2 {
+        return Verdict::note("a path has at least two waypoints, the start and the goal");
+    }
+    let (start, end) = (e.path.waypoints[0], *e.path.waypoints.last().expect("a path has waypoints"));
+    let close = |a: P2, b: P2| (a - b).norm() <= tol.abs.max(1e-9);
+    if !close(points[0], start) {
+        return Verdict::fail(format!("the path does not start at ({}, {})", num(start.x), num(start.y)));
+    }
+    if !close(*points.last().expect("checked"), end) {
+        return Verdict::fail(format!("the path does not end at ({}, {})", num(end.x), num(end.y)));
+    }
+    match points.windows(2).position(|w| !e.map.map.segment_free(w[0], w[1], e.inflate)) {
+        None => Verdict::pass(),
+        Some(i) => Verdict::fail(format!("the path runs into an obstacle between waypoints {} and {}", i + 1, i + 2)),
     }
 }
 

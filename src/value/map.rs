@@ -65,14 +65,14 @@ impl MapValue {
 }
 
 /// A path on a map as the script sees it.
-#[derive(Debug)]
+#[derive(Clone, Debug)]
 pub struct MapPathValue {
     /// The path and what the method built.
     pub path: MapPath,
     /// The map.
     pub map: Rc<MapValue>,
-    /// The method's name ("astar", "visibility_graph", …).
-    pub method: &'static str,
+    /// The method's name ("astar", "visibility_graph", …), and ", smoothed" after `smooth`.
+    pub method: String,
     /// The robot's radius the path keeps from obstacles.
     pub inflate: f64,
     /// The goal asked for (a potential field may stop before it).
@@ -129,7 +129,7 @@ impl MapPathValue {
             "expanded" => Value::Num(p.expanded as f64),
             "nodes" => Value::Num(p.nodes as f64),
             "time" => Value::Num(p.time.as_secs_f64()),
-            "planner" => Value::Str(self.method.into()),
+            "planner" => Value::Str(self.method.as_str().into()),
             _ => return None,
         })
     }

@@ -405,6 +405,48 @@ pub fn check_ends(map: &Map, from: P2, to: P2, inflate: f64) -> Result<(), MapEr
     Ok(())
 }
 
+/// Shortcutting: `iterations` times, two random points of the path (on its segments) joined directly when
+/// the segment between them is free for a disc of radius `inflate`. The length never grows; the ends stay.
+pub fn shortcut(
+    map: &Map,
+    path: &[P2],
+    inflate: f64,
+    iterations: usize,
+    seed: u64,
+    budget: &Budget,
+) -> Result<Vec<P2>, Exhausted> {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
+    let mut w = path.to_vec();
+    for k in 0..iterations {
+        tick(budget, k)?;
+        if w.len() < 3 {
+            break;
+        }
+        let (i, j) = (rng.random_range(0..w.len() - 1), rng.random_range(0..w.len() - 1));
+        let (i, j) = (i.min(j), i.max(j));
+        let (s, t) = (rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+        // two points on one segment: nothing to cut
+        if j == i {
+            continue;
+        }
+        let (a, b) = (w[i] + (w[i + 1] - w[i]) * s, w[j] + (w[j + 1] - w[j]) * t);
+        let old = (w[i + 1] - a).norm()
+            + w[i + 1..=j].windows(2).map(|p| (p[1] - p[0]).norm()).sum::<f64>()
+            + (b - w[j]).norm();
+        if (b - a).norm() >= old - 1e-12 || !map.segment_free(a, b, inflate) {
+            continue;
+        }
+        let mut next = w[..=i].to_vec();
+        next.extend([a, b]);
+        next.extend_from_slice(&w[j + 1..]);
+        next.dedup();
+        w = next;
+    }
+    drop_collinear(&mut w);
+    Ok(w)
+}
+
 /// The limit on cells of a grid or decomposition (so a slip in `resolution:` is an error, not a hang).
 pub const CELL_LIMIT: usize = 1 << 24;
 
