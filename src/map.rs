@@ -133,6 +133,14 @@ fn corners(v: &Value, span: Span) -> Result<Vec<P2>, Diag> {
         return Err(shape_error("a polygon's corners must be finite numbers", span, "not finite", help));
     }
     let n = pts.len();
+    if let Some(k) = (0..n).find(|&k| pts[k] == pts[(k + 1) % n]) {
+        return Err(shape_error(
+            format!("corner {} of this polygon repeats corner {}", (k + 1) % n + 1, k + 1),
+            span,
+            "a corner twice",
+            help,
+        ));
+    }
     for i in 0..n {
         for j in i + 1..n {
             // sides that share a corner meet there; any other meeting is a crossing

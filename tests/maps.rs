@@ -264,3 +264,105 @@ fn blocked_outside_and_unreachable_are_errors() {
         assert!(matches!(r, Err(MapError::Unreachable { .. })), "{:?}", r.map(|p| p.waypoints));
     }
 }
+
+/// Random maps (not square, convex polygons, Ls and circles, some past the border or overlapping): every
+/// method's path is free and ends where asked, or the method says why not; nothing beats the visibility
+/// graph; A* costs what Dijkstra costs.
+#[test]
+fn random_maps_hold_every_method_to_the_same_rules() {
+    use rand::{RngExt, SeedableRng};
+    let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(5);
+    let mut solved = 0;
+    for case in 0..24 {
+        let size = p(rng.random_range(4.0..20.0), rng.random_range(4.0..20.0));
+        let mut obstacles = Vec::new();
+        for _ in 0..rng.random_range(1..8) {
+            let c = p(rng.random_range(0.0..size.x), rng.random_range(0.0..size.y));
+            let r = rng.random_range(0.2..0.15 * size.x.min(size.y));
+            let kind = rng.random_range(0..3);
+            if kind == 0 {
+                obstacles.push(Shape::Circle { center: c, radius: r });
+            } else if kind == 1 {
+                // an L (not convex), turned
+                let t = 0.35 * r;
+                let turn = rng.random_range(0.0..std::f64::consts::TAU);
+                let (cs, sn) = (turn.cos(), turn.sin());
+                let l = [(0.0, 0.0), (2.0 * r, 0.0), (2.0 * r, t), (t, t), (t, 2.0 * r), (0.0, 2.0 * r)];
+                obstacles
+                    .push(Shape::Polygon(l.iter().map(|&(x, y)| c + p(cs * x - sn * y, sn * x + cs * y)).collect()));
+            } else {
+                let k = rng.random_range(3..7);
+                let turn = rng.random_range(0.0..std::f64::consts::TAU);
+                obstacles.push(Shape::Polygon(
+                    (0..k)
+                        .map(|i| {
+                            let a = turn + std::f64::consts::TAU * i as f64 / k as f64;
+                            c + p(a.cos(), a.sin()) * r
+                        })
+                        .collect(),
+                ));
+            }
+        }
+        let m = Map { size, obstacles };
+        let free = |q: P2| m.obstacles.iter().all(|o| clearance(o, q) > 0.05);
+        let pick = |rng: &mut rand::rngs::ChaCha8Rng| loop {
+            let q = p(rng.random_range(0.1..size.x - 0.1), rng.random_range(0.1..size.y - 0.1));
+            if free(q) {
+                return q;
+            }
+        };
+        let (from, to) = (pick(&mut rng), pick(&mut rng));
+        let scale = size.x.max(size.y);
+        let best = match visibility_graph(&m, from, to, 0.0, &b()) {
+            Ok(v) => {
+                ends(&v, from, to);
+                assert_free(&m, &v, 0.0, &format!("case {case} visibility"));
+                v.length()
+            }
+            Err(MapError::Unreachable { .. }) => continue,
+            Err(e) => panic!("case {case}: visibility graph {e:?}"),
+        };
+        solved += 1;
+        let grid = GridOptions { resolution: scale / 100.0, connect: 8, inflate: 0.0, heuristic: true };
+        let runs = [
+            ("astar", grid_search(&m, from, to, &grid, &b())),
+            ("voronoi", voronoi(&m, from, to, scale / 200.0, 0.0, &b())),
+            ("trapezoids", cell_decomposition(&m, from, to, None, 0.0, &b())),
+            ("cells", cell_decomposition(&m, from, to, Some(scale / 80.0), 0.0, &b())),
+            ("quadtree", quadtree(&m, from, to, scale / 128.0, 0.0, &b())),
+            ("field", potential_field(&m, from, to, &FieldOptions::for_map(&m), &b())),
+        ];
+        for (what, r) in runs {
+            let what = format!("case {case} {what}");
+            match r {
+                Ok(path) => {
+                    assert_eq!(path.waypoints[0], from, "{what}");
+                    if path.reached {
+                        assert_eq!(path.waypoints.last(), Some(&to), "{what}");
+                        assert!(path.length() >= best - 1e-9, "{what} beats the visibility graph");
+                    }
+                    assert_free(&m, &path, 0.0, &what);
+                }
+                // the cells may be too coarse for a gap the exact methods pass
+                Err(MapError::Unreachable { .. } | MapError::Coarse { .. }) => {
+                    assert!(!what.ends_with("trapezoids"), "{what}: the exact decomposition is complete")
+                }
+                Err(e) => panic!("{what}: {e:?}"),
+            }
+        }
+        if let (Ok(a), Ok(d)) = (
+            grid_search(&m, from, to, &grid, &b()),
+            grid_search(&m, from, to, &GridOptions { heuristic: false, ..grid }, &b()),
+        ) {
+            assert!((a.length() - d.length()).abs() < 1e-9, "case {case}: A* {} Dijkstra {}", a.length(), d.length());
+        }
+        // a disc robot
+        let r = 0.1;
+        if m.point_free(from, r) && m.point_free(to, r) {
+            if let Ok(v) = visibility_graph(&m, from, to, r, &b()) {
+                assert_free(&m, &v, r, &format!("case {case} disc"));
+            }
+        }
+    }
+    assert!(solved >= 15, "most random maps connect start and goal ({solved})");
+}

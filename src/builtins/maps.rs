@@ -160,6 +160,19 @@ fn value(path: MapPath, m: &Rc<MapValue>, method: &'static str, inflate: f64, go
     Value::MapPath(Rc::new(MapPathValue { path, map: m.clone(), method: method.into(), inflate, goal }))
 }
 
+/// The cells a grid of cells at most `side` on a side spans over the map, against the run's size limit
+/// (more than the engine's limit is the engine's error, which names the resolution).
+fn cells_fit(c: &Call, m: &MapValue, side: f64) -> Result<(), Diag> {
+    fits(c, (m.map.size.x / side).ceil() * (m.map.size.y / side).ceil())
+}
+
+fn fits(c: &Call, cells: f64) -> Result<(), Diag> {
+    if cells <= map::CELL_LIMIT as f64 {
+        c.check_size(cells)?;
+    }
+    Ok(())
+}
+
 /// The map, start and goal of every method (arguments 0, 1, 2).
 fn ends(c: &Call) -> Result<(Rc<MapValue>, P2, P2), Diag> {
     Ok((map_arg(c, 0)?, point_arg(c, 1)?, point_arg(c, 2)?))
@@ -175,6 +188,7 @@ fn grid_fn(c: &mut Call, heuristic: bool) -> Result<Value, Diag> {
             .with_help("4: moves along the grid only; 8: diagonal moves too"));
     }
     let inflate = inflate_arg(c, 5)?;
+    cells_fit(c, &m, resolution)?;
     let opts = GridOptions { resolution, connect, inflate, heuristic };
     let path = map::grid_search(&m.map, from, to, &opts, &c.budget())
         .map_err(|e| map_error(c, e, &m, from, to, inflate, "grid cell"))?;
@@ -210,6 +224,9 @@ fn cells_fn(c: &mut Call) -> Result<Value, Diag> {
     let (m, from, to) = ends(c)?;
     let resolution = if c.has(3) { Some(positive(c, 3, 0.0, "the resolution")?) } else { None };
     let inflate = inflate_arg(c, 4)?;
+    if let Some(r) = resolution {
+        cells_fit(c, &m, r)?;
+    }
     if resolution.is_none() && inflate > 0.0 {
         return Err(c
             .error_at(4, "robo::map::inflate", "the exact decomposition is for a point robot", "needs `resolution:`")
@@ -224,6 +241,9 @@ fn quadtree_fn(c: &mut Call) -> Result<Value, Diag> {
     let (m, from, to) = ends(c)?;
     let min_size = positive(c, 3, m.map.scale() / 128.0, "the smallest cell size")?;
     let inflate = inflate_arg(c, 4)?;
+    // the index grid of the smallest cells, a power of two on a side
+    let side = (m.map.scale() / min_size).log2().ceil().clamp(0.0, 60.0).exp2();
+    fits(c, side * side)?;
     let path = map::quadtree(&m.map, from, to, min_size, inflate, &c.budget())
         .map_err(|e| map_error(c, e, &m, from, to, inflate, "smallest cell"))?;
     Ok(value(path, &m, "quadtree", inflate, to))
