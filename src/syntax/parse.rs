@@ -459,55 +459,39 @@ impl Builder {
                 let value = self.ident(inner.next().unwrap());
                 Stmt::Set { key, value, span }
             }
-            Rule::world_stmt => {
-                inner.next(); // `world`
+            Rule::world_stmt | Rule::map_stmt => {
+                inner.next(); // `world` or `map`
                 let name = self.ident(inner.next().unwrap());
                 let mut items = Vec::new();
                 for item in inner.next().map(|b| b.into_inner()).into_iter().flatten() {
                     let span = self.span(&item);
                     let mut parts = item.into_inner();
                     let kind = self.ident(parts.next().unwrap());
-                    let (mut file, mut args) = (None, Vec::new());
+                    // a world item's file name (`mesh "part.stl"`), a map item's value (`size [10, 10]`)
+                    let (mut file, mut value, mut args) = (None, None, Vec::new());
                     for part in parts {
                         match part.as_rule() {
                             Rule::string => {
                                 let s = self.span(&part);
                                 file = Some((self.string(part), s));
                             }
-                            _ => {
+                            Rule::kwarg => {
                                 let mut kv = part.into_inner();
                                 let key = kv.next().unwrap();
                                 let key = Ident { name: self.intern(key.as_str()), span: self.span(&key) };
                                 args.push((key, self.expr(kv.next().unwrap())));
                             }
+                            _ => value = Some(self.expr(part)),
                         }
                     }
-                    items.push(WorldItem { kind, file, value: None, args, span });
+                    items.push(WorldItem { kind, file, value, args, span });
                 }
-                Stmt::World(Rc::new(WorldDef { name, items, span }))
-            }
-            Rule::map_stmt => {
-                inner.next(); // `map`
-                let name = self.ident(inner.next().unwrap());
-                let mut items = Vec::new();
-                for item in inner.next().map(|b| b.into_inner()).into_iter().flatten() {
-                    let span = self.span(&item);
-                    let mut parts = item.into_inner();
-                    let kind = self.ident(parts.next().unwrap());
-                    let (mut value, mut args) = (None, Vec::new());
-                    for part in parts {
-                        if part.as_rule() == Rule::kwarg {
-                            let mut kv = part.into_inner();
-                            let key = kv.next().unwrap();
-                            let key = Ident { name: self.intern(key.as_str()), span: self.span(&key) };
-                            args.push((key, self.expr(kv.next().unwrap())));
-                        } else {
-                            value = Some(self.expr(part));
-                        }
-                    }
-                    items.push(WorldItem { kind, file: None, value, args, span });
+                let def = Rc::new(WorldDef { name, items, span });
+                if rule == Rule::map_stmt {
+                    Stmt::Map(def)
+                } else {
+                    Stmt::World(def)
                 }
-                Stmt::Map(Rc::new(WorldDef { name, items, span }))
             }
             Rule::robot_stmt => {
                 inner.next(); // `robot`
