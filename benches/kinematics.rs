@@ -125,6 +125,13 @@ fn dynamics_benches(c: &mut Criterion) {
             })
         });
         let mut qdd = vec![0.0; n];
+        c.bench_function(&format!("aba {name}"), |b| {
+            b.iter(|| {
+                k = (k + 1) & 63;
+                robo_engine::dynamics::aba::aba_into(&r, black_box(&qs[k]), &v, &v, false, None, &mut qdd).unwrap();
+                black_box(qdd[0])
+            })
+        });
         let mut scratch = vec![0.0; n * n + n];
         c.bench_function(&format!("fdyn {name}"), |b| {
             b.iter(|| {

@@ -106,7 +106,12 @@ fn fdyn_fn(c: &mut Call) -> Result<Value, Diag> {
     let q = c.joints(1, &r)?;
     let qd = vec_n(c, 2, &r, "qd")?;
     let tau = vec_n(c, 3, &r, "tau")?;
-    dynamics::fdyn(&r.robot, &q, &qd, &tau, drives_opt(c, 5)?, gravity_opt(c, 4)?)
+    let method = match c.choice(6, &["auto", "crba", "aba"], "auto")? {
+        "crba" => dynamics::fdyn::Method::Crba,
+        "aba" => dynamics::fdyn::Method::Aba,
+        _ => dynamics::fdyn::Method::Auto,
+    };
+    dynamics::fdyn::fdyn_with(&r.robot, &q, &qd, &tau, drives_opt(c, 5)?, gravity_opt(c, 4)?, method)
         .map(vector)
         .map_err(|e| dyn_error(c, e))
 }
@@ -180,9 +185,17 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin {
         name: "fdyn",
         family: "dynamics",
-        forms: &[&[ROBOT, Q, QD, p("tau", PTy::Vector, "joint torques (N·m or N)"), GRAVITY, DRIVES]],
+        forms: &[&[
+            ROBOT,
+            Q,
+            QD,
+            p("tau", PTy::Vector, "joint torques (N·m or N)"),
+            GRAVITY,
+            DRIVES,
+            opt("method", PTy::Str, "\"crba\" (the mass matrix and an LDLᵀ solve, O(n³)), \"aba\" (the articulated-body algorithm, O(n)) or \"auto\" (default: crba below 18 joints, aba from 18, where it is faster)"),
+        ]],
         returns: ret(Type::Vector),
-        summary: "Forward dynamics: the joint accelerations q̈ = M(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction), by a Cholesky solve of M.",
+        summary: "Forward dynamics: the joint accelerations q̈ = M(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction), by the composite rigid body mass matrix and an LDLᵀ solve, or by the articulated-body algorithm (Featherstone) for long chains; both agree to round-off.",
         example: "use \"robots/puma560\"; fdyn(puma560, puma560.qn, [0, 0, 0, 0, 0, 0], [0, 0, 0, 0, 0, 0])",
         reference: "lecture 4, Direktes Dynamisches Problem",
         func: fdyn_fn,

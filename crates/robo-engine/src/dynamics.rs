@@ -6,6 +6,7 @@
 //! so each joint axis is a constant vector through the body origin. Link data (given in link frame i) is
 //! moved into body frames once, when the robot is built.
 
+pub mod aba;
 pub mod coriolis;
 pub mod crba;
 pub mod energy;
@@ -13,6 +14,7 @@ pub mod fdyn;
 pub mod rne;
 mod small;
 
+pub use aba::aba;
 pub use coriolis::coriolis;
 pub use crba::mass_matrix;
 pub use energy::energy;
@@ -112,10 +114,10 @@ pub(crate) mod testing {
     }
 
     /// Runs `check(robot, q, q̇, q̈)` on 20 random chains of each length 1..=9 (full and partial blocks of four
-    /// joints), with joint values in [−2, 2).
+    /// joints) and of 12, 17 and 24 (the four-lane kernels past two blocks), with joint values in [−2, 2).
     pub(crate) fn on_random_chains(seed: u64, mut check: impl FnMut(&Robot, &[f64], &[f64], &[f64])) {
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(seed);
-        for n in 1..=9 {
+        for n in (1..=9).chain([12, 17, 24]) {
             for _ in 0..20 {
                 let robot = random_robot(&mut rng, n);
                 let mut v = || (0..n).map(|_| 4.0 * rng.random::<f64>() - 2.0).collect::<Vec<f64>>();

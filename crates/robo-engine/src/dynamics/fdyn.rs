@@ -1,5 +1,6 @@
 //! Forward dynamics (lecture 4, "Direktes Dynamisches Problem"): q̈ = M(q)⁻¹ (τ − C(q, q̇)q̇ − g(q) − friction),
-//! by the composite rigid body mass matrix and a Cholesky solve; and the gravity load g(q).
+//! by the composite rigid body mass matrix and a Cholesky solve, or by the articulated-body algorithm for long
+//! chains (where it is faster); and the gravity load g(q).
 
 use nalgebra::Vector3;
 
@@ -18,7 +19,35 @@ pub fn gravity_load(robot: &Robot, q: &[f64], gravity: Option<Vector3<f64>>) -> 
     Ok(tau)
 }
 
-/// q̈ for torques τ at (q, q̇). `drives` includes motor inertia and friction where given.
+/// How forward dynamics is computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Method {
+    /// The faster of the two for the chain's length ([`ABA_FROM`]).
+    #[default]
+    Auto,
+    /// The mass matrix (CRBA) and the bias in one pass, then M = L D Lᵀ: O(n³), fastest for short chains.
+    Crba,
+    /// The articulated-body algorithm: O(n).
+    Aba,
+}
+
+/// The chain length from which [`Method::Auto`] takes the articulated-body algorithm: where it overtakes
+/// CRBA + LDLᵀ in `cargo bench --bench scaling` on this machine.
+pub const ABA_FROM: usize = 18;
+
+impl Method {
+    /// Whether a chain of n joints takes the articulated-body algorithm.
+    pub fn aba(self, n: usize) -> bool {
+        match self {
+            Method::Auto => n >= ABA_FROM,
+            Method::Crba => false,
+            Method::Aba => true,
+        }
+    }
+}
+
+/// q̈ for torques τ at (q, q̇) by the method best for the chain's length. `drives` includes motor inertia
+/// and friction where given.
 pub fn fdyn(
     robot: &Robot,
     q: &[f64],
@@ -30,16 +59,55 @@ pub fn fdyn(
     check(robot, "q", q)?;
     check(robot, "qd", qd)?;
     check(robot, "tau", tau)?;
+    fdyn_with(robot, q, qd, tau, drives, gravity, Method::Auto)
+}
+
+/// [`fdyn`] by the given method.
+pub fn fdyn_with(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    drives: bool,
+    gravity: Option<Vector3<f64>>,
+    method: Method,
+) -> Result<Vec<f64>, DynamicsError> {
+    check(robot, "q", q)?;
+    check(robot, "qd", qd)?;
+    check(robot, "tau", tau)?;
     let n = robot.n();
     let mut qdd = vec![0.0; n];
-    let mut scratch = vec![0.0; n * n + n];
-    fdyn_into(robot, q, qd, tau, drives, gravity, &mut qdd, &mut scratch)?;
+    if method.aba(n) {
+        super::aba::aba_into(robot, q, qd, tau, drives, gravity, &mut qdd)?;
+    } else {
+        let mut scratch = vec![0.0; n * n + n];
+        crba_into(robot, q, qd, tau, drives, gravity, &mut qdd, &mut scratch)?;
+    }
     Ok(qdd)
 }
 
-/// [`fdyn`] with caller scratch of n² + n values (no allocation).
+/// Forward dynamics by CRBA + LDLᵀ with caller scratch of n² + n values (no allocation); for chains of
+/// [`ABA_FROM`] joints or more by the articulated-body algorithm (the scratch unused).
 #[allow(clippy::too_many_arguments)]
 pub fn fdyn_into(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    drives: bool,
+    gravity: Option<Vector3<f64>>,
+    qdd: &mut [f64],
+    scratch: &mut [f64],
+) -> Result<(), DynamicsError> {
+    if Method::Auto.aba(robot.n()) {
+        return super::aba::aba_into(robot, q, qd, tau, drives, gravity, qdd);
+    }
+    crba_into(robot, q, qd, tau, drives, gravity, qdd, scratch)
+}
+
+/// Forward dynamics by CRBA + LDLᵀ into caller slices (scratch of n² + n values).
+#[allow(clippy::too_many_arguments)]
+pub fn crba_into(
     robot: &Robot,
     q: &[f64],
     qd: &[f64],
