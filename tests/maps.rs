@@ -366,3 +366,41 @@ fn random_maps_hold_every_method_to_the_same_rules() {
     }
     assert!(solved >= 15, "most random maps connect start and goal ({solved})");
 }
+
+#[test]
+fn the_same_start_and_goal_is_a_path_of_length_zero() {
+    let m = floor();
+    let q = p(8.0, 2.0);
+    let grid = GridOptions { resolution: 0.1, connect: 8, inflate: 0.0, heuristic: true };
+    for (what, r) in [
+        ("astar", grid_search(&m, q, q, &grid, &b())),
+        ("visibility", visibility_graph(&m, q, q, 0.2, &b())),
+        ("voronoi", voronoi(&m, q, q, 0.05, 0.0, &b())),
+        ("trapezoids", cell_decomposition(&m, q, q, None, 0.0, &b())),
+        ("quadtree", quadtree(&m, q, q, 0.1, 0.0, &b())),
+        ("field", potential_field(&m, q, q, &FieldOptions::for_map(&m), &b())),
+    ] {
+        let path = r.unwrap_or_else(|e| panic!("{what}: {e:?}"));
+        ends(&path, q, q);
+        assert!(path.reached && path.length() == 0.0, "{what}: {:?}", path.waypoints);
+    }
+}
+
+#[test]
+fn trapezoids_stay_free_where_sides_leave_through_the_floor() {
+    // a triangle whose slanted sides cross y = 0 and y = 10 inside slabs
+    let m = Map {
+        size: p(10.0, 10.0),
+        obstacles: vec![
+            Shape::Polygon(vec![p(3.0, -2.0), p(6.0, 4.0), p(2.0, 3.0)]),
+            Shape::Polygon(vec![p(5.0, 12.0), p(7.5, 5.0), p(9.0, 11.0)]),
+        ],
+    };
+    for (from, to) in [(p(1.0, 0.5), p(9.5, 0.5)), (p(0.5, 9.5), p(9.8, 1.0)), (p(1.0, 5.0), p(9.5, 9.8))] {
+        let path = cell_decomposition(&m, from, to, None, 0.0, &b()).unwrap();
+        ends(&path, from, to);
+        assert_free(&m, &path, 0.0, "trapezoids");
+        let best = visibility_graph(&m, from, to, 0.0, &b()).unwrap().length();
+        assert!(path.length() >= best - 1e-9 && path.length() <= 1.5 * best, "{} vs {best}", path.length());
+    }
+}

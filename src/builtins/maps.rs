@@ -117,13 +117,20 @@ fn map_error(c: &Call, e: MapError, m: &MapValue, from: P2, to: P2, inflate: f64
         }
         MapError::Coarse { goal } => {
             let (what, arg, q) = which(goal);
-            c.error_at(
-                arg,
-                "robo::map::coarse",
-                format!("the {what} {} is free, but its {cells} touches an obstacle", pair(q)),
-                "its cell is blocked",
-            )
-            .with_help("a finer `resolution:` (smaller cells) lets the cells reach it")
+            let (message, label, help) = if cells.is_empty() {
+                (
+                    format!("the {what} {} is free, but not in a cell: the exact decomposition counts a circle as the 32-gon around it", pair(q)),
+                    "inside the 32-gon",
+                    "move it a little further from the circle, or use the approximate decomposition (`resolution:`)",
+                )
+            } else {
+                (
+                    format!("the {what} {} is free, but its {cells} touches an obstacle", pair(q)),
+                    "its cell is blocked",
+                    "a finer `resolution:` (smaller cells) lets the cells reach it",
+                )
+            };
+            c.error_at(arg, "robo::map::coarse", message, label).with_help(help)
         }
         MapError::Unreachable { expanded } => c
             .error(

@@ -79,9 +79,10 @@ fn trapezoids(map: &Map, budget: &Budget) -> Result<Decomposition, MapError> {
             }
         }
     }
-    // where sides cross (overlapping obstacles), a slab ends too
+    // where sides cross (overlapping obstacles, or a side leaving the map through the floor or the
+    // ceiling), a slab ends too: within a slab every side is then straight inside the map
     let mut count = 0;
-    for i in 2..lines.len() {
+    for i in 0..lines.len() {
         for j in i + 1..lines.len() {
             count += 1;
             tick(budget, count)?;

@@ -231,7 +231,10 @@ pub fn grid_search(map: &Map, from: P2, to: P2, opts: &GridOptions, budget: &Bud
         return Err(MapError::Unreachable { expanded: expanded.len() });
     };
     let mut waypoints = vec![from];
-    waypoints.extend(cells.iter().map(|&i| grid.centre(i as usize)));
+    // within one cell the straight segment is free (the cell is convex and free)
+    if cells.len() > 1 {
+        waypoints.extend(cells.iter().map(|&i| grid.centre(i as usize)));
+    }
     waypoints.push(to);
     drop_collinear(&mut waypoints);
     Ok(MapPath {

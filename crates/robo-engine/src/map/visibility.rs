@@ -28,6 +28,17 @@ struct Site {
 pub fn visibility_graph(map: &Map, from: P2, to: P2, inflate: f64, budget: &Budget) -> Result<MapPath, MapError> {
     let t0 = Instant::now();
     check_ends(map, from, to, inflate)?;
+    if from == to {
+        let built = Built::Roadmap { nodes: vec![from], edges: Vec::new(), grown: grown(map, inflate) };
+        return Ok(MapPath {
+            waypoints: vec![from, to],
+            reached: true,
+            expanded: 0,
+            nodes: 1,
+            time: t0.elapsed(),
+            built,
+        });
+    }
     let mut sites =
         vec![Site { centre: from, radius: 0.0, corner: None }, Site { centre: to, radius: 0.0, corner: None }];
     for o in &map.obstacles {

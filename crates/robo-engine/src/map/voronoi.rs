@@ -71,6 +71,18 @@ pub fn voronoi(
 ) -> Result<MapPath, MapError> {
     let t0 = Instant::now();
     check_ends(map, from, to, inflate)?;
+    if from == to {
+        let built =
+            Built::Roadmap { nodes: Vec::new(), edges: Vec::new(), grown: super::visibility::grown(map, inflate) };
+        return Ok(MapPath {
+            waypoints: vec![from, to],
+            reached: true,
+            expanded: 0,
+            nodes: 0,
+            time: t0.elapsed(),
+            built,
+        });
+    }
     let perimeter = 2.0 * (map.size.x + map.size.y)
         + map
             .obstacles
