@@ -284,6 +284,14 @@ pub struct Scene {
     others: Vec<usize>,
     /// The obstacles as given.
     world_obstacles: Vec<Obstacle>,
+    /// The inverse of each obstacle's pose (world to obstacle), for the closed-form point distances.
+    inverse: Vec<Iso>,
+}
+
+thread_local! {
+    /// The link frames (or only their origins) of a sphere-bodied robot's check (reused: a check allocates
+    /// nothing).
+    static FRAMES: std::cell::RefCell<(Vec<Iso>, Vec<[f64; 3]>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
 /// The squared distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision
@@ -354,6 +362,7 @@ impl Scene {
             segments,
             packs,
             others,
+            inverse: world.obstacles.iter().map(|o| o.pose.inverse()).collect(),
             world_obstacles: world.obstacles.clone(),
         }
     }
@@ -412,17 +421,48 @@ impl Scene {
     /// model of an arm): sphere and capsule obstacles in closed form four at a time, boxes and cylinders by
     /// the closed-form distance of a point (the sphere's centre), hulls through parry.
     fn sphere_clearances(&self, robot: &Robot, q: &[f64], out: &mut Vec<f64>) -> Result<bool, CollisionError> {
-        let frames = fk::frames(robot, q).map_err(|_| CollisionError::Size { expected: robot.n() })?;
+        // spheres at their frames' origins (a point robot) need only the origins, the fast walk
+        let centred =
+            robot.links().iter().flat_map(|l| &l.collision).all(|c| c.origin.translation.vector == Vector3::zeros());
+        let mut run = |frames: &mut Vec<Iso>, origins: &mut Vec<[f64; 3]>| {
+            if centred {
+                fk::origins(robot, q, origins);
+                self.sphere_clearances_at(robot, &|frame, _| Vector3::from(origins[frame]), out)
+            } else {
+                fk::frames_into(robot, q, frames);
+                let at = |frame: usize, c: &crate::model::link::Collision| {
+                    frames[frame].transform_point(&nalgebra::Point3::from(c.origin.translation.vector)).coords
+                };
+                self.sphere_clearances_at(robot, &at, out)
+            }
+        };
+        FRAMES.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut buffers) => {
+                let (frames, origins) = &mut *buffers;
+                run(frames, origins)
+            }
+            // a check inside a check on this thread (not done today): buffers of its own
+            Err(_) => run(&mut Vec::new(), &mut Vec::new()),
+        })
+    }
+
+    /// The sphere clearances with each sphere's centre from `centre(frame, collision)`.
+    fn sphere_clearances_at(
+        &self,
+        robot: &Robot,
+        centre: &dyn Fn(usize, &crate::model::link::Collision) -> Vector3<f64>,
+        out: &mut Vec<f64>,
+    ) -> Result<bool, CollisionError> {
         let links = robot.links();
         for frame in bodies(robot) {
             let mut best = f64::INFINITY;
             for c in &links[frame].collision {
                 let LinkShape::Sphere { radius } = c.shape else { continue };
-                let centre = (frames[frame] * c.origin).translation.vector;
+                let centre = centre(frame, c);
                 best = best.min(self.packed(&centre, &Vector3::zeros(), radius));
                 for &k in &self.others {
                     let o = &self.world_obstacles[k];
-                    let local = o.pose.inverse_transform_point(&nalgebra::Point3::from(centre)).coords;
+                    let local = self.inverse[k].transform_point(&nalgebra::Point3::from(centre)).coords;
                     let d = match &o.solid {
                         Solid::Box { size } => {
                             let h = size * 0.5;
@@ -948,10 +988,16 @@ mod tests {
         // planar2 with a sphere of radius 0.05 at its elbow and one at its tool: a sphere model of the arm
         let ball =
             |x: f64| Collision { origin: Iso::translation(x, 0.0, 0.0), shape: LinkShape::Sphere { radius: 0.05 } };
-        let robot = planar2().with_links(vec![
+        let offset = planar2().with_links(vec![
             Link::default(),
             Link { collision: vec![ball(0.0)], ..Link::default() },
             Link { collision: vec![ball(0.0), ball(-0.4)], ..Link::default() },
+        ]);
+        // spheres at the frames' origins only: the origins-only walk
+        let centred = planar2().with_links(vec![
+            Link::default(),
+            Link { collision: vec![ball(0.0)], ..Link::default() },
+            Link { collision: vec![ball(0.0)], ..Link::default() },
         ]);
         let turned = Iso::from_parts(
             nalgebra::Translation3::new(0.3, -1.1, 0.1),
@@ -970,14 +1016,16 @@ mod tests {
         };
         let scene = Scene::new(&world);
         let mut out = Vec::new();
-        for k in 0..300 {
-            let q = [k as f64 * 0.021 - 3.1, (k as f64 * 0.057).sin() * 2.5];
-            let exact = nearest(&robot, 0.0, &world, &q).unwrap().unwrap().distance;
-            let free = scene.clearances(&robot, 0.0, &q, &mut out).unwrap();
-            assert_eq!(free, exact > 0.0, "q = {q:?}: {exact}");
-            if free {
-                let fast = out.iter().fold(f64::INFINITY, |m, d| m.min(*d));
-                assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
+        for robot in [&offset, &centred] {
+            for k in 0..300 {
+                let q = [k as f64 * 0.021 - 3.1, (k as f64 * 0.057).sin() * 2.5];
+                let exact = nearest(robot, 0.0, &world, &q).unwrap().unwrap().distance;
+                let free = scene.clearances(robot, 0.0, &q, &mut out).unwrap();
+                assert_eq!(free, exact > 0.0, "q = {q:?}: {exact}");
+                if free {
+                    let fast = out.iter().fold(f64::INFINITY, |m, d| m.min(*d));
+                    assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
+                }
             }
         }
     }

@@ -153,6 +153,20 @@ pub fn frames(robot: &Robot, q: &[f64]) -> Result<Vec<Iso>, RobotError> {
     Ok(out)
 }
 
+/// [`frames`] into a caller's buffer (no allocation once it is large enough). `q` must have one entry per
+/// joint (unchecked).
+pub fn frames_into(robot: &Robot, q: &[f64], out: &mut Vec<Iso>) {
+    out.clear();
+    out.push(robot.base);
+    let mut t = robot.base;
+    for (i, j) in robot.joints.iter().enumerate() {
+        t *= j.pre;
+        apply_motion(&mut t, j.kind, &j.axis, robot.steps()[i].z, q[i] + j.offset);
+        t *= j.post;
+        out.push(t);
+    }
+}
+
 /// The origins of frames 0..=n (the positions of ⁰T₀ … ⁰Tₙ) into `out`, without building the frames: what
 /// a collision check of link capsules needs. `q` must have one entry per joint (unchecked).
 pub fn origins(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
