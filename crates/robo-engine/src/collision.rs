@@ -235,20 +235,21 @@ pub fn nearest(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<O
 }
 
 /// The distance between the segments p1 + s·d1 and p2 + t·d2 (s, t in [0, 1]) with r = p1 − p2, a = |d1|²
-/// and e = |d2|²: Ericson's closest points (Real-Time Collision Detection, 5.1.9) without branches on the
+/// and e = |d2|², and their reciprocals (of at least 1e-300; made once per segment, so that the lanes
+/// divide once): Ericson's closest points (Real-Time Collision Detection, 5.1.9) without branches on the
 /// data (selects for the clamps, degenerate segments included), so that loops over SIMD lanes of it
 /// vectorize.
 #[inline(always)]
-fn segment_gap(r: [f64; 3], d1: [f64; 3], a: f64, d2: [f64; 3], e: f64) -> f64 {
+fn segment_gap(r: [f64; 3], d1: [f64; 3], (a, inv_a): (f64, f64), d2: [f64; 3], (e, inv_e): (f64, f64)) -> f64 {
     let eps = 1e-18;
     let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
     let (b, c, f) = (dot(d1, d2), dot(d1, r), dot(d2, r));
     let point = e <= eps;
     let denom = a * e - b * b;
     let s0 = if denom > eps * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
-    let t0 = (b * s0 + f) / e.max(1e-300);
-    let s_lo = (-c / a.max(1e-300)).clamp(0.0, 1.0);
-    let s_hi = ((b - c) / a.max(1e-300)).clamp(0.0, 1.0);
+    let t0 = (b * s0 + f) * inv_e;
+    let s_lo = (-c * inv_a).clamp(0.0, 1.0);
+    let s_hi = ((b - c) * inv_a).clamp(0.0, 1.0);
     let s = if point || t0 < 0.0 {
         s_lo
     } else if t0 > 1.0 {
@@ -267,7 +268,15 @@ struct Pack {
     p: [[f64; 4]; 3],
     d: [[f64; 4]; 3],
     e: [f64; 4],
+    /// 1 / max(e, 1e-300)
+    inv_e: [f64; 4],
     r: [f64; 4],
+}
+
+/// A squared length and its reciprocal, as [`segment_gap`] takes them.
+#[inline(always)]
+fn with_inverse(x: f64) -> (f64, f64) {
+    (x, 1.0 / x.max(1e-300))
 }
 
 /// A world prepared for many clearance queries (a planner's): the obstacles' parry shapes made once, and
@@ -345,13 +354,15 @@ impl Scene {
         let packs = segments
             .chunks(4)
             .map(|group| {
-                let mut pack = Pack { p: [[1e100; 4]; 3], d: [[0.0; 4]; 3], e: [0.0; 4], r: [0.0; 4] };
+                let mut pack =
+                    Pack { p: [[1e100; 4]; 3], d: [[0.0; 4]; 3], e: [0.0; 4], inv_e: [1e300; 4], r: [0.0; 4] };
                 for (l, (a, b, r)) in group.iter().enumerate() {
                     for c in 0..3 {
                         pack.p[c][l] = a[c];
                         pack.d[c][l] = b[c] - a[c];
                     }
                     pack.e[l] = (b - a).norm_squared();
+                    pack.inv_e[l] = with_inverse(pack.e[l]).1;
                     pack.r[l] = *r;
                 }
                 pack
@@ -627,11 +638,12 @@ impl Scene {
                     d1[c][l] = origins[l][k + 1][c] - origins[l][k][c];
                 }
             }
-            let a: L = std::array::from_fn(|l| d1[0][l] * d1[0][l] + d1[1][l] * d1[1][l] + d1[2][l] * d1[2][l]);
+            let a: [(f64, f64); 4] =
+                std::array::from_fn(|l| with_inverse(d1[0][l] * d1[0][l] + d1[1][l] * d1[1][l] + d1[2][l] * d1[2][l]));
             let mut best: L = [f64::INFINITY; 4];
             for (p2, q2, r2) in &self.segments {
                 let d2 = q2 - p2;
-                let e = d2.dot(&d2);
+                let e = with_inverse(d2.dot(&d2));
                 let mut dist: L = [0.0; 4];
                 for l in 0..4 {
                     let r = [p1[0][l] - p2.x, p1[1][l] - p2.y, p1[2][l] - p2.z];
@@ -673,11 +685,11 @@ impl Scene {
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
     fn packed_body(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
-        let a = d1.norm_squared();
+        let a = with_inverse(d1.norm_squared());
         let mut best = [f64::INFINITY; 4];
         for pack in &self.packs {
             for l in 0..4 {
-                let (e, r2) = (pack.e[l], pack.r[l]);
+                let (e, r2) = ((pack.e[l], pack.inv_e[l]), pack.r[l]);
                 let d2 = [pack.d[0][l], pack.d[1][l], pack.d[2][l]];
                 let r = [p1.x - pack.p[0][l], p1.y - pack.p[1][l], p1.z - pack.p[2][l]];
                 let d = segment_gap(r, [d1.x, d1.y, d1.z], a, d2, e) - radius - r2;
