@@ -9,7 +9,7 @@
 
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
 
-use super::{check, DynamicsError};
+use super::DynamicsError;
 use crate::model::Robot;
 
 /// One body's records between the passes.
@@ -67,12 +67,7 @@ pub fn aba(
     drives: bool,
     gravity: Option<Vector3<f64>>,
 ) -> Result<Vec<f64>, DynamicsError> {
-    check(robot, "q", q)?;
-    check(robot, "qd", qd)?;
-    check(robot, "tau", tau)?;
-    let mut qdd = vec![0.0; robot.n()];
-    aba_into(robot, q, qd, tau, drives, gravity, &mut qdd)?;
-    Ok(qdd)
+    super::fdyn::fdyn_with(robot, q, qd, tau, drives, gravity, super::fdyn::Method::Aba)
 }
 
 /// [`aba`] into a caller's slice (sizes checked by the caller; no allocation after the first call on a

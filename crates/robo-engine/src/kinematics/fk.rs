@@ -142,14 +142,7 @@ fn from_iso(t: &Iso) -> ([[f64; 3]; 3], [f64; 3]) {
 pub fn frames(robot: &Robot, q: &[f64]) -> Result<Vec<Iso>, RobotError> {
     robot.check_q(q)?;
     let mut out = Vec::with_capacity(robot.n() + 1);
-    out.push(robot.base);
-    let mut t = robot.base;
-    for (i, j) in robot.joints.iter().enumerate() {
-        t *= j.pre;
-        apply_motion(&mut t, j.kind, &j.axis, robot.steps()[i].z, q[i] + j.offset);
-        t *= j.post;
-        out.push(t);
-    }
+    frames_into(robot, q, &mut out);
     Ok(out)
 }
 
