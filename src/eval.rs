@@ -1029,22 +1029,15 @@ impl Interp {
             }
         };
         let n_params = b.forms[form].len();
-        // the magnitudes of the inputs, to name the one that makes a result overflow
-        let magnitudes: Vec<(Span, f64, f64)> = values
-            .iter()
-            .zip(args)
-            .map(|(v, a)| {
-                let (big, small) = magnitudes(v);
-                (arg_span(a), big, small)
-            })
-            .collect();
+        // the inputs stay here (values are shared, so the copies are cheap): when a result overflows, their
+        // magnitudes name the one that made it
         let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
         let mut rest = Vec::new();
-        for ((v, a), slot) in values.into_iter().zip(args).zip(slots) {
+        for ((v, a), slot) in values.iter().zip(args).zip(slots) {
             if b.forms[form][slot].variadic {
-                rest.push((v, arg_span(a)));
+                rest.push((v.clone(), arg_span(a)));
             } else {
-                call_args[slot] = Some((v, arg_span(a)));
+                call_args[slot] = Some((v.clone(), arg_span(a)));
             }
         }
         let mut warnings = Vec::new();
@@ -1073,6 +1066,14 @@ impl Interp {
         if v.is_finite() {
             return Ok(v);
         }
+        let magnitudes: Vec<(Span, f64, f64)> = values
+            .iter()
+            .zip(args)
+            .map(|(v, a)| {
+                let (big, small) = magnitudes(v);
+                (arg_span(a), big, small)
+            })
+            .collect();
         Err(not_finite_call(b.name, span, &magnitudes).into())
     }
 }
