@@ -57,8 +57,9 @@ pub(crate) fn fk_walk<A: Arith>(
     let (mut sin, mut cos) = ([0.0; 4], [0.0; 4]);
     for (i, step) in steps.iter().enumerate() {
         let k = i % 4;
-        if k == 0 {
-            // sin and cos of the next four joints, ahead of the walk, which they do not depend on
+        // sin and cos of the next four joints, ahead of the walk, which they do not depend on (none for four
+        // slides)
+        if k == 0 && steps[i..steps.len().min(i + 4)].iter().any(|s| s.kind == JointKind::Revolute) {
             (sin, cos) = A::sin_cos_joints(&q[i..q.len().min(i + 4)], &robot.offsets4()[i / 4]);
         }
         joint(i, &r, &p);
@@ -113,6 +114,13 @@ pub(crate) fn move_rows<A: Arith>(
         (JointKind::Prismatic, true) => {
             for (k, row) in r.iter().enumerate() {
                 p[k] = A::madd(row[2], x, p[k]);
+            }
+        }
+        // a slide along another axis: p += R·axis·x
+        (JointKind::Prismatic, false) => {
+            let (ax, ay, az) = (axis.x * x, axis.y * x, axis.z * x);
+            for (k, row) in r.iter().enumerate() {
+                p[k] = A::madd(row[0], ax, A::madd(row[1], ay, A::madd(row[2], az, p[k])));
             }
         }
         _ => {
@@ -200,4 +208,30 @@ pub fn frame(robot: &Robot, q: &[f64], k: usize) -> Result<Iso, RobotError> {
         return Err(RobotError::FrameIndex { n: robot.n(), found: k });
     }
     Ok(frames(robot, q)?[k])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast walk (fused and plain, the origins too) against the frames composed transform by transform,
+    /// on random chains with revolute and prismatic joints about tilted axes.
+    #[test]
+    fn the_walk_equals_the_composed_frames() {
+        crate::dynamics::testing::on_random_chains(17, |robot, q, _, _| {
+            let frames = frames(robot, q).unwrap();
+            let n = robot.n();
+            let composed = frames[n] * robot.tool;
+            for walked in [fk_unchecked(robot, q), fk_body::<Plain>(robot, q, &mut |_, _, _| {})] {
+                let d = (walked.to_homogeneous() - composed.to_homogeneous()).abs().max();
+                assert!(d < 1e-12, "n = {n}: {d:e}");
+            }
+            let mut o = Vec::new();
+            origins(robot, q, &mut o);
+            for (k, f) in frames.iter().enumerate() {
+                let p = f.translation.vector;
+                assert!((p - nalgebra::Vector3::from(o[k])).abs().max() < 1e-12, "origin {k} of {n}");
+            }
+        });
+    }
 }
