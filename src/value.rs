@@ -18,7 +18,7 @@ use nalgebra::{DMatrix, DVector, DualQuaternion, IsometryMatrix3, Quaternion, Ro
 pub use control::{ControllerSpec, SimValue, SIM_FIELDS};
 pub use expect::Expectation;
 pub use json::to_json;
-pub use map::{point, MapPathValue, MapValue, MAP_FIELDS, MAP_PATH_FIELDS};
+pub use map::{pair, point, MapPathValue, MapValue, MAP_FIELDS, MAP_PATH_FIELDS};
 pub use path::{problem, CSpaceValue, PathValue, RoadmapValue, CSPACE_FIELDS, PATH_FIELDS, ROADMAP_FIELDS};
 pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};

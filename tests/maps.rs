@@ -133,15 +133,15 @@ fn astar_costs_what_dijkstra_costs() {
 
 #[test]
 fn the_visibility_graph_finds_the_known_shortest_path() {
-    // one square in the way: around its corner (4, 6)... from (3, 0.5) to (3, 9.5) the shortest way passes
-    // two corners of the square [2, 4] × [2, 6]: |(3, .5)–(4, 2)| + 4 + |(4, 6)–(3, 9.5)|
+    // a rectangle [2, 4] × [2, 6] in the way: from (3, 0.5) to (3, 9.5) the shortest way passes its corners
+    // (4, 2) and (4, 6): |(3, .5)–(4, 2)| + 4 + |(4, 6)–(3, 9.5)|
     let m = Map { size: p(10.0, 10.0), obstacles: vec![rect(2.0, 2.0, 4.0, 6.0)] };
     let (from, to) = (p(3.0, 0.5), p(3.0, 9.5));
     let path = visibility_graph(&m, from, to, 0.0, &b()).unwrap();
     let known = (1.0f64 + 1.5 * 1.5).sqrt() + 4.0 + (1.0f64 + 3.5 * 3.5).sqrt();
     assert!((path.length() - known).abs() < 1e-12, "{} vs {known}", path.length());
     assert_free(&m, &path, 0.0, "visibility");
-    // grown by r: the same way offset by r, with two quarter... arcs of angle θ at the corners
+    // grown by r: the same way offset by r, with an arc around each of the two corners
     let r = 0.25;
     let grown = visibility_graph(&m, from, to, r, &b()).unwrap();
     assert_free(&m, &grown, r, "grown visibility");

@@ -533,8 +533,8 @@ fn free_box(p: &[f64], boxes: &[(f64, f64, f64, f64)]) -> bool {
     boxes.iter().all(|&(x0, y0, x1, y1)| !(p[0] >= x0 && p[0] <= x1 && p[1] >= y0 && p[1] <= y1))
 }
 
-/// A planar 3R arm (1, 0.8, 0.5 m) standing in the world's xz plane: base turned about x by 90°.
-fn standing_3r() -> Robot {
+/// A planar 3R arm of 1, 0.8 and 0.5 m on a base pose, its joints within `limits`.
+fn arm_3r(name: &str, base: Iso, limits: Option<(f64, f64)>) -> Robot {
     let row = |k: usize, a: f64| DhRow {
         theta: 0.0,
         d: 0.0,
@@ -542,16 +542,20 @@ fn standing_3r() -> Robot {
         alpha: 0.0,
         joint: Some(JointKind::Revolute),
         name: format!("q{k}"),
-        limits: None,
+        limits,
         vmax: None,
         amax: None,
     };
+    robot_from_dh(name, Convention::Standard, &[row(1, 1.0), row(2, 0.8), row(3, 0.5)], base, Iso::identity()).unwrap()
+}
+
+/// The planar 3R arm standing in the world's xz plane: base turned about x by 90°.
+fn standing_3r() -> Robot {
     let base = Iso::from_parts(
         nalgebra::Translation3::identity(),
         nalgebra::Rotation3::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2),
     );
-    robot_from_dh("standing", Convention::Standard, &[row(1, 1.0), row(2, 0.8), row(3, 0.5)], base, Iso::identity())
-        .unwrap()
+    arm_3r("standing", base, None)
 }
 
 /// The tool height and the tool angle in the arm's plane, written here.
@@ -635,27 +639,9 @@ fn constrained_paths_hold_the_tool_height_or_orientation_at_every_waypoint() {
     }
 }
 
-/// The planar 3R arm of 1, 0.8 and 0.5 m.
+/// The planar 3R arm of 1, 0.8 and 0.5 m, its joints within ±2.6 rad.
 fn planar3() -> Robot {
-    let row = |k: usize, a: f64| DhRow {
-        theta: 0.0,
-        d: 0.0,
-        a,
-        alpha: 0.0,
-        joint: Some(JointKind::Revolute),
-        name: format!("q{k}"),
-        limits: Some((-2.6, 2.6)),
-        vmax: None,
-        amax: None,
-    };
-    robot_from_dh(
-        "planar3",
-        Convention::Standard,
-        &[row(1, 1.0), row(2, 0.8), row(3, 0.5)],
-        Iso::identity(),
-        Iso::identity(),
-    )
-    .unwrap()
+    arm_3r("planar3", Iso::identity(), Some((-2.6, 2.6)))
 }
 
 /// The distance between the first and the third link of the planar 3R arm, written here.

@@ -7,12 +7,8 @@ use std::rc::Rc;
 use super::{opt, optd, p, ret, Builtin, Call, PTy, Param};
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
-use crate::value::{format_number, MapPathValue, MapValue, Type, Value};
+use crate::value::{format_number, pair, MapPathValue, MapValue, Type, Value};
 use robo_engine::map::{self, FieldOptions, GridOptions, MapError, MapPath, Shape, P2};
-
-fn pair(p: P2) -> String {
-    format!("({}, {})", format_number(p.x), format_number(p.y))
-}
 
 /// Argument `i` as a map.
 fn map_arg(c: &Call, i: usize) -> Result<Rc<MapValue>, Diag> {

@@ -24,7 +24,8 @@ pub fn point(p: P2) -> Value {
     Value::vector(DVector::from_vec(vec![p.x, p.y]))
 }
 
-fn pair(p: P2) -> String {
+/// A point as "(x, y)", for messages and printing.
+pub fn pair(p: P2) -> String {
     format!("({}, {})", format_number(p.x), format_number(p.y))
 }
 

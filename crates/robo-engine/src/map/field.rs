@@ -91,7 +91,11 @@ pub fn potential_field(map: &Map, from: P2, to: P2, o: &FieldOptions, budget: &B
             reached = true;
             break;
         }
-        let Some((f, clearance)) = force(map, q, to, o) else { break };
+        // on an obstacle's boundary (a start that touches one): no force, it cannot move
+        let Some((f, clearance)) = force(map, q, to, o) else {
+            minimum = Some(q);
+            break;
+        };
         let n = f.norm();
         let len = o.step.min(0.5 * clearance);
         if n < 1e-12 * o.attract * map.scale() || len < 1e-9 * o.step {
@@ -134,6 +138,7 @@ pub fn potential_field(map: &Map, from: P2, to: P2, o: &FieldOptions, budget: &B
         expanded: steps,
         nodes: steps + 1,
         time: t0.elapsed(),
-        built: Built::Field { at, force: forces, minimum: if reached { None } else { minimum.or(Some(q)) } },
+        // out of steps is not a minimum: `minimum` stays None, and the caller says so
+        built: Built::Field { at, force: forces, minimum },
     })
 }

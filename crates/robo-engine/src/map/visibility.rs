@@ -127,19 +127,11 @@ pub fn visibility_graph(map: &Map, from: P2, to: P2, inflate: f64, budget: &Budg
     let (seq, expanded) = astar(&graph, 0, 1, budget)?;
     let mut waypoints = vec![graph.points[seq[0]]];
     for w in seq.windows(2) {
-        // a tangent and an arc may join the same two nodes: the arc only when it is the cheaper edge
-        let tangent = (graph.points[w[1]] - graph.points[w[0]]).norm();
+        // an arc joins two nodes of one disc, a tangent nodes of two discs: a pair is one or the other
         match arcs.get(&(w[0].min(w[1]), w[0].max(w[1]))) {
-            Some((c, chain))
-                if *c < tangent || !graph.adjacent[w[0]].iter().any(|(m, c)| *m == w[1] && *c == tangent) =>
-            {
-                if w[0] < w[1] {
-                    waypoints.extend_from_slice(&chain[1..]);
-                } else {
-                    waypoints.extend(chain.iter().rev().skip(1));
-                }
-            }
-            _ => waypoints.push(graph.points[w[1]]),
+            Some((_, chain)) if w[0] < w[1] => waypoints.extend_from_slice(&chain[1..]),
+            Some((_, chain)) => waypoints.extend(chain.iter().rev().skip(1)),
+            None => waypoints.push(graph.points[w[1]]),
         }
     }
     *waypoints.first_mut().unwrap() = from;
