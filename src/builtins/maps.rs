@@ -150,10 +150,10 @@ fn map_error(c: &Call, e: MapError, m: &MapValue, from: P2, to: P2, inflate: f64
         MapError::TooFine { cells, limit } => c
             .error(
                 "robo::map::resolution",
-                format!("this resolution asks for {} cells, more than {limit}", format_number(cells.round())),
+                format!("cells this small make {} of them, more than {limit}", format_number(cells.round())),
                 "too fine",
             )
-            .with_help("a larger `resolution:` (coarser cells)"),
+            .with_help("coarser cells: a larger `resolution:` (`min_size:` for a quadtree)"),
         MapError::Stopped(e) => c.limit_error(e),
     }
 }
@@ -163,17 +163,13 @@ fn value(path: MapPath, m: &Rc<MapValue>, method: &'static str, inflate: f64, go
     Value::MapPath(Rc::new(MapPathValue { path, map: m.clone(), method: method.into(), inflate, goal }))
 }
 
-/// The cells a grid of cells at most `side` on a side spans over the map, against the run's size limit
-/// (more than the engine's limit is the engine's error, which names the resolution).
+/// The cells of a grid at most `side` on a side against the run's size limit (more than the engine's limit
+/// is the engine's error, which names the resolution).
 fn cells_fit(c: &Call, m: &MapValue, side: f64) -> Result<(), Diag> {
-    fits(c, (m.map.size.x / side).ceil() * (m.map.size.y / side).ceil())
-}
-
-fn fits(c: &Call, cells: f64) -> Result<(), Diag> {
-    if cells <= map::CELL_LIMIT as f64 {
-        c.check_size(cells)?;
+    match map::grid_shape(&m.map, side) {
+        Ok((cols, rows)) => c.check_size((cols * rows) as f64),
+        Err(_) => Ok(()),
     }
-    Ok(())
 }
 
 /// The map, start and goal of every method (arguments 0, 1, 2).
@@ -244,9 +240,10 @@ fn quadtree_fn(c: &mut Call) -> Result<Value, Diag> {
     let (m, from, to) = ends(c)?;
     let min_size = positive(c, 3, m.map.scale() / 128.0, "the smallest cell size")?;
     let inflate = inflate_arg(c, 4)?;
-    // the index grid of the smallest cells, a power of two on a side
-    let side = (m.map.scale() / min_size).log2().ceil().clamp(0.0, 60.0).exp2();
-    fits(c, side * side)?;
+    // the index grid of the smallest cells
+    if let Ok(side) = map::quadtree_side(&m.map, min_size) {
+        c.check_size((side * side) as f64)?;
+    }
     let path = map::quadtree(&m.map, from, to, min_size, inflate, &c.budget())
         .map_err(|e| map_error(c, e, &m, from, to, inflate, "smallest cell"))?;
     Ok(value(path, &m, "quadtree", inflate, to))

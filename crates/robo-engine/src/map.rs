@@ -450,6 +450,26 @@ pub fn shortcut(
 /// The limit on cells of a grid or decomposition (so a slip in `resolution:` is an error, not a hang).
 pub const CELL_LIMIT: usize = 1 << 24;
 
+/// The columns and rows of a grid of cells at most `resolution` on a side that tiles the map (an error
+/// beyond [`CELL_LIMIT`] cells).
+pub fn grid_shape(map: &Map, resolution: f64) -> Result<(usize, usize), MapError> {
+    let (cols, rows) = ((map.size.x / resolution).ceil().max(1.0), (map.size.y / resolution).ceil().max(1.0));
+    if cols * rows > CELL_LIMIT as f64 {
+        return Err(MapError::TooFine { cells: cols * rows, limit: CELL_LIMIT });
+    }
+    Ok((cols as usize, rows as usize))
+}
+
+/// The smallest cells of a quadtree along a side, a power of two (its index grid is this squared): cells
+/// at most `min_size` on their larger side (an error beyond [`CELL_LIMIT`] cells).
+pub fn quadtree_side(map: &Map, min_size: f64) -> Result<usize, MapError> {
+    let depth = (map.scale() / min_size).log2().ceil().max(0.0);
+    if depth > 12.0 {
+        return Err(MapError::TooFine { cells: 4f64.powf(depth), limit: CELL_LIMIT });
+    }
+    Ok(1 << depth as u32)
+}
+
 /// Spends budget every `chunk` steps of a loop.
 pub(crate) fn tick(budget: &Budget, i: usize) -> Result<(), Exhausted> {
     if i.is_multiple_of(1024) {

@@ -9,7 +9,7 @@ use std::time::Instant;
 
 use super::grid::square_blocked;
 use super::search::{astar, Graph};
-use super::{check_ends, cross, tick, Built, Map, MapError, MapPath, Shape, CELL_LIMIT, P2};
+use super::{check_ends, cross, tick, Built, Map, MapError, MapPath, Shape, P2};
 use crate::budget::Budget;
 
 /// A convex cell: its corners counter-clockwise, from the lower left.
@@ -227,11 +227,7 @@ fn rect_free(map: &Map, lo: P2, hi: P2, inflate: f64) -> bool {
 
 /// The approximate decomposition: a grid of cells at most `resolution` on a side, the free ones kept.
 fn grid_cells(map: &Map, resolution: f64, inflate: f64, budget: &Budget) -> Result<Decomposition, MapError> {
-    let (cols, rows) = ((map.size.x / resolution).ceil().max(1.0), (map.size.y / resolution).ceil().max(1.0));
-    if cols * rows > CELL_LIMIT as f64 {
-        return Err(MapError::TooFine { cells: cols * rows, limit: CELL_LIMIT });
-    }
-    let (cols, rows) = (cols as usize, rows as usize);
+    let (cols, rows) = super::grid_shape(map, resolution)?;
     let fine = P2::new(map.size.x / cols as f64, map.size.y / rows as f64);
     let mut cells = Vec::with_capacity(cols * rows);
     for r in 0..rows {
@@ -249,11 +245,7 @@ fn grid_cells(map: &Map, resolution: f64, inflate: f64, budget: &Budget) -> Resu
 /// The quadtree: the map split into four until a cell is free, inside an obstacle, or `min_size` on its
 /// larger side (then it counts as blocked).
 fn quad_cells(map: &Map, min_size: f64, inflate: f64, budget: &Budget) -> Result<Decomposition, MapError> {
-    let depth = (map.scale() / min_size).log2().ceil().max(0.0) as u32;
-    let side = 1usize << depth.min(15);
-    if depth > 15 || (side * side) > CELL_LIMIT {
-        return Err(MapError::TooFine { cells: 4f64.powi(depth as i32), limit: CELL_LIMIT });
-    }
+    let side = super::quadtree_side(map, min_size)?;
     let fine = P2::new(map.size.x / side as f64, map.size.y / side as f64);
     let mut cells = Vec::new();
     let mut index = vec![0u32; side * side];

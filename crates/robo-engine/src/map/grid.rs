@@ -7,7 +7,7 @@
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
-use super::{check_ends, drop_collinear, tick, Built, Map, MapError, MapPath, Shape, CELL_LIMIT, P2};
+use super::{check_ends, drop_collinear, tick, Built, Map, MapError, MapPath, Shape, P2};
 use crate::budget::Budget;
 
 /// An occupancy grid over `[0, cols·cell.x] × [0, rows·cell.y]`.
@@ -43,11 +43,7 @@ pub struct GridOptions {
 impl Grid {
     /// The grid of a map: cells at most `resolution` on a side, blocked for a disc of radius `inflate`.
     pub fn of_map(map: &Map, resolution: f64, inflate: f64, budget: &Budget) -> Result<Grid, MapError> {
-        let (cols, rows) = ((map.size.x / resolution).ceil().max(1.0), (map.size.y / resolution).ceil().max(1.0));
-        if cols * rows > CELL_LIMIT as f64 {
-            return Err(MapError::TooFine { cells: cols * rows, limit: CELL_LIMIT });
-        }
-        let (cols, rows) = (cols as usize, rows as usize);
+        let (cols, rows) = super::grid_shape(map, resolution)?;
         let cell = P2::new(map.size.x / cols as f64, map.size.y / rows as f64);
         let mut blocked = vec![false; cols * rows];
         let slack = map.slack();
