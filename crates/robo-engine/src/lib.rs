@@ -15,4 +15,5 @@ pub mod planning;
 #[cfg(target_arch = "x86_64")]
 pub(crate) mod simd;
 pub mod spatial;
+pub mod symbolic;
 pub mod trajectory;
