@@ -16,6 +16,7 @@ mod math;
 pub(crate) mod planning;
 mod plot;
 mod spatial;
+pub(crate) mod symbolic;
 pub mod trajectory;
 mod urdf;
 
@@ -23,6 +24,11 @@ use std::collections::HashMap;
 use std::sync::OnceLock;
 
 pub use args::{match_form, ArgError, Call};
+
+/// Whether a form of a builtin is its symbolic one (`fk(robot)` without q): it returns an expression.
+pub fn symbolic_form(b: &Builtin, form: usize) -> bool {
+    matches!(b.name, "fk" | "jacobian" | "dh_matrix") && !b.forms[form].iter().any(|p| p.name == "q")
+}
 pub use urdf::resolve_package;
 
 use crate::diag::Diag;
@@ -106,7 +112,7 @@ impl PTy {
             PTy::Rotation => matches!(t, Type::Rotation | Type::Matrix | Type::Quat),
             PTy::Pose => matches!(t, Type::Pose | Type::Matrix | Type::DualQuat),
             PTy::Quat => t == Type::Quat,
-            PTy::Numeric => matches!(t, Type::Num | Type::Vector | Type::Matrix),
+            PTy::Numeric => matches!(t, Type::Num | Type::Vector | Type::Matrix | Type::Sym),
             PTy::Robot => t == Type::Robot,
             PTy::Controller => t == Type::Controller,
             PTy::Trajectory => t == Type::Trajectory,
@@ -131,33 +137,40 @@ pub struct Param {
     pub optional: bool,
     /// Takes all remaining positional arguments.
     pub variadic: bool,
+    /// Takes every keyword argument no other parameter names (`subs(e, q1: 30deg, l1: 1)`).
+    pub keywords: bool,
     /// One line for the doc entry.
     pub doc: &'static str,
 }
 
 /// A required parameter.
 pub const fn p(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param { name, ty, dim: None, optional: false, variadic: false, doc }
+    Param { name, ty, dim: None, optional: false, variadic: false, keywords: false, doc }
 }
 
 /// A required parameter with a unit kind.
 pub const fn pd(name: &'static str, ty: PTy, dim: Dim, doc: &'static str) -> Param {
-    Param { name, ty, dim: Some(dim), optional: false, variadic: false, doc }
+    Param { name, ty, dim: Some(dim), optional: false, variadic: false, keywords: false, doc }
 }
 
 /// An optional parameter.
 pub const fn opt(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param { name, ty, dim: None, optional: true, variadic: false, doc }
+    Param { name, ty, dim: None, optional: true, variadic: false, keywords: false, doc }
 }
 
 /// An optional parameter with a unit kind.
 pub const fn optd(name: &'static str, ty: PTy, dim: Dim, doc: &'static str) -> Param {
-    Param { name, ty, dim: Some(dim), optional: true, variadic: false, doc }
+    Param { name, ty, dim: Some(dim), optional: true, variadic: false, keywords: false, doc }
 }
 
 /// A variadic parameter (one or more).
 pub const fn var(name: &'static str, ty: PTy, doc: &'static str) -> Param {
-    Param { name, ty, dim: None, optional: false, variadic: true, doc }
+    Param { name, ty, dim: None, optional: false, variadic: true, keywords: false, doc }
+}
+
+/// Any keyword arguments, each `name: value` (one or more).
+pub const fn keywords(name: &'static str, ty: PTy, doc: &'static str) -> Param {
+    Param { name, ty, dim: None, optional: false, variadic: false, keywords: true, doc }
 }
 
 /// The static result of a builtin.
@@ -223,6 +236,9 @@ impl Builtin {
                     .iter()
                     .map(|p| {
                         let mut s = p.name.to_string();
+                        if p.keywords {
+                            s = format!("{s}: …");
+                        }
                         if p.variadic {
                             s.push('…');
                         }
@@ -282,6 +298,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(kinematics::BUILTINS.iter());
         v.extend(urdf::BUILTINS.iter());
         v.extend(dynamics::BUILTINS.iter());
+        v.extend(symbolic::BUILTINS.iter());
         v.extend(control::BUILTINS.iter());
         v.extend(trajectory::BUILTINS.iter());
         v.extend(collision::BUILTINS.iter());

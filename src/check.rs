@@ -46,7 +46,7 @@ pub trait Loader {
 }
 
 /// Settings that `set` accepts: key, values.
-pub const SETTINGS: &[(&str, &[&str])] = &[("angles", &["deg", "rad"])];
+pub const SETTINGS: &[(&str, &[&str])] = &[("angles", &["deg", "rad"]), ("notation", &["unicode", "ascii", "latex"])];
 
 /// The keywords of the language (for completion and suggestions).
 pub const KEYWORDS: &[&str] = &[
@@ -954,7 +954,11 @@ impl Checker {
                         }
                     }
                 }
-                return ExprInfo { ty: b.returns.ty, dim };
+                let ty = match args::select_typed(b, args.len(), &|i| kws[i], &|i| types[i]) {
+                    args::Selection::Form(form, _) if builtins::symbolic_form(b, form) => None,
+                    _ => b.returns.ty,
+                };
+                return ExprInfo { ty, dim };
             }
             if builtins::constant(name).is_some() {
                 self.not_callable(Type::Num, callee.span);
@@ -1092,6 +1096,8 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
                 Err(Some("compare sizes with norm(…) or single entries with v[i]".into()))
             }
         }
+        // symbolic arithmetic: the result is a number again when every symbol cancels
+        _ if (a == Sym || b == Sym) && !never(a) && !never(b) && a != Bool && b != Bool => Ok(None),
         _ if never(a) || never(b) || a == Bool || b == Bool => Err(None),
         BinOp::Add | BinOp::Sub => match (a, b) {
             (Num, Num) => Ok(Some(Num)),

@@ -311,8 +311,17 @@ impl Interp {
                 }
             }
             Stmt::Set { key, value, .. } => {
-                if &*key.name == "angles" {
-                    host.output().printer.degrees = &*value.name == "deg";
+                use robo_engine::symbolic::Notation;
+                match &*key.name {
+                    "angles" => host.output().printer.degrees = &*value.name == "deg",
+                    "notation" => {
+                        host.output().printer.notation = match &*value.name {
+                            "ascii" => Notation::Ascii,
+                            "latex" => Notation::Latex,
+                            _ => Notation::Unicode,
+                        }
+                    }
+                    _ => {}
                 }
             }
             Stmt::Expr(e) => {
@@ -1033,8 +1042,11 @@ impl Interp {
         // magnitudes name the one that made it
         let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
         let mut rest = Vec::new();
+        let mut named = Vec::new();
         for ((v, a), slot) in values.iter().zip(args).zip(slots) {
-            if b.forms[form][slot].variadic {
+            if let (true, Some(n)) = (b.forms[form][slot].keywords, &a.name) {
+                named.push((n.name.clone(), v.clone(), arg_span(a)));
+            } else if b.forms[form][slot].variadic {
                 rest.push((v.clone(), arg_span(a)));
             } else {
                 call_args[slot] = Some((v.clone(), arg_span(a)));
@@ -1051,6 +1063,7 @@ impl Interp {
                 form,
                 args: call_args,
                 rest,
+                named,
                 warnings: &mut warnings,
                 dir,
                 caps: caps.clone(),

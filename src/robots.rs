@@ -10,7 +10,7 @@ use nalgebra::DVector;
 use crate::diag::{did_you_mean, Diag};
 use crate::syntax::units::Dim;
 use crate::syntax::*;
-use crate::value::{DhTable, RobotValue, Value};
+use crate::value::{DhTable, RobotValue, SymCells, SymValue, Value};
 use robo_engine::model::chain::Iso;
 use robo_engine::model::dh::{self, Convention, DhRow};
 use robo_engine::model::JointKind;
@@ -284,6 +284,7 @@ pub fn build_dh(
         dh: Some(DhTable { convention, rows }),
         configs: Vec::new(),
         collision_radius: None,
+        symbolic: None,
     })
 }
 
@@ -359,6 +360,7 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
     let mut dyn_rows: Vec<(Vec<(dynamics_table::DynColumn, Value, Span)>, Span)> = Vec::new();
     let mut gravity: Option<nalgebra::Vector3<f64>> = None;
     let mut collision_radius = value.as_ref().and_then(|v| v.collision_radius);
+    let mut sym: SymCells = value.as_ref().and_then(|v| v.symbolic.as_deref().cloned()).unwrap_or_default();
     for item in &def.items {
         match item {
             RobotItem::Dynamics { header, rows, span } => {
@@ -377,11 +379,17 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
                     for (col, cell) in cols.iter().zip(&row.cells) {
                         cells.push((*col, cx.eval(cell)?, cell.span));
                     }
+                    dynamics_table::take_symbols(&mut cells, &mut sym)?;
                     dyn_rows.push((cells, row.span));
                 }
             }
             RobotItem::Gravity(e) => match cx.eval(e)? {
                 Value::Vector(g) if g.len() == 3 => gravity = Some(nalgebra::Vector3::new(g[0], g[1], g[2])),
+                Value::Sym(g) if matches!(&*g, SymValue::Matrix(m) if (m.rows, m.cols) == (3, 1)) => {
+                    let SymValue::Matrix(m) = &*g else { unreachable!("matched a matrix") };
+                    sym.gravity = Some([m.data[0].clone(), m.data[1].clone(), m.data[2].clone()]);
+                    gravity = Some(nalgebra::Vector3::zeros());
+                }
                 other => {
                     return Err(Diag::error(
                         "robo::robot::gravity",
@@ -469,7 +477,20 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
                         amax: None,
                     };
                     for (col, cell) in &shape.constants {
-                        let x = number(cx, cell)?;
+                        let x = match cx.eval(cell)? {
+                            Value::Sym(e) if matches!(&*e, SymValue::Scalar(_)) => {
+                                let SymValue::Scalar(e) = &*e else { unreachable!("matched a scalar") };
+                                let c = match col {
+                                    Column::Theta => 0,
+                                    Column::D => 1,
+                                    Column::A => 2,
+                                    _ => 3,
+                                };
+                                sym.dh.push((k, c, e.clone()));
+                                0.0
+                            }
+                            _ => number(cx, cell)?,
+                        };
                         match col {
                             Column::Theta => r.theta = x,
                             Column::D => r.d = x,
@@ -574,6 +595,12 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
         }
     };
     v.title = def.title.clone().or(v.title);
+    let no_symbols = sym.dh.is_empty()
+        && sym.mass.is_empty()
+        && sym.com.is_empty()
+        && sym.inertia.is_empty()
+        && sym.gravity.is_none();
+    v.symbolic = if no_symbols { None } else { Some(Rc::new(sym)) };
     v.collision_radius = collision_radius;
     if !dyn_rows.is_empty() {
         let (links, warnings) = dynamics_table::links(v.robot.n(), v.robot.links().to_vec(), &dyn_rows)?;

@@ -7,6 +7,7 @@ mod map;
 mod path;
 mod print;
 mod robot;
+mod sym;
 mod table;
 mod trajectory;
 mod world;
@@ -21,7 +22,8 @@ pub use json::to_json;
 pub use map::{pair, point, MapPathValue, MapValue, MAP_FIELDS, MAP_PATH_FIELDS};
 pub use path::{problem, CSpaceValue, PathValue, RoadmapValue, CSPACE_FIELDS, PATH_FIELDS, ROADMAP_FIELDS};
 pub use print::{format_number, Printer};
-pub use robot::{DhTable, RobotValue, ROBOT_FIELDS};
+pub use robot::{DhTable, RobotValue, SymCells, ROBOT_FIELDS};
+pub use sym::{lagrange_field, lagrange_text, matrix_text, SymValue, LAGRANGE_FIELDS};
 pub use table::Table;
 pub use trajectory::{follow_text, TrajValue, Which, TRAJ_FIELDS};
 pub use world::{WorldValue, WORLD_FIELDS};
@@ -89,6 +91,10 @@ pub enum Value {
     Roadmap(Rc<RoadmapValue>),
     /// An expected value that accepts several answers (`reaches`, `any_of`), for the tasks of an exercise.
     Expect(Rc<Expectation>),
+    /// A symbolic expression or matrix (`sym("l1")`, `fk(robot)` without q).
+    Sym(Rc<SymValue>),
+    /// The equations of motion of a chain by Lagrange (`lagrange(robot)`).
+    Lagrange(Rc<robo_engine::symbolic::Lagrange>),
 }
 
 /// A builtin function by identity: its index in the registry (`builtins::all()`) and its name. Values refer
@@ -161,6 +167,10 @@ pub enum Type {
     Roadmap,
     /// C-space grid
     CSpace,
+    /// symbolic expression or matrix
+    Sym,
+    /// Lagrange equations of motion
+    Lagrange,
 }
 
 impl Type {
@@ -190,6 +200,8 @@ impl Type {
             Type::Expect => "expectation",
             Type::Roadmap => "roadmap",
             Type::CSpace => "cspace",
+            Type::Sym => "expression",
+            Type::Lagrange => "equations",
         }
     }
 
@@ -242,6 +254,8 @@ impl Value {
             Value::Expect(_) => Type::Expect,
             Value::Roadmap(_) => Type::Roadmap,
             Value::CSpace(_) => Type::CSpace,
+            Value::Sym(_) => Type::Sym,
+            Value::Lagrange(_) => Type::Lagrange,
         }
     }
 
@@ -264,6 +278,8 @@ impl Value {
             Value::MapPath(_) => MAP_PATH_FIELDS,
             Value::Roadmap(_) => ROADMAP_FIELDS,
             Value::CSpace(_) => CSPACE_FIELDS,
+            Value::Sym(_) => &["p", "R"],
+            Value::Lagrange(_) => LAGRANGE_FIELDS,
             _ => &[],
         };
         let mut names: Vec<String> = fixed.iter().map(|s| s.to_string()).collect();

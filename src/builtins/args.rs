@@ -64,7 +64,12 @@ pub fn match_form<'k>(form: &[Param], n: usize, kw: &dyn Fn(usize) -> Option<&'k
                 }
             }
             Some(name) => {
-                let Some(idx) = form.iter().position(|p| p.name == name) else {
+                let Some(idx) = form.iter().position(|p| p.name == name && !p.keywords) else {
+                    if let Some(idx) = form.iter().position(|p| p.keywords) {
+                        filled |= bit(idx);
+                        slots.push(idx);
+                        continue;
+                    }
                     return Err(ArgError::UnknownKeyword { arg: i, suggestion: None });
                 };
                 if filled & bit(idx) != 0 {
@@ -251,6 +256,8 @@ pub struct Call<'a> {
     pub args: Vec<Option<(Value, Span)>>,
     /// The values of a variadic parameter.
     pub rest: Vec<(Value, Span)>,
+    /// The keyword arguments of a keywords parameter: name, value, span.
+    pub named: Vec<(Rc<str>, Value, Span)>,
     /// Warnings to report after the call.
     pub warnings: &'a mut Vec<Diag>,
     /// The folder of the script making the call (for file arguments).
@@ -537,8 +544,34 @@ impl Call<'_> {
         Ok(())
     }
 
-    /// Argument `i` as a robot.
+    /// Argument `i` as a robot with numbers in every cell (what numeric algorithms need).
     pub fn robot(&self, i: usize) -> Result<Rc<crate::value::RobotValue>, Diag> {
+        let r = self.robot_any(i)?;
+        if let Some(cells) = &r.symbolic {
+            let names: Vec<String> = cells.symbols().iter().map(|n| n.to_string()).collect();
+            return Err(self
+                .error_at(
+                    i,
+                    "robo::sym::robot",
+                    format!(
+                        "`{}` has symbolic parameters ({}): `{}` needs numbers",
+                        r.robot.name,
+                        names.join(", "),
+                        self.builtin.name
+                    ),
+                    "symbolic robot",
+                )
+                .with_help(format!(
+                    "derive symbolically and substitute: subs(fk({}), {}: …, q1: …), or give the cells numbers",
+                    r.robot.name,
+                    names.first().map(String::as_str).unwrap_or("l1")
+                )));
+        }
+        Ok(r)
+    }
+
+    /// Argument `i` as a robot, symbolic cells allowed.
+    pub fn robot_any(&self, i: usize) -> Result<Rc<crate::value::RobotValue>, Diag> {
         match self.value(i)? {
             Value::Robot(r) => Ok(r.clone()),
             v => Err(self.type_error(i, v)),

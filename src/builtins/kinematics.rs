@@ -19,6 +19,9 @@ fn pose_value(p: robo_engine::model::chain::Iso) -> Value {
 }
 
 fn fk_fn(c: &mut Call) -> Result<Value, Diag> {
+    if c.form == 1 {
+        return super::symbolic::fk_symbolic(c, 1);
+    }
     let r = c.robot(0)?;
     let q = c.joints_ref(1, &r)?;
     if c.has(2) {
@@ -90,6 +93,9 @@ fn dh_row_and_q(c: &Call) -> Result<(Rc<RobotValue>, usize, f64), Diag> {
 }
 
 fn dh_matrix(c: &mut Call) -> Result<Value, Diag> {
+    if c.form == 1 {
+        return super::symbolic::dh_matrix_symbolic(c);
+    }
     let (r, i, q) = dh_row_and_q(c)?;
     let table = r.dh.as_ref().expect("checked in dh_row_and_q");
     Ok(pose_value(dh::link_transform(table.convention, &table.rows[i], q)))
@@ -109,6 +115,9 @@ fn jac_frame(c: &Call, i: usize) -> Result<JacobianFrame, Diag> {
 }
 
 fn jacobian_fn(c: &mut Call) -> Result<Value, Diag> {
+    if c.form == 1 {
+        return super::symbolic::jacobian_symbolic(c);
+    }
     let r = c.robot(0)?;
     let q = c.joints(1, &r)?;
     let frame = jac_frame(c, 2)?;
@@ -495,9 +504,12 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin {
         name: "fk",
         family: "kinematics",
-        forms: &[&[ROBOT, Q, opt("frame", PTy::Int, "a frame number 0..n: ⁰Tₖ instead of the tool pose")]],
+        forms: &[
+            &[ROBOT, Q, opt("frame", PTy::Int, "a frame number 0..n: ⁰Tₖ instead of the tool pose")],
+            &[ROBOT, opt("frame", PTy::Int, "a frame number 0..n: ⁰Tₖ instead of the tool pose")],
+        ],
         returns: ret(Type::Pose),
-        summary: "Forward kinematics: the tool pose base·A₁(q₁)⋯Aₙ(qₙ)·tool in the world frame; with frame: k the pose ⁰Tₖ of link frame k (0 is the base).",
+        summary: "Forward kinematics: the tool pose base·A₁(q₁)⋯Aₙ(qₙ)·tool in the world frame; with frame: k the pose ⁰Tₖ of link frame k (0 is the base). Without q: the symbolic matrix in the joint variables (c₁₂, s₁₂ as on the slide).",
         example: "use \"robots/planar2\"; fk(planar2, [30deg, 45deg])",
         reference: "lecture 2, Direkte Kinematik",
         func: fk_fn,
@@ -515,9 +527,12 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin {
         name: "dh_matrix",
         family: "kinematics",
-        forms: &[&[ROBOT, p("i", PTy::Int, "the row of the DH table, 1..n"), p("q", PTy::Any, "the joint value of row i, or the whole joint vector")]],
+        forms: &[
+            &[ROBOT, p("i", PTy::Int, "the row of the DH table, 1..n"), p("q", PTy::Any, "the joint value of row i, or the whole joint vector")],
+            &[ROBOT, p("i", PTy::Int, "the row of the DH table, 1..n")],
+        ],
         returns: ret(Type::Pose),
-        summary: "The link transform Aᵢ = ⁱ⁻¹Tᵢ of row i: Rz(θ)·Tz(d)·Tx(a)·Rx(α) (standard) or Tx(a)·Rx(α)·Rz(θ)·Tz(d) (modified).",
+        summary: "The link transform Aᵢ = ⁱ⁻¹Tᵢ of row i: Rz(θ)·Tz(d)·Tx(a)·Rx(α) (standard) or Tx(a)·Rx(α)·Rz(θ)·Tz(d) (modified). Without q: the symbolic matrix.",
         example: "use \"robots/planar2\"; dh_matrix(planar2, 2, [30deg, 45deg])",
         reference: "lecture 2, Denavit-Hartenberg",
         func: dh_matrix,
@@ -535,9 +550,9 @@ pub static BUILTINS: &[Builtin] = &[
     Builtin {
         name: "jacobian",
         family: "kinematics",
-        forms: &[&[ROBOT, Q, opt("frame", PTy::Str, "\"base\" (default, the world frame) or \"tool\"")]],
+        forms: &[&[ROBOT, Q, opt("frame", PTy::Str, "\"base\" (default, the world frame) or \"tool\"")], &[ROBOT]],
         returns: ret(Type::Matrix),
-        summary: "The 6×n geometric Jacobian, rows [v; ω] (linear first): column i is [zᵢ × (pₑ − oᵢ); zᵢ] for a revolute joint and [zᵢ; 0] for a prismatic one.",
+        summary: "The 6×n geometric Jacobian, rows [v; ω] (linear first): column i is [zᵢ × (pₑ − oᵢ); zᵢ] for a revolute joint and [zᵢ; 0] for a prismatic one. Without q: the symbolic Jacobian in the world frame.",
         example: "use \"robots/planar2\"; jacobian(planar2, [30deg, 45deg])",
         reference: "lecture 2, Berechnung der Jacobi-Matrix",
         func: jacobian_fn,

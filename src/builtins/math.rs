@@ -41,6 +41,35 @@ fn map(c: &mut Call, f: fn(f64) -> f64, domain: Domain) -> Result<Value, Diag> {
             }
             Ok(Value::matrix(out))
         }
+        Value::Sym(s) => {
+            let f: fn(
+                &robo_engine::symbolic::Expr,
+            ) -> Result<robo_engine::symbolic::Expr, robo_engine::symbolic::SymError> = match c.builtin.name {
+                "sin" => |e| e.sin(),
+                "cos" => |e| e.cos(),
+                "exp" => |e| e.exp(),
+                _ => {
+                    return Err(c
+                        .error_at(
+                            0,
+                            "robo::sym::unsupported",
+                            format!("`{}` of a symbolic expression has no closed form here", c.builtin.name),
+                            "symbolic",
+                        )
+                        .with_help("symbolic expressions take +, −, *, / by numbers, whole powers, sin, cos and exp"))
+                }
+            };
+            let crate::value::SymValue::Scalar(e) = &**s else {
+                return Err(c.error_at(
+                    0,
+                    "robo::sym::unsupported",
+                    format!("`{}` of a symbolic matrix", c.builtin.name),
+                    "a matrix",
+                ));
+            };
+            let r = f(e).map_err(|err| super::symbolic::sym_error(c, 0, err))?;
+            Ok(crate::value::SymValue::Scalar(r).into_value())
+        }
         v => Err(c.type_error(0, v)),
     }
 }

@@ -167,6 +167,7 @@ fn urdf_fn(c: &mut Call) -> Result<Value, Diag> {
         dh: None,
         configs: vec![("qz".into(), DVector::zeros(n))],
         collision_radius: None,
+        symbolic: None,
     })))
 }
 

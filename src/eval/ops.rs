@@ -5,8 +5,9 @@ use std::rc::Rc;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::syntax::{BinOp, UnOp};
-use crate::value::{format_number, Value};
+use crate::value::{format_number, SymValue, Value};
 use robo_engine::spatial::{dual_quaternion, quaternion};
+use robo_engine::symbolic::{Expr, SymMatrix};
 
 /// Why an operation failed: a message and optional help, placed by the caller.
 #[derive(Debug)]
@@ -73,6 +74,9 @@ fn col(v: &DVector<f64>) -> DMatrix<f64> {
 /// A binary arithmetic, comparison or logical operator.
 pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
     use Value::*;
+    if matches!(a, Sym(_)) || matches!(b, Sym(_)) {
+        return sym_binary(op, a, b);
+    }
     match op {
         BinOp::And | BinOp::Or => match (a, b) {
             (Bool(x), Bool(y)) => Ok(Bool(if op == BinOp::And { *x && *y } else { *x || *y })),
@@ -315,6 +319,7 @@ pub fn equal(a: &Value, b: &Value) -> bool {
         // `[]` is an empty vector; an empty list (no violations, no solutions) equals it
         (List(x), Vector(y)) | (Vector(y), List(x)) => x.is_empty() && y.is_empty(),
         (Range(a1, b1), Range(a2, b2)) => a1 == a2 && b1 == b2,
+        (Sym(x), Sym(y)) => x == y,
         _ => match (a.as_dmatrix(), b.as_dmatrix()) {
             (Some(x), Some(y)) => x == y,
             _ => false,
@@ -338,6 +343,7 @@ pub fn unary(op: UnOp, v: &Value) -> Result<Value, OpError> {
             Ok(DualQuat(Rc::new(nalgebra::DualQuaternion::from_real_and_dual(-d.real, -d.dual))))
         }
         (UnOp::Neg, Range(a, b)) => Ok(Range(-b, -a)),
+        (UnOp::Neg, Sym(e)) => Ok(e.map(&|x| x.neg()).into_value()),
         (UnOp::Neg, _) => Err(err_help(
             "robo::type::operator",
             format!("cannot negate {}", v.ty().phrase()),
@@ -471,4 +477,100 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
             }
         },
     }
+}
+
+/// A value as a symbolic one: numbers, vectors (one column), matrices, rotations and poses (4×4).
+fn as_sym(v: &Value) -> Option<SymValue> {
+    Some(match v {
+        Value::Num(x) | Value::Angle(x) => SymValue::Scalar(Expr::num(*x)),
+        Value::Vector(x) | Value::Angles(x) => {
+            SymValue::Matrix(SymMatrix { rows: x.len(), cols: 1, data: x.iter().map(|v| Expr::num(*v)).collect() })
+        }
+        Value::Sym(s) => (**s).clone(),
+        other => {
+            let m = other.as_dmatrix()?;
+            SymValue::Matrix(SymMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Expr::num(m[(i, j)])))
+        }
+    })
+}
+
+fn sym_shape(v: &SymValue) -> (usize, usize) {
+    match v {
+        SymValue::Scalar(_) => (1, 1),
+        SymValue::Matrix(m) => (m.rows, m.cols),
+    }
+}
+
+/// Arithmetic with a symbolic operand: `+ − * /` and whole powers, on expressions and matrices of them.
+fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
+    if matches!(op, BinOp::Eq | BinOp::Ne) {
+        let eq = match (as_sym(a), as_sym(b)) {
+            (Some(x), Some(y)) => x == y,
+            _ => false,
+        };
+        return Ok(Value::Bool(if op == BinOp::Eq { eq } else { !eq }));
+    }
+    let (Some(x), Some(y)) = (as_sym(a), as_sym(b)) else {
+        return Err(err(
+            "robo::type::operator",
+            format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+        ));
+    };
+    let sym_err = |e: robo_engine::symbolic::SymError| {
+        err_help(
+            "robo::sym::unsupported",
+            e.to_string(),
+            "symbolic expressions are polynomials in symbols, sines, cosines and exponentials",
+        )
+    };
+    use SymValue::{Matrix as M, Scalar as S};
+    let out = match (op, &x, &y) {
+        (BinOp::Add, S(p), S(q)) => S(p.add(q)),
+        (BinOp::Sub, S(p), S(q)) => S(p.sub(q)),
+        (BinOp::Add | BinOp::Sub, M(p), M(q)) => {
+            let s = if op == BinOp::Add { 1.0 } else { -1.0 };
+            M(p.zip(q, |u, v| u.add(&v.scale(s))).ok_or_else(|| size_error(op, sym_shape(&x), sym_shape(&y)))?)
+        }
+        (BinOp::Mul, S(p), S(q)) => S(p.mul(q)),
+        (BinOp::Mul, S(k), M(m)) | (BinOp::Mul, M(m), S(k)) => M(m.map(|e| e.mul(k))),
+        (BinOp::Mul, M(p), M(q)) => {
+            // a pose times a point: the homogeneous transform of [x, y, z]
+            if (p.rows, p.cols, q.rows, q.cols) == (4, 4, 3, 1) {
+                let mut h = q.data.clone();
+                h.push(Expr::num(1.0));
+                let r = p.mul(&SymMatrix { rows: 4, cols: 1, data: h }).expect("4×4 times 4×1");
+                M(SymMatrix { rows: 3, cols: 1, data: r.data[..3].to_vec() })
+            } else {
+                M(p.mul(q).ok_or_else(|| size_error(op, sym_shape(&x), sym_shape(&y)))?)
+            }
+        }
+        (BinOp::Div, S(p), S(q)) => S(p.div(q).map_err(sym_err)?),
+        (BinOp::Div, M(m), S(q)) => {
+            let d =
+                q.as_number().filter(|d| *d != 0.0).ok_or_else(|| sym_err(robo_engine::symbolic::SymError::Divide))?;
+            M(m.map(|e| e.scale(1.0 / d)))
+        }
+        (BinOp::Pow, base, S(k)) => {
+            let k = k.as_number().filter(|k| k.fract() == 0.0 && *k >= 0.0 && *k <= 64.0);
+            let Some(k) = k else { return Err(sym_err(robo_engine::symbolic::SymError::Power)) };
+            match base {
+                S(p) => S(p.powi(k as u32)),
+                M(m) if m.rows == m.cols => {
+                    let mut r = SymMatrix::identity(m.rows);
+                    for _ in 0..k as u32 {
+                        r = r.mul(m).expect("square");
+                    }
+                    M(r)
+                }
+                M(_) => return Err(err("robo::math::power", "only a square matrix has powers")),
+            }
+        }
+        _ => {
+            return Err(err(
+                "robo::type::operator",
+                format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+            ))
+        }
+    };
+    Ok(out.into_value())
 }

@@ -6,7 +6,8 @@ use nalgebra::{DMatrix, DVector};
 
 use crate::diag::{did_you_mean, Diag};
 use crate::syntax::{Expr, Ident, Span};
-use crate::value::{format_number, Value};
+use crate::value::{format_number, SymValue, Value};
+use robo_engine::symbolic::SymMatrix;
 
 /// `[…]`: numbers make a vector, equal-length vectors make a matrix of rows, anything else a list.
 pub fn list_value(values: Vec<Value>, exprs: &[Expr]) -> Result<Value, Diag> {
@@ -35,7 +36,57 @@ pub fn list_value(values: Vec<Value>, exprs: &[Expr]) -> Result<Value, Diag> {
         }
         return Ok(Value::matrix(DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j])));
     }
+    if let Some(v) = symbolic_list(&values, exprs)? {
+        return Ok(v);
+    }
     Ok(Value::list(values))
+}
+
+/// `[l1, 0, 0]` with a symbol in it: a symbolic vector; rows of such vectors: a symbolic matrix.
+fn symbolic_list(values: &[Value], exprs: &[Expr]) -> Result<Option<Value>, Diag> {
+    use robo_engine::symbolic::Expr as E;
+    if !values.iter().any(|v| matches!(v, Value::Sym(_))) {
+        return Ok(None);
+    }
+    let scalar = |v: &Value| match v {
+        Value::Num(x) => Some(E::num(*x)),
+        Value::Sym(s) => match &**s {
+            SymValue::Scalar(e) => Some(e.clone()),
+            SymValue::Matrix(_) => None,
+        },
+        _ => None,
+    };
+    if let Some(data) = values.iter().map(scalar).collect::<Option<Vec<E>>>() {
+        return Ok(Some(Value::Sym(std::rc::Rc::new(SymValue::Matrix(SymMatrix { rows: data.len(), cols: 1, data })))));
+    }
+    let column = |v: &Value| -> Option<Vec<E>> {
+        match v {
+            Value::Vector(x) => Some(x.iter().map(|x| E::num(*x)).collect()),
+            Value::Sym(s) => match &**s {
+                SymValue::Matrix(m) if m.cols == 1 => Some(m.data.clone()),
+                _ => None,
+            },
+            _ => None,
+        }
+    };
+    let Some(rows) = values.iter().map(column).collect::<Option<Vec<Vec<E>>>>() else {
+        return Ok(None);
+    };
+    let n = rows[0].len();
+    if let Some(bad) = rows.iter().position(|r| r.len() != n) {
+        return Err(Diag::error(
+            "robo::value::ragged",
+            format!(
+                "the rows of a matrix must have one length: row 1 has {n}, row {} has {}",
+                bad + 1,
+                rows[bad].len()
+            ),
+            exprs[bad].span,
+            entries(rows[bad].len()),
+        ));
+    }
+    let m = SymMatrix::from_fn(rows.len(), n, |i, j| rows[i][j].clone());
+    Ok(Some(Value::Sym(std::rc::Rc::new(SymValue::Matrix(m)))))
 }
 
 fn entries(n: usize) -> String {
@@ -158,6 +209,31 @@ pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -
                 (false, false) => Value::matrix(DMatrix::from_fn(rows.len(), cols.len(), |r, c| m[(rows[r], cols[c])])),
             })
         }
+        (Value::Sym(sym), _) if matches!(&**sym, SymValue::Matrix(_)) => {
+            let SymValue::Matrix(m) = &**sym else { unreachable!("matched a matrix") };
+            let (rows, cols) = match indices {
+                [i] if m.cols == 1 => (select(i, m.rows, "a vector")?.0, vec![0]),
+                [i, j] => {
+                    (select(i, m.rows, "the rows of a matrix")?.0, select(j, m.cols, "the columns of a matrix")?.0)
+                }
+                _ => {
+                    return Err(Diag::error(
+                        "robo::value::index",
+                        format!("a symbolic {}×{} matrix takes two indices [row, column]", m.rows, m.cols),
+                        span,
+                        format!("{} indices", indices.len()),
+                    ))
+                }
+            };
+            let out = SymMatrix::from_fn(rows.len(), cols.len(), |r, c| m.at(rows[r], cols[c]).clone());
+            Ok(if out.rows == 1 && out.cols == 1 {
+                SymValue::Scalar(out.data[0].clone()).into_value()
+            } else if out.rows == 1 {
+                SymValue::Matrix(out.transpose()).into_value()
+            } else {
+                SymValue::Matrix(out).into_value()
+            })
+        }
         (Value::Matrix(_) | Value::Rotation(_) | Value::Pose(_), [i]) => Err(Diag::error(
             "robo::value::index",
             format!("{} takes two indices [row, column]", target.ty().phrase()),
@@ -195,6 +271,15 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::DualQuat(d), "dual") => Some(Value::Quat(Rc::new(d.dual))),
         (Value::Range(a, _), "lo") => Some(Value::Num(*a)),
         (Value::Range(_, b), "hi") => Some(Value::Num(*b)),
+        (Value::Sym(sym), "p" | "t" | "R") => match &**sym {
+            SymValue::Matrix(m) if (m.rows, m.cols) == (4, 4) => Some(if f == "R" {
+                SymValue::Matrix(SymMatrix::from_fn(3, 3, |i, j| m.at(i, j).clone())).into_value()
+            } else {
+                SymValue::Matrix(SymMatrix::from_fn(3, 1, |i, _| m.at(i, 3).clone())).into_value()
+            }),
+            _ => None,
+        },
+        (Value::Lagrange(l), _) => crate::value::lagrange_field(l, f),
         (Value::Robot(r), _) => r.field(f),
         (Value::Sim(s), _) => s.field(f),
         (Value::Trajectory(t), _) => t.field(f),

@@ -2,7 +2,7 @@
 //! values, and the physical checks (mass ≥ 0, inertia symmetric and positive semidefinite; a warning when
 //! the principal moments break the triangle inequality, as textbook models often do).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{DVector, Matrix3, Vector3};
 
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
@@ -221,4 +221,78 @@ pub fn links(
         base[k].drive = drive;
     }
     Ok((base, warnings))
+}
+
+/// Takes the symbolic cells of one dynamics row (`| 1 | m1 | [-lc1, 0, 0] | [0, 0, I1, 0, 0, 0] |`) into `sym`,
+/// leaving valid numeric placeholders behind (the robot is then for symbolic derivations only).
+pub fn take_symbols(cells: &mut [(DynColumn, Value, Span)], sym: &mut crate::value::SymCells) -> Result<(), Diag> {
+    use crate::value::SymValue;
+    use robo_engine::symbolic::Expr;
+    let link = cells.iter().find_map(|(c, v, _)| match (c, v) {
+        (DynColumn::Link, Value::Num(x)) if x.fract() == 0.0 && *x >= 1.0 => Some(*x as usize),
+        _ => None,
+    });
+    for (col, v, span) in cells.iter_mut() {
+        let Value::Sym(s) = v else { continue };
+        let Some(k) = link else { return Ok(()) };
+        let bad = |what: &str| {
+            Diag::error(
+                "robo::dynamics::cell",
+                format!(
+                    "a symbolic {what} must be {}",
+                    match what {
+                        "mass" => "one expression",
+                        "com" => "a vector of three expressions [x, y, z]",
+                        _ => "[Ixx, Iyy, Izz, Ixy, Iyz, Ixz], [Ixx, Iyy, Izz] or a 3×3 matrix",
+                    }
+                ),
+                *span,
+                "not that shape",
+            )
+        };
+        let column: Option<Vec<Expr>> = match &**s {
+            SymValue::Matrix(m) if m.cols == 1 => Some(m.data.clone()),
+            _ => None,
+        };
+        match col {
+            DynColumn::Mass => {
+                let SymValue::Scalar(e) = &**s else { return Err(bad("mass")) };
+                sym.mass.push((k, e.clone()));
+                *v = Value::Num(1.0);
+            }
+            DynColumn::Com => {
+                let Some(c) = column.filter(|c| c.len() == 3) else { return Err(bad("com")) };
+                sym.com.push((k, [c[0].clone(), c[1].clone(), c[2].clone()]));
+                *v = Value::vector(DVector::zeros(3));
+            }
+            DynColumn::Inertia => {
+                let z = Expr::zero;
+                let i: [[Expr; 3]; 3] = match (&**s, column) {
+                    (_, Some(x)) if x.len() == 6 => [
+                        [x[0].clone(), x[3].clone(), x[5].clone()],
+                        [x[3].clone(), x[1].clone(), x[4].clone()],
+                        [x[5].clone(), x[4].clone(), x[2].clone()],
+                    ],
+                    (_, Some(x)) if x.len() == 3 => {
+                        [[x[0].clone(), z(), z()], [z(), x[1].clone(), z()], [z(), z(), x[2].clone()]]
+                    }
+                    (SymValue::Matrix(m), None) if (m.rows, m.cols) == (3, 3) => {
+                        std::array::from_fn(|r| std::array::from_fn(|c| m.at(r, c).clone()))
+                    }
+                    _ => return Err(bad("inertia")),
+                };
+                sym.inertia.push((k, i));
+                *v = Value::vector(DVector::from_vec(vec![1.0, 1.0, 1.0, 0.0, 0.0, 0.0]));
+            }
+            _ => {
+                return Err(Diag::error(
+                    "robo::dynamics::cell",
+                    "drive parameters (Jm, G, B, Tc) are numbers: Lagrange's equations cover the rigid bodies",
+                    *span,
+                    "symbolic",
+                ))
+            }
+        }
+    }
+    Ok(())
 }

@@ -79,6 +79,16 @@ pub fn to_json(value: &Value) -> Json {
             "columns": t.names,
             "data": (0..t.rows()).map(|r| t.cols.iter().map(|c| num(c[r])).collect::<Vec<_>>()).collect::<Vec<_>>(),
         }),
+        Value::Sym(s) => json!({
+            "ascii": s.text(robo_engine::symbolic::Notation::Ascii, 0),
+            "latex": s.text(robo_engine::symbolic::Notation::Latex, 0),
+            "symbols": s.symbols().iter().map(|n| n.to_string()).collect::<Vec<_>>(),
+        }),
+        Value::Lagrange(l) => json!({
+            "T": robo_engine::symbolic::print::to_string(&l.kinetic, robo_engine::symbolic::Notation::Ascii),
+            "V": robo_engine::symbolic::print::to_string(&l.potential, robo_engine::symbolic::Notation::Ascii),
+            "tau": l.tau.iter().map(|t| robo_engine::symbolic::print::to_string(t, robo_engine::symbolic::Notation::Ascii)).collect::<Vec<_>>(),
+        }),
         Value::Robot(r) => {
             let limits: Vec<Json> = r
                 .robot

@@ -45,6 +45,8 @@ pub fn format_number(x: f64) -> String {
 pub struct Printer {
     /// Print angles in degrees (`set angles deg`).
     pub degrees: bool,
+    /// How symbolic expressions print (`set notation ascii`).
+    pub notation: robo_engine::symbolic::Notation,
 }
 
 impl Printer {
@@ -123,6 +125,8 @@ impl Printer {
             Value::Trajectory(t) => t.describe(),
             Value::Method(t, w) => format!("{} of {}", w.name(), t.describe()),
             Value::Table(t) => t.describe(),
+            Value::Sym(s) => s.text(self.notation, indent),
+            Value::Lagrange(l) => crate::value::lagrange_text(l, self.notation, indent),
         }
     }
 
@@ -153,7 +157,7 @@ impl Printer {
                 "limits".into(),
             ]];
             let mut j = 0;
-            for row in &table.rows {
+            for (k, row) in table.rows.iter().enumerate() {
                 let (tag, theta, d) = match row.joint {
                     Some(robo_engine::model::JointKind::Revolute) => {
                         j += 1;
@@ -172,7 +176,18 @@ impl Printer {
                     (Some((lo, hi)), _) => format!("{}..{}", format_number(lo), format_number(hi)),
                     (None, _) => "-".into(),
                 };
-                cells.push(vec![tag, theta, d, format_number(row.a), self.angle_or_rad(row.alpha), limits]);
+                let mut row_cells = vec![tag, theta, d, format_number(row.a), self.angle_or_rad(row.alpha), limits];
+                // cells bound to symbols print as the expression (after the variable in its own column)
+                for (_, col, e) in r.symbolic.iter().flat_map(|c| c.dh.iter()).filter(|c| c.0 == k) {
+                    let text = robo_engine::symbolic::print::to_string(e, self.notation);
+                    let own = matches!(
+                        (col, row.joint),
+                        (0, Some(robo_engine::model::JointKind::Revolute))
+                            | (1, Some(robo_engine::model::JointKind::Prismatic))
+                    );
+                    row_cells[col + 1] = if own { format!("{} + {text}", row.name) } else { text };
+                }
+                cells.push(row_cells);
             }
             let widths: Vec<usize> =
                 (0..6).map(|c| cells.iter().map(|r| r[c].chars().count()).max().unwrap_or(1)).collect();

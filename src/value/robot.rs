@@ -7,6 +7,8 @@ use nalgebra::{DMatrix, DVector};
 use super::Value;
 use robo_engine::model::dh::{self, Convention, DhRow};
 use robo_engine::model::{JointKind, Robot};
+use robo_engine::symbolic::chain::from_dh;
+use robo_engine::symbolic::{Expr, SymChain};
 
 /// A robot value.
 #[derive(Clone, Debug)]
@@ -21,6 +23,39 @@ pub struct RobotValue {
     pub configs: Vec<(String, DVector<f64>)>,
     /// `collision radius r`: a capsule of this radius per link, between consecutive frame origins.
     pub collision_radius: Option<f64>,
+    /// The cells bound to symbols (`| q1 | 0 | l1 | 0 |` with `let l1 = sym("l1")`): the robot is then for
+    /// symbolic derivations only, and its numeric chain holds placeholders.
+    pub symbolic: Option<Rc<SymCells>>,
+}
+
+/// The symbolic cells of a robot definition.
+#[derive(Clone, Debug, Default)]
+pub struct SymCells {
+    /// DH cells: row (0-based), column (0 θ, 1 d, 2 a, 3 α) and the expression. For the joint variable's column
+    /// it is the offset.
+    pub dh: Vec<(usize, usize, Expr)>,
+    /// Masses by link 1..n.
+    pub mass: Vec<(usize, Expr)>,
+    /// Centres of mass by link.
+    pub com: Vec<(usize, [Expr; 3])>,
+    /// Inertias by link.
+    pub inertia: Vec<(usize, [[Expr; 3]; 3])>,
+    /// The gravity vector.
+    pub gravity: Option<[Expr; 3]>,
+}
+
+impl SymCells {
+    /// The symbols of every cell, sorted.
+    pub fn symbols(&self) -> Vec<Rc<str>> {
+        let mut all: Vec<Rc<str>> = self.dh.iter().flat_map(|c| c.2.symbols()).collect();
+        all.extend(self.mass.iter().flat_map(|c| c.1.symbols()));
+        all.extend(self.com.iter().flat_map(|c| c.1.iter().flat_map(Expr::symbols).collect::<Vec<_>>()));
+        all.extend(self.inertia.iter().flat_map(|c| c.1.iter().flatten().flat_map(Expr::symbols).collect::<Vec<_>>()));
+        all.extend(self.gravity.iter().flatten().flat_map(Expr::symbols));
+        all.sort();
+        all.dedup();
+        all
+    }
 }
 
 /// A DH table with its convention.
@@ -33,6 +68,49 @@ pub struct DhTable {
 }
 
 impl RobotValue {
+    /// The chain with symbolic cells, for `fk(robot)`, `jacobian(robot)`, `dh_matrix(robot, i)` and `lagrange`;
+    /// `None` without a DH table.
+    pub fn sym_chain(&self) -> Option<SymChain> {
+        let table = self.dh.as_ref()?;
+        let r = &self.robot;
+        let mut chain = from_dh(table.convention, &table.rows, &r.base, &r.tool, r.links(), &r.gravity);
+        let Some(cells) = &self.symbolic else { return Some(chain) };
+        for (row, col, e) in &cells.dh {
+            let dh_row = &table.rows[*row];
+            let var = || Expr::sym(&dh_row.name);
+            let target = &mut chain.rows[*row];
+            match (col, dh_row.joint) {
+                (0, Some(JointKind::Revolute)) => target.theta = e.add(&var()),
+                (0, _) => target.theta = e.clone(),
+                (1, Some(JointKind::Prismatic)) => target.d = e.add(&var()),
+                (1, _) => target.d = e.clone(),
+                (2, _) => target.a = e.clone(),
+                _ => target.alpha = e.clone(),
+            }
+        }
+        for (k, body) in chain.bodies.iter_mut().enumerate() {
+            let link = k + 1;
+            let given = cells.mass.iter().any(|c| c.0 == link)
+                || cells.com.iter().any(|c| c.0 == link)
+                || cells.inertia.iter().any(|c| c.0 == link);
+            if let Some(b) = body.as_mut().filter(|_| given) {
+                if let Some(m) = cells.mass.iter().find(|c| c.0 == link) {
+                    b.mass = m.1.clone();
+                }
+                if let Some(c) = cells.com.iter().find(|c| c.0 == link) {
+                    b.com = c.1.clone();
+                }
+                if let Some(i) = cells.inertia.iter().find(|c| c.0 == link) {
+                    b.inertia = i.1.clone();
+                }
+            }
+        }
+        if let Some(g) = &cells.gravity {
+            chain.gravity = g.clone();
+        }
+        Some(chain)
+    }
+
     /// The same table read in the other convention (a common student mistake that hints can name).
     pub fn other_convention(&self) -> Option<RobotValue> {
         let table = self.dh.as_ref()?;

@@ -12,9 +12,10 @@ use std::cmp::Ordering;
 use super::expr::{Atom, Expr, Name};
 
 /// How to print.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Notation {
     /// `l₁ c₁₂`, `q̇₁²`, `θ`.
+    #[default]
     Unicode,
     /// `l1*c12`, `qd1^2`, `theta`.
     Ascii,
@@ -51,8 +52,8 @@ impl Ord for NameKey {
 /// One factor of a displayed term.
 #[derive(Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
 enum Factor {
-    /// A parameter (`l1`, `m2`): printed first.
-    Param(NameKey, u32),
+    /// A parameter (`l1`, `m2`): printed first, masses first and then gravity, as textbooks write `m₂ g l₁`.
+    Param(u8, NameKey, u32),
     /// cos (false) or sin (true) of an angle sum.
     Trig(Angle, bool, u32),
     /// A joint variable or its derivatives as a plain factor (`q3`, `qd1`, `qdd2`): printed last.
@@ -92,7 +93,14 @@ fn factor_of(atom: &Atom, p: u32) -> Factor {
     match atom {
         Atom::Sym(n) => match derivative_order(n) {
             Some(k) => Factor::Joint(k, NameKey(n.clone()), p),
-            None => Factor::Param(NameKey(n.clone()), p),
+            None => {
+                let rank = match n.chars().next() {
+                    Some('m') => 0,
+                    Some('g') => 1,
+                    _ => 2,
+                };
+                Factor::Param(rank, NameKey(n.clone()), p)
+            }
         },
         Atom::Cos(n, k) if k.0 == 1.0 => Factor::Trig(Angle(vec![(NameKey(n.clone()), true)]), false, p),
         Atom::Sin(n, k) if k.0 == 1.0 => Factor::Trig(Angle(vec![(NameKey(n.clone()), true)]), true, p),
@@ -308,12 +316,13 @@ pub fn number(x: f64, notation: Notation) -> String {
     }
 }
 
-/// `a` as n/d with d ≤ 12, when it is one to 1e-12.
+/// `a` as n/d with d ≤ 12, when it is one to 1e-12 — except fifths, eighths and tenths, whose decimals are
+/// short and are how lengths are written (0.4 stays 0.4; 1/2 and 1/3 read as fractions).
 fn fraction(a: f64) -> Option<(u64, u64)> {
     if !a.is_finite() || a > 1e12 {
         return None;
     }
-    (1..=12u64).find_map(|d| {
+    [1u64, 2, 3, 4, 6, 7, 9, 11, 12].into_iter().find_map(|d| {
         let n = (a * d as f64).round();
         (((a * d as f64) - n).abs() <= 1e-12 * n.max(1.0)).then_some((n as u64, d))
     })
@@ -392,7 +401,7 @@ fn other_text(a: &Atom, p: u32, notation: Notation) -> String {
 
 fn factor_text(f: &Factor, notation: Notation) -> String {
     match f {
-        Factor::Param(n, p) | Factor::Joint(_, n, p) => format!("{}{}", name(&n.0, notation), power(*p, notation)),
+        Factor::Param(_, n, p) | Factor::Joint(_, n, p) => format!("{}{}", name(&n.0, notation), power(*p, notation)),
         Factor::Trig(a, sin, p) => trig_text(a, *sin, *p, notation),
         Factor::Other(a, p) => other_text(a, *p, notation),
     }
@@ -408,20 +417,13 @@ fn product_text(factors: &[Factor], notation: Notation) -> String {
     if notation != Notation::Unicode {
         return parts.join(sep);
     }
-    // juxtaposition (`l₁c₁₂`) where it is unambiguous: between factors of one letter with marks and indices
+    // juxtaposition (`l₁c₁₂`) where it is unambiguous: every factor one letter with marks and indices
     let short = |p: &str| {
         let mut c = p.chars();
         c.next().is_some_and(char::is_alphabetic)
             && c.all(|c| SUB.contains(&c) || SUP.contains(&c) || ('\u{300}'..='\u{36f}').contains(&c))
     };
-    let mut out = String::new();
-    for (k, p) in parts.iter().enumerate() {
-        if k > 0 && !(short(&parts[k - 1]) && short(p)) {
-            out.push(' ');
-        }
-        out.push_str(p);
-    }
-    out
+    parts.join(if parts.iter().all(|p| short(p)) { "" } else { " " })
 }
 
 /// One term without its sign: `2 l₁ c₁`.
@@ -475,7 +477,7 @@ pub fn collected(e: &Expr, by: &dyn Fn(&str) -> bool, notation: Notation) -> Str
         let key: Vec<Factor> = t
             .factors
             .iter()
-            .filter(|f| matches!(f, Factor::Joint(_, n, _) | Factor::Param(n, _) if by(&n.0)))
+            .filter(|f| matches!(f, Factor::Joint(_, n, _) | Factor::Param(_, n, _) if by(&n.0)))
             .cloned()
             .collect();
         let rest: Vec<Factor> = t.factors.iter().filter(|f| !key.contains(f)).cloned().collect();
@@ -486,9 +488,17 @@ pub fn collected(e: &Expr, by: &dyn Fn(&str) -> bool, notation: Notation) -> Str
         }
     }
     // accelerations, then velocities, then the rest (gravity)
-    let rank = |key: &[Factor]| -> (u8, Vec<Factor>) {
+    // within an order, by the joint indices with their powers: q̇₁², q̇₁q̇₂, q̇₂²
+    let rank = |key: &[Factor]| -> (u8, Vec<NameKey>) {
         let order = key.iter().map(|f| if let Factor::Joint(k, ..) = f { *k } else { 0 }).max();
-        (order.map_or(3, |o| 2 - o.min(2)), key.to_vec())
+        let names = key
+            .iter()
+            .flat_map(|f| match f {
+                Factor::Joint(_, n, p) | Factor::Param(_, n, p) => vec![n.clone(); *p as usize],
+                _ => Vec::new(),
+            })
+            .collect();
+        (order.map_or(3, |o| 2 - o.min(2)), names)
     };
     groups.sort_by(|a, b| rank(&a.0).cmp(&rank(&b.0)));
     let mut parts = Vec::new();
@@ -542,7 +552,8 @@ mod tests {
         assert_eq!(name("qd1", Notation::Unicode), "q̇₁");
         assert_eq!(name("qdd12", Notation::Latex), "\\ddot{q}_{12}");
         assert_eq!(name("theta", Notation::Unicode), "θ");
-        assert_eq!(number(0.1 + 0.2, Notation::Ascii), "3/10");
+        assert_eq!(number(0.1 + 0.2, Notation::Ascii), "0.3");
+        assert_eq!(number(1.0 / 3.0, Notation::Unicode), "1/3");
         assert_eq!(number(0.4318, Notation::Ascii), "0.4318");
         assert_eq!(number(-2.0 / 3.0, Notation::Latex), "-\\frac{2}{3}");
         let e = Expr::sym("lc1").powi(2).mul(&Expr::sym("qd1").powi(2)).scale(0.5);
