@@ -622,6 +622,9 @@ impl Checker {
                     Some(Type::Vector)
                 } else if !infos.is_empty() && infos.iter().all(|i| i.ty == Some(Type::Vector)) {
                     Some(Type::Matrix)
+                } else if infos.iter().any(|i| i.ty == Some(Type::Sym)) {
+                    // a symbolic vector or matrix when every entry is a number or an expression
+                    None
                 } else if infos.iter().any(|i| matches!(i.ty, Some(t) if t != Type::Num && t != Type::Vector)) {
                     Some(Type::List)
                 } else {

@@ -192,6 +192,27 @@ pub static EXPLANATIONS: &[Explanation] = &[
        "robot r {\n  dh standard {\n    | theta | d | a | alpha | vmax |\n    | q1 | 0 | 1 | 0 | -1 |\n  }\n}"),
     e("robo::dh::none", "The robot has no DH table (it came from a URDF), and this needs one: `dh_matrix`, \
        `.modified`.", "let r = urdf(\"robots/ur5.urdf\")\ndh_matrix(r, 1, [0, 0, 0, 0, 0, 0])"),
+    e("robo::sym::unsupported", "The symbolic layer keeps expressions as polynomials in symbols, sines and cosines \
+       of constant multiples of symbols and their sums, and exponentials: what DH products, Jacobians and Lagrange's \
+       equations need. Division by a symbol, roots, tan, and sin of a product of symbols leave that form. Divide by \
+       numbers, or substitute numbers first with subs(…).", "let x = sym(\"x\")\nsin(x * x)"),
+    e("robo::sym::robot", "The robot has DH or dynamics cells bound to symbols, so its numbers are not known and a \
+       numeric algorithm (fk with q, rne, ik, plan) cannot run on it. Derive symbolically (fk(robot), \
+       jacobian(robot), lagrange(robot)) and substitute values with subs(…), or build the robot with numbers.",
+       "let l1 = sym(\"l1\")\nrobot r {\n  dh standard {\n    | theta | d | a  | alpha |\n    | q1    | 0 | l1 | 0     |\n  }\n}\nfk(r, [0])"),
+    e("robo::sym::name", "A symbol is named like a variable: a letter, then letters, digits or _. Names that end in \
+       digits print with subscripts (l1 → l₁), `qd1` and `qdd1` as q̇₁ and q̈₁, Greek names as letters.",
+       "sym(\"2x\")"),
+    e("robo::sym::unknown", "subs(…) was given a name the expression does not contain: usually a typo, or a symbol \
+       that already cancelled. The help lists the symbols it has. Joint values (q1, qd1, qdd1, …) may be given whether \
+       or not an entry depends on them, and `q: [..]`, `qd: [..]` and `qdd: [..]` set q1, q2, … at once.", "let l1 = sym(\"l1\")\nsubs(2 * l1, l: 1)"),
+    e("robo::sym::variable", "diff(e, x) differentiates by one symbol: give its name as a string or the symbol value \
+       itself, not an expression.", "let x = sym(\"x\")\ndiff(x^2, 2 * x)"),
+    e("robo::sym::size", "Symbolic equations of motion grow quickly with the number of joints; robo derives them for \
+       chains of up to six joints. For longer chains rne, mass_matrix and fdyn give the numbers.",
+       "robot r {\n  dh standard {\n    | theta | d | a | alpha |\n    | q1 | 0 | 1 | 0 |\n    | q2 | 0 | 1 | 0 |\n    | q3 | 0 | 1 | 0 |\n    | q4 | 0 | 1 | 0 |\n    | q5 | 0 | 1 | 0 |\n    | q6 | 0 | 1 | 0 |\n    | q7 | 0 | 1 | 0 |\n  }\n}\nlagrange(r)"),
+    e("robo::type::subs", "subs(…) replaces a symbol by a number or by an expression; a vector or matrix cannot stand \
+       for one symbol. For the joint vector write q: [..] (q1, q2, … at once).", "let x = sym(\"x\")\nsubs(x, x: \"one\")"),
     e("robo::dynamics::none", "The robot has no dynamics table, and this needs masses and inertias: rne, \
        mass_matrix, fdyn, simulate. Add `dynamics { | link | mass | com | inertia | … }`.",
        "use \"robots/planar2\"\nmass_matrix(planar2, [0, 0])"),

@@ -53,4 +53,5 @@ stage!(trajectory, "cases/trajectory/**/*.robo");
 stage!(limits, "cases/limits/**/*.robo");
 stage!(world, "cases/world/**/*.robo");
 stage!(map, "cases/map/**/*.robo");
+stage!(symbolic, "cases/symbolic/**/*.robo");
 stage!(exercise, "cases/exercise/**/*.robo");

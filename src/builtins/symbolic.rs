@@ -55,7 +55,10 @@ fn sym_fn(c: &mut Call) -> Result<Value, Diag> {
 
 /// The numbers to substitute, by symbol: keyword arguments `l1: 0.5`, and `q: [..]`, `qd: [..]`, `qdd: [..]`
 /// for the joint vectors when the expression has no symbol of that name.
-fn substitutions(c: &Call, symbols: &[Rc<str>]) -> Result<(Vec<(String, f64)>, Vec<(String, Expr)>), Diag> {
+/// Numbers and expressions to put in for symbols, by name.
+type Substitutions = (Vec<(String, f64)>, Vec<(String, Expr)>);
+
+fn substitutions(c: &Call, symbols: &[Rc<str>]) -> Result<Substitutions, Diag> {
     let mut numbers: Vec<(String, f64)> = Vec::new();
     let mut exprs: Vec<(String, Expr)> = Vec::new();
     let known = |n: &str| symbols.iter().any(|s| &**s == n);
@@ -96,6 +99,8 @@ fn substitutions(c: &Call, symbols: &[Rc<str>]) -> Result<(Vec<(String, f64)>, V
                     numbers.push((format!("{name}{}", k + 1), *x));
                 }
             }
+            // a joint's value may be given whether or not this entry depends on it
+            Value::Num(_) | Value::Angle(_) if is_joint_name(name) => {}
             _ if !known(name) => return Err(unknown()),
             other => {
                 return Err(Diag::error(
@@ -108,6 +113,12 @@ fn substitutions(c: &Call, symbols: &[Rc<str>]) -> Result<(Vec<(String, f64)>, V
         }
     }
     Ok((numbers, exprs))
+}
+
+/// `q3`, `qd3`, `qdd3`: a joint variable, velocity or acceleration.
+fn is_joint_name(n: &str) -> bool {
+    let rest = n.strip_prefix("qdd").or_else(|| n.strip_prefix("qd")).or_else(|| n.strip_prefix('q'));
+    rest.is_some_and(|r| !r.is_empty() && r.chars().all(|c| c.is_ascii_digit()))
 }
 
 fn subs_fn(c: &mut Call) -> Result<Value, Diag> {
@@ -313,7 +324,7 @@ pub static BUILTINS: &[Builtin] = &[
         forms: &[&[p("robot", PTy::Robot, "a robot with a DH and a dynamics table (cells may be symbols)")]],
         returns: ret(Type::Lagrange),
         summary: "The equations of motion by Lagrange: T, V, L = T − V and τᵢ = d/dt ∂L/∂q̇ᵢ − ∂L/∂qᵢ in q, q̇ (qd1, …) and q̈ (qdd1, …); fields .T .V .L .tau .M .C .g with τ = M q̈ + C q̇ + g. Rigid bodies only: motor inertia and friction are not in it.",
-        example: "use \"robots/planar2\"; robot arm from planar2 { dynamics { | link | mass | com | inertia | \n | 1 | 1kg | [-0.5, 0, 0] | [0, 0, 0.1, 0, 0, 0] |\n | 2 | 1kg | [-0.4, 0, 0] | [0, 0, 0.05, 0, 0, 0] | } }; lagrange(arm).M",
+        example: "use \"robots/planar2\"; robot arm from planar2 { dynamics { | link | mass | com | inertia | \n | 1 | 1kg | [-0.5, 0, 0] | [0.05, 0.05, 0.1, 0, 0, 0] |\n | 2 | 1kg | [-0.4, 0, 0] | [0.03, 0.03, 0.05, 0, 0, 0] | } }; lagrange(arm).M",
         reference: "lecture 4, Methode nach Lagrange",
         func: lagrange_fn,
     },

@@ -562,7 +562,7 @@ fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
                     }
                     M(r)
                 }
-                M(_) => return Err(err("robo::math::power", "only a square matrix has powers")),
+                M(_) => return Err(err("robo::type::operator", "only a square matrix has powers")),
             }
         }
         _ => {

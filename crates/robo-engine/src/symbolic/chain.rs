@@ -209,7 +209,7 @@ impl SymChain {
                 .map(|p| q.iter().zip(&qd_e).fold(Expr::zero(), |s, (qj, dj)| s.add(&p.diff(qj).mul(dj))))
                 .collect();
             // ω = Σ over the revolute joints up to i of zⱼ q̇ⱼ, then in the link frame: Rᵀω
-            let mut w = vec![Expr::zero(), Expr::zero(), Expr::zero()];
+            let mut w = [Expr::zero(), Expr::zero(), Expr::zero()];
             for (j, (kind, f)) in axes.iter().enumerate().take(i + 1) {
                 if *kind == JointKind::Revolute {
                     for (r, wr) in w.iter_mut().enumerate() {

@@ -119,7 +119,7 @@ fn display_terms(e: &Expr) -> Vec<Term> {
         })
         .collect();
     while contract_once(&mut terms) {}
-    terms.sort_by(|a, b| term_order(a).cmp(&term_order(b)));
+    terms.sort_by_key(term_order);
     terms
 }
 
@@ -337,10 +337,11 @@ fn angle_text(a: &Angle, notation: Notation) -> (bool, String) {
     }
     let mut s = String::new();
     for (k, (n, plus)) in a.0.iter().enumerate() {
+        let minus = if notation == Notation::Unicode { "−" } else { "-" };
         if k > 0 {
-            s.push_str(if *plus { " + " } else { " - " });
+            s.push_str(&if *plus { " + ".to_string() } else { format!(" {minus} ") });
         } else if !plus {
-            s.push('-');
+            s.push_str(minus);
         }
         s.push_str(&name(&n.0, notation));
     }
@@ -500,7 +501,7 @@ pub fn collected(e: &Expr, by: &dyn Fn(&str) -> bool, notation: Notation) -> Str
             .collect();
         (order.map_or(3, |o| 2 - o.min(2)), names)
     };
-    groups.sort_by(|a, b| rank(&a.0).cmp(&rank(&b.0)));
+    groups.sort_by_key(|a| rank(&a.0));
     let mut parts = Vec::new();
     for (key, inner) in groups {
         if key.is_empty() {
