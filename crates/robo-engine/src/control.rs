@@ -4,3 +4,4 @@
 
 pub mod controllers;
 pub mod simulate;
+pub mod tf;

@@ -1,0 +1,580 @@
+//! Transfer functions G(s) = N(s)/D(s) of single-input single-output systems (lecture chapter 5): the
+//! elementary elements, the block-diagram rules, poles, zeros, stability, DC gain, and exact step and impulse
+//! responses.
+//!
+//! Polynomials are real coefficient vectors in ascending powers (`[a₀, a₁, …]` is a₀ + a₁s + …). Roots are the
+//! eigenvalues of the companion matrix. A product or sum that creates a common root of numerator and
+//! denominator cancels it (to 1e-7 relative), so G·(1/G) is 1 and feedback loops keep their true order.
+//!
+//! Responses are exact, not integrated: in the controllable canonical form ẋ = Ax + Bu, y = Cx + Du, the step
+//! response is y(t) = C·∫₀ᵗ e^{Aτ}dτ·B + D, read off one matrix exponential of the block matrix [[A, B], [0, 0]]·t,
+//! and the impulse response is C·e^{At}·B.
+
+use nalgebra::{Complex, DMatrix};
+
+/// A complex number.
+pub type C64 = Complex<f64>;
+
+/// Why a transfer function cannot be built or used.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TfError {
+    /// The denominator is the zero polynomial.
+    ZeroDenominator,
+    /// A coefficient is not finite.
+    NotFinite,
+    /// More zeros than poles: the response of an improper system has impulses in it.
+    Improper,
+    /// The DC gain of a system with a pole at s = 0 is infinite.
+    Integrating,
+    /// The closed loop is unstable, so there is no steady state.
+    Unstable,
+}
+
+/// A polynomial's coefficients without the highest zero ones (relative to the largest coefficient).
+fn trim(mut p: Vec<f64>) -> Vec<f64> {
+    let scale = p.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    while p.len() > 1 && p.last().is_some_and(|c| c.abs() <= 1e-14 * scale) {
+        p.pop();
+    }
+    if p.is_empty() {
+        p.push(0.0);
+    }
+    p
+}
+
+/// p + q.
+pub fn poly_add(p: &[f64], q: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; p.len().max(q.len())];
+    for (i, c) in p.iter().enumerate() {
+        out[i] += c;
+    }
+    for (i, c) in q.iter().enumerate() {
+        out[i] += c;
+    }
+    trim(out)
+}
+
+/// p · q.
+pub fn poly_mul(p: &[f64], q: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; p.len() + q.len() - 1];
+    for (i, a) in p.iter().enumerate() {
+        for (j, b) in q.iter().enumerate() {
+            out[i + j] += a * b;
+        }
+    }
+    trim(out)
+}
+
+/// p(s) at a complex s (Horner).
+pub fn poly_eval(p: &[f64], s: C64) -> C64 {
+    p.iter().rev().fold(C64::new(0.0, 0.0), |acc, c| acc * s + c)
+}
+
+/// The degree of a trimmed polynomial (0 for constants, the zero polynomial included).
+fn degree(p: &[f64]) -> usize {
+    p.len() - 1
+}
+
+/// The roots of p, from the eigenvalues of its companion matrix, polished by Newton's method; conjugate pairs
+/// exactly conjugate and real roots exactly real. Sorted by real part, then imaginary part.
+pub fn roots(p: &[f64]) -> Vec<C64> {
+    let p = trim(p.to_vec());
+    let n = degree(&p);
+    // roots at s = 0 first: they make the companion matrix's last column zero
+    let zeros = p.iter().take_while(|c| **c == 0.0).count().min(n);
+    let q: Vec<f64> = p[zeros..].to_vec();
+    let m = degree(&q);
+    let mut out: Vec<C64> = vec![C64::new(0.0, 0.0); zeros];
+    if m > 0 {
+        let lead = q[m];
+        let comp = DMatrix::from_fn(m, m, |i, j| {
+            if i == 0 {
+                -q[m - 1 - j] / lead
+            } else if i == j + 1 {
+                1.0
+            } else {
+                0.0
+            }
+        });
+        let dp: Vec<f64> = (1..q.len()).map(|k| q[k] * k as f64).collect();
+        for z in comp.complex_eigenvalues().iter() {
+            // a few Newton steps: eigenvalue solvers leave ~1e-12 errors on clustered roots
+            let mut r = *z;
+            for _ in 0..3 {
+                let f = poly_eval(&q, r);
+                let d = poly_eval(&dp, r);
+                if d.norm() == 0.0 {
+                    break;
+                }
+                let next = r - f / d;
+                if poly_eval(&q, next).norm() < f.norm() {
+                    r = next;
+                } else {
+                    break;
+                }
+            }
+            out.push(r);
+        }
+    }
+    // real roots exactly real; pairs exactly conjugate
+    let scale = out.iter().fold(1.0f64, |m, r| m.max(r.norm()));
+    for r in &mut out {
+        if r.im.abs() <= 1e-10 * scale {
+            r.im = 0.0;
+        }
+    }
+    // by real part (equal within rounding), then imaginary part
+    let key = |r: &C64| ((r.re / (1e-9 * scale)).round(), r.im);
+    out.sort_by(|a, b| key(a).0.total_cmp(&key(b).0).then(key(a).1.total_cmp(&key(b).1)));
+    let mut k = 0;
+    while k + 1 < out.len() {
+        if out[k].im < 0.0 && (out[k] - out[k + 1].conj()).norm() <= 1e-8 * scale {
+            let re = 0.5 * (out[k].re + out[k + 1].re);
+            let im = 0.5 * (out[k + 1].im - out[k].im);
+            out[k] = C64::new(re, -im);
+            out[k + 1] = C64::new(re, im);
+            k += 2;
+        } else {
+            k += 1;
+        }
+    }
+    out
+}
+
+/// The monic real polynomial with these roots (conjugate pairs given both).
+fn from_roots(r: &[C64]) -> Vec<f64> {
+    let mut p: Vec<C64> = vec![C64::new(1.0, 0.0)];
+    for z in r {
+        let mut next = vec![C64::new(0.0, 0.0); p.len() + 1];
+        for (i, c) in p.iter().enumerate() {
+            next[i + 1] += c;
+            next[i] -= c * z;
+        }
+        p = next;
+    }
+    p.iter().map(|c| c.re).collect()
+}
+
+/// A transfer function N(s)/D(s), the denominator monic.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tf {
+    /// N, ascending powers.
+    pub num: Vec<f64>,
+    /// D, ascending powers, highest coefficient 1.
+    pub den: Vec<f64>,
+}
+
+impl Tf {
+    /// N/D from coefficients in ascending powers.
+    pub fn new(num: Vec<f64>, den: Vec<f64>) -> Result<Tf, TfError> {
+        if num.iter().chain(&den).any(|c| !c.is_finite()) {
+            return Err(TfError::NotFinite);
+        }
+        let den = trim(den);
+        let lead = *den.last().unwrap_or(&0.0);
+        if lead == 0.0 {
+            return Err(TfError::ZeroDenominator);
+        }
+        let num = trim(num.iter().map(|c| c / lead).collect());
+        let den = den.iter().map(|c| c / lead).collect();
+        Ok(Tf { num, den })
+    }
+
+    /// A static gain k.
+    pub fn gain(k: f64) -> Tf {
+        Tf { num: vec![k], den: vec![1.0] }
+    }
+
+    /// s.
+    pub fn s() -> Tf {
+        Tf { num: vec![0.0, 1.0], den: vec![1.0] }
+    }
+
+    /// The number when G is a static gain.
+    pub fn as_gain(&self) -> Option<f64> {
+        (self.den.len() == 1 && self.num.len() == 1).then(|| self.num[0] / self.den[0])
+    }
+
+    /// Cancels the roots that numerator and denominator share.
+    fn cancel(self) -> Tf {
+        if degree(&self.num) == 0 || degree(&self.den) == 0 || self.num.iter().all(|c| *c == 0.0) {
+            return self;
+        }
+        let (mut z, mut p) = (roots(&self.num), roots(&self.den));
+        let mut any = false;
+        let mut i = 0;
+        while i < z.len() {
+            let tol = 1e-7 * z[i].norm().max(1.0);
+            if let Some(j) = p.iter().position(|x| (x - z[i]).norm() <= tol) {
+                z.remove(i);
+                p.remove(j);
+                any = true;
+            } else {
+                i += 1;
+            }
+        }
+        if !any {
+            return self;
+        }
+        let k = self.num.last().copied().unwrap_or(0.0);
+        let num: Vec<f64> = from_roots(&z).iter().map(|c| c * k).collect();
+        Tf { num: trim(num), den: trim(from_roots(&p)) }
+    }
+
+    /// G + H (parallel connection).
+    pub fn add(&self, h: &Tf) -> Tf {
+        if self.den == h.den {
+            return Tf { num: poly_add(&self.num, &h.num), den: self.den.clone() };
+        }
+        let num = poly_add(&poly_mul(&self.num, &h.den), &poly_mul(&h.num, &self.den));
+        Tf { num, den: poly_mul(&self.den, &h.den) }.cancel()
+    }
+
+    /// −G.
+    pub fn neg(&self) -> Tf {
+        Tf { num: self.num.iter().map(|c| -c).collect(), den: self.den.clone() }
+    }
+
+    /// G · H (series connection).
+    pub fn mul(&self, h: &Tf) -> Tf {
+        Tf { num: poly_mul(&self.num, &h.num), den: poly_mul(&self.den, &h.den) }.cancel()
+    }
+
+    /// G / H.
+    pub fn div(&self, h: &Tf) -> Result<Tf, TfError> {
+        Tf::new(poly_mul(&self.num, &h.den), poly_mul(&self.den, &h.num)).map(Tf::cancel)
+    }
+
+    /// Gⁿ for a whole n (negative: 1/G⁻ⁿ).
+    pub fn powi(&self, n: i32) -> Result<Tf, TfError> {
+        let mut out = Tf::gain(1.0);
+        for _ in 0..n.unsigned_abs() {
+            out = out.mul(self);
+        }
+        if n < 0 {
+            Tf::gain(1.0).div(&out)
+        } else {
+            Ok(out)
+        }
+    }
+
+    /// The closed loop G / (1 + G·H) of negative feedback through H.
+    pub fn feedback(&self, h: &Tf) -> Result<Tf, TfError> {
+        let num = poly_mul(&self.num, &h.den);
+        let den = poly_add(&poly_mul(&self.den, &h.den), &poly_mul(&self.num, &h.num));
+        Tf::new(num, den).map(Tf::cancel)
+    }
+
+    /// G(s) at a complex s.
+    pub fn eval(&self, s: C64) -> C64 {
+        poly_eval(&self.num, s) / poly_eval(&self.den, s)
+    }
+
+    /// The poles: roots of D.
+    pub fn poles(&self) -> Vec<C64> {
+        roots(&self.den)
+    }
+
+    /// The zeros: roots of N (none for a zero numerator).
+    pub fn zeros(&self) -> Vec<C64> {
+        if self.num.iter().all(|c| *c == 0.0) {
+            return Vec::new();
+        }
+        roots(&self.num)
+    }
+
+    /// The number of poles minus zeros.
+    pub fn relative_degree(&self) -> i64 {
+        degree(&self.den) as i64 - degree(&self.num) as i64
+    }
+
+    /// G(0).
+    pub fn dcgain(&self) -> Result<f64, TfError> {
+        if self.den[0] == 0.0 {
+            return if self.num[0] == 0.0 { Ok(self.cancel_origin().dcgain()?) } else { Err(TfError::Integrating) };
+        }
+        Ok(self.num[0] / self.den[0])
+    }
+
+    fn cancel_origin(&self) -> Tf {
+        let k =
+            self.num.iter().take_while(|c| **c == 0.0).count().min(self.den.iter().take_while(|c| **c == 0.0).count());
+        Tf { num: self.num[k..].to_vec(), den: self.den[k..].to_vec() }
+    }
+
+    /// Stable (every pole strictly in the left half-plane), and the pole that decides it: the one with the
+    /// largest real part.
+    pub fn stability(&self) -> Stability {
+        let poles = self.poles();
+        let Some(worst) = poles.iter().copied().max_by(|a, b| a.re.total_cmp(&b.re)) else {
+            return Stability::Static;
+        };
+        let scale = poles.iter().fold(1.0f64, |m, p| m.max(p.norm()));
+        if worst.re.abs() <= 1e-12 * scale {
+            Stability::Marginal(worst)
+        } else if worst.re < 0.0 {
+            Stability::Stable(worst)
+        } else {
+            Stability::Unstable(worst)
+        }
+    }
+
+    /// The steady-state error of the unity negative-feedback loop around this open loop for a unit step
+    /// (order 0), ramp (1) or parabola (2): 1/(1 + Kp), 1/Kv, 1/Ka; `f64::INFINITY` when the loop cannot follow.
+    pub fn steady_state_error(&self, order: usize) -> Result<f64, TfError> {
+        let closed = self.feedback(&Tf::gain(1.0))?;
+        if !matches!(closed.stability(), Stability::Stable(_) | Stability::Static) {
+            return Err(TfError::Unstable);
+        }
+        // sᵏ·L(s) at s → 0: count the integrators (poles at 0)
+        let (dz, nz) =
+            (self.den.iter().take_while(|c| **c == 0.0).count(), self.num.iter().take_while(|c| **c == 0.0).count());
+        let integrators = dz as i64 - nz as i64;
+        let k = order as i64;
+        if integrators > k {
+            return Ok(0.0);
+        }
+        if integrators < k {
+            return Ok(f64::INFINITY);
+        }
+        let limit = self.num[nz] / self.den[dz];
+        Ok(if k == 0 { 1.0 / (1.0 + limit) } else { 1.0 / limit })
+    }
+
+    /// e^{−Ts} by the Padé approximation of the given order.
+    pub fn pade(t: f64, order: usize) -> Tf {
+        let n = order;
+        let fact = |k: usize| (1..=k).fold(1.0f64, |a, b| a * b as f64);
+        let c: Vec<f64> = (0..=n).map(|k| fact(2 * n - k) * fact(n) / (fact(2 * n) * fact(k) * fact(n - k))).collect();
+        let num: Vec<f64> = (0..=n).map(|k| c[k] * (-t).powi(k as i32)).collect();
+        let den: Vec<f64> = (0..=n).map(|k| c[k] * t.powi(k as i32)).collect();
+        Tf::new(num, den).expect("the Padé denominator is not zero")
+    }
+
+    /// The step (or impulse) response, exact at any time.
+    pub fn response(&self, kind: ResponseKind, duration: f64) -> Result<Response, TfError> {
+        if self.relative_degree() < 0
+            || (kind == ResponseKind::Impulse && self.relative_degree() == 0 && self.num.iter().any(|c| *c != 0.0))
+        {
+            return Err(TfError::Improper);
+        }
+        let n = degree(&self.den);
+        // the biproper part D and the strictly proper rest
+        let d = if self.num.len() == self.den.len() { self.num[n] } else { 0.0 };
+        let c: Vec<f64> = (0..n).map(|i| self.num.get(i).copied().unwrap_or(0.0) - d * self.den[i]).collect();
+        // ẋ = A x + B u in the controllable canonical form: x = [z, ż, …], B = e_n
+        let a = DMatrix::from_fn(n, n, |i, j| {
+            if i + 1 == j {
+                1.0
+            } else if i + 1 == n {
+                -self.den[j]
+            } else {
+                0.0
+            }
+        });
+        Ok(Response { a, c, d, kind, duration })
+    }
+}
+
+/// The step or impulse response.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ResponseKind {
+    /// To a unit step at t = 0.
+    Step,
+    /// To a unit impulse at t = 0 (the derivative of the step response).
+    Impulse,
+}
+
+/// Stable, marginally stable or unstable, with the deciding pole.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Stability {
+    /// No poles (a static gain).
+    Static,
+    /// Every pole has a negative real part; the slowest.
+    Stable(C64),
+    /// The rightmost pole lies on the imaginary axis.
+    Marginal(C64),
+    /// A pole in the right half-plane.
+    Unstable(C64),
+}
+
+/// A response, evaluated exactly by matrix exponentials.
+#[derive(Clone, Debug)]
+pub struct Response {
+    a: DMatrix<f64>,
+    c: Vec<f64>,
+    d: f64,
+    /// Step or impulse.
+    pub kind: ResponseKind,
+    /// How long it is sampled and drawn (s).
+    pub duration: f64,
+}
+
+impl Response {
+    /// The state x(t) after a unit step (x(0) = 0): ∫₀ᵗ e^{Aτ}dτ·B, and for an impulse e^{At}·B.
+    fn state(&self, t: f64) -> Vec<f64> {
+        let n = self.a.nrows();
+        if n == 0 {
+            return Vec::new();
+        }
+        match self.kind {
+            ResponseKind::Step => {
+                let mut m = DMatrix::zeros(n + 1, n + 1);
+                m.view_mut((0, 0), (n, n)).copy_from(&(&self.a * t));
+                m[(n - 1, n)] = t;
+                let e = m.exp();
+                (0..n).map(|i| e[(i, n)]).collect()
+            }
+            ResponseKind::Impulse => {
+                let e = (&self.a * t).exp();
+                (0..n).map(|i| e[(i, n - 1)]).collect()
+            }
+        }
+    }
+
+    /// y(t), ẏ(t), ÿ(t) for t ≥ 0 (0 before the input starts). At t = 0 an impulse response is its limit from the
+    /// right.
+    pub fn eval(&self, t: f64) -> (f64, f64, f64) {
+        if t < 0.0 {
+            return (0.0, 0.0, 0.0);
+        }
+        let n = self.a.nrows();
+        let x = self.state(t);
+        let u = if self.kind == ResponseKind::Step { 1.0 } else { 0.0 };
+        // ẋ = A x + B u, ẍ = A ẋ (u constant for t > 0)
+        let mut xd: Vec<f64> = (0..n).map(|i| (0..n).map(|j| self.a[(i, j)] * x[j]).sum()).collect();
+        if n > 0 {
+            xd[n - 1] += u;
+        }
+        let xdd: Vec<f64> = (0..n).map(|i| (0..n).map(|j| self.a[(i, j)] * xd[j]).sum()).collect();
+        let dot = |v: &[f64]| v.iter().zip(&self.c).map(|(a, b)| a * b).sum::<f64>();
+        (dot(&x) + self.d * u, dot(&xd), dot(&xdd))
+    }
+
+    /// The final value, when the response settles (all poles stable).
+    pub fn settles(&self) -> bool {
+        let poles = roots(&{
+            let n = self.a.nrows();
+            let mut p: Vec<f64> = (0..n).map(|j| -self.a[(n - 1, j)]).collect();
+            p.push(1.0);
+            p
+        });
+        poles.iter().all(|p| p.re < 0.0)
+    }
+}
+
+/// Magnitude (dB) and phase (degrees, unwrapped, starting in (−180°, 180°]) of G(jω) at each ω.
+pub fn bode(g: &Tf, omega: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let mut mag = Vec::with_capacity(omega.len());
+    let mut phase: Vec<f64> = Vec::with_capacity(omega.len());
+    for &w in omega {
+        let v = g.eval(C64::new(0.0, w));
+        mag.push(20.0 * v.norm().log10());
+        let mut p = v.arg().to_degrees();
+        if let Some(prev) = phase.last() {
+            while p - prev > 180.0 {
+                p -= 360.0;
+            }
+            while p - prev < -180.0 {
+                p += 360.0;
+            }
+        }
+        phase.push(p);
+    }
+    (mag, phase)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: f64, b: f64, tol: f64) -> bool {
+        (a - b).abs() <= tol
+    }
+
+    #[test]
+    fn roots_of_known_polynomials() {
+        // (s + 1)(s + 2)(s² + 2s + 5): −1, −2, −1 ± 2i
+        let p = poly_mul(&poly_mul(&[1.0, 1.0], &[2.0, 1.0]), &[5.0, 2.0, 1.0]);
+        let r = roots(&p);
+        let want = [C64::new(-2.0, 0.0), C64::new(-1.0, -2.0), C64::new(-1.0, 0.0), C64::new(-1.0, 2.0)];
+        assert_eq!(r.len(), 4);
+        for (a, b) in r.iter().zip(&want) {
+            assert!((a - b).norm() < 1e-12, "{r:?}");
+        }
+        assert_eq!(roots(&[0.0, 0.0, 1.0]), vec![C64::new(0.0, 0.0); 2]);
+    }
+
+    #[test]
+    fn block_diagram_rules_cancel_common_roots() {
+        let g = Tf::new(vec![1.0], vec![2.0, 3.0, 1.0]).unwrap(); // 1/((s+1)(s+2))
+        let one = g.mul(&Tf::gain(1.0).div(&g).unwrap());
+        assert_eq!(one.as_gain(), Some(1.0));
+        // 1/(s+1) + 1/(s+2) = (2s + 3)/((s+1)(s+2))
+        let a = Tf::new(vec![1.0], vec![1.0, 1.0]).unwrap().add(&Tf::new(vec![1.0], vec![2.0, 1.0]).unwrap());
+        assert_eq!(a, Tf::new(vec![3.0, 2.0], vec![2.0, 3.0, 1.0]).unwrap());
+        // K/s in unity feedback: K/(s + K)
+        let cl = Tf::new(vec![4.0], vec![0.0, 1.0]).unwrap().feedback(&Tf::gain(1.0)).unwrap();
+        assert_eq!(cl, Tf::new(vec![4.0], vec![4.0, 1.0]).unwrap());
+    }
+
+    #[test]
+    fn step_responses_equal_their_closed_forms() {
+        // PT1: K(1 − e^{−t/T})
+        let (k, tau) = (2.5, 0.4);
+        let pt1 = Tf::new(vec![k], vec![1.0, tau]).unwrap().response(ResponseKind::Step, 3.0).unwrap();
+        for t in [0.0, 0.1, 0.4, 1.0, 2.7] {
+            let (y, yd, _) = pt1.eval(t);
+            assert!(close(y, k * (1.0 - (-t / tau).exp()), 1e-12), "{t}");
+            assert!(close(yd, k / tau * (-t / tau).exp(), 1e-11));
+        }
+        // underdamped PT2: ω²/(s² + 2ζωs + ω²)
+        let (w, z) = (3.0f64, 0.2f64);
+        let wd = w * (1.0 - z * z).sqrt();
+        let pt2 = Tf::new(vec![w * w], vec![w * w, 2.0 * z * w, 1.0]).unwrap();
+        let step = pt2.response(ResponseKind::Step, 5.0).unwrap();
+        let imp = pt2.response(ResponseKind::Impulse, 5.0).unwrap();
+        for t in [0.05, 0.5, 1.3, 4.0, 9.0] {
+            let phi = (z / (1.0 - z * z).sqrt()).atan();
+            let y =
+                1.0 - (-z * w * t).exp() / (1.0 - z * z).sqrt() * (wd * t + std::f64::consts::FRAC_PI_2 - phi).sin();
+            assert!(close(step.eval(t).0, y, 1e-11), "{t}: {} vs {y}", step.eval(t).0);
+            let g = w / (1.0 - z * z).sqrt() * (-z * w * t).exp() * (wd * t).sin();
+            assert!(close(imp.eval(t).0, g, 1e-11));
+            assert!(close(step.eval(t).1, g, 1e-11), "ẏ of the step is the impulse response");
+        }
+        // a biproper lead: (s + 2)/(s + 1) starts at 1 and ends at 2
+        let lead = Tf::new(vec![2.0, 1.0], vec![1.0, 1.0]).unwrap().response(ResponseKind::Step, 5.0).unwrap();
+        assert!(close(lead.eval(0.0).0, 1.0, 1e-15) && close(lead.eval(30.0).0, 2.0, 1e-12));
+        assert_eq!(Tf::s().response(ResponseKind::Step, 1.0).unwrap_err(), TfError::Improper);
+    }
+
+    #[test]
+    fn gains_stability_and_errors() {
+        let g = Tf::new(vec![6.0], vec![6.0, 5.0, 1.0]).unwrap();
+        assert_eq!(g.dcgain(), Ok(1.0));
+        assert!(matches!(g.stability(), Stability::Stable(p) if close(p.re, -2.0, 1e-12)));
+        assert!(matches!(Tf::new(vec![1.0], vec![-1.0, 1.0]).unwrap().stability(), Stability::Unstable(_)));
+        assert!(matches!(Tf::new(vec![1.0], vec![1.0, 0.0, 1.0]).unwrap().stability(), Stability::Marginal(_)));
+        assert_eq!(Tf::new(vec![1.0], vec![0.0, 1.0]).unwrap().dcgain(), Err(TfError::Integrating));
+        // type 0: 1/(1 + Kp); type 1: 0 for a step, 1/Kv for a ramp
+        assert!(close(g.steady_state_error(0).unwrap(), 0.5, 1e-15));
+        let l = Tf::new(vec![4.0], vec![0.0, 2.0, 1.0]).unwrap(); // 4/(s(s+2)): Kv = 2
+        assert_eq!(l.steady_state_error(0), Ok(0.0));
+        assert!(close(l.steady_state_error(1).unwrap(), 0.5, 1e-15), "{:?}", l.steady_state_error(1));
+        assert_eq!(l.steady_state_error(2), Ok(f64::INFINITY));
+    }
+
+    #[test]
+    fn pade_matches_the_delay_at_low_frequency() {
+        let p = Tf::pade(0.5, 3);
+        for w in [0.1, 1.0, 2.0] {
+            let v = p.eval(C64::new(0.0, w));
+            assert!(close(v.norm(), 1.0, 1e-12), "all-pass");
+            assert!(close(v.arg(), -0.5 * w, 1e-4 * (1.0 + w.powi(7))), "{w}: {}", v.arg());
+        }
+        let (mag, phase) = bode(&Tf::new(vec![1.0], vec![1.0, 1.0]).unwrap(), &[1.0, 1000.0]);
+        assert!(close(mag[0], -10.0 * 2f64.log10(), 1e-12) && close(phase[0], -45.0, 1e-12));
+        assert!(close(phase[1], -90.0, 0.1));
+    }
+}
