@@ -17,6 +17,7 @@ pub(crate) mod planning;
 mod plot;
 mod spatial;
 pub(crate) mod symbolic;
+mod tf;
 pub mod trajectory;
 mod urdf;
 
@@ -299,6 +300,7 @@ pub fn all() -> &'static [&'static Builtin] {
         v.extend(urdf::BUILTINS.iter());
         v.extend(dynamics::BUILTINS.iter());
         v.extend(symbolic::BUILTINS.iter());
+        v.extend(tf::BUILTINS.iter());
         v.extend(control::BUILTINS.iter());
         v.extend(trajectory::BUILTINS.iter());
         v.extend(collision::BUILTINS.iter());

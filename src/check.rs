@@ -1100,7 +1100,13 @@ fn static_binary(op: BinOp, a: Type, b: Type) -> Result<Option<Type>, Option<Str
             }
         }
         // symbolic arithmetic: the result is a number again when every symbol cancels
-        _ if (a == Sym || b == Sym) && !never(a) && !never(b) && a != Bool && b != Bool => Ok(None),
+        _ if matches!(a, Sym | Tf | Complex) || matches!(b, Sym | Tf | Complex) => {
+            if never(a) || never(b) || a == Bool || b == Bool {
+                Err(None)
+            } else {
+                Ok(None)
+            }
+        }
         _ if never(a) || never(b) || a == Bool || b == Bool => Err(None),
         BinOp::Add | BinOp::Sub => match (a, b) {
             (Num, Num) => Ok(Some(Num)),

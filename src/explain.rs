@@ -192,6 +192,10 @@ pub static EXPLANATIONS: &[Explanation] = &[
        "robot r {\n  dh standard {\n    | theta | d | a | alpha | vmax |\n    | q1 | 0 | 1 | 0 | -1 |\n  }\n}"),
     e("robo::dh::none", "The robot has no DH table (it came from a URDF), and this needs one: `dh_matrix`, \
        `.modified`.", "let r = urdf(\"robots/ur5.urdf\")\ndh_matrix(r, 1, [0, 0, 0, 0, 0, 0])"),
+    e("robo::tf::invalid", "A transfer function cannot be built or used this way: a zero denominator, a time \
+       constant that is not positive, the response of an improper system (more zeros than poles: a PID's pure D part \
+       on its own), the DC gain of an integrator, or the steady state of an unstable loop. The message says which.",
+       "let s = tf(\"s\")\nstep(s + 1)"),
     e("robo::sym::unsupported", "The symbolic layer keeps expressions as polynomials in symbols, sines and cosines \
        of constant multiples of symbols and their sums, and exponentials: what DH products, Jacobians and Lagrange's \
        equations need. Division by a symbol, roots, tan, and sin of a product of symbols leave that form. Divide by \

@@ -688,3 +688,77 @@ fn format_tick(x: f64) -> String {
 pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
 }
+
+/// The Bode plot: magnitude (dB) above phase (°), both over log ω with a line per decade.
+pub fn bode_svg(omega: &[f64], mag: &[f64], phase: &[f64], title: &str) -> String {
+    let (w, ph, left, top) = (720.0, 230.0, 70.0, 40.0);
+    let pw = w - left - 30.0;
+    let (lo, hi) = (omega[0].log10(), omega[omega.len() - 1].log10());
+    let x = |om: f64| left + (om.log10() - lo) / (hi - lo) * pw;
+    let mut svg = format!(
+        r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{}" font-family="sans-serif" font-size="12"><rect width="100%" height="100%" fill="white"/>"##,
+        2.0 * ph + top + 70.0
+    );
+    let title_line = title.lines().filter(|l| !l.trim().is_empty()).skip(1).map(str::trim).collect::<Vec<_>>();
+    let _ = write!(
+        svg,
+        r##"<text x="{left}" y="22" font-size="14">Bode plot of G(s) = ({}) / ({})</text>"##,
+        title_line.first().unwrap_or(&""),
+        title_line.get(2).unwrap_or(&"")
+    );
+    for (k, (data, label)) in [(mag, "magnitude (dB)"), (phase, "phase (°)")].into_iter().enumerate() {
+        let y0 = top + k as f64 * (ph + 30.0);
+        let (mut dlo, mut dhi) =
+            data.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(*v), b.max(*v)));
+        if dhi - dlo <= 1e-9 || !dhi.is_finite() || !dlo.is_finite() {
+            dlo -= 1.0;
+            dhi += 1.0;
+        }
+        let step = nice_step((dhi - dlo) / 5.0);
+        let (dlo, dhi) = ((dlo / step).floor() * step, (dhi / step).ceil() * step);
+        let y = |v: f64| y0 + ph - (v - dlo) / (dhi - dlo) * ph;
+        let _ = write!(svg, r##"<rect x="{left}" y="{y0}" width="{pw}" height="{ph}" fill="none" stroke="#888"/>"##);
+        let mut v = dlo;
+        while v <= dhi + 1e-9 * step {
+            let _ = write!(
+                svg,
+                r##"<line x1="{left}" x2="{:.1}" y1="{yy:.1}" y2="{yy:.1}" stroke="#ddd"/><text x="{:.1}" y="{:.1}" text-anchor="end">{}</text>"##,
+                left + pw,
+                left - 6.0,
+                y(v) + 4.0,
+                format_tick(v),
+                yy = y(v)
+            );
+            v += step;
+        }
+        for d in lo.floor() as i32..=hi.ceil() as i32 {
+            let om = 10f64.powi(d);
+            if om.log10() < lo - 1e-9 || om.log10() > hi + 1e-9 {
+                continue;
+            }
+            let _ = write!(
+                svg,
+                r##"<line x1="{xx:.1}" x2="{xx:.1}" y1="{y0}" y2="{:.1}" stroke="#ddd"/><text x="{xx:.1}" y="{:.1}" text-anchor="middle">{}</text>"##,
+                y0 + ph,
+                y0 + ph + 15.0,
+                format_tick(om),
+                xx = x(om)
+            );
+        }
+        let pts: Vec<String> = omega.iter().zip(data).map(|(om, v)| format!("{:.1},{:.1}", x(*om), y(*v))).collect();
+        let _ = write!(
+            svg,
+            r##"<polyline points="{}" fill="none" stroke="#3465a4" stroke-width="2"/><text x="14" y="{:.1}" transform="rotate(-90 14 {:.1})" text-anchor="middle">{label}</text>"##,
+            pts.join(" "),
+            y0 + ph / 2.0,
+            y0 + ph / 2.0
+        );
+    }
+    let _ = write!(
+        svg,
+        r##"<text x="{:.1}" y="{:.1}" text-anchor="middle">ω (rad/s)</text></svg>"##,
+        left + pw / 2.0,
+        2.0 * ph + top + 60.0
+    );
+    svg
+}

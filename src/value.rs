@@ -9,6 +9,7 @@ mod print;
 mod robot;
 mod sym;
 mod table;
+mod tf;
 mod trajectory;
 mod world;
 
@@ -25,6 +26,7 @@ pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, SymCells, ROBOT_FIELDS};
 pub use sym::{lagrange_field, lagrange_text, matrix_text, SymValue, LAGRANGE_FIELDS};
 pub use table::Table;
+pub use tf::{complex_text, tf_text, tf_value};
 pub use trajectory::{follow_text, TrajValue, Which, TRAJ_FIELDS};
 pub use world::{WorldValue, WORLD_FIELDS};
 
@@ -95,6 +97,10 @@ pub enum Value {
     Sym(Rc<SymValue>),
     /// The equations of motion of a chain by Lagrange (`lagrange(robot)`).
     Lagrange(Rc<robo_engine::symbolic::Lagrange>),
+    /// A transfer function G(s) (`tf`, `s = tf("s")`, `pt1`, `feedback`, …).
+    Tf(Rc<robo_engine::control::tf::Tf>),
+    /// A complex number (poles and zeros).
+    Complex(robo_engine::control::tf::C64),
 }
 
 /// A builtin function by identity: its index in the registry (`builtins::all()`) and its name. Values refer
@@ -171,6 +177,10 @@ pub enum Type {
     Sym,
     /// Lagrange equations of motion
     Lagrange,
+    /// transfer function
+    Tf,
+    /// complex number
+    Complex,
 }
 
 impl Type {
@@ -202,6 +212,8 @@ impl Type {
             Type::CSpace => "cspace",
             Type::Sym => "expression",
             Type::Lagrange => "equations",
+            Type::Tf => "transfer_function",
+            Type::Complex => "complex",
         }
     }
 
@@ -220,6 +232,8 @@ impl Type {
     pub fn phrase(self) -> String {
         let name = match self {
             Type::DualQuat => "dual quaternion",
+            Type::Tf => "transfer function",
+            Type::Complex => "complex number",
             t => t.name(),
         };
         let article = if name.starts_with(['a', 'e', 'i', 'o', 'u']) { "an" } else { "a" };
@@ -256,6 +270,8 @@ impl Value {
             Value::CSpace(_) => Type::CSpace,
             Value::Sym(_) => Type::Sym,
             Value::Lagrange(_) => Type::Lagrange,
+            Value::Tf(_) => Type::Tf,
+            Value::Complex(_) => Type::Complex,
         }
     }
 
@@ -280,6 +296,8 @@ impl Value {
             Value::CSpace(_) => CSPACE_FIELDS,
             Value::Sym(_) => &["p", "R"],
             Value::Lagrange(_) => LAGRANGE_FIELDS,
+            Value::Tf(_) => &["num", "den", "order"],
+            Value::Complex(_) => &["re", "im", "abs", "arg"],
             _ => &[],
         };
         let mut names: Vec<String> = fixed.iter().map(|s| s.to_string()).collect();

@@ -54,4 +54,5 @@ stage!(limits, "cases/limits/**/*.robo");
 stage!(world, "cases/world/**/*.robo");
 stage!(map, "cases/map/**/*.robo");
 stage!(symbolic, "cases/symbolic/**/*.robo");
+stage!(control, "cases/control/**/*.robo");
 stage!(exercise, "cases/exercise/**/*.robo");

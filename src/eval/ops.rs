@@ -77,6 +77,12 @@ pub fn binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
     if matches!(a, Sym(_)) || matches!(b, Sym(_)) {
         return sym_binary(op, a, b);
     }
+    if matches!(a, Tf(_)) || matches!(b, Tf(_)) {
+        return tf_binary(op, a, b);
+    }
+    if matches!(a, Complex(_)) || matches!(b, Complex(_)) {
+        return complex_binary(op, a, b);
+    }
     match op {
         BinOp::And | BinOp::Or => match (a, b) {
             (Bool(x), Bool(y)) => Ok(Bool(if op == BinOp::And { *x && *y } else { *x || *y })),
@@ -320,6 +326,8 @@ pub fn equal(a: &Value, b: &Value) -> bool {
         (List(x), Vector(y)) | (Vector(y), List(x)) => x.is_empty() && y.is_empty(),
         (Range(a1, b1), Range(a2, b2)) => a1 == a2 && b1 == b2,
         (Sym(x), Sym(y)) => x == y,
+        (Tf(x), Tf(y)) => x == y,
+        (Complex(x), Complex(y)) => x == y,
         _ => match (a.as_dmatrix(), b.as_dmatrix()) {
             (Some(x), Some(y)) => x == y,
             _ => false,
@@ -344,6 +352,8 @@ pub fn unary(op: UnOp, v: &Value) -> Result<Value, OpError> {
         }
         (UnOp::Neg, Range(a, b)) => Ok(Range(-b, -a)),
         (UnOp::Neg, Sym(e)) => Ok(e.map(&|x| x.neg()).into_value()),
+        (UnOp::Neg, Tf(g)) => Ok(crate::value::tf_value(g.neg())),
+        (UnOp::Neg, Complex(z)) => Ok(Complex(-z)),
         (UnOp::Neg, _) => Err(err_help(
             "robo::type::operator",
             format!("cannot negate {}", v.ty().phrase()),
@@ -573,4 +583,85 @@ fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
         }
     };
     Ok(out.into_value())
+}
+
+/// A number or transfer function as one (a number is a static gain).
+fn as_tf(v: &Value) -> Option<robo_engine::control::tf::Tf> {
+    match v {
+        Value::Num(x) | Value::Angle(x) => Some(robo_engine::control::tf::Tf::gain(*x)),
+        Value::Tf(g) => Some((**g).clone()),
+        _ => None,
+    }
+}
+
+/// The block-diagram algebra: `+` parallel, `*` series, `/` and whole powers.
+fn tf_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
+    let (Some(x), Some(y)) = (as_tf(a), as_tf(b)) else {
+        return Err(err_help(
+            "robo::type::operator",
+            format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+            "transfer functions combine with numbers and each other: + (parallel), * (series), /, ^",
+        ));
+    };
+    let tf_err = |e: robo_engine::control::tf::TfError| err("robo::tf::invalid", format!("{e:?}").to_lowercase());
+    let out = match op {
+        BinOp::Eq | BinOp::Ne => return Ok(Value::Bool((x == y) == (op == BinOp::Eq))),
+        BinOp::Add => x.add(&y),
+        BinOp::Sub => x.add(&y.neg()),
+        BinOp::Mul => x.mul(&y),
+        BinOp::Div => {
+            if y.num.iter().all(|c| *c == 0.0) {
+                return Err(err("robo::math::division_by_zero", "division by a zero transfer function"));
+            }
+            x.div(&y).map_err(tf_err)?
+        }
+        BinOp::Pow => match y.as_gain() {
+            Some(k) if k.fract() == 0.0 && k.abs() <= 64.0 && !matches!(b, Value::Tf(_)) => {
+                if k < 0.0 && x.num.iter().all(|c| *c == 0.0) {
+                    return Err(err("robo::math::division_by_zero", "a negative power of a zero transfer function"));
+                }
+                x.powi(k as i32).map_err(tf_err)?
+            }
+            _ => return Err(err("robo::type::operator", "a transfer function takes whole powers: G^2, s^-1")),
+        },
+        _ => {
+            return Err(err(
+                "robo::type::operator",
+                format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+            ))
+        }
+    };
+    Ok(crate::value::tf_value(out))
+}
+
+/// Arithmetic on complex numbers (and real ones with them).
+fn complex_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
+    use robo_engine::control::tf::C64;
+    let c = |v: &Value| match v {
+        Value::Num(x) | Value::Angle(x) => Some(C64::new(*x, 0.0)),
+        Value::Complex(z) => Some(*z),
+        _ => None,
+    };
+    let (Some(x), Some(y)) = (c(a), c(b)) else {
+        return Err(err(
+            "robo::type::operator",
+            format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+        ));
+    };
+    let z = match op {
+        BinOp::Eq | BinOp::Ne => return Ok(Value::Bool((x == y) == (op == BinOp::Eq))),
+        BinOp::Add => x + y,
+        BinOp::Sub => x - y,
+        BinOp::Mul => x * y,
+        BinOp::Div if y.norm() == 0.0 => return Err(err("robo::math::division_by_zero", "division by zero")),
+        BinOp::Div => x / y,
+        BinOp::Pow if y.im == 0.0 && y.re.fract() == 0.0 && y.re.abs() <= 1024.0 => x.powi(y.re as i32),
+        _ => {
+            return Err(err(
+                "robo::type::operator",
+                format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
+            ))
+        }
+    };
+    Ok(if z.im == 0.0 { Value::Num(z.re) } else { Value::Complex(z) })
 }

@@ -79,6 +79,11 @@ pub fn to_json(value: &Value) -> Json {
             "columns": t.names,
             "data": (0..t.rows()).map(|r| t.cols.iter().map(|c| num(c[r])).collect::<Vec<_>>()).collect::<Vec<_>>(),
         }),
+        Value::Tf(g) => json!({
+            "num": g.num.iter().rev().map(|c| num(*c)).collect::<Vec<_>>(),
+            "den": g.den.iter().rev().map(|c| num(*c)).collect::<Vec<_>>(),
+        }),
+        Value::Complex(z) => json!({"re": num(z.re), "im": num(z.im)}),
         Value::Sym(s) => json!({
             "ascii": s.text(robo_engine::symbolic::Notation::Ascii, 0),
             "latex": s.text(robo_engine::symbolic::Notation::Latex, 0),

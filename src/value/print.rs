@@ -127,6 +127,8 @@ impl Printer {
             Value::Table(t) => t.describe(),
             Value::Sym(s) => s.text(self.notation, indent),
             Value::Lagrange(l) => crate::value::lagrange_text(l, self.notation, indent),
+            Value::Tf(g) => crate::value::tf_text(g, indent),
+            Value::Complex(z) => crate::value::complex_text(*z),
         }
     }
 

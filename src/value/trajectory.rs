@@ -116,6 +116,7 @@ impl TrajValue {
             Trajectory::Bezier { curve, .. } => format!(" (degree {})", curve.degree()),
             Trajectory::Cartesian(c) => format!(" ({} checked samples)", c.grid_t.len()),
             Trajectory::Sequence(s) => format!(" ({} moves)", s.parts.len()),
+            Trajectory::Response(_) => " (exact at every t; sampled and drawn over that time)".to_string(),
         };
         let kind = if self.kind == "sequence" && matches!(t, Trajectory::Cartesian(_)) {
             "blended sequence"

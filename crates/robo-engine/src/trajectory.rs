@@ -115,6 +115,8 @@ pub enum Trajectory {
     Cartesian(Box<Cartesian>),
     /// Moves one after the other, overlapping where they are blended.
     Sequence(Sequence),
+    /// The step or impulse response of a transfer function (one coordinate: the output y).
+    Response(Box<crate::control::tf::Response>),
 }
 
 /// Moves one after the other: part k starts at `starts[k]`; where parts overlap, their displacements from
@@ -156,6 +158,7 @@ impl Trajectory {
             Trajectory::Bezier { curve, .. } => curve.dim(),
             Trajectory::Cartesian(c) => c.dof(),
             Trajectory::Sequence(s) => s.parts[0].dof(),
+            Trajectory::Response(_) => 1,
         }
     }
 
@@ -169,6 +172,7 @@ impl Trajectory {
             Trajectory::Sequence(s) => {
                 s.starts.iter().zip(&s.parts).map(|(st, p)| st + p.duration()).fold(0.0, f64::max)
             }
+            Trajectory::Response(r) => r.duration,
         }
     }
 
@@ -194,6 +198,8 @@ impl Trajectory {
                 c.eval_from(t, &seed, &mut ws, q, qd, qdd)?;
             }
             Trajectory::Sequence(s) => s.eval(t, q, qd, qdd)?,
+            // a response is not clamped to its duration: it is defined for every t ≥ 0
+            Trajectory::Response(r) => (q[0], qd[0], qdd[0]) = r.eval(t),
         }
         Ok(())
     }

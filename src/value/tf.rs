@@ -1,0 +1,71 @@
+//! Transfer functions and complex numbers as values: printed as on the slide, a fraction of polynomials in s.
+
+use std::rc::Rc;
+
+use super::{format_number, Value};
+use robo_engine::control::tf::{Tf, C64};
+
+/// A transfer function as a value: a static gain is a number.
+pub fn tf_value(g: Tf) -> Value {
+    match g.as_gain() {
+        Some(k) => Value::Num(k),
+        None => Value::Tf(Rc::new(g)),
+    }
+}
+
+/// A polynomial in s, highest power first: `s² + 2s + 1`.
+pub fn poly_text(p: &[f64]) -> String {
+    const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let mut out = String::new();
+    for (k, c) in p.iter().enumerate().rev() {
+        if *c == 0.0 && p.len() != 1 {
+            continue;
+        }
+        let mag = c.abs();
+        let coef = if k > 0 && mag == 1.0 { String::new() } else { format_number(mag) };
+        let power = match k {
+            0 => String::new(),
+            1 => "s".to_string(),
+            _ => format!(
+                "s{}",
+                k.to_string().chars().map(|d| SUP[d.to_digit(10).unwrap_or(0) as usize]).collect::<String>()
+            ),
+        };
+        let sign = if *c < 0.0 { "−" } else { "+" };
+        if out.is_empty() {
+            if *c < 0.0 {
+                out.push('−');
+            }
+        } else {
+            out.push_str(&format!(" {sign} "));
+        }
+        out.push_str(&coef);
+        out.push_str(&power);
+    }
+    if out.is_empty() {
+        "0".into()
+    } else {
+        out
+    }
+}
+
+/// `transfer function` and the fraction below, centred, indented by `indent`.
+pub fn tf_text(g: &Tf, indent: usize) -> String {
+    let (n, d) = (poly_text(&g.num), poly_text(&g.den));
+    let w = n.chars().count().max(d.chars().count());
+    let centre = |s: &str| format!("{}{s}", " ".repeat((w - s.chars().count()) / 2));
+    let pad = " ".repeat(indent + 2);
+    format!("transfer function\n{pad}{}\n{pad}{}\n{pad}{}", centre(&n), "─".repeat(w), centre(&d))
+}
+
+/// `−1 + 2i`; real numbers without the imaginary part.
+pub fn complex_text(z: C64) -> String {
+    if z.im == 0.0 {
+        return format_number(z.re);
+    }
+    let im = format!("{}i", format_number(z.im.abs()));
+    if z.re == 0.0 {
+        return if z.im < 0.0 { format!("-{im}") } else { im };
+    }
+    format!("{} {} {im}", format_number(z.re), if z.im < 0.0 { "-" } else { "+" })
+}
