@@ -8,6 +8,7 @@ use crate::diag::Diag;
 use crate::syntax::units::Dim;
 use crate::value::{format_number, tf_value, TrajValue, Type, Value};
 use robo_engine::control::tf::{self, ResponseKind, Stability, Tf, TfError, C64};
+use robo_engine::symbolic::laplace::{self, LaplaceError};
 use robo_engine::trajectory::Trajectory;
 
 /// Argument `i` as a transfer function (a number is a static gain).
@@ -291,6 +292,59 @@ fn bode_fn(c: &mut Call) -> Result<Value, Diag> {
     Ok(Value::Str(file))
 }
 
+fn time_var(c: &Call, i: usize) -> Result<String, Diag> {
+    Ok(if c.has(i) { c.str(i)?.to_string() } else { "t".to_string() })
+}
+
+fn laplace_error(c: &Call, i: usize, e: LaplaceError) -> Diag {
+    match e {
+        LaplaceError::Symbol(n) => c
+            .error_at(
+                i,
+                "robo::sym::unknown",
+                format!("`{n}` has no value: the transform needs numbers besides the time `t`"),
+                "a symbol",
+            )
+            .with_help(format!("substitute it first: laplace(subs(f, {n}: …))")),
+        LaplaceError::Impulse(d) => c
+            .error_at(
+                i,
+                "robo::tf::invalid",
+                format!("this G is biproper: its inverse has the impulse {}·δ(t)", format_number(d)),
+                "biproper",
+            )
+            .with_help(format!("ilaplace(G - {}) gives the rest", format_number(d))),
+        LaplaceError::Improper => tf_error(c, i, TfError::Improper),
+    }
+}
+
+fn laplace_fn(c: &mut Call) -> Result<Value, Diag> {
+    let f = match c.value(0)? {
+        Value::Num(x) => robo_engine::symbolic::Expr::num(*x),
+        Value::Sym(s) => match &**s {
+            crate::value::SymValue::Scalar(e) => e.clone(),
+            crate::value::SymValue::Matrix(_) => {
+                return Err(c.error_at(
+                    0,
+                    "robo::type::argument",
+                    "laplace takes one expression, not a matrix",
+                    "a matrix",
+                ))
+            }
+        },
+        other => return Err(c.type_error(0, other)),
+    };
+    let t = time_var(c, 1)?;
+    laplace::laplace(&f, &t).map(tf_value).map_err(|e| laplace_error(c, 0, e))
+}
+
+fn ilaplace_fn(c: &mut Call) -> Result<Value, Diag> {
+    let g = tf_arg(c, 0)?;
+    let t = time_var(c, 1)?;
+    let f = laplace::ilaplace(&g, &t).map_err(|e| laplace_error(c, 0, e))?;
+    Ok(crate::value::SymValue::Scalar(f).into_value())
+}
+
 const G: super::Param = p("G", PTy::Any, "a transfer function (a number is a static gain)");
 
 /// The control-theory builtins.
@@ -489,5 +543,25 @@ pub static BUILTINS: &[Builtin] = &[
         example: "bode(pt2(1, 0.5s, 0.3), \"bode.svg\")",
         reference: "lecture 5, Frequenzgang",
         func: bode_fn,
+    },
+    Builtin {
+        name: "laplace",
+        family: "control theory",
+        forms: &[&[p("f", PTy::Any, "an expression in t: constants, tⁿ, exp(a*t), sin(w*t), cos(w*t), their products and sums"), opt("var", PTy::Str, "the time variable's name (default \"t\")")]],
+        returns: RET_ANY,
+        summary: "The Laplace transform F(s) of the lecture's table (L{1} = 1/s, L{tⁿ} = n!/sⁿ⁺¹, L{e^(−at)} = 1/(s + a), sin, cos, linearity, products by product-to-sum), as a transfer function. The rules for derivatives and integrals: L{f'} = sF − f(0), L{∫f} = F/s.",
+        example: "let t = sym(\"t\"); laplace(t * exp(-2 * t) + sin(3 * t))",
+        reference: "lecture 5, Laplace-Transformation",
+        func: laplace_fn,
+    },
+    Builtin {
+        name: "ilaplace",
+        family: "control theory",
+        forms: &[&[G, opt("var", PTy::Str, "the time variable's name (default \"t\")")]],
+        returns: RET_ANY,
+        summary: "The inverse transform of a strictly proper G(s) by partial fractions: an expression in t (repeated poles give tᵏ e^(pt), complex pairs e^(at)(A cos ωt + B sin ωt)); equal to impulse(G) at every t.",
+        example: "let s = tf(\"s\"); ilaplace(1 / ((s + 1) * (s + 2)))",
+        reference: "lecture 5, Laplace-Transformation",
+        func: ilaplace_fn,
     },
 ];

@@ -419,6 +419,29 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
     use Value::*;
     match (a, b) {
         (Num(x), Num(y)) => Ok(((x - y).abs(), String::new())),
+        // transfer functions by their coefficients (both denominators are monic), numbers as static gains
+        (Tf(_), _) | (_, Tf(_)) if as_tf(a).is_some() && as_tf(b).is_some() => {
+            let (Some(x), Some(y)) = (as_tf(a), as_tf(b)) else { unreachable!("both checked in the guard") };
+            if x.den.len() != y.den.len() || x.num.len() != y.num.len() {
+                return Ok((f64::INFINITY, "in the order".to_string()));
+            }
+            let d = x
+                .num
+                .iter()
+                .zip(&y.num)
+                .chain(x.den.iter().zip(&y.den))
+                .map(|(p, q)| (p - q).abs())
+                .fold(0.0, f64::max);
+            Ok((d, "in the coefficients".to_string()))
+        }
+        (Complex(_), Num(_) | Complex(_)) | (Num(_), Complex(_)) => {
+            let z = |v: &Value| match v {
+                Complex(z) => *z,
+                Num(x) => robo_engine::control::tf::C64::new(*x, 0.0),
+                _ => robo_engine::control::tf::C64::new(f64::NAN, 0.0),
+            };
+            Ok(((z(a) - z(b)).norm(), String::new()))
+        }
         (Bool(x), Bool(y)) => Ok((if x == y { 0.0 } else { f64::INFINITY }, String::new())),
         (Str(x), Str(y)) => Ok((if x == y { 0.0 } else { f64::INFINITY }, String::new())),
         (Vector(x), Vector(y)) => {

@@ -10,6 +10,7 @@
 
 pub mod chain;
 pub mod expr;
+pub mod laplace;
 pub mod print;
 
 pub use chain::{Lagrange, SymBody, SymChain, SymRow};

@@ -65,6 +65,26 @@ pub fn poly_mul(p: &[f64], q: &[f64]) -> Vec<f64> {
     trim(out)
 }
 
+/// p / q: the quotient and the remainder (q's highest coefficient nonzero).
+pub fn poly_divrem(p: &[f64], q: &[f64]) -> (Vec<f64>, Vec<f64>) {
+    let q = trim(q.to_vec());
+    let (dp, dq) = (p.len() - 1, q.len() - 1);
+    if dp < dq {
+        return (vec![0.0], p.to_vec());
+    }
+    let mut r = p.to_vec();
+    let mut quot = vec![0.0; dp - dq + 1];
+    for k in (0..=dp - dq).rev() {
+        let c = r[k + dq] / q[dq];
+        quot[k] = c;
+        for (j, qj) in q.iter().enumerate() {
+            r[k + j] -= c * qj;
+        }
+    }
+    r.truncate(dq.max(1));
+    (trim(quot), trim(r))
+}
+
 /// p(s) at a complex s (Horner).
 pub fn poly_eval(p: &[f64], s: C64) -> C64 {
     p.iter().rev().fold(C64::new(0.0, 0.0), |acc, c| acc * s + c)
@@ -141,20 +161,6 @@ pub fn roots(p: &[f64]) -> Vec<C64> {
     out
 }
 
-/// The monic real polynomial with these roots (conjugate pairs given both).
-fn from_roots(r: &[C64]) -> Vec<f64> {
-    let mut p: Vec<C64> = vec![C64::new(1.0, 0.0)];
-    for z in r {
-        let mut next = vec![C64::new(0.0, 0.0); p.len() + 1];
-        for (i, c) in p.iter().enumerate() {
-            next[i + 1] += c;
-            next[i] -= c * z;
-        }
-        p = next;
-    }
-    p.iter().map(|c| c.re).collect()
-}
-
 /// A transfer function N(s)/D(s), the denominator monic.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Tf {
@@ -195,36 +201,54 @@ impl Tf {
         (self.den.len() == 1 && self.num.len() == 1).then(|| self.num[0] / self.den[0])
     }
 
-    /// Cancels the roots that numerator and denominator share.
+    /// Cancels the roots that numerator and denominator share, dividing both by the common factors (a complex
+    /// pair as one quadratic), which keeps the other coefficients as accurate as they were.
     fn cancel(self) -> Tf {
         if degree(&self.num) == 0 || degree(&self.den) == 0 || self.num.iter().all(|c| *c == 0.0) {
             return self;
         }
-        let (mut z, mut p) = (roots(&self.num), roots(&self.den));
-        let mut any = false;
-        let mut i = 0;
-        while i < z.len() {
-            let tol = 1e-7 * z[i].norm().max(1.0);
-            if let Some(j) = p.iter().position(|x| (x - z[i]).norm() <= tol) {
-                z.remove(i);
-                p.remove(j);
-                any = true;
-            } else {
-                i += 1;
+        let (z, mut p) = (roots(&self.num), roots(&self.den));
+        let mut factors: Vec<Vec<f64>> = Vec::new();
+        for zi in z.iter().filter(|zi| zi.im >= 0.0) {
+            let tol = 1e-7 * zi.norm().max(1.0);
+            if let Some(j) = p.iter().position(|x| (x - zi).norm() <= tol) {
+                let pj = p.remove(j);
+                if zi.im == 0.0 {
+                    factors.push(vec![-0.5 * (zi.re + pj.re), 1.0]);
+                } else {
+                    if let Some(k) = p.iter().position(|x| (x - zi.conj()).norm() <= tol) {
+                        p.remove(k);
+                    }
+                    let (re, n2) = (0.5 * (zi.re + pj.re), 0.5 * (zi.norm_sqr() + pj.norm_sqr()));
+                    factors.push(vec![n2, -2.0 * re, 1.0]);
+                }
             }
         }
-        if !any {
+        if factors.is_empty() {
             return self;
         }
-        let k = self.num.last().copied().unwrap_or(0.0);
-        let num: Vec<f64> = from_roots(&z).iter().map(|c| c * k).collect();
-        Tf { num: trim(num), den: trim(from_roots(&p)) }
+        let (mut num, mut den) = (self.num, self.den);
+        for f in &factors {
+            num = poly_divrem(&num, f).0;
+            den = poly_divrem(&den, f).0;
+        }
+        Tf { num: trim(num), den: trim(den) }
     }
 
     /// G + H (parallel connection).
     pub fn add(&self, h: &Tf) -> Tf {
         if self.den == h.den {
-            return Tf { num: poly_add(&self.num, &h.num), den: self.den.clone() };
+            return Tf { num: poly_add(&self.num, &h.num), den: self.den.clone() }.cancel();
+        }
+        // when one denominator divides the other, it is the common denominator
+        for (a, b) in [(self, h), (h, self)] {
+            if degree(&a.den) >= degree(&b.den) {
+                let (q, r) = poly_divrem(&a.den, &b.den);
+                if r.iter().all(|c| c.abs() <= 1e-12 * a.den.iter().fold(1.0f64, |m, x| m.max(x.abs()))) {
+                    let num = poly_add(&a.num, &poly_mul(&b.num, &q));
+                    return Tf { num, den: a.den.clone() }.cancel();
+                }
+            }
         }
         let num = poly_add(&poly_mul(&self.num, &h.den), &poly_mul(&h.num, &self.den));
         Tf { num, den: poly_mul(&self.den, &h.den) }.cancel()

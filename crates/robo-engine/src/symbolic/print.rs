@@ -371,6 +371,10 @@ fn scaled(k: f64, x: &str, notation: Notation) -> String {
     if k == 1.0 {
         return name(x, notation);
     }
+    if k == -1.0 {
+        let minus = if notation == Notation::Unicode { "−" } else { "-" };
+        return format!("{minus}{}", name(x, notation));
+    }
     let sep = if notation == Notation::Ascii { "*" } else { "" };
     let k = number(k, notation);
     let k = if notation == Notation::Unicode { k.replace('-', "−") } else { k };
