@@ -185,6 +185,8 @@ pub fn comparable(v: &Value) -> bool {
         | Value::Trajectory(_)
         | Value::Path(_)
         | Value::MapPath(_)
+        | Value::Sym(_)
+        | Value::Tf(_)
         | Value::Expect(_) => true,
         Value::List(items) => items.iter().all(comparable),
         _ => false,
@@ -193,7 +195,8 @@ pub fn comparable(v: &Value) -> bool {
 
 /// The kinds of value a task may expect, for the error when it expects something else.
 pub const COMPARABLE: &str = "a number, angle, bool, string, vector, matrix, rotation, pose, quaternion, dual \
-                              quaternion, trajectory, path, a list of those, `reaches(robot, target)` or `any_of(…)`";
+                              quaternion, trajectory, path, symbolic expression or matrix, transfer function, a list of those, \
+                              `reaches(robot, target)` or `any_of(…)`";
 
 #[cfg(test)]
 mod tests {

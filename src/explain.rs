@@ -483,8 +483,9 @@ pub static EXPLANATIONS: &[Explanation] = &[
        "exercise \"S\" {\n  task a \"x\" = 1\n  task a \"y\" = 2\n}"),
     e("robo::task::number", "A task's points and tol are positive numbers.", "exercise \"S\" {\n  task a \"x\" tol -1 = 1\n}"),
     e("robo::task::expected", "A task's expected value must be something an answer can be compared with: a \
-       number, angle, vector, matrix, rotation, pose, quaternion, trajectory, path, list, `reaches` or \
-       `any_of`, not a robot or a function.", "use \"robots/planar2\"\nexercise \"S\" {\n  task a \"x\" = planar2\n}"),
+       number, angle, vector, matrix, rotation, pose, quaternion, trajectory, path, symbolic expression \
+       (compared at random points), transfer function (compared by its values), list, `reaches` or `any_of`, \
+       not a robot or a function.", "use \"robots/planar2\"\nexercise \"S\" {\n  task a \"x\" = planar2\n}"),
     e("robo::task::target", "`reaches(robot, target)` takes a position [x, y, z] (or [x, y]) or a pose.",
        "use \"robots/planar2\"\nreaches(planar2, 5)"),
     e("robo::answer::place", "`answer` and `id` lines stand at the top level of a student's answers file, not in \

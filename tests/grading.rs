@@ -554,3 +554,66 @@ exercise "Maps" {
     assert_eq!(out("late", "route"), "the path does not end at (9, 9)");
     assert!(out("late", "wide").contains("at least two waypoints"), "{}", out("late", "wide"));
 }
+
+#[test]
+fn symbolic_answers_and_transfer_functions_are_graded_by_their_values() {
+    let dir = common::empty_dir("sheet-symbolic");
+    std::fs::write(
+        dir.join("solution.robo"),
+        r#"
+exercise "Derivations" {
+  let l1 = sym("l1")
+  let l2 = sym("l2")
+  robot arm {
+    dh standard {
+      | theta | d | a  | alpha |
+      | q1    | 0 | l1 | 0     |
+      | q2    | 0 | l2 | 0     |
+    }
+  }
+  task T "⁰T₂ symbolically" = fk(arm)
+  task x "the tool's x" = fk(arm)[1, 4]
+  task loop "the closed loop of a PI controller around 1/(s + 1)" = feedback(pid_tf(kp: 10, ki: 2) * pt1(1, 1s))
+}
+"#,
+    )
+    .unwrap();
+    // by another route: the angle-sum products written out, the loop by hand
+    std::fs::write(
+        dir.join("right.robo"),
+        r#"let l1 = sym("l1")
+let l2 = sym("l2")
+let q1 = sym("q1")
+let q2 = sym("q2")
+let c12 = cos(q1) * cos(q2) - sin(q1) * sin(q2)
+let s12 = sin(q1) * cos(q2) + cos(q1) * sin(q2)
+answer T = [[c12, -s12, 0, l1 * cos(q1) + l2 * c12], [s12, c12, 0, l1 * sin(q1) + l2 * s12], [0, 0, 1, 0], [0, 0, 0, 1]]
+answer x = l1 * cos(q1) + l2 * cos(q1 + q2)
+let s = tf("s")
+answer loop = (10 * s + 2) / (s^2 + 11 * s + 2)
+"#,
+    )
+    .unwrap();
+    // c₂ for c₁₂: the classic slip; the loop without its integrator
+    std::fs::write(
+        dir.join("wrong.robo"),
+        r#"let l1 = sym("l1")
+let l2 = sym("l2")
+let q1 = sym("q1")
+let q2 = sym("q2")
+answer x = l1 * cos(q1) + l2 * cos(q2)
+answer loop = feedback(10 * pt1(1, 1s))
+"#,
+    )
+    .unwrap();
+    let all = by_student(&stdout(&robo(&["grade", "solution.robo", ".", "--format", "json"], &dir)));
+    for id in ["T", "x", "loop"] {
+        assert_eq!(task(&all["right"], id)["status"], "passed", "{}", task(&all["right"], id));
+    }
+    for id in ["x", "loop"] {
+        assert_eq!(task(&all["wrong"], id)["status"], "failed", "{}", task(&all["wrong"], id));
+    }
+    let out = |id: &str| task(&all["wrong"], id)["output"].as_str().unwrap().to_string();
+    assert!(out("x").starts_with("differs at l1 = ") && out("x").contains("q2 = "), "{}", out("x"));
+    assert!(out("loop").starts_with("differs at s = 0.3 + 0.7i"), "{}", out("loop"));
+}
