@@ -212,8 +212,10 @@ pub static EXPLANATIONS: &[Explanation] = &[
        or not an entry depends on them, and `q: [..]`, `qd: [..]` and `qdd: [..]` set q1, q2, … at once.", "let l1 = sym(\"l1\")\nsubs(2 * l1, l: 1)"),
     e("robo::sym::variable", "diff(e, x) differentiates by one symbol: give its name as a string or the symbol value \
        itself, not an expression.", "let x = sym(\"x\")\ndiff(x^2, 2 * x)"),
-    e("robo::sym::size", "Symbolic equations of motion grow quickly with the number of joints; robo derives them for \
-       chains of up to six joints. For longer chains rne, mass_matrix and fdyn give the numbers.",
+    e("robo::sym::size", "Symbolic results grow quickly: equations of motion with the number of joints, a power \
+       (a₁ + … + aₙ)ᵏ with n and k. robo refuses a product that would form more than a million term products, a \
+       power of more than 100 000 terms, and Lagrange's equations beyond six joints. Substitute numbers for some \
+       symbols first, or let rne, mass_matrix and fdyn give the numbers.",
        "robot r {\n  dh standard {\n    | theta | d | a | alpha |\n    | q1 | 0 | 1 | 0 |\n    | q2 | 0 | 1 | 0 |\n    | q3 | 0 | 1 | 0 |\n    | q4 | 0 | 1 | 0 |\n    | q5 | 0 | 1 | 0 |\n    | q6 | 0 | 1 | 0 |\n    | q7 | 0 | 1 | 0 |\n  }\n}\nlagrange(r)"),
     e("robo::type::subs", "subs(…) replaces a symbol by a number or by an expression; a vector or matrix cannot stand \
        for one symbol. For the joint vector write q: [..] (q1, q2, … at once).", "let x = sym(\"x\")\nsubs(x, x: \"one\")"),

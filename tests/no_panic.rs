@@ -189,6 +189,8 @@ fn mutated_valid_scripts_never_panic() {
         include_str!("lang/language.robo"),
         include_str!("lang/trajectories.robo"),
         include_str!("lang/maps.robo"),
+        include_str!("lang/symbolic.robo"),
+        include_str!("lang/control.robo"),
     ];
     let mut rng = ChaCha8Rng::seed_from_u64(99);
     for _ in 0..400 {

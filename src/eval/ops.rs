@@ -534,6 +534,11 @@ fn sym_shape(v: &SymValue) -> (usize, usize) {
     }
 }
 
+/// The largest number of term products one symbolic product may form, and of terms a power may have: far
+/// beyond the course's derivations (the Puma 560's equations of motion stay below 10⁴ terms per entry).
+const SYM_TERMS: f64 = 1e6;
+const SYM_POWER_TERMS: f64 = 1e5;
+
 /// Arithmetic with a symbolic operand: `+ − * /` and whole powers, on expressions and matrices of them.
 fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
     if matches!(op, BinOp::Eq | BinOp::Ne) {
@@ -557,6 +562,36 @@ fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
         )
     };
     use SymValue::{Matrix as M, Scalar as S};
+    // a product has up to |p|·|q| terms: refuse what would not fit in memory or time
+    let terms = |v: &SymValue| match v {
+        S(e) => e.len(),
+        M(m) => m.data.iter().map(Expr::len).max().unwrap_or(0),
+    };
+    let inner = match (&x, &y) {
+        (M(p), M(_)) => p.cols.max(1),
+        _ => 1,
+    };
+    let big = |work: f64| {
+        err_help(
+            "robo::sym::size",
+            format!("this would form up to {work:.0} terms"),
+            "expand smaller pieces, or substitute numbers for some symbols first with subs(…)",
+        )
+    };
+    if op == BinOp::Mul && (terms(&x) as f64) * (terms(&y) as f64) * inner as f64 > SYM_TERMS {
+        return Err(big((terms(&x) as f64) * (terms(&y) as f64) * inner as f64));
+    }
+    if op == BinOp::Pow {
+        if let (S(p), S(k)) = (&x, &y) {
+            let k = k.as_number().unwrap_or(0.0).clamp(0.0, 64.0);
+            // the terms of (a₁ + … + aₙ)^k: at most C(n + k − 1, k)
+            let n = p.len() as f64;
+            let bound = (1..=k as u32).fold(1.0f64, |b, i| b * (n - 1.0 + f64::from(i)) / f64::from(i));
+            if bound > SYM_POWER_TERMS {
+                return Err(big(bound));
+            }
+        }
+    }
     let out = match (op, &x, &y) {
         (BinOp::Add, S(p), S(q)) => S(p.add(q)),
         (BinOp::Sub, S(p), S(q)) => S(p.sub(q)),

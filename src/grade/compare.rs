@@ -621,6 +621,93 @@ fn map_path(e: &MapPathValue, got: &Value, tol: &Tol) -> Verdict {
     }
 }
 
+/// An answer as a symbolic value (numbers, vectors, matrices and poses are constant ones).
+fn as_sym(v: &Value) -> Option<SymValue> {
+    use robo_engine::symbolic::{Expr, SymMatrix};
+    Some(match v {
+        Value::Sym(s) => (**s).clone(),
+        Value::Num(x) | Value::Angle(x) => SymValue::Scalar(Expr::num(*x)),
+        Value::Vector(x) | Value::Angles(x) => {
+            SymValue::Matrix(SymMatrix { rows: x.len(), cols: 1, data: x.iter().map(|v| Expr::num(*v)).collect() })
+        }
+        other => {
+            let m = other.as_dmatrix()?;
+            SymValue::Matrix(SymMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Expr::num(m[(i, j)])))
+        }
+    })
+}
+
+/// A symbolic answer is right when it equals the expected one at random points: the same function, however
+/// it is written (c₁₂ or c₁c₂ − s₁s₂, expanded or not).
+fn symbolic(e: &SymValue, got: &Value, tol: &Tol) -> Verdict {
+    use robo_engine::symbolic::Expr;
+    let Some(g) = as_sym(got) else { return mismatch("an expression", got) };
+    let entries = |v: &SymValue| -> (usize, usize, Vec<Expr>) {
+        match v {
+            SymValue::Scalar(x) => (1, 1, vec![x.clone()]),
+            SymValue::Matrix(m) => (m.rows, m.cols, m.data.clone()),
+        }
+    };
+    let ((er, ec, ee), (gr, gc, ge)) = (entries(e), entries(&g));
+    if (er, ec) != (gr, gc) {
+        return Verdict::fail(format!("expected {er}×{ec} entries, got {gr}×{gc}"));
+    }
+    let mut names = e.symbols();
+    names.extend(g.symbols());
+    names.sort();
+    names.dedup();
+    // eight points, the same for every answer: a fixed sequence in [−2, 2]
+    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
+    for _ in 0..8 {
+        let point: Vec<(std::rc::Rc<str>, f64)> = names
+            .iter()
+            .map(|n| {
+                state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+                (n.clone(), ((state >> 11) as f64 / (1u64 << 53) as f64) * 4.0 - 2.0)
+            })
+            .collect();
+        let value = |s: &str| point.iter().find(|(n, _)| &**n == s).map(|(_, x)| *x);
+        for (k, (x, y)) in ee.iter().zip(&ge).enumerate() {
+            let (Ok(a), Ok(b)) = (x.eval(&value), y.eval(&value)) else { continue };
+            if (a - b).abs() > tol.abs + tol.rel * a.abs() {
+                let at: Vec<String> = point.iter().map(|(n, v)| format!("{n} = {}", num(*v))).collect();
+                let place =
+                    if er * ec == 1 { String::new() } else { format!(" in entry [{}, {}]", k / ec + 1, k % ec + 1) };
+                return Verdict::fail(format!(
+                    "differs{place} at {}: expected {}, got {}",
+                    at.join(", "),
+                    num(a),
+                    num(b)
+                ));
+            }
+        }
+    }
+    Verdict::pass()
+}
+
+/// A transfer function is right when it takes the same values: compared at points of the complex plane, so
+/// an uncancelled common factor or another way of writing it still passes.
+fn transfer_function(e: &robo_engine::control::tf::Tf, got: &Value, tol: &Tol) -> Verdict {
+    use robo_engine::control::tf::{Tf, C64};
+    let g = match got {
+        Value::Tf(g) => (**g).clone(),
+        Value::Num(k) => Tf::gain(*k),
+        _ => return mismatch("a transfer function", got),
+    };
+    for s in [C64::new(0.3, 0.7), C64::new(-0.45, 1.9), C64::new(1.1, -0.2), C64::new(0.05, 4.0)] {
+        let (a, b) = (e.eval(s), g.eval(s));
+        if (a - b).norm() > tol.abs + tol.rel * a.norm() {
+            return Verdict::fail(format!(
+                "differs at s = {}: expected {}, got {}",
+                crate::value::complex_text(s),
+                crate::value::complex_text(a),
+                crate::value::complex_text(b)
+            ));
+        }
+    }
+    Verdict::pass()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -737,91 +824,4 @@ mod tests {
         assert!(!compare(&Value::Bool(true), &Value::Bool(false), &t).pass);
         assert!(!compare(&Value::Str("RRP".into()), &Value::Str("RRR".into()), &t).pass);
     }
-}
-
-/// An answer as a symbolic value (numbers, vectors, matrices and poses are constant ones).
-fn as_sym(v: &Value) -> Option<SymValue> {
-    use robo_engine::symbolic::{Expr, SymMatrix};
-    Some(match v {
-        Value::Sym(s) => (**s).clone(),
-        Value::Num(x) | Value::Angle(x) => SymValue::Scalar(Expr::num(*x)),
-        Value::Vector(x) | Value::Angles(x) => {
-            SymValue::Matrix(SymMatrix { rows: x.len(), cols: 1, data: x.iter().map(|v| Expr::num(*v)).collect() })
-        }
-        other => {
-            let m = other.as_dmatrix()?;
-            SymValue::Matrix(SymMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Expr::num(m[(i, j)])))
-        }
-    })
-}
-
-/// A symbolic answer is right when it equals the expected one at random points: the same function, however
-/// it is written (c₁₂ or c₁c₂ − s₁s₂, expanded or not).
-fn symbolic(e: &SymValue, got: &Value, tol: &Tol) -> Verdict {
-    use robo_engine::symbolic::Expr;
-    let Some(g) = as_sym(got) else { return mismatch("an expression", got) };
-    let entries = |v: &SymValue| -> (usize, usize, Vec<Expr>) {
-        match v {
-            SymValue::Scalar(x) => (1, 1, vec![x.clone()]),
-            SymValue::Matrix(m) => (m.rows, m.cols, m.data.clone()),
-        }
-    };
-    let ((er, ec, ee), (gr, gc, ge)) = (entries(e), entries(&g));
-    if (er, ec) != (gr, gc) {
-        return Verdict::fail(format!("expected {er}×{ec} entries, got {gr}×{gc}"));
-    }
-    let mut names = e.symbols();
-    names.extend(g.symbols());
-    names.sort();
-    names.dedup();
-    // eight points, the same for every answer: a fixed sequence in [−2, 2]
-    let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
-    for _ in 0..8 {
-        let point: Vec<(std::rc::Rc<str>, f64)> = names
-            .iter()
-            .map(|n| {
-                state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-                (n.clone(), ((state >> 11) as f64 / (1u64 << 53) as f64) * 4.0 - 2.0)
-            })
-            .collect();
-        let value = |s: &str| point.iter().find(|(n, _)| &**n == s).map(|(_, x)| *x);
-        for (k, (x, y)) in ee.iter().zip(&ge).enumerate() {
-            let (Ok(a), Ok(b)) = (x.eval(&value), y.eval(&value)) else { continue };
-            if (a - b).abs() > tol.abs + tol.rel * a.abs() {
-                let at: Vec<String> = point.iter().map(|(n, v)| format!("{n} = {}", num(*v))).collect();
-                let place =
-                    if er * ec == 1 { String::new() } else { format!(" in entry [{}, {}]", k / ec + 1, k % ec + 1) };
-                return Verdict::fail(format!(
-                    "differs{place} at {}: expected {}, got {}",
-                    at.join(", "),
-                    num(a),
-                    num(b)
-                ));
-            }
-        }
-    }
-    Verdict::pass()
-}
-
-/// A transfer function is right when it takes the same values: compared at points of the complex plane, so
-/// an uncancelled common factor or another way of writing it still passes.
-fn transfer_function(e: &robo_engine::control::tf::Tf, got: &Value, tol: &Tol) -> Verdict {
-    use robo_engine::control::tf::{Tf, C64};
-    let g = match got {
-        Value::Tf(g) => (**g).clone(),
-        Value::Num(k) => Tf::gain(*k),
-        _ => return mismatch("a transfer function", got),
-    };
-    for s in [C64::new(0.3, 0.7), C64::new(-0.45, 1.9), C64::new(1.1, -0.2), C64::new(0.05, 4.0)] {
-        let (a, b) = (e.eval(s), g.eval(s));
-        if (a - b).norm() > tol.abs + tol.rel * a.norm() {
-            return Verdict::fail(format!(
-                "differs at s = {}: expected {}, got {}",
-                crate::value::complex_text(s),
-                crate::value::complex_text(a),
-                crate::value::complex_text(b)
-            ));
-        }
-    }
-    Verdict::pass()
 }

@@ -422,13 +422,16 @@ fn product_text(factors: &[Factor], notation: Notation) -> String {
     if notation != Notation::Unicode {
         return parts.join(sep);
     }
-    // juxtaposition (`l₁c₁₂`) where it is unambiguous: every factor one letter with marks and indices
+    // juxtaposition where it is unambiguous: every factor one letter with marks and indices
     let short = |p: &str| {
         let mut c = p.chars();
         c.next().is_some_and(char::is_alphabetic)
             && c.all(|c| SUB.contains(&c) || SUP.contains(&c) || ('\u{300}'..='\u{36f}').contains(&c))
     };
-    parts.join(if parts.iter().all(|p| short(p)) { "" } else { " " })
+    // `l₁c₁₂` and `c₁c₂s₃` juxtaposed, longer products with other factors spaced: `m₂ g l₁ c₁`
+    let all_trig = factors.iter().all(|f| matches!(f, Factor::Trig(..)));
+    let tight = parts.iter().all(|p| short(p)) && (parts.len() <= 2 || all_trig);
+    parts.join(if tight { "" } else { " " })
 }
 
 /// One term without its sign: `2 l₁ c₁`.
