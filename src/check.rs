@@ -751,6 +751,13 @@ impl Checker {
                         ("phases", Some(Type::Matrix)),
                         ("points", Some(Type::List)),
                         ("times", Some(Type::Vector)),
+                        // a step response's characteristics
+                        ("final", Some(Type::Num)),
+                        ("peak", Some(Type::Num)),
+                        ("peak_time", Some(Type::Num)),
+                        ("overshoot", Some(Type::Num)),
+                        ("rise_time", Some(Type::Num)),
+                        ("settling_time", Some(Type::Num)),
                     ]),
                     Some(Type::Vector) => {
                         Some(&[("x", Some(Type::Num)), ("y", Some(Type::Num)), ("z", Some(Type::Num))])

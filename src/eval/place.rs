@@ -291,6 +291,14 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::Num(_), "im") => Some(Value::Num(0.0)),
         (Value::Robot(r), _) => r.field(f),
         (Value::Sim(s), _) => s.field(f),
+        (Value::Trajectory(t), "final" | "peak" | "peak_time" | "overshoot" | "rise_time" | "settling_time")
+            if matches!(t.traj, robo_engine::trajectory::Trajectory::Response(_)) =>
+        {
+            let robo_engine::trajectory::Trajectory::Response(r) = &t.traj else { unreachable!("matched a response") };
+            return crate::value::response_field(r, f).map_err(|m| {
+                Diag::error("robo::tf::invalid", m, name.span, "no such value").with_label(target_span, "this response")
+            });
+        }
         (Value::Trajectory(t), _) => t.field(f),
         (Value::Table(t), _) => t.field(f),
         (Value::World(w), _) => w.field(f),

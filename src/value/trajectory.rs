@@ -63,6 +63,20 @@ pub const TRAJ_FIELDS: &[&str] = &[
     "times",
 ];
 
+/// The fields of a step or impulse response.
+pub const RESPONSE_FIELDS: &[&str] = &[
+    "duration",
+    "kind",
+    "velocity",
+    "acceleration",
+    "final",
+    "peak",
+    "peak_time",
+    "overshoot",
+    "rise_time",
+    "settling_time",
+];
+
 /// Why a Cartesian move cannot be followed at a point, in words.
 pub fn follow_text(f: &FollowFailure) -> String {
     match f {
@@ -226,6 +240,39 @@ impl TrajValue {
             _ => return None,
         })
     }
+}
+
+/// The characteristics of a step response: final value, peak and its time, overshoot (% of the final value),
+/// 10–90 % rise time, 2 % settling time; the error says why one does not exist (an unstable response has no
+/// final value; one that does not settle within its duration has no settling time).
+pub fn response_field(r: &robo_engine::control::tf::Response, name: &str) -> Result<Value, String> {
+    use robo_engine::control::tf::ResponseKind;
+    if r.kind != ResponseKind::Step {
+        return Err(format!("`.{name}` is a characteristic of a step response, not of an impulse response"));
+    }
+    let f = r.final_value().ok_or("this response does not settle (a pole is not stable): it has no final value");
+    Ok(match name {
+        "final" => Value::Num(f?),
+        "peak" => Value::Num(r.peak().1),
+        "peak_time" => Value::Num(r.peak().0),
+        "overshoot" => match f? {
+            0.0 => return Err("the final value is 0, so there is no overshoot relative to it".into()),
+            f => Value::Num((100.0 * (r.peak().1 - f) / f.abs()).max(0.0)),
+        },
+        "rise_time" => {
+            let f = f?;
+            match (r.first_reaching(0.1 * f), r.first_reaching(0.9 * f)) {
+                (Some(a), Some(b)) if f != 0.0 => Value::Num(b - a),
+                _ => return Err("the response does not reach 90 % of its final value within its duration".into()),
+            }
+        }
+        _ => {
+            f?;
+            Value::Num(r.settling_time(0.02).ok_or(
+                "the response is not within 2 % of its final value by the end of its duration: give a longer `for:`",
+            )?)
+        }
+    })
 }
 
 fn points_value(points: &[Vec<f64>], scalar: bool) -> Value {

@@ -475,7 +475,97 @@ impl Response {
         (dot(&x) + self.d * u, dot(&xd), dot(&xdd))
     }
 
-    /// The final value, when the response settles (all poles stable).
+    /// The value a step response settles at, −C A⁻¹ B + D, when every pole is stable (`None` otherwise, and for
+    /// impulse responses, which settle at 0).
+    pub fn final_value(&self) -> Option<f64> {
+        if self.kind != ResponseKind::Step || !self.settles() {
+            return None;
+        }
+        let n = self.a.nrows();
+        if n == 0 {
+            return Some(self.d);
+        }
+        let mut b = nalgebra::DVector::zeros(n);
+        b[n - 1] = -1.0;
+        let x = self.a.clone().lu().solve(&b)?;
+        Some(x.iter().zip(&self.c).map(|(a, b)| a * b).sum::<f64>() + self.d)
+    }
+
+    /// Samples y on a grid of `n + 1` points over the duration.
+    fn grid(&self, n: usize) -> Vec<(f64, f64)> {
+        (0..=n)
+            .map(|k| {
+                let t = self.duration * k as f64 / n as f64;
+                (t, self.eval(t).0)
+            })
+            .collect()
+    }
+
+    /// The largest value of a step response within its duration and when it is reached (a grid of 2000
+    /// intervals, then golden-section search on the exact response).
+    pub fn peak(&self) -> (f64, f64) {
+        let g = self.grid(2000);
+        let k = (0..g.len()).max_by(|a, b| g[*a].1.total_cmp(&g[*b].1)).unwrap_or(0);
+        let (mut lo, mut hi) = (g[k.saturating_sub(1)].0, g[(k + 1).min(g.len() - 1)].0);
+        let phi = 0.5 * (5f64.sqrt() - 1.0);
+        for _ in 0..80 {
+            let (a, b) = (hi - phi * (hi - lo), lo + phi * (hi - lo));
+            if self.eval(a).0 >= self.eval(b).0 {
+                hi = b;
+            } else {
+                lo = a;
+            }
+        }
+        let t = 0.5 * (lo + hi);
+        let (best_t, best) = if self.eval(t).0 >= g[k].1 { (t, self.eval(t).0) } else { g[k] };
+        (best_t, best)
+    }
+
+    /// The first time the response reaches `level` (from below, starting at y(0)), by bisection on the exact
+    /// response; `None` when it does not within its duration.
+    pub fn first_reaching(&self, level: f64) -> Option<f64> {
+        let g = self.grid(2000);
+        let above = |y: f64| (y - level) * (level - g[0].1).signum() >= 0.0;
+        let k = g.iter().position(|(_, y)| above(*y))?;
+        if k == 0 {
+            return Some(0.0);
+        }
+        let (mut lo, mut hi) = (g[k - 1].0, g[k].0);
+        for _ in 0..60 {
+            let m = 0.5 * (lo + hi);
+            if above(self.eval(m).0) {
+                hi = m;
+            } else {
+                lo = m;
+            }
+        }
+        Some(hi)
+    }
+
+    /// The time after which the response stays within `band`·|final| of its final value; `None` when it has not
+    /// settled within its duration (or does not settle).
+    pub fn settling_time(&self, band: f64) -> Option<f64> {
+        let f = self.final_value()?;
+        let tol = band * f.abs().max(1e-300);
+        let g = self.grid(4000);
+        let outside = |y: f64| (y - f).abs() > tol;
+        if outside(g[g.len() - 1].1) {
+            return None;
+        }
+        let Some(k) = g.iter().rposition(|(_, y)| outside(*y)) else { return Some(0.0) };
+        let (mut lo, mut hi) = (g[k].0, g[k + 1].0);
+        for _ in 0..60 {
+            let m = 0.5 * (lo + hi);
+            if outside(self.eval(m).0) {
+                lo = m;
+            } else {
+                hi = m;
+            }
+        }
+        Some(hi)
+    }
+
+    /// Whether the response settles (every pole stable).
     pub fn settles(&self) -> bool {
         let poles = roots(&{
             let n = self.a.nrows();
@@ -571,6 +661,33 @@ mod tests {
         let lead = Tf::new(vec![2.0, 1.0], vec![1.0, 1.0]).unwrap().response(ResponseKind::Step, 5.0).unwrap();
         assert!(close(lead.eval(0.0).0, 1.0, 1e-15) && close(lead.eval(30.0).0, 2.0, 1e-12));
         assert_eq!(Tf::s().response(ResponseKind::Step, 1.0).unwrap_err(), TfError::Improper);
+    }
+
+    #[test]
+    fn step_characteristics_equal_the_second_order_formulas() {
+        // ω²/(s² + 2ζωs + ω²): peak at π/ω_d, overshoot e^(−πζ/√(1−ζ²)), 2 % settling ≈ 4/(ζω)
+        let (w, z) = (2.0f64, 0.3f64);
+        let wd = w * (1.0 - z * z).sqrt();
+        let r =
+            Tf::new(vec![w * w], vec![w * w, 2.0 * z * w, 1.0]).unwrap().response(ResponseKind::Step, 10.0).unwrap();
+        assert!(close(r.final_value().unwrap(), 1.0, 1e-14));
+        let (tp, yp) = r.peak();
+        assert!(close(tp, std::f64::consts::PI / wd, 1e-7), "{tp}");
+        assert!(close(yp - 1.0, (-std::f64::consts::PI * z / (1.0 - z * z).sqrt()).exp(), 1e-12));
+        // the exact 2 % settling time is where the envelope's last excursion leaves the band
+        let ts = r.settling_time(0.02).unwrap();
+        assert!((r.eval(ts).0 - 1.0).abs() <= 0.02 + 1e-9 && ts > 3.0 / (z * w) && ts < 4.5 / (z * w), "{ts}");
+        for t in [ts + 0.01, ts + 1.0, 9.9] {
+            assert!((r.eval(t).0 - 1.0).abs() <= 0.02);
+        }
+        // PT1: 10 % → 90 % in T·ln 9
+        let p = Tf::new(vec![1.0], vec![1.0, 0.5]).unwrap().response(ResponseKind::Step, 5.0).unwrap();
+        let rise = p.first_reaching(0.9).unwrap() - p.first_reaching(0.1).unwrap();
+        assert!(close(rise, 0.5 * 9f64.ln(), 1e-12), "{rise}");
+        assert_eq!(
+            Tf::new(vec![1.0], vec![-1.0, 1.0]).unwrap().response(ResponseKind::Step, 1.0).unwrap().final_value(),
+            None
+        );
     }
 
     #[test]
