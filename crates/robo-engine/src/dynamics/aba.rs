@@ -160,8 +160,8 @@ pub fn aba_into(
 
 #[cfg(test)]
 mod tests {
-    use super::super::testing::{close, on_random_chains};
     use super::*;
+    use crate::model::testing::{close, on_random_chains};
 
     #[test]
     fn equals_the_mass_matrix_solve_on_random_chains() {

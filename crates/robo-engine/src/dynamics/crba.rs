@@ -407,7 +407,7 @@ fn sym_mul<A: Arith>(s: &Sym, v: V3) -> V3 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::testing::{close, on_random_chains};
+    use crate::model::testing::{close, on_random_chains};
 
     /// The four-lane mass matrix and bias equal the three-lane ones (which CPUs without AVX2 run), on chains
     /// of every length up to 9, both joint kinds and any axis.

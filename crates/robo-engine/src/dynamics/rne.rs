@@ -246,7 +246,7 @@ mod wide {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dynamics::testing::{close, on_random_chains};
+    use crate::model::testing::{close, on_random_chains};
 
     /// The four-lane kernel and the three-lane one (which CPUs without AVX2 run) give the same torques, on
     /// chains of every length up to 9, both joint kinds and any axis.

@@ -218,7 +218,7 @@ mod tests {
     /// on random chains with revolute and prismatic joints about tilted axes.
     #[test]
     fn the_walk_equals_the_composed_frames() {
-        crate::dynamics::testing::on_random_chains(17, |robot, q, _, _| {
+        crate::model::testing::on_random_chains(17, |robot, q, _, _| {
             let frames = frames(robot, q).unwrap();
             let n = robot.n();
             let composed = frames[n] * robot.tool;
