@@ -21,19 +21,7 @@ pub fn list_value(values: Vec<Value>, exprs: &[Expr]) -> Result<Value, Diag> {
         let rows: Vec<&DVector<f64>> =
             values.iter().filter_map(|v| if let Value::Vector(x) = v { Some(&**x) } else { None }).collect();
         let n = rows[0].len();
-        if let Some(bad) = rows.iter().position(|r| r.len() != n) {
-            return Err(Diag::error(
-                "robo::value::ragged",
-                format!(
-                    "the rows of a matrix must have one length: row 1 has {n}, row {} has {}",
-                    bad + 1,
-                    rows[bad].len()
-                ),
-                exprs[bad].span,
-                entries(rows[bad].len()),
-            )
-            .with_label(exprs[0].span, entries(n)));
-        }
+        same_lengths(&rows.iter().map(|r| r.len()).collect::<Vec<_>>(), exprs)?;
         return Ok(Value::matrix(DMatrix::from_fn(rows.len(), n, |i, j| rows[i][j])));
     }
     if let Some(v) = symbolic_list(&values, exprs)? {
@@ -73,20 +61,24 @@ fn symbolic_list(values: &[Value], exprs: &[Expr]) -> Result<Option<Value>, Diag
         return Ok(None);
     };
     let n = rows[0].len();
-    if let Some(bad) = rows.iter().position(|r| r.len() != n) {
-        return Err(Diag::error(
-            "robo::value::ragged",
-            format!(
-                "the rows of a matrix must have one length: row 1 has {n}, row {} has {}",
-                bad + 1,
-                rows[bad].len()
-            ),
-            exprs[bad].span,
-            entries(rows[bad].len()),
-        ));
-    }
+    same_lengths(&rows.iter().map(Vec::len).collect::<Vec<_>>(), exprs)?;
     let m = SymMatrix::from_fn(rows.len(), n, |i, j| rows[i][j].clone());
     Ok(Some(Value::Sym(std::rc::Rc::new(SymValue::Matrix(m)))))
+}
+
+/// The rows of a matrix literal have one length, or the error names the first row that differs.
+fn same_lengths(lens: &[usize], exprs: &[Expr]) -> Result<(), Diag> {
+    let n = lens[0];
+    match lens.iter().position(|l| *l != n) {
+        None => Ok(()),
+        Some(bad) => Err(Diag::error(
+            "robo::value::ragged",
+            format!("the rows of a matrix must have one length: row 1 has {n}, row {} has {}", bad + 1, lens[bad]),
+            exprs[bad].span,
+            entries(lens[bad]),
+        )
+        .with_label(exprs[0].span, entries(n))),
+    }
 }
 
 fn entries(n: usize) -> String {
