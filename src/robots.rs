@@ -502,7 +502,16 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
                     if let Some(var) = &shape.variable {
                         r.name = var.name.to_string();
                         let offset = match var.offset {
-                            Some((sign, e)) => sign * number(cx, e)?,
+                            // `q1 + theta0` with a symbolic offset: the symbol goes to the joint's own column
+                            Some((sign, e)) => match cx.eval(e)? {
+                                Value::Sym(x) if matches!(&*x, SymValue::Scalar(_)) => {
+                                    let SymValue::Scalar(x) = &*x else { unreachable!("matched a scalar") };
+                                    let col = if shape.joint == Some(JointKind::Revolute) { 0 } else { 1 };
+                                    sym.dh.push((k, col, x.scale(sign)));
+                                    0.0
+                                }
+                                _ => sign * number(cx, e)?,
+                            },
                             None => 0.0,
                         };
                         match shape.joint {

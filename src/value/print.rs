@@ -187,7 +187,11 @@ impl Printer {
                         (0, Some(robo_engine::model::JointKind::Revolute))
                             | (1, Some(robo_engine::model::JointKind::Prismatic))
                     );
-                    row_cells[col + 1] = if own { format!("{} + {text}", row.name) } else { text };
+                    row_cells[col + 1] = match (own, text.strip_prefix('−').or_else(|| text.strip_prefix('-'))) {
+                        (true, Some(rest)) => format!("{} − {rest}", row.name),
+                        (true, None) => format!("{} + {text}", row.name),
+                        (false, _) => text,
+                    };
                 }
                 cells.push(row_cells);
             }
