@@ -5,9 +5,9 @@ use std::rc::Rc;
 
 use super::{keywords, opt, p, ret, Builtin, Call, PTy, RET_ANY};
 use crate::diag::{did_you_mean, Diag};
-use crate::value::{RobotValue, SymValue, Type, Value};
+use crate::value::{SymValue, Type, Value};
 use robo_engine::symbolic::print::Notation;
-use robo_engine::symbolic::{Expr, SymChain, SymError, SymMatrix};
+use robo_engine::symbolic::{Expr, SymError, SymMatrix};
 
 /// A symbolic error at argument `i`.
 pub fn sym_error(c: &Call, i: usize, e: SymError) -> Diag {
@@ -187,18 +187,10 @@ fn show_fn(c: &mut Call) -> Result<Value, Diag> {
     Ok(Value::Str(Rc::from(text.as_str())))
 }
 
-/// The robot's chain with symbolic cells, or the error for a robot without a DH table.
-pub fn chain(c: &Call, r: &RobotValue) -> Result<SymChain, Diag> {
-    r.sym_chain().ok_or_else(|| {
-        c.error_at(0, "robo::dh::none", format!("`{}` was not built from a DH table", r.robot.name), "no DH table")
-            .with_help("symbolic derivations start from a DH table; a URDF robot has numbers only")
-    })
-}
-
 /// `fk(robot)` and `fk(robot, frame: k)`: ⁰Tₙ with the joint variables as symbols.
 pub fn fk_symbolic(c: &Call, frame_param: usize) -> Result<Value, Diag> {
     let r = c.robot_any(0)?;
-    let ch = chain(c, &r)?;
+    let ch = r.sym_chain();
     let k = if c.has(frame_param) {
         let k = c.int(frame_param, 0)?;
         if k > ch.n() {
@@ -209,9 +201,9 @@ pub fn fk_symbolic(c: &Call, frame_param: usize) -> Result<Value, Diag> {
                 "no such frame",
             ));
         }
-        // frame k is the frame after the row of joint k
-        Some(if k == 0 {
-            0
+        // frame k is the frame after the row of joint k (a general chain has a frame per joint)
+        Some(if k == 0 || ch.rows.is_empty() {
+            k
         } else {
             ch.rows.iter().enumerate().filter(|(_, r)| r.joint.is_some()).nth(k - 1).map_or(0, |x| x.0 + 1)
         })
@@ -225,14 +217,19 @@ pub fn fk_symbolic(c: &Call, frame_param: usize) -> Result<Value, Diag> {
 /// `jacobian(robot)`: the symbolic 6×n geometric Jacobian.
 pub fn jacobian_symbolic(c: &Call) -> Result<Value, Diag> {
     let r = c.robot_any(0)?;
-    let ch = chain(c, &r)?;
+    let ch = r.sym_chain();
     Ok(sym_value(SymValue::Matrix(ch.jacobian().map_err(|e| sym_error(c, 0, e))?)))
 }
 
 /// `dh_matrix(robot, i)`: Aᵢ with row i's variable as a symbol.
 pub fn dh_matrix_symbolic(c: &Call) -> Result<Value, Diag> {
     let r = c.robot_any(0)?;
-    let ch = chain(c, &r)?;
+    if r.dh.is_none() {
+        return Err(c
+            .error_at(0, "robo::dh::none", format!("`{}` was not built from a DH table", r.robot.name), "no DH table")
+            .with_help("fk(robot, frame: k) gives the frames of any robot symbolically"));
+    }
+    let ch = r.sym_chain();
     let i = c.int(1, 1)?;
     if i > ch.rows.len() {
         return Err(c.error_at(
@@ -247,7 +244,7 @@ pub fn dh_matrix_symbolic(c: &Call) -> Result<Value, Diag> {
 
 fn lagrange_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = c.robot_any(0)?;
-    let ch = chain(c, &r)?;
+    let ch = r.sym_chain();
     if ch.n() > 6 {
         return Err(c
             .error_at(

@@ -69,12 +69,15 @@ pub struct DhTable {
 
 impl RobotValue {
     /// The chain with symbolic cells, for `fk(robot)`, `jacobian(robot)`, `dh_matrix(robot, i)` and `lagrange`;
-    /// `None` without a DH table.
-    pub fn sym_chain(&self) -> Option<SymChain> {
-        let table = self.dh.as_ref()?;
+    /// a robot without a DH table (a URDF robot) as its general chain.
+    pub fn sym_chain(&self) -> SymChain {
+        let Some(table) = self.dh.as_ref() else {
+            // a URDF robot: its joint placements and axes, numbers around the joint variables
+            return robo_engine::symbolic::chain::from_robot(&self.robot);
+        };
         let r = &self.robot;
         let mut chain = from_dh(table.convention, &table.rows, &r.base, &r.tool, r.links(), &r.gravity);
-        let Some(cells) = &self.symbolic else { return Some(chain) };
+        let Some(cells) = &self.symbolic else { return chain };
         for (row, col, e) in &cells.dh {
             let dh_row = &table.rows[*row];
             let var = || Expr::sym(&dh_row.name);
@@ -108,7 +111,7 @@ impl RobotValue {
         if let Some(g) = &cells.gravity {
             chain.gravity = g.clone();
         }
-        Some(chain)
+        chain
     }
 
     /// The same table read in the other convention (a common student mistake that hints can name).

@@ -23,6 +23,34 @@ pub struct SymRow {
     pub joint: Option<(JointKind, String)>,
 }
 
+/// A joint of a general chain: link i−1 → `pre` → the motion about (or along) `axis` by q + offset → `post` →
+/// link i.
+#[derive(Clone, Debug)]
+pub struct SymJoint {
+    /// Revolute or prismatic.
+    pub kind: JointKind,
+    /// The variable's name.
+    pub name: String,
+    /// Link frame to joint frame.
+    pub pre: SymMatrix,
+    /// The unit axis in the joint frame.
+    pub axis: [f64; 3],
+    /// Moved joint frame to the link frame.
+    pub post: SymMatrix,
+    /// Added to the variable before moving.
+    pub offset: f64,
+}
+
+/// Frames, joint axes and link frames of a chain: what FK, the Jacobian and Lagrange are built from.
+struct Kinematics {
+    /// The frames: base first, then after each row (DH) or joint (general).
+    frames: Vec<SymMatrix>,
+    /// Per joint: its kind, its axis in the world frame and a point on it.
+    axes: Vec<(JointKind, [Expr; 3], [Expr; 3])>,
+    /// Per joint: the index in `frames` of the link frame it moves.
+    links: Vec<usize>,
+}
+
 /// A body's mass properties: com in the link's DH frame, inertia about the com, axes of the link frame.
 #[derive(Clone, Debug)]
 pub struct SymBody {
@@ -39,8 +67,11 @@ pub struct SymBody {
 pub struct SymChain {
     /// Standard or modified DH.
     pub convention: Convention,
-    /// The rows, fixed rows included.
+    /// The rows, fixed rows included (empty for a general chain).
     pub rows: Vec<SymRow>,
+    /// The joints of a general chain (a URDF robot): fixed transforms and axes as numbers; empty for a DH
+    /// chain.
+    pub general: Vec<SymJoint>,
     /// The base pose (4×4).
     pub base: SymMatrix,
     /// The tool pose (4×4).
@@ -83,12 +114,13 @@ fn n(x: f64) -> Expr {
 impl SymChain {
     /// The number of joints.
     pub fn n(&self) -> usize {
-        self.rows.iter().filter(|r| r.joint.is_some()).count()
+        self.rows.iter().filter(|r| r.joint.is_some()).count() + self.general.len()
     }
 
     /// The joint variables' names, in order.
     pub fn variables(&self) -> Vec<String> {
-        self.rows.iter().filter_map(|r| r.joint.as_ref().map(|j| j.1.clone())).collect()
+        let dh = self.rows.iter().filter_map(|r| r.joint.as_ref().map(|j| j.1.clone()));
+        dh.chain(self.general.iter().map(|j| j.name.clone())).collect()
     }
 
     /// Aᵢ of row `i` (zero-based).
@@ -116,51 +148,56 @@ impl SymChain {
         Ok(SymMatrix::from_fn(4, 4, |i, j| rows[i][j].clone()))
     }
 
-    /// The frames after each row: `out[k]` is base·A₁⋯A_k (`out[0]` the base).
-    fn frames(&self) -> Result<Vec<SymMatrix>, SymError> {
-        let mut out = vec![self.base.clone()];
+    /// Frames, axes and link frames. DH: `frames[k]` is base·A₁⋯A_k, and a joint's axis is z of the frame
+    /// before its row (standard) or after it (modified). General: `frames[k]` is after joint k, and a joint's
+    /// axis is its own, turned into the world by the frame before its motion.
+    fn kinematics(&self) -> Result<Kinematics, SymError> {
+        let mut frames = vec![self.base.clone()];
+        let mut axes = Vec::new();
+        let mut links = Vec::new();
+        let column = |m: &SymMatrix, c: usize| [m.at(0, c).clone(), m.at(1, c).clone(), m.at(2, c).clone()];
         for i in 0..self.rows.len() {
             let a = self.link_matrix(i)?;
-            let next = out[i].mul(&a).expect("4×4 times 4×4");
-            out.push(next);
+            let next = frames[i].mul(&a).expect("4×4 times 4×4");
+            frames.push(next);
+            if let Some((kind, _)) = &self.rows[i].joint {
+                let f = if self.convention == Convention::Standard { i } else { i + 1 };
+                axes.push((*kind, column(&frames[f], 2), column(&frames[f], 3)));
+                links.push(i + 1);
+            }
         }
-        Ok(out)
+        for j in &self.general {
+            let before = frames.last().expect("the base").mul(&j.pre).expect("4×4 times 4×4");
+            let theta = Expr::sym(&j.name).add(&n(j.offset));
+            let motion = motion(j.kind, &j.axis, &theta)?;
+            let r = SymMatrix::from_fn(3, 3, |a, b| before.at(a, b).clone());
+            let axis = SymMatrix { rows: 3, cols: 1, data: j.axis.iter().map(|x| n(*x)).collect() };
+            let w = r.mul(&axis).expect("3×3 times 3×1");
+            axes.push((j.kind, [w.data[0].clone(), w.data[1].clone(), w.data[2].clone()], column(&before, 3)));
+            let next = before.mul(&motion).expect("4×4 times 4×4").mul(&j.post).expect("4×4 times 4×4");
+            frames.push(next);
+            links.push(frames.len() - 1);
+        }
+        Ok(Kinematics { frames, axes, links })
     }
 
-    /// ⁰Tₖ after row k (k = 0 is the base); the tool pose when `k` is `None`.
+    /// ⁰Tₖ: the frame after row k of a DH table, or after joint k of a general chain (k = 0 is the base); the
+    /// tool pose when `k` is `None`.
     pub fn fk(&self, k: Option<usize>) -> Result<SymMatrix, SymError> {
-        let frames = self.frames()?;
+        let frames = self.kinematics()?.frames;
         Ok(match k {
             Some(k) => frames[k].clone(),
-            None => frames[self.rows.len()].mul(&self.tool).expect("4×4 times 4×4"),
+            None => frames[frames.len() - 1].mul(&self.tool).expect("4×4 times 4×4"),
         })
-    }
-
-    /// For each joint: its kind, the frame index whose z is its axis, and that frame's number of rows.
-    fn axes(&self) -> Vec<(JointKind, usize)> {
-        self.rows
-            .iter()
-            .enumerate()
-            .filter_map(|(k, r)| {
-                r.joint.as_ref().map(|(kind, _)| match self.convention {
-                    Convention::Standard => (*kind, k),
-                    Convention::Modified => (*kind, k + 1),
-                })
-            })
-            .collect()
     }
 
     /// The 6×n geometric Jacobian in the world frame, rows [v; ω].
     pub fn jacobian(&self) -> Result<SymMatrix, SymError> {
-        let frames = self.frames()?;
-        let tool = frames[self.rows.len()].mul(&self.tool).expect("4×4 times 4×4");
+        let kin = self.kinematics()?;
+        let tool = kin.frames[kin.frames.len() - 1].mul(&self.tool).expect("4×4 times 4×4");
         let pe: Vec<Expr> = (0..3).map(|i| tool.at(i, 3).clone()).collect();
-        let axes = self.axes();
         let mut cols: Vec<[Expr; 6]> = Vec::new();
-        for (kind, f) in axes {
-            let fr = &frames[f];
-            let z: Vec<Expr> = (0..3).map(|i| fr.at(i, 2).clone()).collect();
-            let o: Vec<Expr> = (0..3).map(|i| fr.at(i, 3).clone()).collect();
+        for (kind, z, o) in kin.axes {
             cols.push(match kind {
                 JointKind::Revolute => {
                     let d: Vec<Expr> = (0..3).map(|i| pe[i].sub(&o[i])).collect();
@@ -177,16 +214,14 @@ impl SymChain {
 
     /// The equations of motion by Lagrange: rigid bodies only (no motor inertia, no friction).
     pub fn lagrange(&self) -> Result<Lagrange, SymError> {
-        let frames = self.frames()?;
+        let kin = self.kinematics()?;
+        let frames = &kin.frames;
         let q = self.variables();
         let nj = q.len();
         let qd: Vec<String> = (1..=nj).map(|k| format!("qd{k}")).collect();
         let qdd: Vec<String> = (1..=nj).map(|k| format!("qdd{k}")).collect();
         let qd_e: Vec<Expr> = qd.iter().map(|s| Expr::sym(s)).collect();
-        let axes = self.axes();
-        // the frame of joint k's link: after its row
-        let link_frames: Vec<usize> =
-            self.rows.iter().enumerate().filter(|(_, r)| r.joint.is_some()).map(|(k, _)| k + 1).collect();
+        let link_frames = &kin.links;
         let mut kinetic = Expr::zero();
         let mut potential = Expr::zero();
         for (i, body) in self.bodies.iter().enumerate().take(nj) {
@@ -210,10 +245,10 @@ impl SymChain {
                 .collect();
             // ω = Σ over the revolute joints up to i of zⱼ q̇ⱼ, then in the link frame: Rᵀω
             let mut w = [Expr::zero(), Expr::zero(), Expr::zero()];
-            for (j, (kind, f)) in axes.iter().enumerate().take(i + 1) {
+            for (j, (kind, axis, _)) in kin.axes.iter().enumerate().take(i + 1) {
                 if *kind == JointKind::Revolute {
                     for (r, wr) in w.iter_mut().enumerate() {
-                        *wr = wr.add(&frames[*f].at(r, 2).mul(&qd_e[j]));
+                        *wr = wr.add(&axis[r].mul(&qd_e[j]));
                     }
                 }
             }
@@ -257,6 +292,64 @@ impl SymChain {
     }
 }
 
+/// The motion of a joint by θ: a rotation about the unit axis a, cos θ·I + sin θ·[a]× + (1 − cos θ)·a aᵀ
+/// (Rodrigues), or a translation a·θ.
+fn motion(kind: JointKind, a: &[f64; 3], theta: &Expr) -> Result<SymMatrix, SymError> {
+    let mut m = SymMatrix::identity(4);
+    match kind {
+        JointKind::Prismatic => {
+            for (r, ar) in a.iter().enumerate() {
+                m.data[r * 4 + 3] = theta.scale(*ar);
+            }
+        }
+        JointKind::Revolute => {
+            let (c, s) = (theta.cos()?, theta.sin()?);
+            let one_minus_c = n(1.0).sub(&c);
+            // [a]× rows
+            let k = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
+            for r in 0..3 {
+                for col in 0..3 {
+                    let diag = if r == col { c.clone() } else { Expr::zero() };
+                    m.data[r * 4 + col] = diag.add(&s.scale(k[r][col])).add(&one_minus_c.scale(a[r] * a[col]));
+                }
+            }
+        }
+    }
+    Ok(m)
+}
+
+/// A general chain (a URDF robot, or any built from joint placements) as a symbolic chain whose only symbols
+/// are the joint variables q1 … qn.
+pub fn from_robot(robot: &crate::model::Robot) -> SymChain {
+    // the variables are q1 … qn whatever the joints are called (URDF names such as `shoulder_pan_joint`), so
+    // they print as s₁, c₁₂ and `subs(…, q: [..])` sets them
+    let general = robot
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(k, j)| SymJoint {
+            kind: j.kind,
+            name: format!("q{}", k + 1),
+            pre: pose_matrix(&j.pre),
+            axis: [j.axis.x, j.axis.y, j.axis.z],
+            post: pose_matrix(&j.post),
+            offset: j.offset,
+        })
+        .collect();
+    let mut chain = from_dh(Convention::Standard, &[], &robot.base, &robot.tool, robot.links(), &robot.gravity);
+    chain.general = general;
+    chain.bodies = (1..=robot.n())
+        .map(|k| {
+            robot.links().get(k).and_then(|l| l.inertial.as_ref()).map(|b| SymBody {
+                mass: n(b.mass),
+                com: [n(b.com.x), n(b.com.y), n(b.com.z)],
+                inertia: std::array::from_fn(|i| std::array::from_fn(|j| n(b.inertia[(i, j)]))),
+            })
+        })
+        .collect();
+    chain
+}
+
 fn cross(a: &[Expr], b: &[Expr]) -> [Expr; 3] {
     [
         a[1].mul(&b[2]).sub(&a[2].mul(&b[1])),
@@ -268,7 +361,18 @@ fn cross(a: &[Expr], b: &[Expr]) -> [Expr; 3] {
 /// A numeric 4×4 pose as a symbolic matrix.
 pub fn pose_matrix(p: &crate::model::chain::Iso) -> SymMatrix {
     let h = p.to_homogeneous();
-    SymMatrix::from_fn(4, 4, |i, j| Expr::num(h[(i, j)]))
+    // cos(90°) is 6e-17 in floating point: a rotation entry that small is an exact 0 (and 1 − 1e-16 a 1), or
+    // every product would carry a `0·s₁s₂` term
+    let clean = |x: f64| {
+        if x.abs() < 1e-15 {
+            0.0
+        } else if (x.abs() - 1.0).abs() < 1e-15 {
+            x.signum()
+        } else {
+            x
+        }
+    };
+    SymMatrix::from_fn(4, 4, |i, j| Expr::num(clean(h[(i, j)])))
 }
 
 /// A numeric DH table, its base, tool, link data (0..=n) and gravity as a symbolic chain whose only symbols
@@ -306,6 +410,7 @@ pub fn from_dh(
     SymChain {
         convention,
         rows: sym_rows,
+        general: Vec::new(),
         base: pose_matrix(base),
         tool: pose_matrix(tool),
         bodies,
@@ -404,6 +509,43 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn general_chains_equal_the_numeric_fk_jacobian_and_dynamics() {
+        // random chains of 1–3 joints: tilted axes, offsets, fixed transforms, prismatic joints, random bodies
+        let mut checked = 0;
+        crate::model::testing::on_random_chains(11, |robot, q, qd, qdd| {
+            if robot.n() > 3 || checked >= 30 {
+                return;
+            }
+            checked += 1;
+            let chain = from_robot(robot);
+            let names = chain.variables();
+            let value = at(&names, q);
+            let t = chain.fk(None).unwrap();
+            let numeric = fk::fk(robot, q).unwrap().to_homogeneous();
+            let j = chain.jacobian().unwrap();
+            let jn = jacobian::jacobian(robot, q, jacobian::JacobianFrame::World).unwrap();
+            for r in 0..4 {
+                for c in 0..4 {
+                    assert!((t.at(r, c).eval(&value).unwrap() - numeric[(r, c)]).abs() < 1e-12);
+                }
+            }
+            for r in 0..6 {
+                for c in 0..robot.n() {
+                    assert!((j.at(r, c).eval(&value).unwrap() - jn[(r, c)]).abs() < 1e-12);
+                }
+            }
+            let l = chain.lagrange().unwrap();
+            let all: Vec<String> = l.q.iter().chain(&l.qd).chain(&l.qdd).cloned().collect();
+            let values: Vec<f64> = q.iter().chain(qd).chain(qdd).copied().collect();
+            let tau = rne::rne(robot, q, qd, qdd, &Default::default()).unwrap();
+            for (i, ti) in tau.iter().enumerate() {
+                assert!((l.tau[i].eval(&at(&all, &values)).unwrap() - ti).abs() < 1e-9 * (1.0 + ti.abs()));
+            }
+        });
+        assert_eq!(checked, 30);
     }
 
     #[test]

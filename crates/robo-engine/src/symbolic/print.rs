@@ -110,8 +110,11 @@ fn factor_of(atom: &Atom, p: u32) -> Factor {
 
 /// The display terms of an expression, with angle sums contracted.
 fn display_terms(e: &Expr) -> Vec<Term> {
+    // round-off noise prints as nothing, as numbers below 1e-12 of their value's largest print as 0
+    let noise = 1e-12 * e.scale_of();
     let mut terms: Vec<Term> = e
         .terms()
+        .filter(|(_, c)| c.abs() > noise)
         .map(|(m, c)| {
             let mut factors: Vec<Factor> = m.iter().map(|(a, p)| factor_of(a, *p)).collect();
             factors.sort();
