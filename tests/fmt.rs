@@ -68,7 +68,7 @@ fn formatting_is_idempotent_and_keeps_what_every_script_prints() {
 #[test]
 fn the_repository_is_formatted() {
     let out = Command::new(env!("CARGO_BIN_EXE_robo"))
-        .args(["fmt", "--check", "examples", "stdlib"])
+        .args(["fmt", "--check", "examples", "stdlib", "tests/lang"])
         .current_dir(common::root())
         .output()
         .unwrap();
