@@ -181,6 +181,7 @@ fn show_fn(c: &mut Call) -> Result<Value, Diag> {
     let n = notation(c, 1)?;
     let text = match c.value(0)? {
         Value::Lagrange(l) => crate::value::lagrange_text(l, n, 0),
+        Value::Tf(g) => crate::value::tf_inline(g, n),
         Value::Num(x) | Value::Angle(x) => robo_engine::symbolic::print::number(*x, n),
         _ => as_sym(c, 0)?.text(n, 0),
     };
@@ -306,7 +307,7 @@ pub static BUILTINS: &[Builtin] = &[
         name: "show",
         family: "symbolic",
         forms: &[&[
-            p("value", PTy::Any, "an expression, symbolic matrix, equations of motion or number"),
+            p("value", PTy::Any, "an expression, symbolic matrix, equations of motion, transfer function or number"),
             opt("format", PTy::Str, "\"unicode\" (default, c₁₂), \"ascii\" (c12) or \"latex\" (c_{12})"),
         ]],
         returns: ret(Type::Str),

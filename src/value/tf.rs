@@ -4,6 +4,7 @@ use std::rc::Rc;
 
 use super::{format_number, Value};
 use robo_engine::control::tf::{Tf, C64};
+use robo_engine::symbolic::Notation;
 
 /// A transfer function as a value: a static gain is a number.
 pub fn tf_value(g: Tf) -> Value {
@@ -15,29 +16,45 @@ pub fn tf_value(g: Tf) -> Value {
 
 /// A polynomial in s, highest power first: `s² + 2s + 1`.
 pub fn poly_text(p: &[f64]) -> String {
+    poly_in(p, Notation::Unicode)
+}
+
+/// A polynomial in s in a notation: `s² + 2s + 1`, `s^2 + 2*s + 1`, `s^{2} + 2 s + 1`.
+fn poly_in(p: &[f64], notation: Notation) -> String {
     const SUP: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let minus = if notation == Notation::Unicode { "−" } else { "-" };
+    let times = match notation {
+        Notation::Unicode => "",
+        Notation::Ascii => "*",
+        Notation::Latex => " ",
+    };
     let mut out = String::new();
     for (k, c) in p.iter().enumerate().rev() {
         if *c == 0.0 && p.len() != 1 {
             continue;
         }
         let mag = c.abs();
-        let coef = if k > 0 && mag == 1.0 { String::new() } else { format_number(mag) };
-        let power = match k {
-            0 => String::new(),
-            1 => "s".to_string(),
-            _ => format!(
+        let power = match (k, notation) {
+            (0, _) => String::new(),
+            (1, _) => "s".to_string(),
+            (_, Notation::Unicode) => format!(
                 "s{}",
                 k.to_string().chars().map(|d| SUP[d.to_digit(10).unwrap_or(0) as usize]).collect::<String>()
             ),
+            (_, Notation::Ascii) => format!("s^{k}"),
+            (_, Notation::Latex) => format!("s^{{{k}}}"),
         };
-        let sign = if *c < 0.0 { "−" } else { "+" };
+        let coef = match (k, mag == 1.0) {
+            (0, _) => format_number(mag),
+            (_, true) => String::new(),
+            (_, false) => format!("{}{times}", format_number(mag)),
+        };
         if out.is_empty() {
             if *c < 0.0 {
-                out.push('−');
+                out.push_str(minus);
             }
         } else {
-            out.push_str(&format!(" {sign} "));
+            out.push_str(&format!(" {} ", if *c < 0.0 { minus } else { "+" }));
         }
         out.push_str(&coef);
         out.push_str(&power);
@@ -46,6 +63,16 @@ pub fn poly_text(p: &[f64]) -> String {
         "0".into()
     } else {
         out
+    }
+}
+
+/// One line in a notation: `(s + 2)/(s^2 + 4)` (ASCII), `\frac{s + 2}{s^{2} + 4}` (LaTeX), or the Unicode
+/// fraction on one line.
+pub fn tf_inline(g: &Tf, notation: Notation) -> String {
+    let (n, d) = (poly_in(&g.num, notation), poly_in(&g.den, notation));
+    match notation {
+        Notation::Latex => format!("\\frac{{{n}}}{{{d}}}"),
+        _ => format!("({n})/({d})"),
     }
 }
 
