@@ -382,6 +382,12 @@ impl Value {
             Value::Range(a, b) => a.is_finite() && b.is_finite(),
             Value::Table(t) => t.cols.iter().all(|c| c.iter().all(|x| x.is_finite())),
             Value::Trajectory(m) => m.traj.duration().is_finite(),
+            Value::Tf(g) => g.is_finite(),
+            Value::Complex(z) => z.re.is_finite() && z.im.is_finite(),
+            Value::Sym(s) => match &**s {
+                SymValue::Scalar(e) => e.terms().all(|(_, c)| c.is_finite()),
+                SymValue::Matrix(m) => m.data.iter().all(|e| e.terms().all(|(_, c)| c.is_finite())),
+            },
             _ => true,
         }
     }

@@ -23,7 +23,10 @@ fn tf_arg(c: &Call, i: usize) -> Result<Tf, Diag> {
 fn tf_error(c: &Call, i: usize, e: TfError) -> Diag {
     let (msg, help) = match e {
         TfError::ZeroDenominator => ("the denominator is zero".to_string(), "give at least one nonzero coefficient"),
-        TfError::NotFinite => ("a coefficient is not finite".to_string(), "coefficients are numbers"),
+        TfError::NotFinite => (
+            "a coefficient is not finite: it overflows".to_string(),
+            "keep gains, time constants and coefficients within about 1e-150..1e150",
+        ),
         TfError::Improper => (
             "this system has more zeros than poles (or an impulse in its response): it has no response to sample"
                 .into(),
@@ -119,7 +122,7 @@ fn deadtime_fn(c: &mut Call) -> Result<Value, Diag> {
             "order > 10",
         ));
     }
-    Ok(tf_value(Tf::pade(t, n)))
+    Tf::pade(t, n).map(tf_value).map_err(|e| tf_error(c, 0, e))
 }
 
 fn pid_tf_fn(c: &mut Call) -> Result<Value, Diag> {
@@ -315,6 +318,14 @@ fn laplace_error(c: &Call, i: usize, e: LaplaceError) -> Diag {
             )
             .with_help(format!("ilaplace(G - {}) gives the rest", format_number(d))),
         LaplaceError::Improper => tf_error(c, i, TfError::Improper),
+        LaplaceError::TooLarge => c
+            .error_at(
+                i,
+                "robo::sym::size",
+                "this transform is outside the table: a power of t above 50, or coefficients that overflow",
+                "too large",
+            )
+            .with_help("the table covers tⁿ e^(at) sin/cos(ωt) with moderate n, a and ω"),
     }
 }
 

@@ -33,6 +33,10 @@ pub enum TfError {
 /// A polynomial's coefficients without the highest zero ones (relative to the largest coefficient).
 fn trim(mut p: Vec<f64>) -> Vec<f64> {
     let scale = p.iter().fold(0.0f64, |m, c| m.max(c.abs()));
+    if !scale.is_finite() {
+        // an overflowed coefficient: keep everything, so the caller sees it and reports it
+        return p;
+    }
     while p.len() > 1 && p.last().is_some_and(|c| c.abs() <= 1e-14 * scale) {
         p.pop();
     }
@@ -117,7 +121,18 @@ pub fn roots(p: &[f64]) -> Vec<C64> {
             }
         });
         let dp: Vec<f64> = (1..q.len()).map(|k| q[k] * k as f64).collect();
-        for z in comp.complex_eigenvalues().iter() {
+        // coefficients too far apart to divide (or a Schur iteration that does not converge) give NaN roots,
+        // which every caller reports as not finite, never a hang
+        let schur = comp
+            .iter()
+            .all(|x| x.is_finite())
+            .then(|| nalgebra::linalg::Schur::try_new(comp, f64::EPSILON, 1000 * m.max(10)))
+            .flatten();
+        let Some(schur) = schur else {
+            out.extend(std::iter::repeat_n(C64::new(f64::NAN, f64::NAN), m));
+            return out;
+        };
+        for z in schur.complex_eigenvalues().iter() {
             // a few Newton steps: eigenvalue solvers leave ~1e-12 errors on clustered roots
             let mut r = *z;
             for _ in 0..3 {
@@ -194,6 +209,11 @@ impl Tf {
     /// s.
     pub fn s() -> Tf {
         Tf { num: vec![0.0, 1.0], den: vec![1.0] }
+    }
+
+    /// Whether every coefficient is finite (products of huge ones can overflow).
+    pub fn is_finite(&self) -> bool {
+        self.num.iter().chain(&self.den).all(|c| c.is_finite())
     }
 
     /// The number when G is a static gain.
@@ -365,14 +385,14 @@ impl Tf {
         Ok(if k == 0 { 1.0 / (1.0 + limit) } else { 1.0 / limit })
     }
 
-    /// e^{−Ts} by the Padé approximation of the given order.
-    pub fn pade(t: f64, order: usize) -> Tf {
+    /// e^{−Ts} by the Padé approximation of the given order (an error when the coefficients overflow).
+    pub fn pade(t: f64, order: usize) -> Result<Tf, TfError> {
         let n = order;
         let fact = |k: usize| (1..=k).fold(1.0f64, |a, b| a * b as f64);
         let c: Vec<f64> = (0..=n).map(|k| fact(2 * n - k) * fact(n) / (fact(2 * n) * fact(k) * fact(n - k))).collect();
         let num: Vec<f64> = (0..=n).map(|k| c[k] * (-t).powi(k as i32)).collect();
         let den: Vec<f64> = (0..=n).map(|k| c[k] * t.powi(k as i32)).collect();
-        Tf::new(num, den).expect("the Padé denominator is not zero")
+        Tf::new(num, den)
     }
 
     /// The step (or impulse) response, exact at any time.
@@ -708,7 +728,9 @@ mod tests {
 
     #[test]
     fn pade_matches_the_delay_at_low_frequency() {
-        let p = Tf::pade(0.5, 3);
+        let p = Tf::pade(0.5, 3).unwrap();
+        assert_eq!(Tf::pade(1e200, 3), Err(TfError::NotFinite));
+        assert!(roots(&[1e-300, 0.0, 1e300]).iter().all(|r| r.re.is_nan() || r.re.is_finite()));
         for w in [0.1, 1.0, 2.0] {
             let v = p.eval(C64::new(0.0, w));
             assert!(close(v.norm(), 1.0, 1e-12), "all-pass");

@@ -18,7 +18,12 @@ pub enum LaplaceError {
     Impulse(f64),
     /// More zeros than poles.
     Improper,
+    /// A power of t above 50, or coefficients that overflow: far outside the table.
+    TooLarge,
 }
+
+/// The largest power of t `laplace` takes: n!/s^(n+1) overflows soon after.
+const MAX_POWER: u32 = 50;
 
 /// sin or cos of ω·t, or 1.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -71,7 +76,10 @@ fn shifted_power(a: f64, w: f64, k: usize) -> Vec<C64> {
 }
 
 /// L{c·tⁿ·e^(at)·wave} as a transfer function.
-fn term(c: f64, n: u32, a: f64, wave: Wave) -> Tf {
+fn term(c: f64, n: u32, a: f64, wave: Wave) -> Result<Tf, LaplaceError> {
+    if n > MAX_POWER {
+        return Err(LaplaceError::TooLarge);
+    }
     let fact = (1..=n).fold(1.0f64, |f, k| f * f64::from(k));
     let k = n as usize + 1;
     let (w, part): (f64, fn(&C64) -> f64) = match wave {
@@ -82,12 +90,13 @@ fn term(c: f64, n: u32, a: f64, wave: Wave) -> Tf {
     if w == 0.0 {
         // c·n!/(s − a)^(n+1)
         let den: Vec<f64> = shifted_power(a, 0.0, k).iter().map(|z| z.re).collect();
-        return Tf::new(vec![c * fact], den).expect("a monic denominator");
+        return Tf::new(vec![c * fact], den).map_err(|_| LaplaceError::TooLarge);
     }
     let num: Vec<f64> = shifted_power(a, w, k).iter().map(|z| c * fact * part(z)).collect();
     let quad = [a * a + w * w, -2.0 * a, 1.0];
     let den = (0..k).fold(vec![1.0], |d, _| poly_mul(&d, &quad));
-    Tf::new(num, den).expect("a monic denominator")
+    // a coefficient that overflowed (huge rates or frequencies) makes the transform meaningless
+    Tf::new(num, den).map_err(|_| LaplaceError::TooLarge)
 }
 
 /// L{f(t)}: `f` may hold the time variable only.
@@ -116,7 +125,7 @@ pub fn laplace(f: &Expr, t: &str) -> Result<Tf, LaplaceError> {
             }
         }
         for (c, w) in waves {
-            let g = term(c, n, a, w);
+            let g = term(c, n, a, w)?;
             sum = Some(match sum {
                 None => g,
                 Some(s) => s.add(&g),
@@ -276,6 +285,8 @@ mod tests {
         let sq = t().sin().unwrap().powi(2);
         assert_eq!(laplace(&sq, "t").unwrap(), Tf::new(vec![2.0], vec![0.0, 4.0, 0.0, 1.0]).unwrap());
         assert_eq!(laplace(&Expr::sym("a"), "t"), Err(LaplaceError::Symbol("a".into())));
+        assert_eq!(laplace(&t().powi(51), "t"), Err(LaplaceError::TooLarge));
+        assert_eq!(laplace(&t().scale(1e10).exp().unwrap().mul(&t().powi(40)), "t"), Err(LaplaceError::TooLarge));
     }
 
     #[test]
