@@ -213,8 +213,8 @@ pub static EXPLANATIONS: &[Explanation] = &[
     e("robo::sym::variable", "diff(e, x) differentiates by one symbol: give its name as a string or the symbol value \
        itself, not an expression.", "let x = sym(\"x\")\ndiff(x^2, 2 * x)"),
     e("robo::sym::size", "Symbolic results grow quickly: equations of motion with the number of joints, a power \
-       (a₁ + … + aₙ)ᵏ with n and k. robo refuses a product that would form more than a million term products, a \
-       power of more than 100 000 terms, and Lagrange's equations beyond six joints. Substitute numbers for some \
+       (a₁ + … + aₙ)ᵏ with n and k. robo refuses a product that would form more than 200 000 term products, a \
+       power of more than 10 000 terms (or that much work), and Lagrange's equations beyond six joints. Substitute numbers for some \
        symbols first, or let rne, mass_matrix and fdyn give the numbers.",
        "robot r {\n  dh standard {\n    | theta | d | a | alpha |\n    | q1 | 0 | 1 | 0 |\n    | q2 | 0 | 1 | 0 |\n    | q3 | 0 | 1 | 0 |\n    | q4 | 0 | 1 | 0 |\n    | q5 | 0 | 1 | 0 |\n    | q6 | 0 | 1 | 0 |\n    | q7 | 0 | 1 | 0 |\n  }\n}\nlagrange(r)"),
     e("robo::type::subs", "subs(…) replaces a symbol by a number or by an expression; a vector or matrix cannot stand \

@@ -534,10 +534,10 @@ fn sym_shape(v: &SymValue) -> (usize, usize) {
     }
 }
 
-/// The largest number of term products one symbolic product may form, and of terms a power may have: far
-/// beyond the course's derivations (the Puma 560's equations of motion stay below 10⁴ terms per entry).
-const SYM_TERMS: f64 = 1e6;
-const SYM_POWER_TERMS: f64 = 1e5;
+/// The largest number of term products one symbolic operation may form (a power: over all its factors), and
+/// of terms a power may have: far beyond the course's derivations, and each well under a second.
+const SYM_TERMS: f64 = 2e5;
+const SYM_POWER_TERMS: f64 = 1e4;
 
 /// Arithmetic with a symbolic operand: `+ − * /` and whole powers, on expressions and matrices of them.
 fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
@@ -587,7 +587,8 @@ fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
             // the terms of (a₁ + … + aₙ)^k: at most C(n + k − 1, k)
             let n = p.len() as f64;
             let bound = (1..=k as u32).fold(1.0f64, |b, i| b * (n - 1.0 + f64::from(i)) / f64::from(i));
-            if bound > SYM_POWER_TERMS {
+            // each of the k factors multiplies up to `bound` terms by n
+            if bound > SYM_POWER_TERMS || bound * n * k > SYM_TERMS {
                 return Err(big(bound));
             }
         }
