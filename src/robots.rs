@@ -477,19 +477,18 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
                         amax: None,
                     };
                     for (col, cell) in &shape.constants {
-                        let x = match cx.eval(cell)? {
-                            Value::Sym(e) if matches!(&*e, SymValue::Scalar(_)) => {
-                                let SymValue::Scalar(e) = &*e else { unreachable!("matched a scalar") };
+                        let x = match number_or_symbol(cx, cell)? {
+                            Ok(x) => x,
+                            Err(e) => {
                                 let c = match col {
                                     Column::Theta => 0,
                                     Column::D => 1,
                                     Column::A => 2,
                                     _ => 3,
                                 };
-                                sym.dh.push((k, c, e.clone()));
+                                sym.dh.push((k, c, e));
                                 0.0
                             }
-                            _ => number(cx, cell)?,
                         };
                         match col {
                             Column::Theta => r.theta = x,
@@ -503,14 +502,13 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
                         r.name = var.name.to_string();
                         let offset = match var.offset {
                             // `q1 + theta0` with a symbolic offset: the symbol goes to the joint's own column
-                            Some((sign, e)) => match cx.eval(e)? {
-                                Value::Sym(x) if matches!(&*x, SymValue::Scalar(_)) => {
-                                    let SymValue::Scalar(x) = &*x else { unreachable!("matched a scalar") };
+                            Some((sign, e)) => match number_or_symbol(cx, e)? {
+                                Ok(x) => sign * x,
+                                Err(x) => {
                                     let col = if shape.joint == Some(JointKind::Revolute) { 0 } else { 1 };
                                     sym.dh.push((k, col, x.scale(sign)));
                                     0.0
                                 }
-                                _ => sign * number(cx, e)?,
                             },
                             None => 0.0,
                         };
@@ -643,7 +641,24 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
 }
 
 fn number<C: Cells>(cx: &mut C, e: &Expr) -> Result<f64, C::Stop> {
-    match cx.eval(e)? {
+    let v = cx.eval(e)?;
+    number_value(v, e)
+}
+
+/// A DH cell's number, or its expression when it is bound to a symbol (evaluated once).
+fn number_or_symbol<C: Cells>(cx: &mut C, e: &Expr) -> Result<Result<f64, robo_engine::symbolic::Expr>, C::Stop> {
+    let v = cx.eval(e)?;
+    if let Some(x) = match &v {
+        Value::Sym(s) => s.scalar(),
+        _ => None,
+    } {
+        return Ok(Err(x.clone()));
+    }
+    number_value(v, e).map(Ok)
+}
+
+fn number_value<S: From<Diag>>(v: Value, e: &Expr) -> Result<f64, S> {
+    match v {
         Value::Num(x) => Ok(x),
         other => Err(Diag::error(
             "robo::dh::cell",

@@ -26,8 +26,10 @@ pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, SymCells, ROBOT_FIELDS};
 pub use sym::{lagrange_field, lagrange_text, matrix_text, SymValue, LAGRANGE_FIELDS};
 pub use table::Table;
-pub use tf::{complex_text, tf_inline, tf_text, tf_value};
-pub use trajectory::{follow_text, response_field, TrajValue, Which, RESPONSE_FIELDS, TRAJ_FIELDS};
+pub use tf::{complex_of, complex_text, tf_error_text, tf_inline, tf_of, tf_text, tf_value};
+pub use trajectory::{
+    follow_text, response_field, TrajValue, Which, RESPONSE_CHARACTERISTICS, RESPONSE_FIELDS, TRAJ_FIELDS,
+};
 pub use world::{WorldValue, WORLD_FIELDS};
 
 use crate::syntax::FnDef;
@@ -284,9 +286,7 @@ impl Value {
             Value::DualQuat(_) => &["real", "dual"],
             Value::Range(..) => &["lo", "hi"],
             Value::Sim(_) => SIM_FIELDS,
-            Value::Trajectory(t) if matches!(t.traj, robo_engine::trajectory::Trajectory::Response(_)) => {
-                RESPONSE_FIELDS
-            }
+            Value::Trajectory(t) if t.response().is_some() => RESPONSE_FIELDS,
             Value::Trajectory(_) => TRAJ_FIELDS,
             Value::Vector(_) => &["x", "y", "z"],
             Value::Robot(_) => ROBOT_FIELDS,

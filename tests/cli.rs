@@ -101,6 +101,31 @@ fn json_contract() {
 }
 
 #[test]
+fn symbolic_and_control_values_print_as_json() {
+    let d = temp_dir("json-symbolic");
+    write(
+        &d,
+        "s.robo",
+        "use \"robots/planar2\"\nfk(planar2)[1, 4]\nlet s = tf(\"s\")\n(s + 2) / (s^2 + 4)\npole(1 / (s^2 + 2*s + 5))[2]\n\
+         robot r {\n  dh standard {\n    | theta | d | a | alpha |\n    | q1 | 0 | 1 | 0 |\n  }\n  dynamics {\n    | link | mass | com | inertia |\n    | 1 | 1kg | [0, 0, 0] | [1, 1, 1, 0, 0, 0] |\n  }\n}\nlagrange(r)\n",
+    );
+    let out = robo(&["run", "s.robo", "--format", "json"], &d);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let lines: Vec<serde_json::Value> =
+        String::from_utf8_lossy(&out.stdout).lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let types: Vec<&str> = lines.iter().map(|l| l["type"].as_str().unwrap()).collect();
+    assert_eq!(types, ["expression", "transfer_function", "complex", "equations"]);
+    assert_eq!(lines[0]["value"]["ascii"], "c1 + 0.8*c12");
+    assert_eq!(lines[0]["value"]["symbols"], serde_json::json!(["q1", "q2"]));
+    // coefficients highest power first, as `tf` takes them
+    assert_eq!(lines[1]["value"]["num"], serde_json::json!([1.0, 2.0]));
+    assert_eq!(lines[1]["value"]["den"], serde_json::json!([1.0, 0.0, 4.0]));
+    assert_eq!(lines[2]["value"], serde_json::json!({"re": -1.0, "im": 2.0}));
+    // I_zz + m·a² (parallel axes): 1 + 1·1²
+    assert_eq!(lines[3]["value"]["tau"], serde_json::json!(["2*qdd1"]));
+}
+
+#[test]
 fn check_command_does_not_run() {
     let d = temp_dir("check");
     write(&d, "c.robo", "print \"ran\"\ncheck 1 ≈ 2\n");

@@ -24,19 +24,27 @@ fn fk_fn(c: &mut Call) -> Result<Value, Diag> {
     }
     let r = c.robot(0)?;
     let q = c.joints_ref(1, &r)?;
-    if c.has(2) {
-        let k = c.int(2, 0)?;
-        if k > r.robot.n() {
-            return Err(c.error_at(
-                2,
-                "robo::value::index",
-                format!("frames are numbered 0..{} (0 is the base)", r.robot.n()),
-                "no such frame",
-            ));
-        }
+    if let Some(k) = frame_arg(c, 2, r.robot.n())? {
         return Ok(pose_value(fk::frame(&r.robot, q, k).map_err(|e| c.error(e_code(), format!("{e:?}"), ""))?));
     }
     Ok(pose_value(fk::fk_unchecked(&r.robot, q)))
+}
+
+/// The `frame:` argument at `i`, a frame number 0..=n (0 is the base), if given.
+pub(super) fn frame_arg(c: &Call, i: usize, n: usize) -> Result<Option<usize>, Diag> {
+    if !c.has(i) {
+        return Ok(None);
+    }
+    let k = c.int(i, 0)?;
+    if k > n {
+        return Err(c.error_at(
+            i,
+            "robo::value::index",
+            format!("frames are numbered 0..{n} (0 is the base)"),
+            "no such frame",
+        ));
+    }
+    Ok(Some(k))
 }
 
 fn e_code() -> &'static str {
@@ -50,18 +58,13 @@ fn frames_fn(c: &mut Call) -> Result<Value, Diag> {
     Ok(Value::list(frames.into_iter().map(pose_value).collect()))
 }
 
-fn dh_row_and_q(c: &Call) -> Result<(Rc<RobotValue>, usize, f64), Diag> {
-    let r = c.robot(0)?;
+/// Argument 1 as a row 1..n of the DH table of robot `r`, or the error (no table, no such row).
+pub(super) fn dh_row(c: &Call, r: &RobotValue) -> Result<usize, Diag> {
     let Some(table) = &r.dh else {
-        return Err(c.error_at(
-            0,
-            "robo::dh::none",
-            format!("`{}` was not built from a DH table", r.robot.name),
-            "no DH table",
-        ));
+        return Err(c
+            .error_at(0, "robo::dh::none", format!("`{}` was not built from a DH table", r.robot.name), "no DH table")
+            .with_help("fk(robot, frame: k) gives the frames of any robot, symbolically without q"));
     };
-    let joints: Vec<usize> =
-        table.rows.iter().enumerate().filter(|(_, row)| row.joint.is_some()).map(|(k, _)| k).collect();
     let i = c.int(1, 1)?;
     if i > table.rows.len() {
         return Err(c.error_at(
@@ -71,6 +74,15 @@ fn dh_row_and_q(c: &Call) -> Result<(Rc<RobotValue>, usize, f64), Diag> {
             "no such row",
         ));
     }
+    Ok(i)
+}
+
+fn dh_row_and_q(c: &Call) -> Result<(Rc<RobotValue>, usize, f64), Diag> {
+    let r = c.robot(0)?;
+    let i = dh_row(c, &r)?;
+    let table = r.dh.as_ref().expect("checked in dh_row");
+    let joints: Vec<usize> =
+        table.rows.iter().enumerate().filter(|(_, row)| row.joint.is_some()).map(|(k, _)| k).collect();
     let row = &table.rows[i - 1];
     let q = match (c.value(2)?, row.joint) {
         (Value::Num(x), _) => *x,

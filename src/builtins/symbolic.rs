@@ -16,24 +16,10 @@ pub fn sym_error(c: &Call, i: usize, e: SymError) -> Diag {
     )
 }
 
-fn sym_value(v: SymValue) -> Value {
-    v.into_value()
-}
-
 /// Argument `i` as a symbolic value (numbers, vectors and matrices count as constant ones).
 pub fn as_sym(c: &Call, i: usize) -> Result<SymValue, Diag> {
     let v = c.value(i)?;
-    Ok(match v {
-        Value::Sym(s) => (**s).clone(),
-        Value::Num(x) | Value::Angle(x) => SymValue::Scalar(Expr::num(*x)),
-        Value::Vector(x) | Value::Angles(x) => {
-            SymValue::Matrix(SymMatrix { rows: x.len(), cols: 1, data: x.iter().map(|v| Expr::num(*v)).collect() })
-        }
-        other => match other.as_dmatrix() {
-            Some(m) => SymValue::Matrix(SymMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Expr::num(m[(i, j)]))),
-            None => return Err(c.type_error(i, other)),
-        },
-    })
+    SymValue::from_value(v).ok_or_else(|| c.type_error(i, v))
 }
 
 fn is_identifier(s: &str) -> bool {
@@ -100,7 +86,7 @@ fn substitutions(c: &Call, symbols: &[Rc<str>]) -> Result<Substitutions, Diag> {
                 }
             }
             // a joint's value may be given whether or not this entry depends on it
-            Value::Num(_) | Value::Angle(_) if is_joint_name(name) => {}
+            Value::Num(_) | Value::Angle(_) if robo_engine::symbolic::print::joint_derivative(name).is_some() => {}
             _ if !known(name) => return Err(unknown()),
             other => {
                 return Err(Diag::error(
@@ -115,12 +101,6 @@ fn substitutions(c: &Call, symbols: &[Rc<str>]) -> Result<Substitutions, Diag> {
     Ok((numbers, exprs))
 }
 
-/// `q3`, `qd3`, `qdd3`: a joint variable, velocity or acceleration.
-fn is_joint_name(n: &str) -> bool {
-    let rest = n.strip_prefix("qdd").or_else(|| n.strip_prefix("qd")).or_else(|| n.strip_prefix('q'));
-    rest.is_some_and(|r| !r.is_empty() && r.chars().all(|c| c.is_ascii_digit()))
-}
-
 fn subs_fn(c: &mut Call) -> Result<Value, Diag> {
     let e = as_sym(c, 0)?;
     let symbols = e.symbols();
@@ -130,7 +110,7 @@ fn subs_fn(c: &mut Call) -> Result<Value, Diag> {
     for (name, by) in &exprs {
         out = try_map(&out, &|x| x.subs_expr(name, by)).map_err(|err| sym_error(c, 0, err))?;
     }
-    Ok(sym_value(out))
+    Ok(out.into_value())
 }
 
 /// Entrywise, stopping at the first error.
@@ -148,11 +128,9 @@ fn diff_fn(c: &mut Call) -> Result<Value, Diag> {
     let e = as_sym(c, 0)?;
     let x: String = match c.value(1)? {
         Value::Str(s) => s.to_string(),
-        Value::Sym(s) => match &**s {
-            SymValue::Scalar(x) if x.len() == 1 && x.symbols().len() == 1 && x == &Expr::sym(&x.symbols()[0]) => {
-                x.symbols()[0].to_string()
-            }
-            _ => {
+        Value::Sym(s) => match s.scalar().and_then(Expr::as_symbol) {
+            Some(name) => name.to_string(),
+            None => {
                 return Err(c
                     .error_at(
                         1,
@@ -165,7 +143,7 @@ fn diff_fn(c: &mut Call) -> Result<Value, Diag> {
         },
         other => return Err(c.type_error(1, other)),
     };
-    Ok(sym_value(e.map(&|y| y.diff(&x))))
+    Ok(e.map(&|y| y.diff(&x)).into_value())
 }
 
 /// The notation a `format:` argument names.
@@ -182,7 +160,6 @@ fn show_fn(c: &mut Call) -> Result<Value, Diag> {
     let text = match c.value(0)? {
         Value::Lagrange(l) => crate::value::lagrange_text(l, n, 0),
         Value::Tf(g) => crate::value::tf_inline(g, n),
-        Value::Num(x) | Value::Angle(x) => robo_engine::symbolic::print::number(*x, n),
         _ => as_sym(c, 0)?.text(n, 0),
     };
     Ok(Value::Str(Rc::from(text.as_str())))
@@ -192,55 +169,30 @@ fn show_fn(c: &mut Call) -> Result<Value, Diag> {
 pub fn fk_symbolic(c: &Call, frame_param: usize) -> Result<Value, Diag> {
     let r = c.robot_any(0)?;
     let ch = r.sym_chain();
-    let k = if c.has(frame_param) {
-        let k = c.int(frame_param, 0)?;
-        if k > ch.n() {
-            return Err(c.error_at(
-                frame_param,
-                "robo::value::index",
-                format!("frames are numbered 0..{} (0 is the base)", ch.n()),
-                "no such frame",
-            ));
-        }
-        // frame k is the frame after the row of joint k (a general chain has a frame per joint)
-        Some(if k == 0 || ch.rows.is_empty() {
+    // frame k is the frame after the row of joint k (a general chain has a frame per joint)
+    let k = super::kinematics::frame_arg(c, frame_param, ch.n())?.map(|k| {
+        if k == 0 || ch.rows.is_empty() {
             k
         } else {
             ch.rows.iter().enumerate().filter(|(_, r)| r.joint.is_some()).nth(k - 1).map_or(0, |x| x.0 + 1)
-        })
-    } else {
-        None
-    };
+        }
+    });
     let t = ch.fk(k).map_err(|e| sym_error(c, 0, e))?;
-    Ok(sym_value(SymValue::Matrix(t)))
+    Ok(SymValue::Matrix(t).into_value())
 }
 
 /// `jacobian(robot)`: the symbolic 6×n geometric Jacobian.
 pub fn jacobian_symbolic(c: &Call) -> Result<Value, Diag> {
     let r = c.robot_any(0)?;
     let ch = r.sym_chain();
-    Ok(sym_value(SymValue::Matrix(ch.jacobian().map_err(|e| sym_error(c, 0, e))?)))
+    Ok(SymValue::Matrix(ch.jacobian().map_err(|e| sym_error(c, 0, e))?).into_value())
 }
 
 /// `dh_matrix(robot, i)`: Aᵢ with row i's variable as a symbol.
 pub fn dh_matrix_symbolic(c: &Call) -> Result<Value, Diag> {
     let r = c.robot_any(0)?;
-    if r.dh.is_none() {
-        return Err(c
-            .error_at(0, "robo::dh::none", format!("`{}` was not built from a DH table", r.robot.name), "no DH table")
-            .with_help("fk(robot, frame: k) gives the frames of any robot symbolically"));
-    }
-    let ch = r.sym_chain();
-    let i = c.int(1, 1)?;
-    if i > ch.rows.len() {
-        return Err(c.error_at(
-            1,
-            "robo::value::index",
-            format!("the DH table has rows 1..{}", ch.rows.len()),
-            "no such row",
-        ));
-    }
-    Ok(sym_value(SymValue::Matrix(ch.link_matrix(i - 1).map_err(|e| sym_error(c, 0, e))?)))
+    let i = super::kinematics::dh_row(c, &r)?;
+    Ok(SymValue::Matrix(r.sym_chain().link_matrix(i - 1).map_err(|e| sym_error(c, 0, e))?).into_value())
 }
 
 fn lagrange_fn(c: &mut Call) -> Result<Value, Diag> {

@@ -6,39 +6,19 @@ use std::rc::Rc;
 use super::{opt, optd, p, pd, ret, var, Builtin, Call, PTy, RET_ANY};
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
-use crate::value::{format_number, tf_value, TrajValue, Type, Value};
+use crate::value::{format_number, tf_of, tf_value, TrajValue, Type, Value};
 use robo_engine::control::tf::{self, ResponseKind, Stability, Tf, TfError, C64};
 use robo_engine::symbolic::laplace::{self, LaplaceError};
 use robo_engine::trajectory::Trajectory;
 
 /// Argument `i` as a transfer function (a number is a static gain).
 fn tf_arg(c: &Call, i: usize) -> Result<Tf, Diag> {
-    match c.value(i)? {
-        Value::Num(x) | Value::Angle(x) => Ok(Tf::gain(*x)),
-        Value::Tf(g) => Ok((**g).clone()),
-        other => Err(c.type_error(i, other)),
-    }
+    let v = c.value(i)?;
+    tf_of(v).ok_or_else(|| c.type_error(i, v))
 }
 
 fn tf_error(c: &Call, i: usize, e: TfError) -> Diag {
-    let (msg, help) = match e {
-        TfError::ZeroDenominator => ("the denominator is zero".to_string(), "give at least one nonzero coefficient"),
-        TfError::NotFinite => (
-            "a coefficient is not finite: it overflows".to_string(),
-            "keep gains, time constants and coefficients within about 1e-150..1e150",
-        ),
-        TfError::Improper => (
-            "this system has more zeros than poles (or an impulse in its response): it has no response to sample"
-                .into(),
-            "a PID with a pure D part is improper on its own; close the loop around a plant, or filter the D part",
-        ),
-        TfError::Integrating => {
-            ("the DC gain is infinite: G has a pole at s = 0".into(), "an integrator has no finite DC gain")
-        }
-        TfError::Unstable => {
-            ("the closed loop is unstable, so there is no steady state".into(), "check is_stable(feedback(L, 1)) first")
-        }
-    };
+    let (msg, help) = crate::value::tf_error_text(&e);
     c.error_at(i, "robo::tf::invalid", msg, "here").with_help(help)
 }
 
@@ -146,17 +126,13 @@ fn pid_tf_fn(c: &mut Call) -> Result<Value, Diag> {
 fn chain(c: &Call, combine: fn(&Tf, &Tf) -> Tf) -> Result<Value, Diag> {
     let mut out = tf_arg(c, 0)?;
     for (v, span) in &c.rest {
-        let g = match v {
-            Value::Num(x) | Value::Angle(x) => Tf::gain(*x),
-            Value::Tf(g) => (**g).clone(),
-            other => {
-                return Err(Diag::error(
-                    "robo::type::argument",
-                    format!("`{}` connects transfer functions, found {}", c.builtin.name, other.ty().phrase()),
-                    *span,
-                    format!("this is {}", other.ty().phrase()),
-                ))
-            }
+        let Some(g) = tf_of(v) else {
+            return Err(Diag::error(
+                "robo::type::argument",
+                format!("`{}` connects transfer functions, found {}", c.builtin.name, v.ty().phrase()),
+                *span,
+                format!("this is {}", v.ty().phrase()),
+            ));
         };
         out = combine(&out, &g);
     }
@@ -330,20 +306,8 @@ fn laplace_error(c: &Call, i: usize, e: LaplaceError) -> Diag {
 }
 
 fn laplace_fn(c: &mut Call) -> Result<Value, Diag> {
-    let f = match c.value(0)? {
-        Value::Num(x) => robo_engine::symbolic::Expr::num(*x),
-        Value::Sym(s) => match &**s {
-            crate::value::SymValue::Scalar(e) => e.clone(),
-            crate::value::SymValue::Matrix(_) => {
-                return Err(c.error_at(
-                    0,
-                    "robo::type::argument",
-                    "laplace takes one expression, not a matrix",
-                    "a matrix",
-                ))
-            }
-        },
-        other => return Err(c.type_error(0, other)),
+    let Some(f) = super::symbolic::as_sym(c, 0)?.scalar().cloned() else {
+        return Err(c.error_at(0, "robo::type::argument", "laplace takes one expression, not a matrix", "a matrix"));
     };
     let t = time_var(c, 1)?;
     laplace::laplace(&f, &t).map(tf_value).map_err(|e| laplace_error(c, 0, e))

@@ -5,7 +5,7 @@ use std::rc::Rc;
 use nalgebra::{DMatrix, DVector, Vector3};
 
 use crate::syntax::{BinOp, UnOp};
-use crate::value::{format_number, SymValue, Value};
+use crate::value::{format_number, tf_of, SymValue, Value};
 use robo_engine::spatial::{dual_quaternion, quaternion};
 use robo_engine::symbolic::{Expr, SymMatrix};
 
@@ -420,8 +420,8 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
     match (a, b) {
         (Num(x), Num(y)) => Ok(((x - y).abs(), String::new())),
         // transfer functions by their coefficients (both denominators are monic), numbers as static gains
-        (Tf(_), _) | (_, Tf(_)) if as_tf(a).is_some() && as_tf(b).is_some() => {
-            let (Some(x), Some(y)) = (as_tf(a), as_tf(b)) else { unreachable!("both checked in the guard") };
+        (Tf(_), _) | (_, Tf(_)) if tf_of(a).is_some() && tf_of(b).is_some() => {
+            let (Some(x), Some(y)) = (tf_of(a), tf_of(b)) else { unreachable!("both checked in the guard") };
             if x.den.len() != y.den.len() || x.num.len() != y.num.len() {
                 return Ok((f64::INFINITY, "in the order".to_string()));
             }
@@ -435,12 +435,10 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
             Ok((d, "in the coefficients".to_string()))
         }
         (Complex(_), Num(_) | Complex(_)) | (Num(_), Complex(_)) => {
-            let z = |v: &Value| match v {
-                Complex(z) => *z,
-                Num(x) => robo_engine::control::tf::C64::new(*x, 0.0),
-                _ => robo_engine::control::tf::C64::new(f64::NAN, 0.0),
-            };
-            Ok(((z(a) - z(b)).norm(), String::new()))
+            match (crate::value::complex_of(a), crate::value::complex_of(b)) {
+                (Some(x), Some(y)) => Ok(((x - y).norm(), String::new())),
+                _ => Err(mismatch(BinOp::Eq, a, b)),
+            }
         }
         (Bool(x), Bool(y)) => Ok((if x == y { 0.0 } else { f64::INFINITY }, String::new())),
         (Str(x), Str(y)) => Ok((if x == y { 0.0 } else { f64::INFINITY }, String::new())),
@@ -512,21 +510,6 @@ fn difference(a: &Value, b: &Value) -> Result<(f64, String), OpError> {
     }
 }
 
-/// A value as a symbolic one: numbers, vectors (one column), matrices, rotations and poses (4×4).
-fn as_sym(v: &Value) -> Option<SymValue> {
-    Some(match v {
-        Value::Num(x) | Value::Angle(x) => SymValue::Scalar(Expr::num(*x)),
-        Value::Vector(x) | Value::Angles(x) => {
-            SymValue::Matrix(SymMatrix { rows: x.len(), cols: 1, data: x.iter().map(|v| Expr::num(*v)).collect() })
-        }
-        Value::Sym(s) => (**s).clone(),
-        other => {
-            let m = other.as_dmatrix()?;
-            SymValue::Matrix(SymMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Expr::num(m[(i, j)])))
-        }
-    })
-}
-
 fn sym_shape(v: &SymValue) -> (usize, usize) {
     match v {
         SymValue::Scalar(_) => (1, 1),
@@ -542,17 +525,14 @@ const SYM_POWER_TERMS: f64 = 1e4;
 /// Arithmetic with a symbolic operand: `+ − * /` and whole powers, on expressions and matrices of them.
 fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
     if matches!(op, BinOp::Eq | BinOp::Ne) {
-        let eq = match (as_sym(a), as_sym(b)) {
+        let eq = match (SymValue::from_value(a), SymValue::from_value(b)) {
             (Some(x), Some(y)) => x == y,
             _ => false,
         };
         return Ok(Value::Bool(if op == BinOp::Eq { eq } else { !eq }));
     }
-    let (Some(x), Some(y)) = (as_sym(a), as_sym(b)) else {
-        return Err(err(
-            "robo::type::operator",
-            format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
-        ));
+    let (Some(x), Some(y)) = (SymValue::from_value(a), SymValue::from_value(b)) else {
+        return Err(mismatch(op, a, b));
     };
     let sym_err = |e: robo_engine::symbolic::SymError| {
         err_help(
@@ -635,34 +615,24 @@ fn sym_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
             }
         }
         _ => {
-            return Err(err(
-                "robo::type::operator",
-                format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
-            ))
+            return Err(mismatch(op, a, b));
         }
     };
     Ok(out.into_value())
 }
 
-/// A number or transfer function as one (a number is a static gain).
-fn as_tf(v: &Value) -> Option<robo_engine::control::tf::Tf> {
-    match v {
-        Value::Num(x) | Value::Angle(x) => Some(robo_engine::control::tf::Tf::gain(*x)),
-        Value::Tf(g) => Some((**g).clone()),
-        _ => None,
-    }
-}
-
 /// The block-diagram algebra: `+` parallel, `*` series, `/` and whole powers.
 fn tf_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
-    let (Some(x), Some(y)) = (as_tf(a), as_tf(b)) else {
-        return Err(err_help(
-            "robo::type::operator",
-            format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
-            "transfer functions combine with numbers and each other: + (parallel), * (series), /, ^",
-        ));
+    let (Some(x), Some(y)) = (tf_of(a), tf_of(b)) else {
+        return Err(OpError {
+            help: Some("transfer functions combine with numbers and each other: + (parallel), * (series), /, ^".into()),
+            ..mismatch(op, a, b)
+        });
     };
-    let tf_err = |e: robo_engine::control::tf::TfError| err("robo::tf::invalid", format!("{e:?}").to_lowercase());
+    let tf_err = |e: robo_engine::control::tf::TfError| {
+        let (message, help) = crate::value::tf_error_text(&e);
+        err_help("robo::tf::invalid", message, help)
+    };
     let out = match op {
         BinOp::Eq | BinOp::Ne => return Ok(Value::Bool((x == y) == (op == BinOp::Eq))),
         BinOp::Add => x.add(&y),
@@ -684,10 +654,7 @@ fn tf_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
             _ => return Err(err("robo::type::operator", "a transfer function takes whole powers: G^2, s^-1")),
         },
         _ => {
-            return Err(err(
-                "robo::type::operator",
-                format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
-            ))
+            return Err(mismatch(op, a, b));
         }
     };
     Ok(crate::value::tf_value(out))
@@ -695,17 +662,8 @@ fn tf_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
 
 /// Arithmetic on complex numbers (and real ones with them).
 fn complex_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
-    use robo_engine::control::tf::C64;
-    let c = |v: &Value| match v {
-        Value::Num(x) | Value::Angle(x) => Some(C64::new(*x, 0.0)),
-        Value::Complex(z) => Some(*z),
-        _ => None,
-    };
-    let (Some(x), Some(y)) = (c(a), c(b)) else {
-        return Err(err(
-            "robo::type::operator",
-            format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
-        ));
+    let (Some(x), Some(y)) = (crate::value::complex_of(a), crate::value::complex_of(b)) else {
+        return Err(mismatch(op, a, b));
     };
     let z = match op {
         BinOp::Eq | BinOp::Ne => return Ok(Value::Bool((x == y) == (op == BinOp::Eq))),
@@ -716,10 +674,7 @@ fn complex_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
         BinOp::Div => x / y,
         BinOp::Pow if y.im == 0.0 && y.re.fract() == 0.0 && y.re.abs() <= 1024.0 => x.powi(y.re as i32),
         _ => {
-            return Err(err(
-                "robo::type::operator",
-                format!("`{}` is not defined for {} and {}", op.symbol(), a.ty().phrase(), b.ty().phrase()),
-            ))
+            return Err(mismatch(op, a, b));
         }
     };
     Ok(if z.im == 0.0 { Value::Num(z.re) } else { Value::Complex(z) })

@@ -38,10 +38,7 @@ fn symbolic_list(values: &[Value], exprs: &[Expr]) -> Result<Option<Value>, Diag
     }
     let scalar = |v: &Value| match v {
         Value::Num(x) => Some(E::num(*x)),
-        Value::Sym(s) => match &**s {
-            SymValue::Scalar(e) => Some(e.clone()),
-            SymValue::Matrix(_) => None,
-        },
+        Value::Sym(s) => s.scalar().cloned(),
         _ => None,
     };
     if let Some(data) = values.iter().map(scalar).collect::<Option<Vec<E>>>() {
@@ -283,10 +280,8 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::Num(_), "im") => Some(Value::Num(0.0)),
         (Value::Robot(r), _) => r.field(f),
         (Value::Sim(s), _) => s.field(f),
-        (Value::Trajectory(t), "final" | "peak" | "peak_time" | "overshoot" | "rise_time" | "settling_time")
-            if matches!(t.traj, robo_engine::trajectory::Trajectory::Response(_)) =>
-        {
-            let robo_engine::trajectory::Trajectory::Response(r) = &t.traj else { unreachable!("matched a response") };
+        (Value::Trajectory(t), _) if crate::value::RESPONSE_CHARACTERISTICS.contains(&f) && t.response().is_some() => {
+            let r = t.response().expect("checked in the guard");
             return crate::value::response_field(r, f).map_err(|m| {
                 Diag::error("robo::tf::invalid", m, name.span, "no such value").with_label(target_span, "this response")
             });

@@ -621,27 +621,11 @@ fn map_path(e: &MapPathValue, got: &Value, tol: &Tol) -> Verdict {
     }
 }
 
-/// An answer as a symbolic value (numbers, vectors, matrices and poses are constant ones).
-fn as_sym(v: &Value) -> Option<SymValue> {
-    use robo_engine::symbolic::{Expr, SymMatrix};
-    Some(match v {
-        Value::Sym(s) => (**s).clone(),
-        Value::Num(x) | Value::Angle(x) => SymValue::Scalar(Expr::num(*x)),
-        Value::Vector(x) | Value::Angles(x) => {
-            SymValue::Matrix(SymMatrix { rows: x.len(), cols: 1, data: x.iter().map(|v| Expr::num(*v)).collect() })
-        }
-        other => {
-            let m = other.as_dmatrix()?;
-            SymValue::Matrix(SymMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Expr::num(m[(i, j)])))
-        }
-    })
-}
-
 /// A symbolic answer is right when it equals the expected one at random points: the same function, however
 /// it is written (c₁₂ or c₁c₂ − s₁s₂, expanded or not).
 fn symbolic(e: &SymValue, got: &Value, tol: &Tol) -> Verdict {
     use robo_engine::symbolic::Expr;
-    let Some(g) = as_sym(got) else { return mismatch("an expression", got) };
+    let Some(g) = SymValue::from_value(got) else { return mismatch("an expression", got) };
     let entries = |v: &SymValue| -> (usize, usize, Vec<Expr>) {
         match v {
             SymValue::Scalar(x) => (1, 1, vec![x.clone()]),
@@ -688,12 +672,8 @@ fn symbolic(e: &SymValue, got: &Value, tol: &Tol) -> Verdict {
 /// A transfer function is right when it takes the same values: compared at points of the complex plane, so
 /// an uncancelled common factor or another way of writing it still passes.
 fn transfer_function(e: &robo_engine::control::tf::Tf, got: &Value, tol: &Tol) -> Verdict {
-    use robo_engine::control::tf::{Tf, C64};
-    let g = match got {
-        Value::Tf(g) => (**g).clone(),
-        Value::Num(k) => Tf::gain(*k),
-        _ => return mismatch("a transfer function", got),
-    };
+    use robo_engine::control::tf::C64;
+    let Some(g) = crate::value::tf_of(got) else { return mismatch("a transfer function", got) };
     for s in [C64::new(0.3, 0.7), C64::new(-0.45, 1.9), C64::new(1.1, -0.2), C64::new(0.05, 4.0)] {
         let (a, b) = (e.eval(s), g.eval(s));
         if (a - b).norm() > tol.abs + tol.rel * a.norm() {

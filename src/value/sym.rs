@@ -22,6 +22,30 @@ pub enum SymValue {
 pub const LAGRANGE_FIELDS: &[&str] = &["T", "V", "L", "tau", "M", "C", "g", "q"];
 
 impl SymValue {
+    /// A value as a symbolic one: numbers, vectors (one column), matrices, rotations and poses (4×4) are
+    /// constant ones; `None` for other kinds.
+    pub fn from_value(v: &Value) -> Option<SymValue> {
+        Some(match v {
+            Value::Sym(s) => (**s).clone(),
+            Value::Num(x) | Value::Angle(x) => SymValue::Scalar(Expr::num(*x)),
+            Value::Vector(x) | Value::Angles(x) => {
+                SymValue::Matrix(SymMatrix { rows: x.len(), cols: 1, data: x.iter().map(|v| Expr::num(*v)).collect() })
+            }
+            other => {
+                let m = other.as_dmatrix()?;
+                SymValue::Matrix(SymMatrix::from_fn(m.nrows(), m.ncols(), |i, j| Expr::num(m[(i, j)])))
+            }
+        })
+    }
+
+    /// The expression, when this is one (not a matrix).
+    pub fn scalar(&self) -> Option<&Expr> {
+        match self {
+            SymValue::Scalar(e) => Some(e),
+            SymValue::Matrix(_) => None,
+        }
+    }
+
     /// As a value: a number when no symbol is left, a numeric matrix when no entry has one.
     pub fn into_value(self) -> Value {
         match self {
@@ -99,8 +123,7 @@ pub fn matrix_text(m: &SymMatrix, notation: Notation, indent: usize) -> String {
 
 /// Whether a name is a velocity or acceleration of a joint (`qd1`, `qdd2`): what τ is collected by.
 fn is_rate(n: &str) -> bool {
-    let rest = n.strip_prefix("qdd").or_else(|| n.strip_prefix("qd"));
-    rest.is_some_and(|r| !r.is_empty() && r.chars().all(|c| c.is_ascii_digit()))
+    matches!(sprint::joint_derivative(n), Some(1 | 2))
 }
 
 /// The Lagrange derivation, printed as the lecture sets it up.

@@ -3,7 +3,7 @@
 use std::rc::Rc;
 
 use super::{format_number, Value};
-use robo_engine::control::tf::{Tf, C64};
+use robo_engine::control::tf::{Tf, TfError, C64};
 use robo_engine::symbolic::Notation;
 
 /// A transfer function as a value: a static gain is a number.
@@ -11,6 +11,15 @@ pub fn tf_value(g: Tf) -> Value {
     match g.as_gain() {
         Some(k) => Value::Num(k),
         None => Value::Tf(Rc::new(g)),
+    }
+}
+
+/// A value as a transfer function: a number is a static gain; `None` for other kinds.
+pub fn tf_of(v: &Value) -> Option<Tf> {
+    match v {
+        Value::Num(x) | Value::Angle(x) => Some(Tf::gain(*x)),
+        Value::Tf(g) => Some((**g).clone()),
+        _ => None,
     }
 }
 
@@ -95,4 +104,35 @@ pub fn complex_text(z: C64) -> String {
         return if z.im < 0.0 { format!("-{im}") } else { im };
     }
     format!("{} {} {im}", format_number(z.re), if z.im < 0.0 { "-" } else { "+" })
+}
+
+/// What a transfer-function error says, and the help: for builtins and operators alike.
+pub fn tf_error_text(e: &TfError) -> (String, &'static str) {
+    match e {
+        TfError::ZeroDenominator => ("the denominator is zero".to_string(), "give at least one nonzero coefficient"),
+        TfError::NotFinite => (
+            "a coefficient is not finite: it overflows".to_string(),
+            "keep gains, time constants and coefficients within about 1e-150..1e150",
+        ),
+        TfError::Improper => (
+            "this system has more zeros than poles (or an impulse in its response): it has no response to sample"
+                .into(),
+            "a PID with a pure D part is improper on its own; close the loop around a plant, or filter the D part",
+        ),
+        TfError::Integrating => {
+            ("the DC gain is infinite: G has a pole at s = 0".into(), "an integrator has no finite DC gain")
+        }
+        TfError::Unstable => {
+            ("the closed loop is unstable, so there is no steady state".into(), "check is_stable(feedback(L, 1)) first")
+        }
+    }
+}
+
+/// A number or complex number as a complex one.
+pub fn complex_of(v: &Value) -> Option<C64> {
+    match v {
+        Value::Num(x) | Value::Angle(x) => Some(C64::new(*x, 0.0)),
+        Value::Complex(z) => Some(*z),
+        _ => None,
+    }
 }

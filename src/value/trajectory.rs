@@ -63,7 +63,7 @@ pub const TRAJ_FIELDS: &[&str] = &[
     "times",
 ];
 
-/// The fields of a step or impulse response.
+/// The fields of a step or impulse response: the trajectory fields that apply, then the characteristics.
 pub const RESPONSE_FIELDS: &[&str] = &[
     "duration",
     "kind",
@@ -76,6 +76,9 @@ pub const RESPONSE_FIELDS: &[&str] = &[
     "rise_time",
     "settling_time",
 ];
+
+/// The characteristics of a step response (`response_field`): the fields after the first four.
+pub const RESPONSE_CHARACTERISTICS: &[&str] = RESPONSE_FIELDS.split_at(4).1;
 
 /// Why a Cartesian move cannot be followed at a point, in words.
 pub fn follow_text(f: &FollowFailure) -> String {
@@ -111,6 +114,14 @@ impl TrajValue {
     /// A single move (not a sequence) as a value.
     pub fn value(traj: Trajectory, kind: &'static str, robot: Option<Rc<RobotValue>>, scalar: bool) -> Value {
         Value::Trajectory(Rc::new(TrajValue { traj, kind, robot, scalar, parts: Vec::new() }))
+    }
+
+    /// The step or impulse response this is, if it is one.
+    pub fn response(&self) -> Option<&robo_engine::control::tf::Response> {
+        match &self.traj {
+            Trajectory::Response(r) => Some(r),
+            _ => None,
+        }
     }
 
     /// One line for printing.

@@ -46,6 +46,11 @@ fn trim(mut p: Vec<f64>) -> Vec<f64> {
     p
 }
 
+/// k! as a float (exact up to 22!).
+pub fn factorial(k: usize) -> f64 {
+    (1..=k).fold(1.0, |f, x| f * x as f64)
+}
+
 /// p + q.
 pub fn poly_add(p: &[f64], q: &[f64]) -> Vec<f64> {
     let mut out = vec![0.0; p.len().max(q.len())];
@@ -388,8 +393,9 @@ impl Tf {
     /// e^{−Ts} by the Padé approximation of the given order (an error when the coefficients overflow).
     pub fn pade(t: f64, order: usize) -> Result<Tf, TfError> {
         let n = order;
-        let fact = |k: usize| (1..=k).fold(1.0f64, |a, b| a * b as f64);
-        let c: Vec<f64> = (0..=n).map(|k| fact(2 * n - k) * fact(n) / (fact(2 * n) * fact(k) * fact(n - k))).collect();
+        let c: Vec<f64> = (0..=n)
+            .map(|k| factorial(2 * n - k) * factorial(n) / (factorial(2 * n) * factorial(k) * factorial(n - k)))
+            .collect();
         let num: Vec<f64> = (0..=n).map(|k| c[k] * (-t).powi(k as i32)).collect();
         let den: Vec<f64> = (0..=n).map(|k| c[k] * t.powi(k as i32)).collect();
         Tf::new(num, den)

@@ -336,18 +336,29 @@ pub fn from_robot(robot: &crate::model::Robot) -> SymChain {
             offset: j.offset,
         })
         .collect();
-    let mut chain = from_dh(Convention::Standard, &[], &robot.base, &robot.tool, robot.links(), &robot.gravity);
-    chain.general = general;
-    chain.bodies = (1..=robot.n())
+    let g = &robot.gravity;
+    SymChain {
+        convention: Convention::Standard,
+        rows: Vec::new(),
+        general,
+        base: pose_matrix(&robot.base),
+        tool: pose_matrix(&robot.tool),
+        bodies: bodies(robot.links(), robot.n()),
+        gravity: [n(g.x), n(g.y), n(g.z)],
+    }
+}
+
+/// The bodies of joints 1..=n from link data 0..=n, as constant expressions.
+fn bodies(links: &[crate::model::link::Link], n_joints: usize) -> Vec<Option<SymBody>> {
+    (1..=n_joints)
         .map(|k| {
-            robot.links().get(k).and_then(|l| l.inertial.as_ref()).map(|b| SymBody {
+            links.get(k).and_then(|l| l.inertial.as_ref()).map(|b| SymBody {
                 mass: n(b.mass),
                 com: [n(b.com.x), n(b.com.y), n(b.com.z)],
                 inertia: std::array::from_fn(|i| std::array::from_fn(|j| n(b.inertia[(i, j)]))),
             })
         })
-        .collect();
-    chain
+        .collect()
 }
 
 fn cross(a: &[Expr], b: &[Expr]) -> [Expr; 3] {
@@ -398,15 +409,7 @@ pub fn from_dh(
         })
         .collect::<Vec<_>>();
     let nj = sym_rows.iter().filter(|r| r.joint.is_some()).count();
-    let bodies = (1..=nj)
-        .map(|k| {
-            links.get(k).and_then(|l| l.inertial.as_ref()).map(|b| SymBody {
-                mass: n(b.mass),
-                com: [n(b.com.x), n(b.com.y), n(b.com.z)],
-                inertia: std::array::from_fn(|i| std::array::from_fn(|j| n(b.inertia[(i, j)]))),
-            })
-        })
-        .collect();
+    let bodies = bodies(links, nj);
     SymChain {
         convention,
         rows: sym_rows,

@@ -168,6 +168,17 @@ impl Expr {
         }
     }
 
+    /// The symbol's name when the expression is one plain symbol (`x`, not `2x` or `sin x`).
+    pub fn as_symbol(&self) -> Option<&Name> {
+        match self.terms.iter().next() {
+            Some((m, c)) if self.terms.len() == 1 && *c == 1.0 => match m.as_slice() {
+                [(Atom::Sym(n), 1)] => Some(n),
+                _ => None,
+            },
+            _ => None,
+        }
+    }
+
     /// The terms, in canonical order.
     pub fn terms(&self) -> impl Iterator<Item = (&Mono, f64)> {
         self.terms.iter().map(|(m, c)| (m, *c))
@@ -181,15 +192,6 @@ impl Expr {
     /// Whether there are no terms (the expression is 0).
     pub fn is_empty(&self) -> bool {
         self.terms.is_empty()
-    }
-
-    /// Builds an expression from terms (summing repeated monomials).
-    pub fn from_terms(terms: impl IntoIterator<Item = (Mono, f64)>) -> Expr {
-        let mut e = Expr::zero();
-        for (m, c) in terms {
-            e.add_term(m, c);
-        }
-        e
     }
 
     fn add_term(&mut self, m: Mono, c: f64) {
@@ -218,11 +220,6 @@ impl Expr {
         out.sort();
         out.dedup();
         out
-    }
-
-    /// Whether the expression depends on `name`.
-    pub fn has(&self, name: &str) -> bool {
-        self.terms.keys().any(|m| m.iter().any(|(a, _)| &**a.name() == name))
     }
 
     /// `self + other`.
@@ -422,28 +419,6 @@ impl Expr {
         Ok(out)
     }
 
-    /// The polynomial coefficients of the expression in the symbol `x` (as a plain symbol, not inside a sine,
-    /// cosine or exponential): `[c₀, c₁, …]` with `self = Σ cᵢ·xⁱ`. `None` when `x` appears inside an atom.
-    pub fn coefficients(&self, x: &str) -> Option<Vec<Expr>> {
-        let mut out: Vec<Expr> = Vec::new();
-        for (m, c) in &self.terms {
-            let mut power = 0usize;
-            let mut rest = Mono::new();
-            for (a, p) in m {
-                match a {
-                    Atom::Sym(n) if &**n == x => power = *p as usize,
-                    other if &**other.name() == x => return None,
-                    other => rest.push((other.clone(), *p)),
-                }
-            }
-            if out.len() <= power {
-                out.resize(power + 1, Expr::zero());
-            }
-            out[power].add_term(rest, *c);
-        }
-        Some(out)
-    }
-
     /// The largest absolute coefficient (0 for the zero expression): a scale for tolerances.
     pub fn scale_of(&self) -> f64 {
         self.terms.values().fold(0.0, |m, c| m.max(c.abs()))
@@ -632,13 +607,8 @@ mod tests {
         assert_eq!(q(1).mul(&q(1)).sin(), Err(SymError::NonLinear("sin")));
         assert_eq!(Expr::num(1.0).div(&q(1)), Err(SymError::Divide));
         assert_eq!(q(1).eval(&|_| None), Err(SymError::Unbound(Rc::from("q1"))));
-    }
-
-    #[test]
-    fn polynomial_coefficients() {
-        let e = q(1).powi(2).scale(3.0).add(&Expr::sym("a").mul(&q(1))).add(&Expr::num(2.0));
-        let c = e.coefficients("q1").unwrap();
-        assert_eq!(c, vec![Expr::num(2.0), Expr::sym("a"), Expr::num(3.0)]);
-        assert_eq!(q(1).sin().unwrap().coefficients("q1"), None);
+        assert_eq!(q(1).as_symbol().map(|n| &**n), Some("q1"));
+        assert_eq!(q(1).scale(2.0).as_symbol(), None);
+        assert_eq!(q(1).sin().unwrap().as_symbol(), None);
     }
 }

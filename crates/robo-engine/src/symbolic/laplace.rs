@@ -7,7 +7,7 @@
 //! p = (s − a + iω)^(n+1) and D = ((s − a)² + ω²)^(n+1).
 
 use super::expr::{Atom, Expr, Name};
-use crate::control::tf::{poly_mul, roots, Tf, C64};
+use crate::control::tf::{factorial, poly_eval, poly_mul, roots, Tf, C64};
 
 /// Why a transform has no result.
 #[derive(Clone, Debug, PartialEq)]
@@ -80,7 +80,7 @@ fn term(c: f64, n: u32, a: f64, wave: Wave) -> Result<Tf, LaplaceError> {
     if n > MAX_POWER {
         return Err(LaplaceError::TooLarge);
     }
-    let fact = (1..=n).fold(1.0f64, |f, k| f * f64::from(k));
+    let fact = factorial(n as usize);
     let k = n as usize + 1;
     let (w, part): (f64, fn(&C64) -> f64) = match wave {
         Wave::One => (0.0, |z| z.re),
@@ -195,9 +195,8 @@ pub fn ilaplace(g: &Tf, t: &str) -> Result<Expr, LaplaceError> {
                 d = (1..d.len()).map(|k| d[k] * k as f64).collect();
             }
             let dd: Vec<f64> = (1..d.len()).map(|k| d[k] * k as f64).collect();
-            let ev = |q: &[f64], z: C64| q.iter().rev().fold(C64::new(0.0, 0.0), |acc, c| acc * z + c);
             for _ in 0..20 {
-                let step = ev(&d, *p) / ev(&dd, *p);
+                let step = poly_eval(&d, *p) / poly_eval(&dd, *p);
                 if !step.norm().is_finite() {
                     break;
                 }
@@ -240,7 +239,7 @@ pub fn ilaplace(g: &Tf, t: &str) -> Result<Expr, LaplaceError> {
         for k in 1..=m {
             // r/(s − p)^k ↔ r tᵏ⁻¹/(k−1)! e^(pt)
             let r = h[m - k];
-            let fact = (1..k).fold(1.0f64, |f, x| f * x as f64);
+            let fact = factorial(k - 1);
             let tk = time.powi(k as u32 - 1).scale(1.0 / fact);
             let decay = if p.re == 0.0 { Expr::num(1.0) } else { time.scale(p.re).exp().expect("linear in t") };
             let clean = |x: f64| if x.abs() <= 1e-12 * r.norm().max(1e-300) { 0.0 } else { x };

@@ -74,8 +74,9 @@ fn joint_index(name: &str) -> Option<&str> {
     (!digits.is_empty() && digits.chars().all(|c| c.is_ascii_digit())).then_some(digits)
 }
 
-/// 0 for `q3`, 1 for `qd3`, 2 for `qdd3`; `None` for other names.
-fn derivative_order(name: &str) -> Option<u8> {
+/// 0 for the joint variable `q3`, 1 for its velocity `qd3`, 2 for its acceleration `qdd3`; `None` for other
+/// names.
+pub fn joint_derivative(name: &str) -> Option<u8> {
     if let Some(rest) = name.strip_prefix("qdd") {
         if !rest.is_empty() && rest.chars().all(|c| c.is_ascii_digit()) {
             return Some(2);
@@ -91,7 +92,7 @@ fn derivative_order(name: &str) -> Option<u8> {
 
 fn factor_of(atom: &Atom, p: u32) -> Factor {
     match atom {
-        Atom::Sym(n) => match derivative_order(n) {
+        Atom::Sym(n) => match joint_derivative(n) {
             Some(k) => Factor::Joint(k, NameKey(n.clone()), p),
             None => {
                 let rank = match n.chars().next() {
@@ -252,7 +253,7 @@ pub fn name(n: &str, notation: Notation) -> String {
     if notation == Notation::Ascii {
         return n.to_string();
     }
-    let (stem, dot) = match derivative_order(n) {
+    let (stem, dot) = match joint_derivative(n) {
         Some(1) => ("q", 1),
         Some(2) => ("q", 2),
         _ => (n.trim_end_matches(|c: char| c.is_ascii_digit()), 0),
