@@ -14,7 +14,10 @@ use crate::syntax::*;
 use crate::value::Value;
 
 /// Why evaluation stopped early.
+// `repr(C, u8)` keeps `Flow<Value>` from sharing the value's tag byte: with the niche, every `?` copied a
+// value from byte 1 on, and reading it back stalled store forwarding (`x = x + q[1]` took 1.5× as long).
 #[derive(Debug)]
+#[repr(C, u8)]
 pub enum Stop {
     /// A runtime error.
     Error(Box<Diag>),
@@ -75,7 +78,15 @@ pub struct CheckCounts {
 
 /// The interpreter's state: bindings and settings, kept between REPL lines.
 pub struct Interp {
+    /// Top-level bindings; a name is bound here at most once.
     globals: Vec<(Rc<str>, Value)>,
+    /// Changes whenever a name is added to or removed from `globals` (drawn from [`GLOBALS_VERSION`], so no
+    /// two interpreters share one): a name's memo "not a global" holds while it is unchanged.
+    globals_version: u64,
+    /// Argument buffers of builtin calls, reused so that a call allocates none.
+    spare_values: Vec<Vec<Value>>,
+    spare_args: Vec<Vec<Option<(Value, Span)>>>,
+    spare_indices: Vec<Vec<place::Index>>,
     locals: Vec<(Rc<str>, Value)>,
     frame: usize,
     depth: usize,
@@ -145,6 +156,10 @@ impl Default for Interp {
     fn default() -> Self {
         Interp {
             globals: Vec::new(),
+            globals_version: next_globals_version(),
+            spare_values: Vec::new(),
+            spare_args: Vec::new(),
+            spare_indices: Vec::new(),
             locals: Vec::new(),
             frame: 0,
             depth: 0,
@@ -160,9 +175,23 @@ impl Default for Interp {
     }
 }
 
+#[inline]
 fn same(a: &Rc<str>, b: &Rc<str>) -> bool {
-    Rc::ptr_eq(a, b) || **a == **b
+    // names are interned per file, so equal names are mostly one pointer; short distinct ones differ early
+    Rc::ptr_eq(a, b) || (a.len() == b.len() && a.as_bytes().first() == b.as_bytes().first() && **a == **b)
 }
+
+/// The source of `Interp::globals_version`: process-wide, so a version is never seen twice.
+static GLOBALS_VERSION: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+
+fn next_globals_version() -> u64 {
+    GLOBALS_VERSION.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
+}
+
+/// A name's memo (`Memo::at`): the tag in the top two bits, the slot or version below.
+const MEMO_GLOBAL: u64 = 1 << 62;
+const MEMO_NOT_GLOBAL: u64 = 2 << 62;
+const MEMO_VALUE: u64 = (1 << 62) - 1;
 
 impl Interp {
     /// The value bound to `name`, if any.
@@ -188,6 +217,39 @@ impl Interp {
     /// Unbinds a top-level name (what a solution sheet keeps from its students' files).
     pub fn remove_global(&mut self, name: &str) {
         self.globals.retain(|(n, _)| &**n != name);
+        self.globals_version = next_globals_version();
+    }
+
+    /// The value bound to the name of expression `e` (a `Name`), using and updating its memo: the locals of
+    /// the current frame are searched (they are few), a global is found at its remembered slot.
+    #[inline]
+    fn lookup_memo(&self, name: &Rc<str>, memo: &Memo) -> Option<&Value> {
+        for (n, v) in self.locals[self.frame..].iter().rev() {
+            if same(n, name) {
+                return Some(v);
+            }
+        }
+        let m = memo.at.get();
+        if m & !MEMO_VALUE == MEMO_GLOBAL {
+            // names in `globals` are unique, so the slot still holding this name is its binding
+            if let Some((n, v)) = self.globals.get((m & MEMO_VALUE) as usize) {
+                if same(n, name) {
+                    return Some(v);
+                }
+            }
+        } else if m == MEMO_NOT_GLOBAL | self.globals_version {
+            return None;
+        }
+        match self.globals.iter().rposition(|(n, _)| same(n, name)) {
+            Some(i) => {
+                memo.at.set(MEMO_GLOBAL | i as u64);
+                Some(&self.globals[i].1)
+            }
+            None => {
+                memo.at.set(MEMO_NOT_GLOBAL | (self.globals_version & MEMO_VALUE));
+                None
+            }
+        }
     }
 
     /// The value bound to a top-level name.
@@ -211,6 +273,7 @@ impl Interp {
                 slot.1 = value;
             } else {
                 self.globals.push((name.clone(), value));
+                self.globals_version = next_globals_version();
             }
         } else {
             self.locals.push((name.clone(), value));
@@ -403,7 +466,8 @@ impl Interp {
         }
         let dim = literal_dim(&choices_arg.value);
         let choices: Vec<Value> = match self.eval(&choices_arg.value, host)? {
-            Value::Range(lo, hi) => {
+            Value::Range(r) => {
+                let [lo, hi] = *r;
                 let Some(step_arg) = step_arg else {
                     return Err(bad(choices_arg.value.span, "a range of choices needs `step:`".into()));
                 };
@@ -519,7 +583,8 @@ impl Interp {
             Ok(())
         };
         let result = match it {
-            Value::Range(lo, hi) => {
+            Value::Range(r) => {
+                let [lo, hi] = *r;
                 let mut x = lo;
                 let mut numbers = std::iter::from_fn(|| {
                     let v = (x <= hi + 1e-9).then_some(Value::Num(x));
@@ -671,7 +736,7 @@ impl Interp {
             }
             ExprKind::Bool(b) => Ok(Value::Bool(*b)),
             ExprKind::Str(s) => Ok(Value::Str(s.clone())),
-            ExprKind::Name(name) => self.name(name, expr.span),
+            ExprKind::Name(name) => self.name(name, &expr.memo, expr.span),
             ExprKind::List(items) => {
                 let mut values = Vec::with_capacity(items.len());
                 for item in items {
@@ -721,7 +786,7 @@ impl Interp {
             ExprKind::Range { lo, hi } => {
                 let (a, b) = (self.eval(lo, host)?.plain(), self.eval(hi, host)?.plain());
                 match (a, b) {
-                    (Value::Num(x), Value::Num(y)) => Ok(Value::Range(x, y)),
+                    (Value::Num(x), Value::Num(y)) => Ok(Value::Range(Rc::new([x, y]))),
                     (a, b) => Err(Diag::error(
                         "robo::type::range",
                         format!("a range `lo..hi` needs numbers, found {} and {}", a.ty().phrase(), b.ty().phrase()),
@@ -731,10 +796,21 @@ impl Interp {
                     .into()),
                 }
             }
-            ExprKind::Call { callee, args, .. } => self.call(callee, args, expr.span, host),
+            ExprKind::Call { callee, args, .. } => self.call(callee, args, &expr.memo, expr.span, host),
             ExprKind::Index { target, indices } => {
-                let t = self.eval(target, host)?;
-                let mut idx = Vec::with_capacity(indices.len());
+                let t = match (&target.kind, &indices[..]) {
+                    (ExprKind::Field { target: inner, name }, [IndexArg::At(e)]) => {
+                        let t = self.eval(inner, host)?;
+                        if let (Value::Pose(p), "p" | "t") = (&t, &*name.name) {
+                            let i = self.eval(e, host)?.plain();
+                            return Ok(place::position_entry(p, &i, e.span)?);
+                        }
+                        let angle = matches!(t, Value::Angles(_));
+                        place::field(&t.plain(), name, inner.span)?.angle_if(angle)
+                    }
+                    _ => self.eval(target, host)?,
+                };
+                let mut idx = self.spare_indices.pop().unwrap_or_default();
                 for i in indices {
                     idx.push(match i {
                         IndexArg::All(s) => place::Index::All(*s),
@@ -748,7 +824,10 @@ impl Interp {
                 }
                 // entries and slices of a vector of angles are angles
                 let angle = matches!(t, Value::Angles(_));
-                Ok(place::index(&t.plain(), &idx, target.span, expr.span)?.angle_if(angle))
+                let r = place::index(&t.plain(), &idx, target.span, expr.span);
+                idx.clear();
+                self.spare_indices.push(idx);
+                Ok(r?.angle_if(angle))
             }
             ExprKind::Field { target, name } => {
                 let t = self.eval(target, host)?;
@@ -782,29 +861,32 @@ impl Interp {
         r
     }
 
-    fn name(&self, name: &Rc<str>, span: Span) -> Flow<Value> {
-        if let Some(v) = self.lookup(name) {
+    fn name(&self, name: &Rc<str>, memo: &Memo, span: Span) -> Flow<Value> {
+        if let Some(v) = self.lookup_memo(name, memo) {
             return Ok(v.clone());
         }
         if let Some(c) = builtins::constant(name) {
             return Ok(Value::Num(c));
         }
         if let Some(b) = builtins::lookup(name) {
-            return Ok(Value::Builtin(builtins::id(b)));
+            return Ok(Value::Builtin(Rc::new(builtins::id(b))));
         }
         Err(Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined").into())
     }
 
-    fn call(&mut self, callee: &Expr, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
+    fn call(&mut self, callee: &Expr, args: &[Arg], memo: &Memo, span: Span, host: &mut dyn Host) -> Flow<Value> {
         let f = match &callee.kind {
-            ExprKind::Name(n) if self.lookup(n).is_none() => match builtins::lookup(n) {
-                Some(b) => return self.call_builtin(b, args, span, host),
-                None => self.name(n, callee.span)?,
+            ExprKind::Name(n) => match self.lookup_memo(n, &callee.memo) {
+                Some(v) => v.clone(),
+                None => match builtin_memo(n, memo) {
+                    Some(b) => return self.call_builtin(b, args, Some(memo), span, host),
+                    None => self.name(n, &callee.memo, callee.span)?,
+                },
             },
             _ => self.eval(callee, host)?,
         };
         match f {
-            Value::Builtin(b) => self.call_builtin(builtins::get(b), args, span, host),
+            Value::Builtin(b) => self.call_builtin(builtins::get(*b), args, None, span, host),
             Value::Func(def) => self.call_user(&def, args, span, host),
             Value::Sim(s) => {
                 let [Arg { name: None, value }] = args else {
@@ -1015,8 +1097,30 @@ impl Interp {
         }
     }
 
-    fn call_builtin(&mut self, b: &'static Builtin, args: &[Arg], span: Span, host: &mut dyn Host) -> Flow<Value> {
-        let mut values = Vec::with_capacity(args.len());
+    fn call_builtin(
+        &mut self,
+        b: &'static Builtin,
+        args: &[Arg],
+        memo: Option<&Memo>,
+        span: Span,
+        host: &mut dyn Host,
+    ) -> Flow<Value> {
+        let mut values = self.spare_values.pop().unwrap_or_default();
+        let r = self.call_builtin_with(b, args, memo, span, host, &mut values);
+        values.clear();
+        self.spare_values.push(values);
+        r
+    }
+
+    fn call_builtin_with(
+        &mut self,
+        b: &'static Builtin,
+        args: &[Arg],
+        memo: Option<&Memo>,
+        span: Span,
+        host: &mut dyn Host,
+        values: &mut Vec<Value>,
+    ) -> Flow<Value> {
         let mut angle_args = false;
         for a in args {
             // builtins compute with plain numbers; the result is tagged by the builtin's entry below
@@ -1026,24 +1130,66 @@ impl Interp {
         }
         let kw = |i: usize| args[i].name.as_ref().map(|n| &*n.name);
         let arg_span = |a: &Arg| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span);
-        let (form, slots) = match args::select_typed(b, args.len(), &kw, &|i| Some(values[i].ty())) {
-            args::Selection::Form(f, s) => (f, s),
-            args::Selection::Type { form, arg, param } => {
-                return Err(args::type_error_diag(b, form, param, values[arg].ty(), arg_span(&args[arg])).into())
-            }
-            args::Selection::Args(e) => {
-                let spans: Vec<Span> = args.iter().map(arg_span).collect();
-                let kws: Vec<Option<&str>> = (0..args.len()).map(kw).collect();
-                return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into());
-            }
+        // the form depends only on the argument types (arity and keywords are fixed at a call site), so a
+        // call site remembers the form its last argument types chose
+        let signature = memo.and_then(|_| type_signature(values));
+        let remembered = memo.zip(signature).and_then(|(m, sig)| {
+            let f = m.form.get();
+            (f & FORM_SIGNATURE == sig).then(|| ((f >> 48) as usize & 0xff, m.slots.get()))
+        });
+        let (form, slots) = match remembered {
+            Some(hit) => hit,
+            None => match args::select_typed(b, args.len(), &kw, &|i| Some(values[i].ty())) {
+                args::Selection::Form(f, s) => {
+                    let packed = pack_slots(&s);
+                    if let (Some(m), Some(sig), Some(p), true) = (memo, signature, packed, f < 256) {
+                        m.form.set(sig | (f as u64) << 48);
+                        m.slots.set(p);
+                    }
+                    match packed {
+                        Some(p) => (f, p),
+                        None => return self.call_form(b, args, span, host, values, angle_args, f, &s),
+                    }
+                }
+                args::Selection::Type { form, arg, param } => {
+                    return Err(args::type_error_diag(b, form, param, values[arg].ty(), arg_span(&args[arg])).into())
+                }
+                args::Selection::Args(e) => {
+                    let spans: Vec<Span> = args.iter().map(arg_span).collect();
+                    let kws: Vec<Option<&str>> = (0..args.len()).map(kw).collect();
+                    return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into());
+                }
+            },
         };
+        let mut unpacked = [0; 8];
+        for (i, s) in unpacked.iter_mut().enumerate().take(args.len()) {
+            *s = (slots >> (8 * i)) as usize & 0xff;
+        }
+        self.call_form(b, args, span, host, values, angle_args, form, &unpacked[..args.len()])
+    }
+
+    /// Calls builtin `b` in form `form`, argument `i` filling parameter `slots[i]`.
+    #[allow(clippy::too_many_arguments)]
+    fn call_form(
+        &mut self,
+        b: &'static Builtin,
+        args: &[Arg],
+        span: Span,
+        host: &mut dyn Host,
+        values: &[Value],
+        angle_args: bool,
+        form: usize,
+        slots: &[usize],
+    ) -> Flow<Value> {
+        let arg_span = |a: &Arg| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span);
         let n_params = b.forms[form].len();
         // the inputs stay here (values are shared, so the copies are cheap): when a result overflows, their
         // magnitudes name the one that made it
-        let mut call_args: Vec<Option<(Value, Span)>> = vec![None; n_params];
+        let mut call_args = self.spare_args.pop().unwrap_or_default();
+        call_args.resize(n_params, None);
         let mut rest = Vec::new();
         let mut named = Vec::new();
-        for ((v, a), slot) in values.iter().zip(args).zip(slots) {
+        for ((v, a), &slot) in values.iter().zip(args).zip(slots) {
             if let (true, Some(n)) = (b.forms[form][slot].keywords, &a.name) {
                 named.push((n.name.clone(), v.clone(), arg_span(a)));
             } else if b.forms[form][slot].variadic {
@@ -1069,7 +1215,11 @@ impl Interp {
                 caps: caps.clone(),
                 apply: Some(&mut apply),
             };
-            (b.func)(&mut call)
+            let r = (b.func)(&mut call);
+            let mut spare = std::mem::take(&mut call.args);
+            spare.clear();
+            self.spare_args.push(spare);
+            r
         };
         for w in warnings {
             host.output().warning(&w);
@@ -1089,6 +1239,41 @@ impl Interp {
             .collect();
         Err(not_finite_call(b.name, span, &magnitudes).into())
     }
+}
+
+/// The builtin a call's callee `name` names, remembered in the call's memo (`Memo::at`: its index + 1,
+/// or `u64::MAX` for none).
+#[inline]
+fn builtin_memo(name: &str, memo: &Memo) -> Option<&'static Builtin> {
+    match memo.at.get() {
+        0 => {
+            let b = builtins::lookup(name);
+            memo.at.set(b.map_or(u64::MAX, |b| builtins::id(b).index as u64 + 1));
+            b
+        }
+        u64::MAX => None,
+        i => Some(builtins::all()[(i - 1) as usize]),
+    }
+}
+
+/// A call's memo of its form (`Memo::form`): bit 63 set, the form in bits 48–55, six bits of type per
+/// argument below.
+const FORM_SIGNATURE: u64 = (1 << 63) | ((1 << 48) - 1);
+
+/// The argument types as one number (at most eight arguments), for [`Memo::form`].
+fn type_signature(values: &[Value]) -> Option<u64> {
+    if values.len() > 8 {
+        return None;
+    }
+    Some(values.iter().enumerate().fold(1 << 63, |sig, (i, v)| sig | (v.ty() as u64) << (6 * i)))
+}
+
+/// Parameter slots as one number, eight bits each (at most eight arguments and 256 parameters).
+fn pack_slots(slots: &[usize]) -> Option<u64> {
+    if slots.len() > 8 || slots.iter().any(|s| *s > 0xff) {
+        return None;
+    }
+    Some(slots.iter().enumerate().fold(0, |p, (i, s)| p | (*s as u64) << (8 * i)))
 }
 
 /// The numbers a value holds (for the size cap of list literals).
@@ -1121,10 +1306,7 @@ fn magnitudes(v: &Value) -> (f64, f64) {
             Value::Vector(x) | Value::Angles(x) => x.iter().for_each(|x| see(*x)),
             Value::Quat(q) => q.coords.iter().for_each(|x| see(*x)),
             Value::List(items) => items.iter().for_each(|i| walk(i, see)),
-            Value::Range(a, b) => {
-                see(*a);
-                see(*b)
-            }
+            Value::Range(r) => r.iter().for_each(|x| see(*x)),
             other => {
                 if let Some(m) = other.as_dmatrix() {
                     m.iter().for_each(|x| see(*x))

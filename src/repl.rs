@@ -230,7 +230,7 @@ pub fn handle(session: &mut Session, input: &str) -> Answer {
                 if let Some(v) = session.eval_expr_source(arg) {
                     // a function shows its forms
                     let forms = match &v {
-                        crate::value::Value::Builtin(id) => crate::builtins::get(*id).signatures(),
+                        crate::value::Value::Builtin(id) => crate::builtins::get(**id).signatures(),
                         crate::value::Value::Func(f) => {
                             let params: Vec<&str> = f.params.iter().map(|p| &*p.name).collect();
                             vec![format!("{}({})", f.name.name, params.join(", "))]

@@ -545,7 +545,7 @@ pub fn build<C: Cells>(cx: &mut C, def: &RobotDef) -> Result<RobotValue, C::Stop
                     if let Some(cell) = shape.limits {
                         if !matches!(&cell.kind, ExprKind::Name(n) if &**n == "none") {
                             match cx.eval(cell)? {
-                                Value::Range(lo, hi) if lo <= hi => r.limits = Some((lo, hi)),
+                                Value::Range(lim) if lim[0] <= lim[1] => r.limits = Some((lim[0], lim[1])),
                                 Value::Range(..) => {
                                     return Err(Diag::error(
                                         "robo::dh::limits",

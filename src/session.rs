@@ -396,3 +396,53 @@ impl Session {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::value::Value;
+
+    fn session() -> Session {
+        Session::new(Output::new(
+            crate::output::Format::Text,
+            Box::new(std::io::sink()),
+            Box::new(std::io::sink()),
+            false,
+        ))
+    }
+
+    fn number(s: &mut Session, text: &str) -> f64 {
+        match s.eval_expr_source(text) {
+            Some(Value::Num(x)) => x,
+            other => panic!("{text}: {other:?}"),
+        }
+    }
+
+    /// A name's memo (the global slot it was found at) goes stale when an earlier global is removed, as a
+    /// solution sheet removes its students' names; the lookup notices and finds the binding again.
+    #[test]
+    fn a_stale_global_slot_is_looked_up_again() {
+        let mut s = session();
+        for line in ["let a = 1", "let b = 2", "fn g() = b"] {
+            assert_eq!(s.run_source("<repl>", line, None), Status::Ok, "{line}");
+        }
+        let id = s.add_source("<repl>", "g()", None);
+        let program = s.prepare(id).expect("parses");
+        let run = |s: &mut Session| {
+            s.start_run();
+            let mut host = HostImpl { output: &mut s.output, loads: &mut s.loads };
+            match &program.stmts[0] {
+                crate::syntax::Stmt::Expr(e) => s.interp.eval(e, &mut host).ok(),
+                _ => None,
+            }
+        };
+        assert!(matches!(run(&mut s), Some(Value::Num(x)) if x == 2.0));
+        s.interp.remove_global("a");
+        s.checker.remove_global("a");
+        // `b` moved to the slot `a` had; the slot remembered for it now holds `g`
+        assert!(matches!(run(&mut s), Some(Value::Num(x)) if x == 2.0));
+        assert_eq!(s.run_source("<repl>", "let b = 5", None), Status::Ok);
+        assert!(matches!(run(&mut s), Some(Value::Num(x)) if x == 5.0));
+        assert_eq!(number(&mut s, "g() + 1"), 6.0);
+    }
+}

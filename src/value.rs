@@ -64,11 +64,11 @@ pub enum Value {
     /// A list of values (what `frames`, `svd` or `euler(R, …)` return).
     List(Rc<Vec<Value>>),
     /// `lo..hi`: an interval, and in `for` the integers from lo to hi.
-    Range(f64, f64),
+    Range(Rc<[f64; 2]>),
     /// A user function.
     Func(Rc<FnDef>),
     /// A builtin function, by its place in the registry.
-    Builtin(BuiltinId),
+    Builtin(Rc<BuiltinId>),
     /// A robot: its chain, DH table and named configurations.
     Robot(Rc<RobotValue>),
     /// A controller: its law, gains, target, limits and sample period.
@@ -102,7 +102,7 @@ pub enum Value {
     /// A transfer function G(s) (`tf`, `s = tf("s")`, `pt1`, `feedback`, …).
     Tf(Rc<robo_engine::control::tf::Tf>),
     /// A complex number (poles and zeros).
-    Complex(robo_engine::control::tf::C64),
+    Complex(Rc<robo_engine::control::tf::C64>),
 }
 
 /// A builtin function by identity: its index in the registry (`builtins::all()`) and its name. Values refer
@@ -318,10 +318,18 @@ impl Value {
     }
 
     /// The value without its angle tag, lists included: what builtins and operators compute with.
+    #[inline]
     pub fn plain(self) -> Value {
         match self {
             Value::Angle(x) => Value::Num(x),
             Value::Angles(v) => Value::Vector(v),
+            Value::List(_) => self.plain_list(),
+            other => other,
+        }
+    }
+
+    fn plain_list(self) -> Value {
+        match self {
             Value::List(items) if items.iter().any(|v| v.is_angle() || matches!(v, Value::List(_))) => {
                 Value::list(items.iter().cloned().map(Value::plain).collect())
             }
@@ -379,7 +387,7 @@ impl Value {
             Value::Quat(q) => q.coords.iter().all(|x| x.is_finite()),
             Value::DualQuat(d) => d.real.coords.iter().chain(d.dual.coords.iter()).all(|x| x.is_finite()),
             Value::List(items) => items.iter().all(Value::is_finite),
-            Value::Range(a, b) => a.is_finite() && b.is_finite(),
+            Value::Range(r) => r.iter().all(|x| x.is_finite()),
             Value::Table(t) => t.cols.iter().all(|c| c.iter().all(|x| x.is_finite())),
             Value::Trajectory(m) => m.traj.duration().is_finite(),
             Value::Tf(g) => g.is_finite(),
@@ -402,3 +410,7 @@ impl Value {
         }
     }
 }
+
+// Payloads larger than two words are behind an `Rc` (ranges and complex numbers too), so a value is three
+// words: the evaluator moves values through every call and result.
+const _: () = assert!(std::mem::size_of::<Value>() == 24);

@@ -157,7 +157,7 @@ fn complex_value(z: C64) -> Value {
     if z.im == 0.0 {
         Value::Num(z.re)
     } else {
-        Value::Complex(z)
+        Value::Complex(Rc::new(z))
     }
 }
 

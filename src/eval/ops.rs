@@ -324,7 +324,7 @@ pub fn equal(a: &Value, b: &Value) -> bool {
         (List(x), List(y)) => x.len() == y.len() && x.iter().zip(y.iter()).all(|(p, q)| equal(p, q)),
         // `[]` is an empty vector; an empty list (no violations, no solutions) equals it
         (List(x), Vector(y)) | (Vector(y), List(x)) => x.is_empty() && y.is_empty(),
-        (Range(a1, b1), Range(a2, b2)) => a1 == a2 && b1 == b2,
+        (Range(x), Range(y)) => x == y,
         (Sym(x), Sym(y)) => x == y,
         (Tf(x), Tf(y)) => x == y,
         (Complex(x), Complex(y)) => x == y,
@@ -350,10 +350,10 @@ pub fn unary(op: UnOp, v: &Value) -> Result<Value, OpError> {
         (UnOp::Neg, DualQuat(d)) => {
             Ok(DualQuat(Rc::new(nalgebra::DualQuaternion::from_real_and_dual(-d.real, -d.dual))))
         }
-        (UnOp::Neg, Range(a, b)) => Ok(Range(-b, -a)),
+        (UnOp::Neg, Range(r)) => Ok(Range(Rc::new([-r[1], -r[0]]))),
         (UnOp::Neg, Sym(e)) => Ok(e.map(&|x| x.neg()).into_value()),
         (UnOp::Neg, Tf(g)) => Ok(crate::value::tf_value(g.neg())),
-        (UnOp::Neg, Complex(z)) => Ok(Complex(-z)),
+        (UnOp::Neg, Complex(z)) => Ok(Complex(Rc::new(-**z))),
         (UnOp::Neg, _) => Err(err_help(
             "robo::type::operator",
             format!("cannot negate {}", v.ty().phrase()),
@@ -677,5 +677,5 @@ fn complex_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
             return Err(mismatch(op, a, b));
         }
     };
-    Ok(if z.im == 0.0 { Value::Num(z.re) } else { Value::Complex(z) })
+    Ok(if z.im == 0.0 { Value::Num(z.re) } else { Value::Complex(Rc::new(z)) })
 }

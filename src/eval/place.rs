@@ -93,6 +93,12 @@ pub enum Index {
 }
 
 fn position(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag> {
+    // the common case first: a whole number in range (without `fract`, a library call on baseline x86-64)
+    if let Value::Num(x) = v {
+        if *x >= 1.0 && *x <= len as f64 && (*x as usize) as f64 == *x {
+            return Ok(*x as usize - 1);
+        }
+    }
     let Value::Num(x) = v else {
         return Err(Diag::error(
             "robo::type::index",
@@ -151,9 +157,15 @@ fn index_span(ix: &Index) -> Span {
     }
 }
 
+/// `pose.p[i]`: the entry, without building the vector.
+pub fn position_entry(pose: &nalgebra::IsometryMatrix3<f64>, i: &Value, span: Span) -> Result<Value, Diag> {
+    Ok(Value::Num(pose.translation.vector[position(i, span, 3, "a vector")?]))
+}
+
 /// `target[indices]`.
 pub fn index(target: &Value, indices: &[Index], target_span: Span, span: Span) -> Result<Value, Diag> {
     match (target, indices) {
+        (Value::Vector(v), [Index::At(i, s)]) => Ok(Value::Num(v[position(i, *s, v.len(), "a vector")?])),
         (Value::Vector(v), [i]) => {
             let (pos, single) = select(i, v.len(), "a vector")?;
             Ok(if single {
@@ -258,8 +270,8 @@ pub fn field(target: &Value, name: &Ident, target_span: Span) -> Result<Value, D
         (Value::Quat(q), "v") => Some(Value::vec3(q.imag())),
         (Value::DualQuat(d), "real") => Some(Value::Quat(Rc::new(d.real))),
         (Value::DualQuat(d), "dual") => Some(Value::Quat(Rc::new(d.dual))),
-        (Value::Range(a, _), "lo") => Some(Value::Num(*a)),
-        (Value::Range(_, b), "hi") => Some(Value::Num(*b)),
+        (Value::Range(r), "lo") => Some(Value::Num(r[0])),
+        (Value::Range(r), "hi") => Some(Value::Num(r[1])),
         (Value::Sym(sym), "p" | "t" | "R") => match &**sym {
             SymValue::Matrix(m) if (m.rows, m.cols) == (4, 4) => Some(if f == "R" {
                 SymValue::Matrix(SymMatrix::from_fn(3, 3, |i, j| m.at(i, j).clone())).into_value()

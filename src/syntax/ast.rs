@@ -244,6 +244,22 @@ pub struct Expr {
     pub kind: ExprKind,
     /// Where.
     pub span: Span,
+    /// What the evaluator remembers about this node between evaluations.
+    pub memo: Memo,
+}
+
+/// What the evaluator remembers about one node between its evaluations: for a name, where its binding
+/// was found; for a call, which builtin the callee named and which form the argument types chose. The
+/// syntax layer only carries it (a new node remembers nothing); the evaluator alone reads and writes it,
+/// and validates what it reads, so a stale memo costs a lookup, never a wrong answer.
+#[derive(Clone, Debug, Default)]
+pub struct Memo {
+    /// A name's binding; a call's builtin.
+    pub at: std::cell::Cell<u64>,
+    /// A call's argument types and the form they chose.
+    pub form: std::cell::Cell<u64>,
+    /// A call's arguments' parameter slots in that form.
+    pub slots: std::cell::Cell<u64>,
 }
 
 /// Unary operators.

@@ -679,7 +679,7 @@ impl Builder {
     }
 
     fn mk(&self, kind: ExprKind, span: Span) -> Expr {
-        Expr { kind, span }
+        Expr { kind, span, memo: Memo::default() }
     }
 
     fn expr(&mut self, pair: Pair<Rule>) -> Expr {
@@ -707,8 +707,9 @@ impl Builder {
                         e = match e.kind {
                             // `-2` and `- 2` are the same literal (so formatting either gives one tree)
                             ExprKind::Num { value, dim } => self.mk(ExprKind::Num { value: -value, dim }, s),
-                            kind => self
-                                .mk(ExprKind::Unary { op: UnOp::Neg, expr: Box::new(Expr { kind, span: e.span }) }, s),
+                            kind => {
+                                self.mk(ExprKind::Unary { op: UnOp::Neg, expr: Box::new(self.mk(kind, e.span)) }, s)
+                            }
                         };
                     } else {
                         e.span = s;

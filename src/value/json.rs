@@ -29,7 +29,7 @@ pub fn to_json(value: &Value) -> Json {
         Value::List(items) => {
             Json::Array(items.iter().map(|v| json!({"type": v.ty().name(), "value": to_json(v)})).collect())
         }
-        Value::Range(a, b) => json!({"lo": num(*a), "hi": num(*b)}),
+        Value::Range(r) => json!({"lo": num(r[0]), "hi": num(r[1])}),
         Value::Func(f) => json!({
             "name": &*f.name.name,
             "params": f.params.iter().map(|p| p.name.to_string()).collect::<Vec<_>>(),

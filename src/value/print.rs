@@ -106,7 +106,7 @@ impl Printer {
                 }
                 out
             }
-            Value::Range(a, b) => format!("{}..{}", num(*a), num(*b)),
+            Value::Range(r) => format!("{}..{}", num(r[0]), num(r[1])),
             Value::Path(p) => p.describe(),
             Value::MapPath(p) => p.describe(),
             Value::Map(m) => m.describe().replace("\n", &format!("\n{}", " ".repeat(indent))),
@@ -128,7 +128,7 @@ impl Printer {
             Value::Sym(s) => s.text(self.notation, indent),
             Value::Lagrange(l) => crate::value::lagrange_text(l, self.notation, indent),
             Value::Tf(g) => crate::value::tf_text(g, indent),
-            Value::Complex(z) => crate::value::complex_text(*z),
+            Value::Complex(z) => crate::value::complex_text(**z),
         }
     }
 

@@ -132,7 +132,7 @@ pub fn tf_error_text(e: &TfError) -> (String, &'static str) {
 pub fn complex_of(v: &Value) -> Option<C64> {
     match v {
         Value::Num(x) | Value::Angle(x) => Some(C64::new(*x, 0.0)),
-        Value::Complex(z) => Some(*z),
+        Value::Complex(z) => Some(**z),
         _ => None,
     }
 }
