@@ -14,10 +14,11 @@ use crate::syntax::*;
 use crate::value::Value;
 
 /// Why evaluation stopped early.
-// `repr(C, u8)` keeps `Flow<Value>` from sharing the value's tag byte: with the niche, every `?` copied a
-// value from byte 1 on, and reading it back stalled store forwarding (`x = x + q[1]` took 1.5× as long).
+// `repr(C, u64)` (here and on `Value`) keeps `Flow<Value>` from sharing the value's tag byte and makes every
+// part of a value a whole word: with the niche, every `?` copied a value from its byte 1 on, and reading it
+// back stalled store forwarding (`x = x + q[1]` took 1.5× as long, the fk loop 1.1×).
 #[derive(Debug)]
-#[repr(C, u8)]
+#[repr(C, u64)]
 pub enum Stop {
     /// A runtime error.
     Error(Box<Diag>),
@@ -734,9 +735,85 @@ impl Interp {
             ExprKind::Num { value, dim } => {
                 Ok(if *dim == Some(Dim::Angle) { Value::Angle(*value) } else { Value::Num(*value) })
             }
+            ExprKind::Name(name) => self.name(name, &expr.memo, expr.span),
+            ExprKind::Call { callee, args, .. } => self.call(callee, args, &expr.memo, expr.span, host),
+            ExprKind::Binary { op, op_span, lhs, rhs } => self.binary(expr, op, op_span, lhs, rhs, host),
+            ExprKind::Index { target, indices } => self.index(expr, target, indices, host),
+            _ => self.eval_other(expr, host),
+        }
+    }
+
+    /// `lhs op rhs`.
+    fn binary(
+        &mut self,
+        expr: &Expr,
+        op: &BinOp,
+        op_span: &Span,
+        lhs: &Expr,
+        rhs: &Expr,
+        host: &mut dyn Host,
+    ) -> Flow<Value> {
+        // `and` / `or` short-circuit
+        if matches!(op, BinOp::And | BinOp::Or) {
+            let a = self.eval(lhs, host)?;
+            if let Value::Bool(x) = a {
+                if (*op == BinOp::And && !x) || (*op == BinOp::Or && x) {
+                    return Ok(Value::Bool(x));
+                }
+            }
+            let b = self.eval(rhs, host)?;
+            return ops::binary(*op, &a, &b).map_err(|e| op_diag(e, *op_span).into());
+        }
+        let a = self.eval(lhs, host)?;
+        let b = self.eval(rhs, host)?;
+        if *op == BinOp::Mul {
+            self.caps.check_size(ops::product_elements(&a, &b), *op_span)?;
+        }
+        let angle = ops::keeps_angle(*op, &a, &b);
+        let (a, b) = (a.plain(), b.plain());
+        let v = ops::binary(*op, &a, &b).map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
+        finite(v.angle_if(angle), expr.span)
+    }
+
+    /// `target[indices]`.
+    fn index(&mut self, expr: &Expr, target: &Expr, indices: &[IndexArg], host: &mut dyn Host) -> Flow<Value> {
+        let t = match (&target.kind, indices) {
+            (ExprKind::Field { target: inner, name }, [IndexArg::At(e)]) => {
+                let t = self.eval(inner, host)?;
+                if let (Value::Pose(p), "p" | "t") = (&t, &*name.name) {
+                    let i = self.eval(e, host)?.plain();
+                    return Ok(place::position_entry(p, &i, e.span)?);
+                }
+                let angle = matches!(t, Value::Angles(_));
+                place::field(&t.plain(), name, inner.span)?.angle_if(angle)
+            }
+            _ => self.eval(target, host)?,
+        };
+        let mut idx = self.spare_indices.pop().unwrap_or_default();
+        for i in indices {
+            idx.push(match i {
+                IndexArg::All(s) => place::Index::All(*s),
+                IndexArg::At(e) => place::Index::At(self.eval(e, host)?.plain(), e.span),
+                IndexArg::Slice(a, b) => {
+                    place::Index::Slice(self.eval(a, host)?.plain(), self.eval(b, host)?.plain(), a.span.to(b.span))
+                }
+            });
+        }
+        // entries and slices of a vector of angles are angles
+        let angle = matches!(t, Value::Angles(_));
+        let r = place::index(&t.plain(), &idx, target.span, expr.span);
+        idx.clear();
+        self.spare_indices.push(idx);
+        Ok(r?.angle_if(angle))
+    }
+
+    /// The kinds of expression `eval` leaves to a function of their own (their locals would make its frame
+    /// large for every kind).
+    #[inline(never)]
+    fn eval_other(&mut self, expr: &Expr, host: &mut dyn Host) -> Flow<Value> {
+        match &expr.kind {
             ExprKind::Bool(b) => Ok(Value::Bool(*b)),
             ExprKind::Str(s) => Ok(Value::Str(s.clone())),
-            ExprKind::Name(name) => self.name(name, &expr.memo, expr.span),
             ExprKind::List(items) => {
                 let mut values = Vec::with_capacity(items.len());
                 for item in items {
@@ -754,28 +831,6 @@ impl Interp {
                 let v = self.eval(inner, host)?;
                 let angle = v.is_angle() && *op == UnOp::Neg;
                 Ok(ops::unary(*op, &v.plain()).map_err(|e| op_diag(e, expr.span))?.angle_if(angle))
-            }
-            ExprKind::Binary { op, op_span, lhs, rhs } => {
-                // `and` / `or` short-circuit
-                if matches!(op, BinOp::And | BinOp::Or) {
-                    let a = self.eval(lhs, host)?;
-                    if let Value::Bool(x) = a {
-                        if (*op == BinOp::And && !x) || (*op == BinOp::Or && x) {
-                            return Ok(Value::Bool(x));
-                        }
-                    }
-                    let b = self.eval(rhs, host)?;
-                    return ops::binary(*op, &a, &b).map_err(|e| op_diag(e, *op_span).into());
-                }
-                let a = self.eval(lhs, host)?;
-                let b = self.eval(rhs, host)?;
-                if *op == BinOp::Mul {
-                    self.caps.check_size(ops::product_elements(&a, &b), *op_span)?;
-                }
-                let angle = ops::keeps_angle(*op, &a, &b);
-                let (a, b) = (a.plain(), b.plain());
-                let v = ops::binary(*op, &a, &b).map_err(|e| op_diag_sides(e, *op_span, lhs, &a, rhs, &b))?;
-                finite(v.angle_if(angle), expr.span)
             }
             ExprKind::Approx { lhs, rhs, tol } => {
                 let (a, b) = (self.eval(lhs, host)?.plain(), self.eval(rhs, host)?.plain());
@@ -796,39 +851,11 @@ impl Interp {
                     .into()),
                 }
             }
-            ExprKind::Call { callee, args, .. } => self.call(callee, args, &expr.memo, expr.span, host),
-            ExprKind::Index { target, indices } => {
-                let t = match (&target.kind, &indices[..]) {
-                    (ExprKind::Field { target: inner, name }, [IndexArg::At(e)]) => {
-                        let t = self.eval(inner, host)?;
-                        if let (Value::Pose(p), "p" | "t") = (&t, &*name.name) {
-                            let i = self.eval(e, host)?.plain();
-                            return Ok(place::position_entry(p, &i, e.span)?);
-                        }
-                        let angle = matches!(t, Value::Angles(_));
-                        place::field(&t.plain(), name, inner.span)?.angle_if(angle)
-                    }
-                    _ => self.eval(target, host)?,
-                };
-                let mut idx = self.spare_indices.pop().unwrap_or_default();
-                for i in indices {
-                    idx.push(match i {
-                        IndexArg::All(s) => place::Index::All(*s),
-                        IndexArg::At(e) => place::Index::At(self.eval(e, host)?.plain(), e.span),
-                        IndexArg::Slice(a, b) => place::Index::Slice(
-                            self.eval(a, host)?.plain(),
-                            self.eval(b, host)?.plain(),
-                            a.span.to(b.span),
-                        ),
-                    });
-                }
-                // entries and slices of a vector of angles are angles
-                let angle = matches!(t, Value::Angles(_));
-                let r = place::index(&t.plain(), &idx, target.span, expr.span);
-                idx.clear();
-                self.spare_indices.push(idx);
-                Ok(r?.angle_if(angle))
-            }
+            ExprKind::Num { .. }
+            | ExprKind::Name(_)
+            | ExprKind::Call { .. }
+            | ExprKind::Binary { .. }
+            | ExprKind::Index { .. } => self.eval(expr, host),
             ExprKind::Field { target, name } => {
                 let t = self.eval(target, host)?;
                 let angle = matches!(t, Value::Angles(_));
@@ -1124,7 +1151,14 @@ impl Interp {
         let mut angle_args = false;
         for a in args {
             // builtins compute with plain numbers; the result is tagged by the builtin's entry below
-            let v = self.eval(&a.value, host)?;
+            let v = match &a.value.kind {
+                // a bound name is the common argument: read it without a round through `eval`
+                ExprKind::Name(n) => match self.lookup_memo(n, &a.value.memo) {
+                    Some(v) => v.clone(),
+                    None => self.eval(&a.value, host)?,
+                },
+                _ => self.eval(&a.value, host)?,
+            };
             angle_args |= v.is_angle();
             values.push(v.plain());
         }
@@ -1186,7 +1220,7 @@ impl Interp {
         // the inputs stay here (values are shared, so the copies are cheap): when a result overflows, their
         // magnitudes name the one that made it
         let mut call_args = self.spare_args.pop().unwrap_or_default();
-        call_args.resize(n_params, None);
+        call_args.extend(std::iter::repeat_with(|| None).take(n_params));
         let mut rest = Vec::new();
         let mut named = Vec::new();
         for ((v, a), &slot) in values.iter().zip(args).zip(slots) {

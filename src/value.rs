@@ -36,6 +36,7 @@ use crate::syntax::FnDef;
 
 /// A value. Cloning is cheap: everything larger than a number is shared.
 #[derive(Clone, Debug)]
+#[repr(C, u64)] // whole-word parts: see `eval::Stop`
 pub enum Value {
     /// A real number (SI units).
     Num(f64),
@@ -380,11 +381,11 @@ impl Value {
     pub fn is_finite(&self) -> bool {
         match self {
             Value::Num(x) | Value::Angle(x) => x.is_finite(),
-            Value::Vector(v) | Value::Angles(v) => v.iter().all(|x| x.is_finite()),
-            Value::Matrix(m) => m.iter().all(|x| x.is_finite()),
-            Value::Rotation(r) => r.matrix().iter().all(|x| x.is_finite()),
-            Value::Pose(p) => p.to_homogeneous().iter().all(|x| x.is_finite()),
-            Value::Quat(q) => q.coords.iter().all(|x| x.is_finite()),
+            Value::Vector(v) | Value::Angles(v) => all_finite(v.iter()),
+            Value::Matrix(m) => all_finite(m.iter()),
+            Value::Rotation(r) => all_finite(r.matrix().iter()),
+            Value::Pose(p) => all_finite(p.rotation.matrix().iter().chain(p.translation.vector.iter())),
+            Value::Quat(q) => all_finite(q.coords.iter()),
             Value::DualQuat(d) => d.real.coords.iter().chain(d.dual.coords.iter()).all(|x| x.is_finite()),
             Value::List(items) => items.iter().all(Value::is_finite),
             Value::Range(r) => r.iter().all(|x| x.is_finite()),
@@ -409,6 +410,11 @@ impl Value {
             _ => None,
         }
     }
+}
+
+/// Whether every number is finite, without a branch per number.
+fn all_finite<'a>(xs: impl Iterator<Item = &'a f64>) -> bool {
+    xs.fold(true, |all, x| all & x.is_finite())
 }
 
 // Payloads larger than two words are behind an `Rc` (ranges and complex numbers too), so a value is three
