@@ -6,6 +6,8 @@ Models: the UR5 of stdlib/robots/ur5.urdf, and DH chains of 6, 12, 24, 48 and 96
 with the same numbers as `cargo bench --bench scaling` uses. Python Pinocchio reads each URDF; the model goes
 to bench/pinocchio_cpp/timing.cpp as plain numbers, so the program links none of the wheel's libraries. Before
 timing, robo's mass matrix of every model (`robo run`, from the same URDF) is checked against Pinocchio's.
+Pinocchio's figures are the best of three runs of the timing program (robo's are criterion's medians), so a
+slow moment of a shared machine does not flatter robo.
 
 Needs a Python with `pip install pin cmeel-eigen`, g++, and robo's criterion results:
 
@@ -25,6 +27,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 HERE = ROOT / "bench" / "pinocchio_cpp"
 SIZES = [6, 12, 24, 48, 96]
 PY = os.environ.get("PY", sys.executable)
+REPEATS = 3
 # Pinocchio 4's headers need these (the wheel's own build sets them)
 DEFINES = [
     "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
@@ -158,7 +161,11 @@ def main() -> int:
         if err > 1e-9 * max(1.0, scale):
             print(f"{name}: robo's mass matrix differs from Pinocchio's by {err:.3g}: the models disagree", file=sys.stderr)
             return 1
-        timing = json.loads(subprocess.run([str(exe), str(model_file)], capture_output=True, text=True, check=True).stdout)
+        # this machine's speed drifts by up to 1.5× over minutes (a shared host): Pinocchio's best of three runs
+        # (each a median of 11 rounds) keeps a slow moment from flattering robo
+        runs = [json.loads(subprocess.run([str(exe), str(model_file)], capture_output=True, text=True, check=True).stdout)
+                for _ in range(REPEATS)]
+        timing = {key: min(r[key] for r in runs) for key in runs[0]}
         results[name] = timing
         print(f"{name}: models agree (mass matrices within {err:.1g}); Pinocchio C++ {timing}", file=sys.stderr)
 

@@ -80,6 +80,15 @@ pub const RESPONSE_FIELDS: &[&str] = &[
 /// The characteristics of a step response (`response_field`): the fields after the first four.
 pub const RESPONSE_CHARACTERISTICS: &[&str] = RESPONSE_FIELDS.split_at(4).1;
 
+/// `= 0.0012`, or `< 1e-12` where the ratio is round-off (its digits would change with the last bit of q).
+fn singular_ratio(ratio: f64) -> String {
+    if ratio < 1e-12 {
+        "< 1e-12".to_string()
+    } else {
+        format!("= {}", format_number(ratio))
+    }
+}
+
 /// Why a Cartesian move cannot be followed at a point, in words.
 pub fn follow_text(f: &FollowFailure) -> String {
     match f {
@@ -87,7 +96,7 @@ pub fn follow_text(f: &FollowFailure) -> String {
             format!("the point is at least {} m beyond the arm's reach", format_number(*beyond))
         }
         FollowFailure::Singular { ratio } => {
-            format!("the arm is singular there (σ_min/σ_max = {})", format_number(*ratio))
+            format!("the arm is singular there (σ_min/σ_max {})", singular_ratio(*ratio))
         }
         FollowFailure::NoSolution { position_error, rotation_error, at_limits } => format!(
             "no IK solution near the previous sample (best residual {} m, {} rad{})",
@@ -99,8 +108,8 @@ pub fn follow_text(f: &FollowFailure) -> String {
             format!("joint {} jumps by {} between two samples (a change of IK branch)", joint + 1, format_number(*step))
         }
         FollowFailure::Boundary { ratio } => format!(
-            "the arm reaches the boundary of its workspace there (nearly stretched or folded, σ_min/σ_max = {})",
-            format_number(*ratio)
+            "the arm reaches the boundary of its workspace there (nearly stretched or folded, σ_min/σ_max {})",
+            singular_ratio(*ratio)
         ),
         FollowFailure::StartMismatch { position_error, rotation_error } => format!(
             "the start configuration puts the tool {} m and {} rad away from the start of the path",

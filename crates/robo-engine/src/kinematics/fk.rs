@@ -74,6 +74,19 @@ pub(crate) fn fk_walk<A: Arith>(
                     r[k][2] = A::madd(*ca, z0, -(sa * y0));
                 }
             }
+            Fixed::Shift { a, d } => {
+                for k in 0..3 {
+                    p[k] += A::madd(*a, r[k][0], d * r[k][2]);
+                }
+            }
+            Fixed::Quarter { sa, a, d } => {
+                for k in 0..3 {
+                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
+                    p[k] += A::madd(*a, x0, d * z0);
+                    r[k][1] = sa * z0;
+                    r[k][2] = -(sa * y0);
+                }
+            }
             Fixed::General(f) => {
                 let fm = f.rotation.matrix();
                 let fp = f.translation.vector;

@@ -108,6 +108,23 @@ pub(crate) enum Fixed {
         /// d
         d: f64,
     },
+    /// Translation (a, 0, d) alone: a DH row with α = 0.
+    Shift {
+        /// a
+        a: f64,
+        /// d
+        d: f64,
+    },
+    /// Translation (a, 0, d) then Rx(±90°): a DH row with α = ±90°, whose frame's y and z axes become ±z
+    /// and ∓y with no arithmetic (cos α, 6·10⁻¹⁷ after rounding π/2, is taken as the 0 it stands for).
+    Quarter {
+        /// sin α, ±1
+        sa: f64,
+        /// a
+        a: f64,
+        /// d
+        d: f64,
+    },
     /// Any rigid transform.
     General(Iso),
 }
@@ -118,7 +135,14 @@ impl Fixed {
         let v = t.translation.vector;
         let is_rx = m[(0, 0)] == 1.0 && m[(0, 1)] == 0.0 && m[(0, 2)] == 0.0 && m[(1, 0)] == 0.0 && m[(2, 0)] == 0.0;
         if is_rx && v.y == 0.0 && (m[(1, 1)] - m[(2, 2)]).abs() < 1e-15 && (m[(2, 1)] + m[(1, 2)]).abs() < 1e-15 {
-            Fixed::Dh { ca: m[(1, 1)], sa: m[(2, 1)], a: v.x, d: v.z }
+            let (ca, sa, a, d) = (m[(1, 1)], m[(2, 1)], v.x, v.z);
+            if ca == 1.0 && sa == 0.0 {
+                Fixed::Shift { a, d }
+            } else if ca.abs() < 1e-15 && (sa.abs() - 1.0).abs() < 1e-15 {
+                Fixed::Quarter { sa: sa.signum(), a, d }
+            } else {
+                Fixed::Dh { ca, sa, a, d }
+            }
         } else {
             Fixed::General(*t)
         }
@@ -138,6 +162,17 @@ impl Fixed {
                     m[(r, 2)] = -sa * y + ca * z;
                 }
                 t.translation.vector = p;
+            }
+            Fixed::Shift { a, d } => {
+                let m = t.rotation.matrix();
+                t.translation.vector += m.column(0) * *a + m.column(2) * *d;
+            }
+            Fixed::Quarter { sa, a, d } => {
+                let m = t.rotation.matrix_mut_unchecked();
+                let (x, y, z) = (m.column(0).into_owned(), m.column(1).into_owned(), m.column(2).into_owned());
+                t.translation.vector += x * *a + z * *d;
+                m.set_column(1, &(z * *sa));
+                m.set_column(2, &(y * -*sa));
             }
             Fixed::General(f) => *t *= f,
         }
