@@ -22,8 +22,18 @@ pub(crate) mod testing {
     use crate::model::link::{Inertial, Link};
     use crate::model::{Joint, JointKind, Robot};
 
-    /// A chain of `n` joints with random kinds, axes (z or tilted), offsets, fixed transforms and bodies.
+    /// A chain of `n` joints with random kinds, axes (z or tilted), offsets, fixed transforms and bodies; every
+    /// other chain is a DH table instead (axes along z, fixed parts Tz(d)·Tx(a)·Rx(α) with α = 0, ±90° or any,
+    /// the shapes FK walks without multiplications).
     fn random_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
+        if rng.random::<bool>() {
+            random_dh_robot(rng, n)
+        } else {
+            random_general_robot(rng, n)
+        }
+    }
+
+    fn random_general_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
         let iso = |rng: &mut rand::rngs::ChaCha8Rng| {
             let axis = Unit::new_normalize(Vector3::new(rng.random(), rng.random(), rng.random::<f64>() + 0.1));
             Iso::from_parts(
@@ -65,6 +75,22 @@ pub(crate) mod testing {
         let base = iso(rng);
         let tool = iso(rng);
         Robot::new("random", joints, base, tool).unwrap().with_links(links)
+    }
+
+    fn random_dh_robot(rng: &mut rand::rngs::ChaCha8Rng, n: usize) -> Robot {
+        let mut robot = random_general_robot(rng, n);
+        for j in &mut robot.joints {
+            let alpha = [0.0, std::f64::consts::FRAC_PI_2, -std::f64::consts::FRAC_PI_2, rng.random::<f64>() * 3.0]
+                [rng.random_range(0..4)];
+            j.pre = Iso::identity();
+            j.axis = Vector3::z_axis();
+            j.post = Iso::from_parts(
+                Translation3::new(rng.random::<f64>() - 0.5, 0.0, rng.random::<f64>() - 0.5),
+                Rotation3::from_axis_angle(&Vector3::x_axis(), alpha),
+            );
+        }
+        let links = robot.links().to_vec();
+        Robot::new("random DH", robot.joints, robot.base, robot.tool).unwrap().with_links(links)
     }
 
     /// Runs `check(robot, q, q̇, q̈)` on 20 random chains of each length 1..=9 (full and partial blocks of four

@@ -376,3 +376,34 @@ pub(crate) fn apply_motion(t: &mut Iso, kind: JointKind, axis: &Unit<Vector3<f64
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Each cheap form of a fixed transform, applied, equals multiplying by the transform it came from.
+    #[test]
+    fn every_form_of_a_fixed_transform_applies_as_the_product() {
+        use nalgebra::{Rotation3, Translation3, Vector3};
+        let t = Iso::from_parts(
+            Translation3::new(0.3, -0.2, 0.5),
+            Rotation3::from_axis_angle(&nalgebra::Unit::new_normalize(Vector3::new(0.2, -0.7, 0.4)), 1.3),
+        );
+        let half = std::f64::consts::FRAC_PI_2;
+        let cases = [(0.0, "Shift"), (half, "Quarter"), (-half, "Quarter"), (0.7, "Dh")];
+        for (alpha, form) in cases {
+            let after = Iso::from_parts(
+                Translation3::new(0.4, 0.0, -0.25),
+                Rotation3::from_axis_angle(&Vector3::x_axis(), alpha),
+            );
+            let fixed = Fixed::of(&after);
+            assert!(format!("{fixed:?}").starts_with(form), "α = {alpha}: {fixed:?}");
+            let mut applied = t;
+            fixed.apply(&mut applied);
+            let d = (applied.to_homogeneous() - (t * after).to_homogeneous()).abs().max();
+            assert!(d < 1e-15, "{form}: {d:e}");
+        }
+        let tilted = Iso::from_parts(Translation3::new(0.1, 0.2, 0.3), Rotation3::from_euler_angles(0.1, 0.2, 0.3));
+        assert!(matches!(Fixed::of(&tilted), Fixed::General(_)));
+    }
+}
