@@ -54,6 +54,13 @@ impl F4 {
         F4(_mm256_mul_pd(self.0, b.0))
     }
 
+    /// −self (the sign bits flipped: exact, and one cycle).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn neg(self) -> F4 {
+        F4(_mm256_xor_pd(self.0, _mm256_set1_pd(-0.0)))
+    }
+
     /// self·b + c, lane by lane, rounded once.
     #[target_feature(enable = "avx2,fma")]
     #[inline]

@@ -26,7 +26,7 @@ pub fn mass_matrix(robot: &Robot, q: &[f64], drives: bool) -> Result<DMatrix<f64
 /// (m, h = m·c, I_O = I_c + m(|c|²·1 − c cᵀ)), so that composite bodies are plain sums; the momentum of
 /// composite i under joint i's unit motion, projected on joint j's axis about its origin, is M_ij.
 pub fn mass_matrix_into(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64]) {
-    with_scratch(&SCRATCH, robot.n(), |js| crba_world(robot, q, drives, m, js, &mut MassOnly));
+    crba_world(robot, q, drives, m, &mut MassOnly);
 }
 
 thread_local! {
@@ -50,7 +50,7 @@ pub(crate) fn mass_matrix_and_bias_into(
     let n = robot.n();
     with_scratch(&FORCES, n, |forces| {
         let mut b = Bias::new(qd, gravity, bias, forces);
-        with_scratch(&SCRATCH, n, |js| crba_world(robot, q, drives, m, js, &mut b))
+        crba_world(robot, q, drives, m, &mut b)
     });
 }
 
@@ -135,24 +135,38 @@ struct Joint {
     inertia_o: Sym,
 }
 
-fn crba_world<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], js: &mut [Joint], extra: &mut E) {
+fn crba_world<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], extra: &mut E) {
+    let n = robot.n();
     #[cfg(target_arch = "x86_64")]
     if crate::spatial::trig::has_fma() {
-        let n = robot.n();
-        return with_scratch(&WIDE, n, |st| {
-            with_scratch(&TWISTS, n.div_ceil(4), |twists| {
-                // SAFETY: the CPU has FMA and AVX2 (checked just above)
-                unsafe { wide::crba(robot, &q[..n], drives, &mut m[..n * n], st, twists, extra) }
-            })
+        // one per-thread borrow for both buffers: each borrow costs a few nanoseconds, a sixth of a UR5's M
+        let mut run = |st: &mut Vec<wide::Body>, twists: &mut Vec<[[f64; 4]; 6]>| {
+            if st.len() < n {
+                st.resize(n, wide::Body::default());
+            }
+            if twists.len() < n.div_ceil(4) {
+                twists.resize(n.div_ceil(4), [[0.0; 4]; 6]);
+            }
+            // SAFETY: the CPU has FMA and AVX2 (checked just above)
+            unsafe { wide::crba(robot, &q[..n], drives, &mut m[..n * n], st, twists, extra) }
+        };
+        return WIDE.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut buffers) => {
+                let (st, twists) = &mut *buffers;
+                run(st, twists)
+            }
+            Err(_) => run(&mut Vec::new(), &mut Vec::new()),
         });
     }
-    crba_body::<Plain, E>(robot, q, drives, m, js, extra)
+    with_scratch(&SCRATCH, n, |js| crba_body::<Plain, E>(robot, q, drives, m, js, extra))
 }
 
 #[cfg(target_arch = "x86_64")]
 thread_local! {
-    static WIDE: std::cell::RefCell<Vec<wide::Body>> = const { std::cell::RefCell::new(Vec::new()) };
-    static TWISTS: std::cell::RefCell<Vec<[[f64; 4]; 6]>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// The wide kernel's bodies and blocks of four joint twists.
+    #[allow(clippy::type_complexity)]
+    static WIDE: std::cell::RefCell<(Vec<wide::Body>, Vec<[[f64; 4]; 6]>)> =
+        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
 }
 
 /// The same algorithm four lanes wide, on the [`ZBody`](crate::dynamics::ZBody) records. Lanes that
@@ -162,6 +176,7 @@ thread_local! {
 #[cfg(target_arch = "x86_64")]
 mod wide {
     use super::{Extra, Sym, V3};
+    use crate::model::bodies::Turn;
     use crate::model::Robot;
     use crate::simd::F4;
     use crate::spatial::trig::Fused;
@@ -216,8 +231,16 @@ mod wide {
         let mut p = F4::default();
         for (i, z) in chain.iter().enumerate() {
             p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
-            let col = |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
-            let (n0, n1, n2) = (col(0), col(1), col(2));
+            // the columns of C·B
+            let (n0, n1, n2) = match z.turn {
+                Turn::Identity => (c0, c1, c2),
+                Turn::QuarterPlus => (c0, c2, c1.neg()),
+                Turn::QuarterMinus => (c0, c2.neg(), c1),
+                Turn::General => {
+                    let col = |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
+                    (col(0), col(1), col(2))
+                }
+            };
             let (w, v);
             if z.prismatic {
                 p = n2.madd(F4::splat(q[i] + z.offset), p);
@@ -286,16 +309,10 @@ mod wide {
             for (jb, block) in twists[..=i / 4].iter().enumerate() {
                 let j0 = 4 * jb;
                 let t = |k: usize| F4::load(&block[k]);
-                let value = t(5).madd(
-                    b(&lp[1][2]),
-                    t(4).madd(
-                        b(&lp[1][1]),
-                        t(3).madd(
-                            b(&lp[1][0]),
-                            t(2).madd(b(&lp[0][2]), t(1).madd(b(&lp[0][1]), t(0).mul(b(&lp[0][0])))),
-                        ),
-                    ),
-                );
+                // two chains of three (the angular and the linear part) rather than one of six
+                let angular = t(2).madd(b(&lp[0][2]), t(1).madd(b(&lp[0][1]), t(0).mul(b(&lp[0][0]))));
+                let linear = t(5).madd(b(&lp[1][2]), t(4).madd(b(&lp[1][1]), t(3).mul(b(&lp[1][0]))));
+                let value = angular.add(linear);
                 value.store_first(&mut m[i * n + j0..], i + 1 - j0);
             }
             if drives {

@@ -42,6 +42,39 @@ pub(crate) struct ZBody {
     pub(crate) inertia: [[f64; 4]; 3],
     /// That inertia is diagonal (a cheaper rotation to the world frame).
     pub(crate) diagonal: bool,
+    /// B in its cheapest form.
+    pub(crate) turn: Turn,
+}
+
+/// A fixed rotation B as the kernels apply it: none, Rx(±90°) (a DH twist of ±90°: y ← ±z, z ← ∓y, no
+/// arithmetic; cos 90°, 6·10⁻¹⁷ after rounding, taken as the 0 it stands for), or any.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) enum Turn {
+    #[default]
+    General,
+    Identity,
+    /// Rx(+90°)
+    QuarterPlus,
+    /// Rx(−90°)
+    QuarterMinus,
+}
+
+impl Turn {
+    fn of(m: &Matrix3<f64>) -> Turn {
+        let near = |a: f64, b: f64| (a - b).abs() < 1e-15;
+        let x_fixed = m[(0, 0)] == 1.0 && m[(0, 1)] == 0.0 && m[(0, 2)] == 0.0 && m[(1, 0)] == 0.0 && m[(2, 0)] == 0.0;
+        if !x_fixed {
+            Turn::General
+        } else if m[(1, 1)] == 1.0 && m[(2, 2)] == 1.0 && m[(1, 2)] == 0.0 && m[(2, 1)] == 0.0 {
+            Turn::Identity
+        } else if near(m[(1, 1)], 0.0) && near(m[(2, 2)], 0.0) && near(m[(2, 1)], 1.0) && near(m[(1, 2)], -1.0) {
+            Turn::QuarterPlus
+        } else if near(m[(1, 1)], 0.0) && near(m[(2, 2)], 0.0) && near(m[(2, 1)], -1.0) && near(m[(1, 2)], 1.0) {
+            Turn::QuarterMinus
+        } else {
+            Turn::General
+        }
+    }
 }
 
 /// The chain as [`ZBody`] records, from each joint's fixed transform before it, its axis and kind, and its
@@ -80,6 +113,7 @@ pub(crate) fn z_bodies(
             com: four(a.inverse() * body.com),
             inertia: [0, 1, 2].map(|k| four(inertia.column(k).into_owned())),
             diagonal: inertia[(0, 1)] == 0.0 && inertia[(0, 2)] == 0.0 && inertia[(1, 2)] == 0.0,
+            turn: Turn::of(m),
         });
         previous = a;
     }

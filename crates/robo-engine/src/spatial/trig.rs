@@ -152,6 +152,7 @@ pub(crate) fn sin_cos_with<A: Arith>(x: f64) -> (f64, f64) {
 /// an array first: a wide load of fresh narrow stores cannot be forwarded and stalls.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
+#[inline]
 pub(crate) fn sin_cos_joints4(q: &[f64], offsets: &[f64; 4]) -> ([f64; 4], [f64; 4]) {
     use std::arch::x86_64::*;
     let n = q.len().min(4);
