@@ -223,7 +223,7 @@ impl Interp {
 
     /// The value bound to the name of expression `e` (a `Name`), using and updating its memo: the locals of
     /// the current frame are searched (they are few), a global is found at its remembered slot.
-    #[inline]
+    #[inline(always)]
     fn lookup_memo(&self, name: &Rc<str>, memo: &Memo) -> Option<&Value> {
         for (n, v) in self.locals[self.frame..].iter().rev() {
             if same(n, name) {
