@@ -13,10 +13,10 @@ use crate::syntax::units::Dim;
 use crate::syntax::*;
 use crate::value::Value;
 
-/// Why evaluation stopped early.
 // `repr(C, u64)` (here and on `Value`) keeps `Flow<Value>` from sharing the value's tag byte and makes every
 // part of a value a whole word: with the niche, every `?` copied a value from its byte 1 on, and reading it
 // back stalled store forwarding (`x = x + q[1]` took 1.5× as long, the fk loop 1.1×).
+/// Why evaluation stopped early.
 #[derive(Debug)]
 #[repr(C, u64)]
 pub enum Stop {
@@ -221,8 +221,8 @@ impl Interp {
         self.globals_version = next_globals_version();
     }
 
-    /// The value bound to the name of expression `e` (a `Name`), using and updating its memo: the locals of
-    /// the current frame are searched (they are few), a global is found at its remembered slot.
+    /// The value bound to `name`, using and updating the memo of its `Name` node: the locals of the current
+    /// frame are searched (they are few), a global is found at its remembered slot.
     #[inline(always)]
     fn lookup_memo(&self, name: &Rc<str>, memo: &Memo) -> Option<&Value> {
         for (n, v) in self.locals[self.frame..].iter().rev() {
@@ -238,7 +238,7 @@ impl Interp {
                     return Some(v);
                 }
             }
-        } else if m == MEMO_NOT_GLOBAL | self.globals_version {
+        } else if m == MEMO_NOT_GLOBAL | (self.globals_version & MEMO_VALUE) {
             return None;
         }
         match self.globals.iter().rposition(|(n, _)| same(n, name)) {
@@ -1152,11 +1152,8 @@ impl Interp {
         for a in args {
             // builtins compute with plain numbers; the result is tagged by the builtin's entry below
             let v = match &a.value.kind {
-                // a bound name is the common argument: read it without a round through `eval`
-                ExprKind::Name(n) => match self.lookup_memo(n, &a.value.memo) {
-                    Some(v) => v.clone(),
-                    None => self.eval(&a.value, host)?,
-                },
+                // a name is the common argument: read it without a round through `eval`
+                ExprKind::Name(n) => self.name(n, &a.value.memo, a.value.span)?,
                 _ => self.eval(&a.value, host)?,
             };
             angle_args |= v.is_angle();
@@ -1171,35 +1168,30 @@ impl Interp {
             let f = m.form.get();
             (f & FORM_SIGNATURE == sig).then(|| ((f >> 48) as usize & 0xff, m.slots.get()))
         });
-        let (form, slots) = match remembered {
-            Some(hit) => hit,
-            None => match args::select_typed(b, args.len(), &kw, &|i| Some(values[i].ty())) {
-                args::Selection::Form(f, s) => {
-                    let packed = pack_slots(&s);
-                    if let (Some(m), Some(sig), Some(p), true) = (memo, signature, packed, f < 256) {
-                        m.form.set(sig | (f as u64) << 48);
-                        m.slots.set(p);
-                    }
-                    match packed {
-                        Some(p) => (f, p),
-                        None => return self.call_form(b, args, span, host, values, angle_args, f, &s),
-                    }
-                }
-                args::Selection::Type { form, arg, param } => {
-                    return Err(args::type_error_diag(b, form, param, values[arg].ty(), arg_span(&args[arg])).into())
-                }
-                args::Selection::Args(e) => {
-                    let spans: Vec<Span> = args.iter().map(arg_span).collect();
-                    let kws: Vec<Option<&str>> = (0..args.len()).map(kw).collect();
-                    return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into());
-                }
-            },
-        };
-        let mut unpacked = [0; 8];
-        for (i, s) in unpacked.iter_mut().enumerate().take(args.len()) {
-            *s = (slots >> (8 * i)) as usize & 0xff;
+        if let Some((form, packed)) = remembered {
+            let mut slots = [0; 8];
+            for (i, s) in slots.iter_mut().enumerate().take(args.len()) {
+                *s = (packed >> (8 * i)) as usize & 0xff;
+            }
+            return self.call_form(b, args, span, host, values, angle_args, form, &slots[..args.len()]);
         }
-        self.call_form(b, args, span, host, values, angle_args, form, &unpacked[..args.len()])
+        match args::select_typed(b, args.len(), &kw, &|i| Some(values[i].ty())) {
+            args::Selection::Form(form, slots) => {
+                if let (Some(m), Some(sig), Some(packed), true) = (memo, signature, pack_slots(&slots), form < 256) {
+                    m.form.set(sig | (form as u64) << 48);
+                    m.slots.set(packed);
+                }
+                self.call_form(b, args, span, host, values, angle_args, form, &slots)
+            }
+            args::Selection::Type { form, arg, param } => {
+                Err(args::type_error_diag(b, form, param, values[arg].ty(), arg_span(&args[arg])).into())
+            }
+            args::Selection::Args(e) => {
+                let spans: Vec<Span> = args.iter().map(arg_span).collect();
+                let kws: Vec<Option<&str>> = (0..args.len()).map(kw).collect();
+                Err(args::arg_error_diag(b, &e, span, &spans, &kws).into())
+            }
+        }
     }
 
     /// Calls builtin `b` in form `form`, argument `i` filling parameter `slots[i]`.
@@ -1293,6 +1285,9 @@ fn builtin_memo(name: &str, memo: &Memo) -> Option<&'static Builtin> {
 /// A call's memo of its form (`Memo::form`): bit 63 set, the form in bits 48–55, six bits of type per
 /// argument below.
 const FORM_SIGNATURE: u64 = (1 << 63) | ((1 << 48) - 1);
+
+// six bits hold every type (`Complex` is the last)
+const _: () = assert!((crate::value::Type::Complex as u64) < 64);
 
 /// The argument types as one number (at most eight arguments), for [`Memo::form`].
 fn type_signature(values: &[Value]) -> Option<u64> {

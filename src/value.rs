@@ -26,7 +26,7 @@ pub use print::{format_number, Printer};
 pub use robot::{DhTable, RobotValue, SymCells, ROBOT_FIELDS};
 pub use sym::{lagrange_field, lagrange_text, matrix_text, SymValue, LAGRANGE_FIELDS};
 pub use table::Table;
-pub use tf::{complex_of, complex_text, tf_error_text, tf_inline, tf_of, tf_text, tf_value};
+pub use tf::{complex_of, complex_text, complex_value, tf_error_text, tf_inline, tf_of, tf_text, tf_value};
 pub use trajectory::{
     follow_text, response_field, TrajValue, Which, RESPONSE_CHARACTERISTICS, RESPONSE_FIELDS, TRAJ_FIELDS,
 };

@@ -6,8 +6,8 @@ use std::rc::Rc;
 use super::{opt, optd, p, pd, ret, var, Builtin, Call, PTy, RET_ANY};
 use crate::diag::Diag;
 use crate::syntax::units::Dim;
-use crate::value::{format_number, tf_of, tf_value, TrajValue, Type, Value};
-use robo_engine::control::tf::{self, ResponseKind, Stability, Tf, TfError, C64};
+use crate::value::{complex_value, format_number, tf_of, tf_value, TrajValue, Type, Value};
+use robo_engine::control::tf::{self, ResponseKind, Stability, Tf, TfError};
 use robo_engine::symbolic::laplace::{self, LaplaceError};
 use robo_engine::trajectory::Trajectory;
 
@@ -151,14 +151,6 @@ fn feedback_fn(c: &mut Call) -> Result<Value, Diag> {
     let g = tf_arg(c, 0)?;
     let h = if c.has(1) { tf_arg(c, 1)? } else { Tf::gain(1.0) };
     Ok(tf_value(g.feedback(&h).map_err(|e| tf_error(c, 0, e))?))
-}
-
-fn complex_value(z: C64) -> Value {
-    if z.im == 0.0 {
-        Value::Num(z.re)
-    } else {
-        Value::Complex(Rc::new(z))
-    }
 }
 
 fn pole_fn(c: &mut Call) -> Result<Value, Diag> {

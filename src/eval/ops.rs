@@ -677,5 +677,5 @@ fn complex_binary(op: BinOp, a: &Value, b: &Value) -> Result<Value, OpError> {
             return Err(mismatch(op, a, b));
         }
     };
-    Ok(if z.im == 0.0 { Value::Num(z.re) } else { Value::Complex(Rc::new(z)) })
+    Ok(crate::value::complex_value(z))
 }

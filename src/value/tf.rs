@@ -128,6 +128,15 @@ pub fn tf_error_text(e: &TfError) -> (String, &'static str) {
     }
 }
 
+/// A complex number as a value: a number when it is real (poles, zeros, results of arithmetic).
+pub fn complex_value(z: C64) -> Value {
+    if z.im == 0.0 {
+        Value::Num(z.re)
+    } else {
+        Value::Complex(std::rc::Rc::new(z))
+    }
+}
+
 /// A number or complex number as a complex one.
 pub fn complex_of(v: &Value) -> Option<C64> {
     match v {

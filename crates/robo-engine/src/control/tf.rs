@@ -556,16 +556,20 @@ impl Response {
         if k == 0 {
             return Some(0.0);
         }
-        let (mut lo, mut hi) = (g[k - 1].0, g[k].0);
+        Some(self.bisect(g[k - 1].0, g[k].0, &|y| above(y)))
+    }
+
+    /// The time in [lo, hi] where `after(y(t))` becomes true (false at lo, true at hi), to round-off.
+    fn bisect(&self, mut lo: f64, mut hi: f64, after: &dyn Fn(f64) -> bool) -> f64 {
         for _ in 0..60 {
             let m = 0.5 * (lo + hi);
-            if above(self.eval(m).0) {
+            if after(self.eval(m).0) {
                 hi = m;
             } else {
                 lo = m;
             }
         }
-        Some(hi)
+        hi
     }
 
     /// The time after which the response stays within `band`·|final| of its final value; `None` when it has not
@@ -579,16 +583,7 @@ impl Response {
             return None;
         }
         let Some(k) = g.iter().rposition(|(_, y)| outside(*y)) else { return Some(0.0) };
-        let (mut lo, mut hi) = (g[k].0, g[k + 1].0);
-        for _ in 0..60 {
-            let m = 0.5 * (lo + hi);
-            if outside(self.eval(m).0) {
-                lo = m;
-            } else {
-                hi = m;
-            }
-        }
-        Some(hi)
+        Some(self.bisect(g[k].0, g[k + 1].0, &|y| !outside(y)))
     }
 
     /// Whether the response settles (every pole stable).

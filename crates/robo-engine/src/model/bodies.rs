@@ -60,7 +60,8 @@ pub(crate) enum Turn {
 }
 
 impl Turn {
-    fn of(m: &Matrix3<f64>) -> Turn {
+    /// The cheap form of `m`, if it has one (shared with the FK walk's `Fixed`).
+    pub(crate) fn of(m: &Matrix3<f64>) -> Turn {
         let near = |a: f64, b: f64| (a - b).abs() < 1e-15;
         let x_fixed = m[(0, 0)] == 1.0 && m[(0, 1)] == 0.0 && m[(0, 2)] == 0.0 && m[(1, 0)] == 0.0 && m[(2, 0)] == 0.0;
         if !x_fixed {

@@ -135,13 +135,12 @@ impl Fixed {
         let v = t.translation.vector;
         let is_rx = m[(0, 0)] == 1.0 && m[(0, 1)] == 0.0 && m[(0, 2)] == 0.0 && m[(1, 0)] == 0.0 && m[(2, 0)] == 0.0;
         if is_rx && v.y == 0.0 && (m[(1, 1)] - m[(2, 2)]).abs() < 1e-15 && (m[(2, 1)] + m[(1, 2)]).abs() < 1e-15 {
-            let (ca, sa, a, d) = (m[(1, 1)], m[(2, 1)], v.x, v.z);
-            if ca == 1.0 && sa == 0.0 {
-                Fixed::Shift { a, d }
-            } else if ca.abs() < 1e-15 && (sa.abs() - 1.0).abs() < 1e-15 {
-                Fixed::Quarter { sa: sa.signum(), a, d }
-            } else {
-                Fixed::Dh { ca, sa, a, d }
+            let (a, d) = (v.x, v.z);
+            match super::bodies::Turn::of(m) {
+                super::bodies::Turn::Identity => Fixed::Shift { a, d },
+                super::bodies::Turn::QuarterPlus => Fixed::Quarter { sa: 1.0, a, d },
+                super::bodies::Turn::QuarterMinus => Fixed::Quarter { sa: -1.0, a, d },
+                super::bodies::Turn::General => Fixed::Dh { ca: m[(1, 1)], sa: m[(2, 1)], a, d },
             }
         } else {
             Fixed::General(*t)
