@@ -291,16 +291,148 @@ pub struct Scene {
     packs: Vec<Pack>,
     /// The other obstacles (boxes, cylinders, hulls), for parry.
     others: Vec<usize>,
-    /// The obstacles as given.
-    world_obstacles: Vec<Obstacle>,
-    /// The inverse of each obstacle's pose (world to obstacle), for the closed-form point distances.
-    inverse: Vec<Iso>,
+    /// The boxes and cylinders four at a time for the distance of a point (a sphere-bodied robot's checks).
+    point_packs: Vec<PointPack>,
+    /// The hulls (indices into `obstacles`), whose point distances go through parry.
+    hulls: Vec<usize>,
 }
 
-thread_local! {
-    /// The link frames (or only their origins) of a sphere-bodied robot's check (reused: a check allocates
-    /// nothing).
-    static FRAMES: std::cell::RefCell<(Vec<Iso>, Vec<[f64; 3]>)> = const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+/// Four box or cylinder obstacles for the distance of a point, coordinate by coordinate. Each is, in its own
+/// frame, the set of points within `r` in x and y of the box of half sides `h`: a box is r = 0, a cylinder
+/// h = (0, 0, half its height). Its centre is `c`, `turn` the rotation from world to its coordinates (row
+/// i, column j at `turn[i][j]`). Unused lanes are far away.
+#[derive(Clone, Debug)]
+struct PointPack {
+    c: [[f64; 4]; 3],
+    turn: [[[f64; 4]; 3]; 3],
+    h: [[f64; 4]; 3],
+    r: [f64; 4],
+}
+
+impl PointPack {
+    fn new(group: &[&Obstacle]) -> PointPack {
+        let mut pack = PointPack { c: [[1e100; 4]; 3], turn: [[[0.0; 4]; 3]; 3], h: [[0.0; 4]; 3], r: [0.0; 4] };
+        for l in 0..4 {
+            for i in 0..3 {
+                pack.turn[i][i][l] = 1.0;
+            }
+        }
+        for (l, o) in group.iter().enumerate() {
+            let (h, r) = match o.solid {
+                Solid::Box { size } => (size * 0.5, 0.0),
+                Solid::Cylinder { radius, height } => (Vector3::new(0.0, 0.0, height / 2.0), radius),
+                _ => unreachable!("only boxes and cylinders are packed"),
+            };
+            let turn = o.pose.rotation.inverse().into_inner();
+            for i in 0..3 {
+                pack.c[i][l] = o.pose.translation.vector[i];
+                pack.h[i][l] = h[i];
+                for j in 0..3 {
+                    pack.turn[i][j][l] = turn[(i, j)];
+                }
+            }
+            pack.r[l] = r;
+        }
+        pack
+    }
+}
+
+/// A robot prepared for many clearance queries against scenes (a planner's checks): how its bodies are
+/// measured, decided once, and the buffers of a check, so that a check allocates nothing.
+pub struct Probe<'a> {
+    robot: &'a Robot,
+    radius: f64,
+    form: Form,
+    origins: Vec<[f64; 3]>,
+    frames: Vec<Iso>,
+}
+
+enum Form {
+    /// No collision shapes: the link capsules.
+    Capsules,
+    /// Spheres only (a point robot, a sphere model of an arm): body b is the spheres
+    /// `spheres[bodies[b].1]` (offset in its frame, radius) about frame `bodies[b].0`; `centred` when every
+    /// offset is zero, so that the frame origins (the fast walk) are enough.
+    Spheres { centred: bool, bodies: Vec<(usize, std::ops::Range<usize>)>, spheres: Vec<(Vector3<f64>, f64)> },
+    /// Other shapes: through parry.
+    Shapes,
+}
+
+impl<'a> Probe<'a> {
+    /// The probe of a robot, its link capsules of `radius` when it has no collision shapes.
+    pub fn new(robot: &'a Robot, radius: f64) -> Probe<'a> {
+        let links = robot.links();
+        let mut shapes = links.iter().flat_map(|l| &l.collision);
+        let form = if shapes.clone().next().is_none() {
+            Form::Capsules
+        } else if shapes.all(|c| matches!(c.shape, LinkShape::Sphere { .. })) {
+            let mut spheres = Vec::new();
+            let bodies = bodies(robot)
+                .into_iter()
+                .map(|frame| {
+                    let start = spheres.len();
+                    for c in &links[frame].collision {
+                        if let LinkShape::Sphere { radius } = c.shape {
+                            spheres.push((c.origin.translation.vector, radius));
+                        }
+                    }
+                    (frame, start..spheres.len())
+                })
+                .collect();
+            let centred = spheres.iter().all(|(offset, _)| *offset == Vector3::zeros());
+            Form::Spheres { centred, bodies, spheres }
+        } else {
+            Form::Shapes
+        };
+        Probe { robot, radius, form, origins: Vec::with_capacity(robot.n() + 1), frames: Vec::new() }
+    }
+
+    /// Whether the robot is checked through its link capsules (it has no collision shapes).
+    pub fn capsules(&self) -> bool {
+        matches!(self.form, Form::Capsules)
+    }
+
+    /// [`Scene::clearances`] of the probe's robot.
+    pub fn clearances(&mut self, scene: &Scene, q: &[f64], out: &mut Vec<f64>) -> Result<bool, CollisionError> {
+        out.clear();
+        let Probe { robot, radius, form, origins, frames } = self;
+        if q.len() != robot.n() {
+            return Err(CollisionError::Size { expected: robot.n() });
+        }
+        match form {
+            Form::Capsules => scene.capsule_clearances(robot, *radius, q, out, origins),
+            Form::Spheres { centred, bodies, spheres } => {
+                if *centred {
+                    fk::origins(robot, q, origins);
+                } else {
+                    fk::frames_into(robot, q, frames);
+                }
+                for (frame, range) in bodies.iter() {
+                    let mut best = f64::INFINITY;
+                    for (offset, r) in &spheres[range.clone()] {
+                        let centre = if *centred {
+                            Vector3::from(origins[*frame])
+                        } else {
+                            frames[*frame].transform_point(&nalgebra::Point3::from(*offset)).coords
+                        };
+                        best = best.min(scene.ball_distance(&centre, *r));
+                    }
+                    if best <= 0.0 {
+                        return Ok(false);
+                    }
+                    out.push(best);
+                }
+                Ok(true)
+            }
+            Form::Shapes => scene.shape_clearances(robot, *radius, q, out),
+        }
+    }
+
+    /// [`Scene::clearance`] of the probe's robot.
+    pub fn clearance(&mut self, scene: &Scene, q: &[f64]) -> Result<f64, CollisionError> {
+        let mut out = Vec::new();
+        Ok(if self.clearances(scene, q, &mut out)? { out.iter().fold(f64::INFINITY, |m, d| m.min(*d)) } else { 0.0 })
+    }
 }
 
 /// The squared distance between the segments [p1, q1] and [p2, q2] (Ericson, Real-Time Collision
@@ -370,28 +502,31 @@ impl Scene {
             .collect();
         Scene {
             obstacles: world.obstacles.iter().map(|o| placed(&o.solid, &o.pose)).collect(),
+            point_packs: others
+                .iter()
+                .map(|&k| &world.obstacles[k])
+                .filter(|o| matches!(o.solid, Solid::Box { .. } | Solid::Cylinder { .. }))
+                .collect::<Vec<_>>()
+                .chunks(4)
+                .map(PointPack::new)
+                .collect(),
+            hulls: others.iter().copied().filter(|&k| matches!(world.obstacles[k].solid, Solid::Hull { .. })).collect(),
             segments,
             packs,
             others,
-            inverse: world.obstacles.iter().map(|o| o.pose.inverse()).collect(),
-            world_obstacles: world.obstacles.clone(),
         }
     }
 
     /// The clearance at q, the distance only (no closest points): 0 when touching or penetrating, infinite
     /// without obstacles.
     pub fn clearance(&self, robot: &Robot, radius: f64, q: &[f64]) -> Result<f64, CollisionError> {
-        let mut out = Vec::new();
-        Ok(if self.clearances(robot, radius, q, &mut out)? {
-            out.iter().fold(f64::INFINITY, |m, d| m.min(*d))
-        } else {
-            0.0
-        })
+        Probe::new(robot, radius).clearance(self, q)
     }
 
     /// The clearance of every body of the robot at q (the bodies of [`bodies`], in that order) into `out`;
     /// `false` as soon as one touches or penetrates an obstacle (`out` is then incomplete). Link capsules are
-    /// made on the stack and spheres and capsules measured in closed form; URDF shapes go through parry.
+    /// made on the stack and spheres and capsules measured in closed form; URDF shapes go through parry. For
+    /// many queries of one robot, a [`Probe`] decides how once.
     pub fn clearances(
         &self,
         robot: &Robot,
@@ -399,113 +534,90 @@ impl Scene {
         q: &[f64],
         out: &mut Vec<f64>,
     ) -> Result<bool, CollisionError> {
-        out.clear();
-        if q.len() != robot.n() {
-            return Err(CollisionError::Size { expected: robot.n() });
-        }
-        if robot.links().iter().any(|l| !l.collision.is_empty()) {
-            if robot.links().iter().flat_map(|l| &l.collision).all(|c| matches!(c.shape, LinkShape::Sphere { .. })) {
-                return self.sphere_clearances(robot, q, out);
-            }
-            let shapes = robot_shapes(robot, radius, q)?;
-            for frame in bodies(robot) {
-                let mut best = f64::INFINITY;
-                for (_, shape, p1) in shapes.iter().filter(|s| s.0 == frame) {
-                    for (obstacle, p2) in &self.obstacles {
-                        if let Ok(d) = query::distance(p1, shape.as_ref(), p2, obstacle.as_ref()) {
-                            if d.distance <= 0.0 {
-                                return Ok(false);
-                            }
-                            best = best.min(d.distance);
-                        }
-                    }
-                }
-                out.push(best);
-            }
-            return Ok(true);
-        }
-        let mut origins = Vec::with_capacity(robot.n() + 1);
-        self.capsule_clearances(robot, radius, q, out, &mut origins)
+        Probe::new(robot, radius).clearances(self, q, out)
     }
 
-    /// [`Scene::clearances`] of a robot whose collision shapes are all spheres (a point robot, a sphere
-    /// model of an arm): sphere and capsule obstacles in closed form four at a time, boxes and cylinders by
-    /// the closed-form distance of a point (the sphere's centre), hulls through parry.
-    fn sphere_clearances(&self, robot: &Robot, q: &[f64], out: &mut Vec<f64>) -> Result<bool, CollisionError> {
-        // spheres at their frames' origins (a point robot) need only the origins, the fast walk
-        let centred =
-            robot.links().iter().flat_map(|l| &l.collision).all(|c| c.origin.translation.vector == Vector3::zeros());
-        let mut run = |frames: &mut Vec<Iso>, origins: &mut Vec<[f64; 3]>| {
-            if centred {
-                fk::origins(robot, q, origins);
-                self.sphere_clearances_at(robot, &|frame, _| Vector3::from(origins[frame]), out)
-            } else {
-                fk::frames_into(robot, q, frames);
-                let at = |frame: usize, c: &crate::model::link::Collision| {
-                    frames[frame].transform_point(&nalgebra::Point3::from(c.origin.translation.vector)).coords
-                };
-                self.sphere_clearances_at(robot, &at, out)
-            }
-        };
-        FRAMES.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut buffers) => {
-                let (frames, origins) = &mut *buffers;
-                run(frames, origins)
-            }
-            // a check inside a check on this thread (not done today): buffers of its own
-            Err(_) => run(&mut Vec::new(), &mut Vec::new()),
-        })
-    }
-
-    /// The sphere clearances with each sphere's centre from `centre(frame, collision)`.
-    fn sphere_clearances_at(
+    /// [`Scene::clearances`] of a robot with collision shapes other than spheres: every shape against every
+    /// obstacle through parry.
+    fn shape_clearances(
         &self,
         robot: &Robot,
-        centre: &dyn Fn(usize, &crate::model::link::Collision) -> Vector3<f64>,
+        radius: f64,
+        q: &[f64],
         out: &mut Vec<f64>,
     ) -> Result<bool, CollisionError> {
-        let links = robot.links();
+        let shapes = robot_shapes(robot, radius, q)?;
         for frame in bodies(robot) {
             let mut best = f64::INFINITY;
-            for c in &links[frame].collision {
-                let LinkShape::Sphere { radius } = c.shape else { continue };
-                let centre = centre(frame, c);
-                best = best.min(self.packed(&centre, &Vector3::zeros(), radius));
-                for &k in &self.others {
-                    let o = &self.world_obstacles[k];
-                    let local = self.inverse[k].transform_point(&nalgebra::Point3::from(centre)).coords;
-                    let d = match &o.solid {
-                        Solid::Box { size } => {
-                            let h = size * 0.5;
-                            let outside = Vector3::new(
-                                (local.x.abs() - h.x).max(0.0),
-                                (local.y.abs() - h.y).max(0.0),
-                                (local.z.abs() - h.z).max(0.0),
-                            );
-                            outside.norm()
+            for (_, shape, p1) in shapes.iter().filter(|s| s.0 == frame) {
+                for (obstacle, p2) in &self.obstacles {
+                    if let Ok(d) = query::distance(p1, shape.as_ref(), p2, obstacle.as_ref()) {
+                        if d.distance <= 0.0 {
+                            return Ok(false);
                         }
-                        Solid::Cylinder { radius: r, height } => {
-                            // (sqrt, not hypot: libm's hypot is several times slower)
-                            let radial = ((local.x * local.x + local.y * local.y).sqrt() - r).max(0.0);
-                            let axial = (local.z.abs() - height / 2.0).max(0.0);
-                            (radial * radial + axial * axial).sqrt()
-                        }
-                        _ => {
-                            let (shape, at) = &self.obstacles[k];
-                            let ball = Ball::new(0.0);
-                            query::distance(&Pose::from_translation(vector(&centre)), &ball, at, shape.as_ref())
-                                .map_or(f64::INFINITY, |d| d.distance)
-                        }
-                    } - radius;
-                    best = best.min(d);
+                        best = best.min(d.distance);
+                    }
                 }
-            }
-            if best <= 0.0 {
-                return Ok(false);
             }
             out.push(best);
         }
         Ok(true)
+    }
+
+    /// The distance of a ball (centre, radius) to the nearest obstacle (negative: the depth of an overlap
+    /// with a sphere or capsule obstacle; 0 or less when it touches or overlaps any): sphere and capsule
+    /// obstacles in closed form four at a time, boxes and cylinders by the closed-form squared distance of
+    /// the centre (one square root for all of them), hulls through parry.
+    fn ball_distance(&self, centre: &Vector3<f64>, radius: f64) -> f64 {
+        let packed = if self.packs.is_empty() { f64::INFINITY } else { self.packed(centre, &Vector3::zeros(), radius) };
+        if self.point_packs.is_empty() && self.hulls.is_empty() {
+            return packed;
+        }
+        let mut squared = self.point_squared(centre);
+        for &k in &self.hulls {
+            let (shape, at) = &self.obstacles[k];
+            let d = query::distance(&Pose::from_translation(vector(centre)), &Ball::new(0.0), at, shape.as_ref())
+                .map_or(f64::INFINITY, |d| d.distance);
+            squared = squared.min(d * d);
+        }
+        packed.min(squared.sqrt() - radius)
+    }
+
+    /// The squared distance of a point from the nearest box or cylinder (0 inside one), four at a time.
+    #[inline]
+    fn point_squared(&self, p: &Vector3<f64>) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if crate::spatial::trig::has_fma() {
+            // SAFETY: the CPU has FMA and AVX2 (checked just above)
+            return unsafe { self.point_squared_fused(p) };
+        }
+        self.point_squared_body(p)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma,avx2")]
+    unsafe fn point_squared_fused(&self, p: &Vector3<f64>) -> f64 {
+        self.point_squared_body(p)
+    }
+
+    /// Per lane: the point in the obstacle's frame, its distances u, v, w outside the box's faces, and the
+    /// distance √(u² + v²) − r outside the rounding in x and y.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
+    fn point_squared_body(&self, p: &Vector3<f64>) -> f64 {
+        let mut best = [f64::INFINITY; 4];
+        for pack in &self.point_packs {
+            for l in 0..4 {
+                let w = [p.x - pack.c[0][l], p.y - pack.c[1][l], p.z - pack.c[2][l]];
+                let local: [f64; 3] = std::array::from_fn(|i| {
+                    pack.turn[i][0][l] * w[0] + pack.turn[i][1][l] * w[1] + pack.turn[i][2][l] * w[2]
+                });
+                let out: [f64; 3] = std::array::from_fn(|i| (local[i].abs() - pack.h[i][l]).max(0.0));
+                let radial = ((out[0] * out[0] + out[1] * out[1]).sqrt() - pack.r[l]).max(0.0);
+                best[l] = best[l].min(radial * radial + out[2] * out[2]);
+            }
+        }
+        best[0].min(best[1]).min(best[2].min(best[3]))
     }
 
     /// [`Scene::clearances`] of a robot without collision shapes (its link capsules), with the frame origins
@@ -1023,6 +1135,30 @@ mod tests {
                 Obstacle {
                     solid: Solid::Cylinder { radius: 0.1, height: 0.4 },
                     pose: turned * Iso::translation(1.0, 1.0, 0.0),
+                },
+                // more than four boxes and cylinders (two packs), some along the world's axes, and a hull
+                Obstacle {
+                    solid: Solid::Box { size: Vector3::new(0.2, 0.3, 0.2) },
+                    pose: Iso::translation(-1.0, -0.6, 0.05),
+                },
+                Obstacle {
+                    solid: Solid::Cylinder { radius: 0.15, height: 0.3 },
+                    pose: Iso::translation(0.0, 1.3, -0.1),
+                },
+                Obstacle {
+                    solid: Solid::Box { size: Vector3::new(0.5, 0.1, 0.2) },
+                    pose: Iso::from_parts(
+                        nalgebra::Translation3::new(-0.3, -1.4, 0.0),
+                        nalgebra::Rotation3::from_euler_angles(0.0, 0.0, -0.9),
+                    ),
+                },
+                Obstacle {
+                    solid: Solid::Hull {
+                        points: (0..8)
+                            .map(|k| Vector3::new((k & 1) as f64, ((k >> 1) & 1) as f64, (k >> 2) as f64) * 0.2)
+                            .collect(),
+                    },
+                    pose: Iso::translation(1.5, -0.6, -0.1),
                 },
             ],
         };

@@ -12,8 +12,6 @@
 //! Pieces are split breadth first, so a blocked edge is found after few checks (as OMPL's discrete motion
 //! validator orders its states).
 
-use std::collections::VecDeque;
-
 use super::{PlanError, Problem};
 use crate::budget::Budget;
 use crate::collision;
@@ -33,9 +31,8 @@ pub(super) struct Checker<'a> {
     pub checks: usize,
     budget: Budget,
     scratch: Vec<f64>,
-    /// Whether the robot is checked as link capsules, and a buffer for their frame origins.
-    capsules: bool,
-    origins: Vec<[f64; 3]>,
+    /// How the robot's bodies are measured, with the buffers of a check.
+    probe: collision::Probe<'a>,
     /// The pairs of bodies kept apart from each other (self-collision), after the bodies in each
     /// clearance vector.
     pairs: Vec<(usize, usize)>,
@@ -45,7 +42,8 @@ pub(super) struct Checker<'a> {
     /// Buffers of the edge check, kept between edges.
     delta: Vec<f64>,
     ends: Vec<f64>,
-    pieces: VecDeque<(f64, usize, f64, usize)>,
+    /// (a queue: taken from `head` on, appended at the end; cleared per edge)
+    pieces: Vec<(f64, usize, f64, usize)>,
 }
 
 /// The largest distance from its frame's origin of a point of a link shape.
@@ -115,13 +113,12 @@ impl<'a> Checker<'a> {
             checks: 0,
             budget,
             scratch: Vec::new(),
-            capsules: collision::Scene::capsules(robot),
-            origins: Vec::new(),
+            probe: collision::Probe::new(robot, problem.radius),
             lanes: Default::default(),
             qs: Default::default(),
             delta: Vec::new(),
             ends: Vec::new(),
-            pieces: VecDeque::new(),
+            pieces: Vec::new(),
         }
     }
 
@@ -134,6 +131,11 @@ impl<'a> Checker<'a> {
                 a.iter().zip(b).zip(lever).map(|((x, y), r)| (y - x).abs() * r).sum::<f64>()
             })
             .fold(0.0, f64::max)
+    }
+
+    /// The world prepared for clearance queries.
+    pub fn scene(&self) -> &collision::Scene {
+        &self.scene
     }
 
     /// Spends steps of the caller's budget on work that is not a collision check (a projection step).
@@ -151,13 +153,7 @@ impl<'a> Checker<'a> {
     fn clearances_into(&mut self, q: &[f64], out: &mut Vec<f64>) -> Result<bool, PlanError> {
         self.checks += 1;
         self.budget.spend(1).map_err(PlanError::Stopped)?;
-        let p = self.problem;
-        let free = if self.capsules && q.len() == p.robot.n() {
-            self.scene.capsule_clearances(p.robot, p.radius, q, out, &mut self.origins)
-        } else {
-            self.scene.clearances(p.robot, p.radius, q, out)
-        }
-        .map_err(PlanError::Collision)?;
+        let free = self.probe.clearances(&self.scene, q, out).map_err(PlanError::Collision)?;
         self.apart(q, free, out)
     }
 
@@ -179,15 +175,9 @@ impl<'a> Checker<'a> {
     fn clearances_batch(&mut self, qs: &[Vec<f64>; 4], count: usize) -> Result<[bool; 4], PlanError> {
         self.checks += count;
         self.budget.spend(count as u64).map_err(PlanError::Stopped)?;
-        let p = self.problem;
         let mut free = [true; 4];
         for l in 0..count {
-            free[l] = if self.capsules && qs[l].len() == p.robot.n() {
-                self.scene.capsule_clearances(p.robot, p.radius, &qs[l], &mut self.lanes[l], &mut self.origins)
-            } else {
-                self.scene.clearances(p.robot, p.radius, &qs[l], &mut self.lanes[l])
-            }
-            .map_err(PlanError::Collision)?;
+            free[l] = self.probe.clearances(&self.scene, &qs[l], &mut self.lanes[l]).map_err(PlanError::Collision)?;
             let mut lane = std::mem::take(&mut self.lanes[l]);
             free[l] = self.apart(&qs[l], free[l], &mut lane)?;
             self.lanes[l] = lane;
@@ -230,17 +220,19 @@ impl<'a> Checker<'a> {
         // pieces (s₀, end, s₁, end) still to prove; their middles are checked four at a time
         let mut pieces = std::mem::take(&mut self.pieces);
         pieces.clear();
-        pieces.push_back((0.0, 0usize, 1.0, 1usize));
+        pieces.push((0.0, 0usize, 1.0, 1usize));
+        let mut head = 0;
         let mut qs = std::mem::take(&mut self.qs);
         for q in &mut qs {
             q.resize(n, 0.0);
         }
         let mut free = true;
-        'prove: while !pieces.is_empty() {
+        'prove: while head < pieces.len() {
             let mut batch = [(0.0, 0, 0.0, 0); 4];
             let mut count = 0;
             while count < 4 {
-                let Some((s0, i0, s1, i1)) = pieces.pop_front() else { break };
+                let Some(&(s0, i0, s1, i1)) = pieces.get(head) else { break };
+                head += 1;
                 if proven(&ends[i0 * m..(i0 + 1) * m], &ends[i1 * m..(i1 + 1) * m], s1 - s0) {
                     continue;
                 }
@@ -258,9 +250,9 @@ impl<'a> Checker<'a> {
             // where a piece is split: at its middle, or, when it spans m > 1 steps, after ⌊m/2⌋ of them, so
             // that the step alone needs m − 1 checks (as a discrete validator's), not the next power of two
             let split = |s0: f64, s1: f64| -> f64 {
-                let steps = ((s1 - s0) * biggest / step * (1.0 - 1e-9)).ceil();
+                let steps = ceil((s1 - s0) * biggest / step * (1.0 - 1e-9));
                 if steps >= 2.0 {
-                    s0 + (steps / 2.0).floor() / steps * (s1 - s0)
+                    s0 + floor(steps / 2.0) / steps * (s1 - s0)
                 } else {
                     0.5 * (s0 + s1)
                 }
@@ -280,8 +272,8 @@ impl<'a> Checker<'a> {
                 ends.extend_from_slice(&self.lanes[l]);
                 let i = ends.len() / m - 1;
                 let s = split(s0, s1);
-                pieces.push_back((s0, i0, s, i));
-                pieces.push_back((s, i, s1, i1));
+                pieces.push((s0, i0, s, i));
+                pieces.push((s, i, s1, i1));
             }
         }
         self.scratch = motion;
@@ -295,6 +287,29 @@ impl<'a> Checker<'a> {
     pub fn edge_to(&mut self, a: &[f64], ca: &[f64], b: &[f64]) -> Result<Option<Clearances>, PlanError> {
         let Some(cb) = self.clearances(b)? else { return Ok(None) };
         Ok(self.edge(a, ca, b, &cb)?.then_some(cb))
+    }
+}
+
+/// ⌈x⌉ of x ≥ 0 without a call into libm (baseline x86-64 has no rounding instruction; the edge check
+/// rounds twice per checked state).
+fn ceil(x: f64) -> f64 {
+    if x >= 4503599627370496.0 {
+        return x; // 2⁵² and beyond: an integer already
+    }
+    let t = x as i64 as f64;
+    if t < x {
+        t + 1.0
+    } else {
+        t
+    }
+}
+
+/// ⌊x⌋ of x ≥ 0 (see [`ceil`]).
+fn floor(x: f64) -> f64 {
+    if x >= 4503599627370496.0 {
+        x
+    } else {
+        x as i64 as f64
     }
 }
 
@@ -326,4 +341,19 @@ pub fn first_collision(
         }
     }
     Ok(None)
+}
+
+#[cfg(test)]
+mod tests {
+    /// The rounding without libm rounds as the standard library does, on the range the edge check uses.
+    #[test]
+    fn ceil_and_floor_agree_with_the_standard_ones() {
+        let mut xs = vec![0.0, 0.5, 1.0, 1.0 + f64::EPSILON, 2.0 - f64::EPSILON, 7.999999, 1e15 + 0.5, 1e300];
+        xs.extend([4503599627370495.5, 4503599627370496.0, 9007199254740993.0]);
+        xs.extend((0..1000).map(|k| k as f64 * 0.37));
+        for x in xs {
+            assert_eq!(super::ceil(x), x.ceil(), "ceil {x}");
+            assert_eq!(super::floor(x), x.floor(), "floor {x}");
+        }
+    }
 }

@@ -40,7 +40,8 @@ pub fn cspace(problem: &Problem, resolution: f64, budget: &Budget) -> Result<CSp
     let cells = [count(*b1), count(*b2)];
     let scene = collision::Scene::new(problem.world);
     let mut grid = CSpace { bounds: [*b1, *b2], cells, free: Vec::with_capacity(cells[0] * cells[1]) };
-    let capsules = collision::Scene::capsules(problem.robot);
+    let mut probe = collision::Probe::new(problem.robot, problem.radius);
+    let capsules = probe.capsules();
     let (mut out, mut origins) = (Default::default(), Default::default());
     for j in 0..cells[1] {
         budget.spend(cells[0] as u64).map_err(PlanError::Stopped)?;
@@ -56,7 +57,7 @@ pub fn cspace(problem: &Problem, resolution: f64, budget: &Budget) -> Result<CSp
         }
         for i in 0..cells[0] {
             let q = [grid.centre(0, i), grid.centre(1, j)];
-            let c = scene.clearance(problem.robot, problem.radius, &q).map_err(PlanError::Collision)?;
+            let c = probe.clearance(&scene, &q).map_err(PlanError::Collision)?;
             grid.free.push(c > 0.0);
         }
     }

@@ -217,7 +217,13 @@ pub fn bounds(robot: &Robot) -> Result<Vec<(f64, f64)>, PlanError> {
 }
 
 /// Checks a start or goal: its length, the joint limits and its clearance.
-fn check_end(problem: &Problem, q: &[f64], goal: bool, bounds: &[(f64, f64)]) -> Result<(), PlanError> {
+fn check_end(
+    problem: &Problem,
+    scene: &collision::Scene,
+    q: &[f64],
+    goal: bool,
+    bounds: &[(f64, f64)],
+) -> Result<(), PlanError> {
     if q.len() != problem.robot.n() {
         return Err(PlanError::Size { expected: problem.robot.n() });
     }
@@ -235,7 +241,6 @@ fn check_end(problem: &Problem, q: &[f64], goal: bool, bounds: &[(f64, f64)]) ->
         }
     }
     // the fast clearance first; the closest pair only to explain a collision
-    let scene = collision::Scene::new(problem.world);
     if scene.clearance(problem.robot, problem.radius, q).map_err(PlanError::Collision)? > 0.0 {
         return Ok(());
     }
@@ -278,8 +283,8 @@ impl<'a> Setup<'a> {
 
     fn new(problem: &'a Problem<'a>, start: &[f64], goal: &[f64], opts: &Options) -> Result<Self, PlanError> {
         let setup = Setup::open(problem, opts)?;
-        check_end(problem, start, false, &setup.bounds)?;
-        check_end(problem, goal, true, &setup.bounds)?;
+        check_end(problem, setup.checker.scene(), start, false, &setup.bounds)?;
+        check_end(problem, setup.checker.scene(), goal, true, &setup.bounds)?;
         Ok(setup)
     }
 

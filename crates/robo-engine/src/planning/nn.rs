@@ -1,15 +1,22 @@
-//! Nearest neighbours of configurations: a kd-tree (kiddo) for 1 to 12 joints, a linear scan beyond.
-//! Items are the indices of the points in the order they were added. Distances are Euclidean in joint
-//! space. Ties go to the lower index in the scan and to kiddo's choice in the tree, both deterministic.
+//! Nearest neighbours of configurations: a kd-tree (kiddo) for 1 to 12 joints once there are more than a
+//! few dozen points, a linear scan before (a small tree of a quick plan answers faster by a scan than a tree
+//! is built) and beyond 12 joints. Items are the indices of the points in the order they were added.
+//! Distances are Euclidean in joint space. Ties go to the lower index in the scan and to kiddo's choice in
+//! the tree, both deterministic.
 
 use std::num::NonZeroUsize;
 
 use kiddo::{MutableKdTree, SquaredEuclidean};
 
+/// Points up to this many are searched by a scan; the kd-tree is built when one more is added.
+const SCAN: usize = 48;
+
 /// A growing set of configurations that answers nearest-neighbour queries.
 pub(super) struct Index {
-    inner: Box<dyn Search>,
-    len: usize,
+    dim: usize,
+    /// Every point, flat: point i at `points[i * dim..(i + 1) * dim]`.
+    points: Vec<f64>,
+    tree: Option<Box<dyn Search>>,
 }
 
 trait Search {
@@ -51,77 +58,85 @@ impl<const K: usize> Search for Tree<K> {
     }
 }
 
-/// Every point kept, every query a scan (more joints than a kd-tree helps with).
-struct Scan(Vec<Vec<f64>>);
-
 fn squared(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| (x - y).powi(2)).sum()
 }
 
-impl Search for Scan {
-    fn add(&mut self, q: &[f64], _: u32) {
-        self.0.push(q.to_vec());
-    }
-
-    fn nearest(&self, q: &[f64]) -> (f64, usize) {
-        self.0.iter().enumerate().map(|(i, p)| (squared(p, q), i)).fold((f64::INFINITY, 0), |b, x| {
-            if x.0 < b.0 {
-                x
-            } else {
-                b
+/// A kd-tree of points with `dim` coordinates, or `None` beyond the dimensions it is built for.
+fn tree(dim: usize) -> Option<Box<dyn Search>> {
+    macro_rules! tree {
+        ($($k:literal)*) => {
+            match dim {
+                $($k => Some(Box::new(Tree::<$k>(MutableKdTree::default())) as Box<dyn Search>),)*
+                _ => None,
             }
-        })
+        };
     }
-
-    fn nearest_n(&self, q: &[f64], k: usize) -> Vec<(f64, usize)> {
-        let mut d: Vec<(f64, usize)> = self.0.iter().enumerate().map(|(i, p)| (squared(p, q), i)).collect();
-        d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        d.truncate(k);
-        d
-    }
-
-    fn within(&self, q: &[f64], r2: f64) -> Vec<(f64, usize)> {
-        let mut d: Vec<(f64, usize)> =
-            self.0.iter().enumerate().map(|(i, p)| (squared(p, q), i)).filter(|x| x.0 <= r2).collect();
-        d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        d
-    }
+    tree!(1 2 3 4 5 6 7 8 9 10 11 12)
 }
 
 impl Index {
     /// An empty index of points with `dim` coordinates.
     pub fn new(dim: usize) -> Index {
-        macro_rules! tree {
-            ($($k:literal)*) => {
-                match dim {
-                    $($k => Box::new(Tree::<$k>(MutableKdTree::default())) as Box<dyn Search>,)*
-                    _ => Box::new(Scan(Vec::new())),
-                }
-            };
-        }
-        Index { inner: tree!(1 2 3 4 5 6 7 8 9 10 11 12), len: 0 }
+        Index { dim: dim.max(1), points: Vec::new(), tree: None }
+    }
+
+    fn len(&self) -> usize {
+        self.points.len() / self.dim
+    }
+
+    /// (squared distance, item) of every point, by a scan.
+    fn scan<'s>(&'s self, q: &'s [f64]) -> impl Iterator<Item = (f64, usize)> + 's {
+        self.points.chunks_exact(self.dim).enumerate().map(move |(i, p)| (squared(p, q), i))
     }
 
     /// Adds a point; its item is the number of points before it.
     pub fn add(&mut self, q: &[f64]) {
-        self.inner.add(q, self.len as u32);
-        self.len += 1;
+        let item = self.len();
+        self.points.extend_from_slice(q);
+        if let Some(tree) = &mut self.tree {
+            tree.add(q, item as u32);
+        } else if item == SCAN {
+            if let Some(mut tree) = tree(self.dim) {
+                for (i, p) in self.points.chunks_exact(self.dim).enumerate() {
+                    tree.add(p, i as u32);
+                }
+                self.tree = Some(tree);
+            }
+        }
     }
 
     /// The item nearest q (the index must not be empty).
     pub fn nearest(&self, q: &[f64]) -> usize {
-        self.inner.nearest(q).1
+        match &self.tree {
+            Some(tree) => tree.nearest(q).1,
+            None => self.scan(q).fold((f64::INFINITY, 0), |b, x| if x.0 < b.0 { x } else { b }).1,
+        }
     }
 
     /// The k nearest items, closest first, with their distances.
     pub fn nearest_n(&self, q: &[f64], k: usize) -> Vec<(f64, usize)> {
-        self.inner.nearest_n(q, k.min(self.len)).into_iter().map(|(d, i)| (d.sqrt(), i)).collect()
+        let k = k.min(self.len());
+        let found = match &self.tree {
+            Some(tree) => tree.nearest_n(q, k),
+            None => {
+                let mut d: Vec<(f64, usize)> = self.scan(q).collect();
+                d.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                d.truncate(k);
+                d
+            }
+        };
+        found.into_iter().map(|(d, i)| (d.sqrt(), i)).collect()
     }
 
     /// Every item within `radius` of q, closest first, with their distances.
     pub fn within(&self, q: &[f64], radius: f64) -> Vec<(f64, usize)> {
-        let mut found: Vec<(f64, usize)> =
-            self.inner.within(q, radius * radius).into_iter().map(|(d, i)| (d.sqrt(), i)).collect();
+        let r2 = radius * radius;
+        let found = match &self.tree {
+            Some(tree) => tree.within(q, r2),
+            None => self.scan(q).filter(|x| x.0 <= r2).collect(),
+        };
+        let mut found: Vec<(f64, usize)> = found.into_iter().map(|(d, i)| (d.sqrt(), i)).collect();
         found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         found
     }
@@ -132,36 +147,41 @@ mod tests {
     use super::*;
     use rand::{RngExt, SeedableRng};
 
-    /// The tree answers as a plain scan does, in every dimension it is built for and beyond.
+    /// The index (a scan while small, then a tree) answers as a brute force over the points does, in every
+    /// dimension the tree is built for and beyond, before and after the tree is built.
     #[test]
-    fn the_tree_agrees_with_a_scan() {
+    fn the_index_agrees_with_a_brute_force() {
         let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(3);
         for dim in [1, 2, 6, 12, 14] {
             let points: Vec<Vec<f64>> =
                 (0..700).map(|_| (0..dim).map(|_| rng.random_range(-3.0..3.0)).collect()).collect();
             let mut index = Index::new(dim);
-            let mut scan = Scan(Vec::new());
             for (i, p) in points.iter().enumerate() {
                 index.add(p);
-                scan.add(p, i as u32);
-            }
-            for _ in 0..50 {
-                let q: Vec<f64> = (0..dim).map(|_| rng.random_range(-3.0..3.0)).collect();
-                let (d, _) = scan.nearest(&q);
-                assert!((squared(&points[index.nearest(&q)], &q) - d).abs() < 1e-12, "dim {dim}");
-                let near = index.nearest_n(&q, 7);
-                let expected = scan.nearest_n(&q, 7);
-                assert_eq!(near.len(), 7);
-                for (a, b) in near.iter().zip(&expected) {
-                    assert!((a.0 - b.0.sqrt()).abs() < 1e-12, "dim {dim}: {near:?} vs {expected:?}");
+                let count = i + 1;
+                if ![1, 10, SCAN, SCAN + 1, SCAN + 2, 200, 700].contains(&count) {
+                    continue;
                 }
-                let r = 1.5 * (dim as f64).sqrt();
-                let got: Vec<usize> = index.within(&q, r).iter().map(|x| x.1).collect();
-                let want: Vec<usize> = scan.within(&q, r * r).iter().map(|x| x.1).collect();
-                let (mut g, mut w) = (got.clone(), want.clone());
-                g.sort_unstable();
-                w.sort_unstable();
-                assert_eq!(g, w, "dim {dim}");
+                assert_eq!(index.tree.is_some(), count > SCAN && dim <= 12, "dim {dim}, {count} points");
+                let known = &points[..count];
+                for _ in 0..30 {
+                    let q: Vec<f64> = (0..dim).map(|_| rng.random_range(-3.0..3.0)).collect();
+                    let mut brute: Vec<f64> = known.iter().map(|p| squared(p, &q).sqrt()).collect();
+                    let best = brute.iter().copied().fold(f64::INFINITY, f64::min);
+                    assert!((squared(&known[index.nearest(&q)], &q).sqrt() - best).abs() < 1e-12, "dim {dim}");
+                    let near = index.nearest_n(&q, 7);
+                    let within = index.within(&q, 1.5 * (dim as f64).sqrt());
+                    brute.sort_by(f64::total_cmp);
+                    assert_eq!(near.len(), 7.min(count));
+                    for (a, b) in near.iter().zip(&brute) {
+                        assert!((a.0 - b).abs() < 1e-12, "dim {dim}: {near:?} vs {brute:?}");
+                        assert!((a.0 - squared(&known[a.1], &q).sqrt()).abs() < 1e-12);
+                    }
+                    let inside = brute.iter().filter(|d| **d <= 1.5 * (dim as f64).sqrt()).count();
+                    assert_eq!(within.len(), inside, "dim {dim}");
+                    assert!(within.windows(2).all(|w| w[0].0 <= w[1].0));
+                    assert!(within.iter().all(|(d, i)| (d - squared(&known[*i], &q).sqrt()).abs() < 1e-12));
+                }
             }
         }
     }
