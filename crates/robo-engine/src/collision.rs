@@ -351,11 +351,21 @@ enum Form {
     /// No collision shapes: the link capsules.
     Capsules,
     /// Spheres only (a point robot, a sphere model of an arm): body b is the spheres
-    /// `spheres[bodies[b].1]` (offset in its frame, radius) about frame `bodies[b].0`; `centred` when every
-    /// offset is zero, so that the frame origins (the fast walk) are enough.
-    Spheres { centred: bool, bodies: Vec<(usize, std::ops::Range<usize>)>, spheres: Vec<(Vector3<f64>, f64)> },
+    /// `spheres[bodies[b].1]` (offset in its frame, radius) about frame `bodies[b].0`.
+    Spheres { centres: Centres, bodies: Vec<(usize, std::ops::Range<usize>)>, spheres: Vec<(Vector3<f64>, f64)> },
     /// Other shapes: through parry.
     Shapes,
+}
+
+/// Where the spheres' centres come from.
+enum Centres {
+    /// Every offset is zero: the frame origins (the fast walk) are enough.
+    Origins,
+    /// The frames.
+    Frames,
+    /// A chain of slides only (a gantry, a point robot): no frame turns, so each centre is affine in q.
+    /// Sphere s is at `a[s·(n+1)] + Σⱼ a[s·(n+1) + 1 + j]·qⱼ`.
+    Affine(Vec<Vector3<f64>>),
 }
 
 impl<'a> Probe<'a> {
@@ -367,7 +377,7 @@ impl<'a> Probe<'a> {
             Form::Capsules
         } else if shapes.all(|c| matches!(c.shape, LinkShape::Sphere { .. })) {
             let mut spheres = Vec::new();
-            let bodies = bodies(robot)
+            let bodies: Vec<(usize, std::ops::Range<usize>)> = bodies(robot)
                 .into_iter()
                 .map(|frame| {
                     let start = spheres.len();
@@ -379,8 +389,38 @@ impl<'a> Probe<'a> {
                     (frame, start..spheres.len())
                 })
                 .collect();
-            let centred = spheres.iter().all(|(offset, _)| *offset == Vector3::zeros());
-            Form::Spheres { centred, bodies, spheres }
+            let n = robot.n();
+            let centres = if n > 0 && robot.joints.iter().all(|j| j.kind == crate::model::JointKind::Prismatic) {
+                // the centres at q = 0 and their motion per unit of each joint
+                let at = |q: &[f64]| {
+                    let mut frames = Vec::new();
+                    fk::frames_into(robot, q, &mut frames);
+                    frames
+                };
+                let zero = at(&vec![0.0; n]);
+                let units: Vec<Vec<Iso>> = (0..n)
+                    .map(|j| {
+                        let mut e = vec![0.0; n];
+                        e[j] = 1.0;
+                        at(&e)
+                    })
+                    .collect();
+                let mut a = Vec::with_capacity(spheres.len() * (n + 1));
+                for (frame, range) in &bodies {
+                    for (offset, _) in &spheres[range.clone()] {
+                        let centre = |f: &[Iso]| f[*frame].transform_point(&nalgebra::Point3::from(*offset)).coords;
+                        let c = centre(&zero);
+                        a.push(c);
+                        a.extend(units.iter().map(|u| centre(u) - c));
+                    }
+                }
+                Centres::Affine(a)
+            } else if spheres.iter().all(|(offset, _)| *offset == Vector3::zeros()) {
+                Centres::Origins
+            } else {
+                Centres::Frames
+            };
+            Form::Spheres { centres, bodies, spheres }
         } else {
             Form::Shapes
         };
@@ -401,19 +441,22 @@ impl<'a> Probe<'a> {
         }
         match form {
             Form::Capsules => scene.capsule_clearances(robot, *radius, q, out, origins),
-            Form::Spheres { centred, bodies, spheres } => {
-                if *centred {
-                    fk::origins(robot, q, origins);
-                } else {
-                    fk::frames_into(robot, q, frames);
+            Form::Spheres { centres, bodies, spheres } => {
+                match centres {
+                    Centres::Origins => fk::origins(robot, q, origins),
+                    Centres::Frames => fk::frames_into(robot, q, frames),
+                    Centres::Affine(_) => {}
                 }
                 for (frame, range) in bodies.iter() {
                     let mut best = f64::INFINITY;
-                    for (offset, r) in &spheres[range.clone()] {
-                        let centre = if *centred {
-                            Vector3::from(origins[*frame])
-                        } else {
-                            frames[*frame].transform_point(&nalgebra::Point3::from(*offset)).coords
+                    for (s, (offset, r)) in spheres.iter().enumerate().take(range.end).skip(range.start) {
+                        let centre = match centres {
+                            Centres::Origins => Vector3::from(origins[*frame]),
+                            Centres::Frames => frames[*frame].transform_point(&nalgebra::Point3::from(*offset)).coords,
+                            Centres::Affine(a) => {
+                                let a = &a[s * (q.len() + 1)..(s + 1) * (q.len() + 1)];
+                                a[1..].iter().zip(q).fold(a[0], |c, (column, x)| c + column * *x)
+                            }
                         };
                         best = best.min(scene.ball_distance(&centre, *r));
                     }
@@ -1176,6 +1219,77 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A chain of slides only takes its sphere centres from an affine map; they must be where the frames put
+    /// them: a gantry with tilted axes and turned fixed transforms, spheres off their frames' origins.
+    #[test]
+    fn a_gantry_of_spheres_gets_the_clearance_parry_gives() {
+        use crate::model::chain::Joint;
+        use crate::model::link::{Collision, Link};
+        use crate::model::JointKind;
+        let turn = |x: f64, y: f64, z: f64, r: f64, p: f64, w: f64| {
+            Iso::from_parts(nalgebra::Translation3::new(x, y, z), nalgebra::Rotation3::from_euler_angles(r, p, w))
+        };
+        let slide = |name: &str, pre: Iso, axis: Vector3<f64>, post: Iso, offset: f64| Joint {
+            name: name.into(),
+            kind: JointKind::Prismatic,
+            pre,
+            axis: nalgebra::Unit::new_normalize(axis),
+            post,
+            offset,
+            limits: Some((-1.0, 1.0)),
+            vmax: None,
+            amax: None,
+        };
+        let joints = vec![
+            slide("x", turn(0.1, 0.0, 0.2, 0.0, 0.0, 0.3), Vector3::new(1.0, 0.2, 0.0), Iso::identity(), 0.1),
+            slide("y", Iso::identity(), Vector3::y(), turn(0.0, 0.05, 0.0, 0.2, -0.1, 0.0), 0.0),
+            slide("z", turn(0.0, 0.0, -0.1, 0.0, 0.4, 0.0), Vector3::new(0.1, 0.0, 1.0), Iso::identity(), -0.2),
+        ];
+        let ball = |x: f64, y: f64, r: f64| Collision {
+            origin: Iso::translation(x, y, 0.05),
+            shape: LinkShape::Sphere { radius: r },
+        };
+        let gantry = Robot::new("gantry", joints, turn(0.0, 0.0, 0.1, 0.0, 0.0, -0.2), Iso::identity())
+            .unwrap()
+            .with_links(vec![
+                Link::default(),
+                Link { collision: vec![ball(0.0, 0.1, 0.05)], ..Link::default() },
+                Link::default(),
+                Link { collision: vec![ball(0.1, 0.0, 0.08), ball(-0.1, 0.2, 0.03)], ..Link::default() },
+            ]);
+        let world = World {
+            obstacles: vec![
+                Obstacle { solid: Solid::Sphere { radius: 0.2 }, pose: Iso::translation(0.5, 0.4, 0.3) },
+                Obstacle {
+                    solid: Solid::Box { size: Vector3::new(0.3, 0.4, 0.3) },
+                    pose: turn(-0.4, 0.2, 0.0, 0.3, 0.1, 0.5),
+                },
+                Obstacle {
+                    solid: Solid::Cylinder { radius: 0.1, height: 0.6 },
+                    pose: turn(0.2, -0.5, 0.1, 0.0, 0.7, 0.0),
+                },
+            ],
+        };
+        let scene = Scene::new(&world);
+        let mut probe = Probe::new(&gantry, 0.0);
+        assert!(matches!(probe.form, Form::Spheres { centres: Centres::Affine(_), .. }));
+        let (mut out, mut free_seen, mut hit_seen) = (Vec::new(), 0, 0);
+        for k in 0..400 {
+            let q = [(k as f64 * 0.37).sin(), (k as f64 * 0.23).cos(), (k as f64 * 0.11).sin() * 0.8];
+            let exact = nearest(&gantry, 0.0, &world, &q).unwrap().unwrap().distance;
+            let free = probe.clearances(&scene, &q, &mut out).unwrap();
+            assert_eq!(free, exact > 0.0, "q = {q:?}: {exact}");
+            if free {
+                free_seen += 1;
+                let fast = out.iter().fold(f64::INFINITY, |m, d| m.min(*d));
+                assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
+            } else {
+                hit_seen += 1;
+            }
+        }
+        assert!(free_seen > 50 && hit_seen > 50, "{free_seen} free, {hit_seen} in collision");
     }
 
     #[test]

@@ -44,6 +44,8 @@ pub(super) struct Checker<'a> {
     ends: Vec<f64>,
     /// (a queue: taken from `head` on, appended at the end; cleared per edge)
     pieces: Vec<(f64, usize, f64, usize)>,
+    /// The clearances of the end of the last edge `reach` proved.
+    found: Vec<f64>,
 }
 
 /// The largest distance from its frame's origin of a point of a link shape.
@@ -103,22 +105,26 @@ impl<'a> Checker<'a> {
             let row: Vec<f64> = (0..n).map(|k| lever[i * n + k] + lever[j * n + k]).collect();
             lever.extend(row);
         }
+        let bodies = frames.len() + pairs.len();
+        // buffers sized for an edge of a few dozen checked states, so that a plan rarely grows them
+        let clearances = || Vec::with_capacity(bodies);
         Checker {
             problem,
             scene: collision::Scene::new(problem.world),
             lever,
-            bodies: frames.len() + pairs.len(),
+            bodies,
             pairs,
             step,
             checks: 0,
             budget,
-            scratch: Vec::new(),
+            scratch: clearances(),
             probe: collision::Probe::new(robot, problem.radius),
-            lanes: Default::default(),
-            qs: Default::default(),
-            delta: Vec::new(),
-            ends: Vec::new(),
-            pieces: Vec::new(),
+            lanes: std::array::from_fn(|_| clearances()),
+            qs: std::array::from_fn(|_| vec![0.0; n]),
+            delta: Vec::with_capacity(n),
+            ends: Vec::with_capacity(64 * bodies),
+            pieces: Vec::with_capacity(128),
+            found: clearances(),
         }
     }
 
@@ -133,9 +139,19 @@ impl<'a> Checker<'a> {
             .fold(0.0, f64::max)
     }
 
-    /// The world prepared for clearance queries.
-    pub fn scene(&self) -> &collision::Scene {
-        &self.scene
+    /// The problem checked.
+    pub fn problem(&self) -> &'a Problem<'a> {
+        self.problem
+    }
+
+    /// The clearance of the robot from the obstacles at q (0 when touching or penetrating), not counted as
+    /// a check.
+    pub fn clearance(&mut self, q: &[f64]) -> Result<f64, PlanError> {
+        let mut out = std::mem::take(&mut self.found);
+        let free = self.probe.clearances(&self.scene, q, &mut out).map_err(PlanError::Collision)?;
+        let c = if free { out.iter().fold(f64::INFINITY, |m, d| m.min(*d)) } else { 0.0 };
+        self.found = out;
+        Ok(c)
     }
 
     /// Spends steps of the caller's budget on work that is not a collision check (a projection step).
@@ -285,8 +301,21 @@ impl<'a> Checker<'a> {
     /// Whether the edge from a (free, with clearances `ca`) to b is free; b is checked first. Returns b's
     /// clearances when it is.
     pub fn edge_to(&mut self, a: &[f64], ca: &[f64], b: &[f64]) -> Result<Option<Clearances>, PlanError> {
-        let Some(cb) = self.clearances(b)? else { return Ok(None) };
-        Ok(self.edge(a, ca, b, &cb)?.then_some(cb))
+        Ok(self.reach(a, ca, b)?.then(|| self.found.clone()))
+    }
+
+    /// [`Checker::edge_to`] without allocating: whether the edge is free, b's clearances then in
+    /// [`Checker::found`].
+    pub fn reach(&mut self, a: &[f64], ca: &[f64], b: &[f64]) -> Result<bool, PlanError> {
+        let mut cb = std::mem::take(&mut self.found);
+        let free = self.clearances_into(b, &mut cb)? && self.edge(a, ca, b, &cb)?;
+        self.found = cb;
+        Ok(free)
+    }
+
+    /// The clearances of the end of the last edge [`Checker::reach`] found free.
+    pub fn found(&self) -> &[f64] {
+        &self.found
     }
 }
 

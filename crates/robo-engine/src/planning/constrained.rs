@@ -166,12 +166,12 @@ fn extend(
     let mut at = tree.nearest(target);
     let mut last = None;
     for _ in 0..1000 {
-        let from = tree.nodes[at].clone();
+        let from = tree.node(at).to_vec();
         let d = distance(&from, target);
         if d <= task.step_size {
             // the target is on the constraint (a sample projected first, or the other tree's node)
-            return Ok(match setup.checker.edge_to(&from, &tree.clearance[at], target)? {
-                Some(c) => Grow::Reached(tree.push(target.to_vec(), at, c)),
+            return Ok(match setup.checker.edge_to(&from, tree.clearance(at), target)? {
+                Some(c) => Grow::Reached(tree.push(target, at, &c)),
                 None => last.map_or(Grow::Trapped, Grow::Advanced),
             });
         }
@@ -181,8 +181,8 @@ fn extend(
         if distance(&q, &from) > 2.0 * task.step_size || distance(&q, target) >= d {
             break;
         }
-        let Some(c): Option<Clearances> = setup.checker.edge_to(&from, &tree.clearance[at], &q)? else { break };
-        at = tree.push(q, at, c);
+        let Some(c): Option<Clearances> = setup.checker.edge_to(&from, tree.clearance(at), &q)? else { break };
+        at = tree.push(&q, at, &c);
         last = Some(at);
     }
     Ok(last.map_or(Grow::Trapped, Grow::Advanced))
@@ -211,7 +211,7 @@ pub fn constrained_rrt(
     let not_free = |checks| PlanError::NotFound { iterations: 0, checks, timed_out: false };
     let cs = setup.checker.clearances(start)?.ok_or(not_free(setup.checker.checks))?;
     let cg = setup.checker.clearances(goal)?.ok_or(not_free(setup.checker.checks))?;
-    let mut trees = [Tree::new(start.to_vec(), cs), Tree::new(goal.to_vec(), cg)];
+    let mut trees = [Tree::new(start, &cs), Tree::new(goal, &cg)];
     let mut swapped = false;
     for iteration in 1..=opts.max_iterations {
         if setup.out_of_time(opts) {
@@ -225,7 +225,7 @@ pub fn constrained_rrt(
             Grow::Trapped => continue,
             Grow::Advanced(i) | Grow::Reached(i) => i,
         };
-        let target = trees[a].nodes[new].clone();
+        let target = trees[a].node(new).to_vec();
         if let Grow::Reached(j) = extend(problem, task, &mut trees[b], &target, &mut setup, &bounds)? {
             return Ok(joined(trees, a, new, j, iteration, &setup));
         }

@@ -216,14 +216,9 @@ pub fn bounds(robot: &Robot) -> Result<Vec<(f64, f64)>, PlanError> {
         .collect()
 }
 
-/// Checks a start or goal: its length, the joint limits and its clearance.
-fn check_end(
-    problem: &Problem,
-    scene: &collision::Scene,
-    q: &[f64],
-    goal: bool,
-    bounds: &[(f64, f64)],
-) -> Result<(), PlanError> {
+/// Checks a start or goal: its length, the joint limits and its clearance (not counted as a check).
+fn check_end(checker: &mut Checker, q: &[f64], goal: bool, bounds: &[(f64, f64)]) -> Result<(), PlanError> {
+    let problem = checker.problem();
     if q.len() != problem.robot.n() {
         return Err(PlanError::Size { expected: problem.robot.n() });
     }
@@ -241,7 +236,7 @@ fn check_end(
         }
     }
     // the fast clearance first; the closest pair only to explain a collision
-    if scene.clearance(problem.robot, problem.radius, q).map_err(PlanError::Collision)? > 0.0 {
+    if checker.clearance(q)? > 0.0 {
         return Ok(());
     }
     match collision::nearest(problem.robot, problem.radius, problem.world, q).map_err(PlanError::Collision)? {
@@ -282,9 +277,9 @@ impl<'a> Setup<'a> {
     }
 
     fn new(problem: &'a Problem<'a>, start: &[f64], goal: &[f64], opts: &Options) -> Result<Self, PlanError> {
-        let setup = Setup::open(problem, opts)?;
-        check_end(problem, setup.checker.scene(), start, false, &setup.bounds)?;
-        check_end(problem, setup.checker.scene(), goal, true, &setup.bounds)?;
+        let mut setup = Setup::open(problem, opts)?;
+        check_end(&mut setup.checker, start, false, &setup.bounds)?;
+        check_end(&mut setup.checker, goal, true, &setup.bounds)?;
         Ok(setup)
     }
 
@@ -295,10 +290,21 @@ impl<'a> Setup<'a> {
 
     /// A sample by the sampler (the dynamic domain filters later, by the tree).
     fn sample(&mut self) -> Result<Vec<f64>, PlanError> {
+        let mut q = Vec::with_capacity(self.bounds.len());
+        self.sample_into(&mut q)?;
+        Ok(q)
+    }
+
+    /// [`Setup::sample`] into a buffer (a uniform sample allocates nothing).
+    fn sample_into(&mut self, q: &mut Vec<f64>) -> Result<(), PlanError> {
         match self.sampler {
-            Sampler::Bridge { sigma } => self.bridge(sigma),
-            Sampler::Uniform | Sampler::DynamicDomain { .. } => Ok(self.uniform()),
+            Sampler::Bridge { sigma } => *q = self.bridge(sigma)?,
+            Sampler::Uniform | Sampler::DynamicDomain { .. } => {
+                q.clear();
+                q.extend(self.bounds.iter().map(|(lo, hi)| self.rng.random_range(*lo..=*hi)));
+            }
         }
+        Ok(())
     }
 
     /// A bridge-test sample: up to 200 tries, then a uniform one; one draw in ten uniform.

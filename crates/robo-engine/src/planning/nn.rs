@@ -78,7 +78,7 @@ fn tree(dim: usize) -> Option<Box<dyn Search>> {
 impl Index {
     /// An empty index of points with `dim` coordinates.
     pub fn new(dim: usize) -> Index {
-        Index { dim: dim.max(1), points: Vec::new(), tree: None }
+        Index { dim: dim.max(1), points: Vec::with_capacity(64 * dim.max(1)), tree: None }
     }
 
     fn len(&self) -> usize {
@@ -88,6 +88,11 @@ impl Index {
     /// (squared distance, item) of every point, by a scan.
     fn scan<'s>(&'s self, q: &'s [f64]) -> impl Iterator<Item = (f64, usize)> + 's {
         self.points.chunks_exact(self.dim).enumerate().map(move |(i, p)| (squared(p, q), i))
+    }
+
+    /// Point i.
+    pub fn point(&self, i: usize) -> &[f64] {
+        &self.points[i * self.dim..(i + 1) * self.dim]
     }
 
     /// Adds a point; its item is the number of points before it.

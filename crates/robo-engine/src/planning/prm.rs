@@ -216,8 +216,8 @@ fn query(
     let began = Instant::now();
     let bounds = super::bounds(problem.robot)?;
     let mut checker = Checker::new(problem, map.step, opts.budget.clone());
-    check_end(problem, checker.scene(), start, false, &bounds)?;
-    check_end(problem, checker.scene(), goal, true, &bounds)?;
+    check_end(&mut checker, start, false, &bounds)?;
+    check_end(&mut checker, goal, true, &bounds)?;
     let not_found = |checks| PlanError::NotFound { iterations: 0, checks, timed_out: false };
     let cs = checker.clearances(start)?.ok_or(not_found(checker.checks))?;
     let cg = checker.clearances(goal)?.ok_or(not_found(checker.checks))?;

@@ -4,36 +4,53 @@ use super::nn::Index;
 use super::{distance, Checker, Clearances, Graph, Options, Path, PlanError, Problem, Sampler, Setup};
 use rand::RngExt;
 
-/// A tree of free configurations with a kd-tree over them.
+/// A tree of free configurations with a kd-tree over them, stored flat (a node costs no allocation).
 pub(super) struct Tree {
-    pub nodes: Vec<Vec<f64>>,
+    /// The nodes (kept by the index).
+    index: Index,
     pub parent: Vec<usize>,
-    pub clearance: Vec<Clearances>,
+    /// The clearances of node i at `clearances[i * bodies..(i + 1) * bodies]`.
+    clearances: Vec<f64>,
+    bodies: usize,
     /// The dynamic-domain radius of each node (infinite: unbounded).
     domain: Vec<f64>,
-    index: Index,
 }
 
 impl Tree {
-    pub fn new(root: Vec<f64>, clearance: Clearances) -> Self {
+    pub fn new(root: &[f64], clearance: &[f64]) -> Self {
         let mut index = Index::new(root.len());
-        index.add(&root);
-        Tree {
-            nodes: vec![root],
-            parent: vec![usize::MAX],
-            clearance: vec![clearance],
-            domain: vec![f64::INFINITY],
-            index,
-        }
+        index.add(root);
+        // room for the nodes of a quick plan
+        let (mut parent, mut domain) = (Vec::with_capacity(64), Vec::with_capacity(64));
+        parent.push(usize::MAX);
+        domain.push(f64::INFINITY);
+        let mut clearances = Vec::with_capacity(64 * clearance.len());
+        clearances.extend_from_slice(clearance);
+        Tree { index, parent, clearances, bodies: clearance.len(), domain }
     }
 
-    pub fn push(&mut self, q: Vec<f64>, parent: usize, clearance: Clearances) -> usize {
-        self.index.add(&q);
-        self.nodes.push(q);
+    pub fn push(&mut self, q: &[f64], parent: usize, clearance: &[f64]) -> usize {
+        debug_assert_eq!(clearance.len(), self.bodies);
+        self.index.add(q);
         self.parent.push(parent);
-        self.clearance.push(clearance);
+        self.clearances.extend_from_slice(clearance);
         self.domain.push(f64::INFINITY);
-        self.nodes.len() - 1
+        self.parent.len() - 1
+    }
+
+    /// The number of nodes.
+    pub fn len(&self) -> usize {
+        self.parent.len()
+    }
+
+    /// Node i.
+    pub fn node(&self, i: usize) -> &[f64] {
+        self.index.point(i)
+    }
+
+    /// The clearances of node i.
+    pub fn clearance(&self, i: usize) -> &[f64] {
+        &self.clearances[i * self.bodies..(i + 1) * self.bodies]
     }
 
     pub fn nearest(&self, q: &[f64]) -> usize {
@@ -43,19 +60,19 @@ impl Tree {
     pub fn path_to_root(&self, mut i: usize) -> Vec<Vec<f64>> {
         let mut out = Vec::new();
         while i != usize::MAX {
-            out.push(self.nodes[i].clone());
+            out.push(self.node(i).to_vec());
             i = self.parent[i];
         }
         out
     }
 
-    /// The tree as a graph; `offset` is added to its node indices (a second tree after a first).
+    /// The tree as a graph, its node indices after those already in it (a second tree after a first).
     pub fn append_to(self, graph: &mut Graph) {
         let offset = graph.nodes.len();
         graph.edges.extend(
             self.parent.iter().enumerate().filter(|(_, p)| **p != usize::MAX).map(|(i, p)| (p + offset, i + offset)),
         );
-        graph.nodes.extend(self.nodes);
+        graph.nodes.extend((0..self.len()).map(|i| self.node(i).to_vec()));
     }
 }
 
@@ -69,7 +86,7 @@ pub(super) fn joined(trees: [Tree; 2], a: usize, new: usize, j: usize, iteration
     first.reverse();
     first.extend(second);
     first.dedup();
-    let nodes = trees[0].nodes.len() + trees[1].nodes.len();
+    let nodes = trees[0].len() + trees[1].len();
     let mut graph = Graph::default();
     let [t0, t1] = trees;
     t0.append_to(&mut graph);
@@ -85,7 +102,7 @@ fn to_goal(tree: Tree, end: usize, goal: &[f64], iterations: usize, setup: &Setu
     if !reached {
         waypoints.push(goal.to_vec());
     }
-    let nodes = tree.nodes.len();
+    let nodes = tree.len();
     let mut graph = Graph::default();
     tree.append_to(&mut graph);
     if !reached {
@@ -102,37 +119,41 @@ enum Grow {
     Reached(usize),
 }
 
-/// Grows `tree` from its node nearest `target` towards it by at most `range`. With a dynamic domain, a
-/// target outside the nearest node's domain is skipped, and a blocked node's domain shrinks to `radius`.
+/// Grows `tree` from its node nearest `target` towards it by at most `range` (the new node is built in
+/// `to`). With a dynamic domain, a target outside the nearest node's domain is skipped, and a blocked node's
+/// domain shrinks to `radius`.
 fn extend(
     tree: &mut Tree,
     target: &[f64],
     range: f64,
     checker: &mut Checker,
     sampler: Sampler,
+    to: &mut Vec<f64>,
 ) -> Result<Grow, PlanError> {
     let near = tree.nearest(target);
-    let d = distance(&tree.nodes[near], target);
+    let from = tree.node(near);
+    let d = distance(from, target);
     if d > tree.domain[near] {
         return Ok(Grow::Trapped);
     }
-    let from = &tree.nodes[near];
-    let (to, reached) = if d <= range {
-        (target.to_vec(), true)
+    let reached = d <= range;
+    to.clear();
+    if reached {
+        to.extend_from_slice(target);
     } else {
-        (from.iter().zip(target).map(|(a, b)| a + (b - a) * range / d).collect(), false)
-    };
-    let Some(c) = checker.edge_to(from, &tree.clearance[near], &to)? else {
+        to.extend(from.iter().zip(target).map(|(a, b)| a + (b - a) * range / d));
+    }
+    if !checker.reach(from, tree.clearance(near), to)? {
         if let Sampler::DynamicDomain { radius } = sampler {
             tree.domain[near] = radius;
         }
         return Ok(Grow::Trapped);
-    };
+    }
     // a node whose domain was bounded and that grows again widens it (Yershova et al.'s adaptive variant)
     if tree.domain[near].is_finite() {
         tree.domain[near] *= 1.1;
     }
-    let i = tree.push(to, near, c);
+    let i = tree.push(to, near, checker.found());
     Ok(if reached { Grow::Reached(i) } else { Grow::Advanced(i) })
 }
 
@@ -164,25 +185,27 @@ pub fn rrt_connect(problem: &Problem, start: &[f64], goal: &[f64], opts: &Option
     if setup.checker.edge(start, &ca, goal, &cb)? {
         return Ok(direct(&setup, start, goal));
     }
-    let mut trees = [Tree::new(start.to_vec(), ca), Tree::new(goal.to_vec(), cb)];
+    let mut trees = [Tree::new(start, &ca), Tree::new(goal, &cb)];
     // the start tree is trees[0]; `swapped` says which tree extends this iteration
     let mut swapped = false;
+    let (mut sample, mut to, mut target) = (Vec::new(), Vec::new(), Vec::new());
     for iteration in 1..=opts.max_iterations {
         if setup.out_of_time(opts) {
             return Err(setup.not_found(iteration - 1, true));
         }
-        let sample = setup.sample()?;
+        setup.sample_into(&mut sample)?;
         let checker = &mut setup.checker;
         let (a, b) = if swapped { (1, 0) } else { (0, 1) };
-        let grown = match extend(&mut trees[a], &sample, range, checker, setup.sampler)? {
+        let grown = match extend(&mut trees[a], &sample, range, checker, setup.sampler, &mut to)? {
             Grow::Trapped => None,
             Grow::Advanced(i) | Grow::Reached(i) => Some(i),
         };
         if let Some(new) = grown {
-            let target = trees[a].nodes[new].clone();
+            target.clear();
+            target.extend_from_slice(trees[a].node(new));
             // connect: the other tree steps towards the new node until it reaches it or is trapped
             loop {
-                match extend(&mut trees[b], &target, range, checker, Sampler::Uniform)? {
+                match extend(&mut trees[b], &target, range, checker, Sampler::Uniform, &mut to)? {
                     Grow::Advanced(_) => continue,
                     Grow::Trapped => break,
                     Grow::Reached(j) => return Ok(joined(trees, a, new, j, iteration, &setup)),
@@ -200,19 +223,25 @@ pub fn rrt(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) -> Re
     let mut setup = Setup::new(problem, start, goal, opts)?;
     let range = setup.range;
     let (c0, cg) = (clearances(&mut setup.checker, start)?, clearances(&mut setup.checker, goal)?);
-    let mut tree = Tree::new(start.to_vec(), c0);
+    let mut tree = Tree::new(start, &c0);
+    let (mut sample, mut to) = (Vec::new(), Vec::new());
     for iteration in 1..=opts.max_iterations {
         if setup.out_of_time(opts) {
             return Err(setup.not_found(iteration - 1, true));
         }
-        let sample = if setup.rng.random_range(0.0..1.0) < 0.05 { goal.to_vec() } else { setup.sample()? };
+        if setup.rng.random_range(0.0..1.0) < 0.05 {
+            sample.clear();
+            sample.extend_from_slice(goal);
+        } else {
+            setup.sample_into(&mut sample)?;
+        }
         let checker = &mut setup.checker;
-        let new = match extend(&mut tree, &sample, range, checker, setup.sampler)? {
+        let new = match extend(&mut tree, &sample, range, checker, setup.sampler, &mut to)? {
             Grow::Trapped => continue,
             Grow::Advanced(i) | Grow::Reached(i) => i,
         };
-        let at = &tree.nodes[new];
-        if distance(at, goal) <= range && (at == goal || checker.edge(at, &tree.clearance[new], goal, &cg)?) {
+        let at = tree.node(new);
+        if distance(at, goal) <= range && (at == goal || checker.edge(at, tree.clearance(new), goal, &cg)?) {
             return Ok(to_goal(tree, new, goal, iteration, &setup));
         }
     }
@@ -237,7 +266,7 @@ pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) 
     if setup.checker.edge(start, &c0, goal, &cg)? {
         return Ok(direct(&setup, start, goal));
     }
-    let mut tree = Tree::new(start.to_vec(), c0);
+    let mut tree = Tree::new(start, &c0);
     let mut cost = vec![0.0f64];
     let mut children: Vec<Vec<usize>> = vec![Vec::new()];
     // nodes joined to the goal by a checked free edge
@@ -251,14 +280,14 @@ pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) 
         let sample = if setup.rng.random_range(0.0..1.0) < 0.05 { goal.to_vec() } else { setup.sample()? };
         let checker = &mut setup.checker;
         let nearest = tree.nearest(&sample);
-        let from = &tree.nodes[nearest];
+        let from = tree.node(nearest);
         let d = distance(from, &sample);
         let new: Vec<f64> =
             if d <= range { sample } else { from.iter().zip(&sample).map(|(a, b)| a + (b - a) * range / d).collect() };
-        let Some(clearance) = checker.edge_to(from, &tree.clearance[nearest], &new)? else {
+        let Some(clearance) = checker.edge_to(from, tree.clearance(nearest), &new)? else {
             continue;
         };
-        let n = tree.nodes.len() as f64 + 1.0;
+        let n = tree.len() as f64 + 1.0;
         let radius = range.min(gamma * (n.ln() / n).powf(1.0 / dim));
         let mut near: Vec<(f64, usize)> = tree
             .index
@@ -267,20 +296,20 @@ pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) 
             .filter(|&(_, i)| i != nearest)
             .map(|(d, i)| (cost[i] + d, i))
             .collect();
-        near.push((cost[nearest] + distance(&tree.nodes[nearest], &new), nearest));
+        near.push((cost[nearest] + distance(tree.node(nearest), &new), nearest));
         near.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         // the cheapest neighbour with a free edge is the parent (the nearest one is known to be free)
-        let mut parent = (cost[nearest] + distance(&tree.nodes[nearest], &new), nearest);
+        let mut parent = (cost[nearest] + distance(tree.node(nearest), &new), nearest);
         for &(c, i) in &near {
             if c >= parent.0 {
                 break;
             }
-            if checker.edge(&tree.nodes[i], &tree.clearance[i], &new, &clearance)? {
+            if checker.edge(tree.node(i), tree.clearance(i), &new, &clearance)? {
                 parent = (c, i);
                 break;
             }
         }
-        let id = tree.push(new, parent.1, clearance);
+        let id = tree.push(&new, parent.1, &clearance);
         cost.push(parent.0);
         children.push(Vec::new());
         children[parent.1].push(id);
@@ -289,9 +318,9 @@ pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) 
             if i == parent.1 {
                 continue;
             }
-            let via = cost[id] + distance(&tree.nodes[id], &tree.nodes[i]);
+            let via = cost[id] + distance(tree.node(id), tree.node(i));
             if via + 1e-12 < cost[i]
-                && checker.edge(&tree.nodes[id], &tree.clearance[id], &tree.nodes[i], &tree.clearance[i])?
+                && checker.edge(tree.node(id), tree.clearance(id), tree.node(i), tree.clearance(i))?
             {
                 let old = tree.parent[i];
                 children[old].retain(|&c| c != i);
@@ -306,13 +335,12 @@ pub fn rrt_star(problem: &Problem, start: &[f64], goal: &[f64], opts: &Options) 
                 }
             }
         }
-        let at = &tree.nodes[id];
-        if distance(at, goal) <= range && (at == goal || checker.edge(at, &tree.clearance[id], goal, &cg)?) {
+        let at = tree.node(id);
+        if distance(at, goal) <= range && (at == goal || checker.edge(at, tree.clearance(id), goal, &cg)?) {
             at_goal.push(id);
         }
     }
-    let best =
-        at_goal.iter().map(|&i| (cost[i] + distance(&tree.nodes[i], goal), i)).min_by(|a, b| a.0.total_cmp(&b.0));
+    let best = at_goal.iter().map(|&i| (cost[i] + distance(tree.node(i), goal), i)).min_by(|a, b| a.0.total_cmp(&b.0));
     let Some((_, end)) = best else {
         return Err(setup.not_found(drawn, setup.out_of_time(opts)));
     };
