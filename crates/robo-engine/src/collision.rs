@@ -273,6 +273,17 @@ struct Pack {
     r: [f64; 4],
 }
 
+/// The smaller of two numbers that are not NaN (one compare and select; `f64::min` also orders NaN, which
+/// costs a compare and a blend more per lane in the kernels).
+#[inline(always)]
+fn least(a: f64, b: f64) -> f64 {
+    if b < a {
+        b
+    } else {
+        a
+    }
+}
+
 /// A squared length and its reciprocal, as [`segment_gap`] takes them.
 #[inline(always)]
 fn with_inverse(x: f64) -> (f64, f64) {
@@ -675,21 +686,80 @@ impl Scene {
     ) -> Result<bool, CollisionError> {
         out.clear();
         fk::origins(robot, q, origins);
-        for pair in origins.windows(2) {
-            let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
-            // spheres and capsules: the closed form, four obstacles side by side
-            let mut best = self.packed(&a, &(b - a), radius);
-            if best <= 0.0 {
-                return Ok(false);
+        // spheres and capsules: the closed form, four obstacles side by side, every link in one pass (the
+        // links' computations are independent, so they overlap in the pipeline)
+        self.links_packed(origins, radius, out);
+        if out.iter().any(|d| *d <= 0.0) {
+            return Ok(false);
+        }
+        // boxes, cylinders and hulls: parry
+        if !self.others.is_empty() {
+            for (best, pair) in out.iter_mut().zip(origins.windows(2)) {
+                let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
+                *best = best.min(self.others_distance(&a, &b, radius));
+                if *best <= 0.0 {
+                    return Ok(false);
+                }
             }
-            // boxes, cylinders and hulls: parry
-            best = best.min(self.others_distance(&a, &b, radius));
-            if best <= 0.0 {
-                return Ok(false);
-            }
-            out.push(best);
         }
         Ok(true)
+    }
+
+    /// The distance of every link capsule (between consecutive origins) to the nearest sphere or capsule
+    /// obstacle, appended to `out` (infinite without them).
+    fn links_packed(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
+        let links = origins.len().saturating_sub(1);
+        if self.packs.is_empty() {
+            out.extend(std::iter::repeat_n(f64::INFINITY, links));
+            return;
+        }
+        #[cfg(target_arch = "x86_64")]
+        if crate::spatial::trig::has_fma() {
+            // SAFETY: the CPU has FMA and AVX2 (checked just above)
+            return unsafe { self.links_packed_fused(origins, radius, out) };
+        }
+        self.links_packed_body(origins, radius, out);
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma,avx2")]
+    unsafe fn links_packed_fused(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
+        self.links_packed_body(origins, radius, out);
+    }
+
+    /// Two links at a time, so that the two chains of dependent operations (a division, then a square root,
+    /// then the minimum over the lanes) overlap; one link alone is latency-bound.
+    #[inline(always)]
+    #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
+    fn links_packed_body(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
+        let links = origins.len().saturating_sub(1);
+        let segment = |k: usize| {
+            let (a, b) = (origins[k], origins[k + 1]);
+            let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+            (a, d, with_inverse(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]))
+        };
+        for k in (0..links).step_by(2) {
+            let last = k + 1 == links;
+            let (first, second) = (segment(k), segment(if last { k } else { k + 1 }));
+            let (mut best1, mut best2) = ([f64::INFINITY; 4], [f64::INFINITY; 4]);
+            for pack in &self.packs {
+                for l in 0..4 {
+                    let (e, r2) = ((pack.e[l], pack.inv_e[l]), pack.r[l] + radius);
+                    let d2 = [pack.d[0][l], pack.d[1][l], pack.d[2][l]];
+                    let gap = |(p1, d1, a): ([f64; 3], [f64; 3], (f64, f64))| {
+                        let r = [p1[0] - pack.p[0][l], p1[1] - pack.p[1][l], p1[2] - pack.p[2][l]];
+                        segment_gap(r, d1, a, d2, e) - r2
+                    };
+                    best1[l] = least(best1[l], gap(first));
+                    best2[l] = least(best2[l], gap(second));
+                }
+            }
+            let lanes = |b: [f64; 4]| least(least(b[0], b[1]), least(b[2], b[3]));
+            out.push(lanes(best1));
+            if !last {
+                out.push(lanes(best2));
+            }
+        }
     }
 
     /// The distance of the link capsule from a to b (a ball when they coincide) to the nearest box, cylinder
