@@ -1219,6 +1219,72 @@ mod tests {
         }
     }
 
+    /// The link capsules of random chains (1 to 24 links, so odd and even counts for the kernel that takes
+    /// links two at a time) against more spheres and capsules than one pack holds, and a box: each link's
+    /// clearance is parry's distance of that link.
+    #[test]
+    fn link_capsules_of_random_chains_get_the_clearance_parry_gives() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(11);
+        let mut place =
+            || Iso::translation(rng.random_range(-1.5..1.5), rng.random_range(-1.5..1.5), rng.random_range(-1.0..1.0));
+        let mut obstacles: Vec<Obstacle> = (0..3)
+            .flat_map(|k| {
+                let r = 0.2 + 0.15 * k as f64;
+                [
+                    Obstacle { solid: Solid::Sphere { radius: r }, pose: place() },
+                    Obstacle { solid: Solid::Capsule { radius: r, height: 0.4 }, pose: place() },
+                ]
+            })
+            .collect();
+        obstacles.push(Obstacle { solid: Solid::Box { size: Vector3::new(0.3, 0.2, 0.4) }, pose: place() });
+        let world = World { obstacles };
+        let scene = Scene::new(&world);
+        let (mut free_seen, mut hit_seen, mut out) = (0, 0, Vec::new());
+        crate::model::testing::on_random_chains(5, |robot, q, _, _| {
+            let radius = 0.02;
+            let exact = nearest(robot, radius, &world, q).unwrap().unwrap().distance;
+            let free = scene.clearances(robot, radius, q, &mut out).unwrap();
+            assert_eq!(free, exact > 0.0, "n = {}: {exact}", robot.n());
+            if !free {
+                hit_seen += 1;
+                return;
+            }
+            free_seen += 1;
+            let frames = fk::frames(robot, q).unwrap();
+            assert_eq!(out.len(), robot.n());
+            for (b, pair) in frames.windows(2).enumerate() {
+                let (p1, q1) = (pair[0].translation.vector, pair[1].translation.vector);
+                let link = Capsule::new(vector(&p1), vector(&q1), radius);
+                // spheres and capsules by the scalar closed form (parry's GJK on two capsules is off by up
+                // to a few micrometres), the box by parry
+                let own = world
+                    .obstacles
+                    .iter()
+                    .map(|o| {
+                        let axis = |h: f64| o.pose * nalgebra::Point3::new(0.0, 0.0, h);
+                        match o.solid {
+                            Solid::Sphere { radius: r } => {
+                                let c = o.pose.translation.vector;
+                                segment_segment_squared(&p1, &q1, &c, &c).sqrt() - r - radius
+                            }
+                            Solid::Capsule { radius: r, height } => {
+                                let (p2, q2) = (axis(-height / 2.0).coords, axis(height / 2.0).coords);
+                                segment_segment_squared(&p1, &q1, &p2, &q2).sqrt() - r - radius
+                            }
+                            _ => {
+                                let (shape, at) = placed(&o.solid, &o.pose);
+                                query::distance(&Pose::IDENTITY, &link, &at, shape.as_ref()).unwrap().distance
+                            }
+                        }
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!((own - out[b]).abs() < 1e-9, "n = {}, link {b}: {own} vs {}", robot.n(), out[b]);
+            }
+        });
+        assert!(free_seen > 20 && hit_seen > 20, "{free_seen} free, {hit_seen} in collision");
+    }
+
     #[test]
     fn sphere_bodies_get_the_clearance_parry_gives() {
         use crate::model::link::{Collision, Link};
