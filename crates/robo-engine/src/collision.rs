@@ -356,6 +356,8 @@ pub struct Probe<'a> {
     form: Form,
     origins: Vec<[f64; 3]>,
     frames: Vec<Iso>,
+    /// The origins of the four configurations of [`Probe::prepare4`].
+    origins4: [Vec<[f64; 3]>; 4],
 }
 
 enum Form {
@@ -435,7 +437,15 @@ impl<'a> Probe<'a> {
         } else {
             Form::Shapes
         };
-        Probe { robot, radius, form, origins: Vec::with_capacity(robot.n() + 1), frames: Vec::new() }
+        let origins = || Vec::with_capacity(robot.n() + 1);
+        Probe {
+            robot,
+            radius,
+            form,
+            origins: origins(),
+            frames: Vec::new(),
+            origins4: std::array::from_fn(|_| origins()),
+        }
     }
 
     /// Whether the robot is checked through its link capsules (it has no collision shapes).
@@ -446,7 +456,7 @@ impl<'a> Probe<'a> {
     /// [`Scene::clearances`] of the probe's robot.
     pub fn clearances(&mut self, scene: &Scene, q: &[f64], out: &mut Vec<f64>) -> Result<bool, CollisionError> {
         out.clear();
-        let Probe { robot, radius, form, origins, frames } = self;
+        let Probe { robot, radius, form, origins, frames, .. } = self;
         if q.len() != robot.n() {
             return Err(CollisionError::Size { expected: robot.n() });
         }
@@ -479,6 +489,33 @@ impl<'a> Probe<'a> {
                 Ok(true)
             }
             Form::Shapes => scene.shape_clearances(robot, *radius, q, out),
+        }
+    }
+
+    /// Prepares [`Probe::clearances_of`] for the configurations `qs`: the frame origins of link capsules,
+    /// four configurations at once ([`fk::origins4`]); nothing for other bodies.
+    pub fn prepare4(&mut self, qs: [&[f64]; 4]) -> Result<(), CollisionError> {
+        let n = self.robot.n();
+        if qs.iter().any(|q| q.len() != n) {
+            return Err(CollisionError::Size { expected: n });
+        }
+        if matches!(self.form, Form::Capsules) {
+            fk::origins4(self.robot, qs, &mut self.origins4);
+        }
+        Ok(())
+    }
+
+    /// [`Probe::clearances`] of `q`, configuration `lane` of the last [`Probe::prepare4`].
+    pub fn clearances_of(
+        &mut self,
+        scene: &Scene,
+        lane: usize,
+        q: &[f64],
+        out: &mut Vec<f64>,
+    ) -> Result<bool, CollisionError> {
+        match self.form {
+            Form::Capsules => Ok(scene.capsule_clearances_from(&self.origins4[lane], self.radius, out)),
+            _ => self.clearances(scene, q, out),
         }
     }
 
@@ -684,13 +721,19 @@ impl Scene {
         out: &mut Vec<f64>,
         origins: &mut Vec<[f64; 3]>,
     ) -> Result<bool, CollisionError> {
-        out.clear();
         fk::origins(robot, q, origins);
+        Ok(self.capsule_clearances_from(origins, radius, out))
+    }
+
+    /// [`Scene::capsule_clearances`] of the link capsules between consecutive `origins` (the frame origins of
+    /// a configuration).
+    pub fn capsule_clearances_from(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) -> bool {
+        out.clear();
         // spheres and capsules: the closed form, four obstacles side by side, every link in one pass (the
         // links' computations are independent, so they overlap in the pipeline)
         self.links_packed(origins, radius, out);
         if out.iter().any(|d| *d <= 0.0) {
-            return Ok(false);
+            return false;
         }
         // boxes, cylinders and hulls: parry
         if !self.others.is_empty() {
@@ -698,15 +741,16 @@ impl Scene {
                 let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
                 *best = best.min(self.others_distance(&a, &b, radius));
                 if *best <= 0.0 {
-                    return Ok(false);
+                    return false;
                 }
             }
         }
-        Ok(true)
+        true
     }
 
     /// The distance of every link capsule (between consecutive origins) to the nearest sphere or capsule
-    /// obstacle, appended to `out` (infinite without them).
+    /// obstacle, appended to `out` (infinite without them); the links after a pair with one in collision
+    /// are left out.
     fn links_packed(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
         let links = origins.len().saturating_sub(1);
         if self.packs.is_empty() {
@@ -755,9 +799,13 @@ impl Scene {
                 }
             }
             let lanes = |b: [f64; 4]| least(least(b[0], b[1]), least(b[2], b[3]));
-            out.push(lanes(best1));
+            let (d1, d2) = (lanes(best1), lanes(best2));
+            out.push(d1);
             if !last {
-                out.push(lanes(best2));
+                out.push(d2);
+            }
+            if least(d1, d2) <= 0.0 {
+                return; // in collision: the other links need not be measured
             }
         }
     }
@@ -802,10 +850,10 @@ impl Scene {
         origins: &mut [Vec<[f64; 3]>; 4],
     ) -> [bool; 4] {
         let lanes = qs.len().min(4);
-        for l in 0..4 {
-            // the unused lanes repeat the first configuration
-            fk::origins(robot, qs[if l < lanes { l } else { 0 }], &mut origins[l]);
-            out[l].clear();
+        // the unused lanes repeat the first configuration
+        fk::origins4(robot, std::array::from_fn(|l| qs[if l < lanes { l } else { 0 }]), origins);
+        for o in out.iter_mut() {
+            o.clear();
         }
         let mut free = [true; 4];
         #[cfg(target_arch = "x86_64")]

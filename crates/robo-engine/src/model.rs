@@ -53,7 +53,12 @@ pub(crate) mod testing {
                     kind: if rng.random::<f64>() < 0.3 { JointKind::Prismatic } else { JointKind::Revolute },
                     pre: iso(rng),
                     axis: Unit::new_normalize(axis),
-                    post: iso(rng),
+                    // a third of the joints as URDF has them: the link frame turned but not moved from the joint
+                    post: if rng.random::<f64>() < 0.3 {
+                        Iso::from_parts(Translation3::identity(), iso(rng).rotation)
+                    } else {
+                        iso(rng)
+                    },
                     offset: rng.random::<f64>() - 0.5,
                     limits: None,
                     vmax: None,
@@ -84,8 +89,10 @@ pub(crate) mod testing {
                 [rng.random_range(0..4)];
             j.pre = Iso::identity();
             j.axis = Vector3::z_axis();
+            // a = 0 in one row of four (a spherical wrist's rows)
+            let a = if rng.random_range(0..4) == 0 { 0.0 } else { rng.random::<f64>() - 0.5 };
             j.post = Iso::from_parts(
-                Translation3::new(rng.random::<f64>() - 0.5, 0.0, rng.random::<f64>() - 0.5),
+                Translation3::new(a, 0.0, rng.random::<f64>() - 0.5),
                 Rotation3::from_axis_angle(&Vector3::x_axis(), alpha),
             );
         }

@@ -1,7 +1,7 @@
 //! Forward kinematics: the tool pose and every link frame, in the world frame (lecture 2, "Direkte
 //! Kinematik"): ⁰Tₙ = base · A₁(q₁) ⋯ Aₙ(qₙ), then · tool.
 
-use super::super::model::chain::{apply_motion, Fixed, Iso, JointKind, Robot, RobotError};
+use super::super::model::chain::{apply_motion, Fixed, Iso, JointKind, Origin, Robot, RobotError};
 use crate::spatial::trig::{has_fma, Arith, Fused, Plain};
 
 /// The tool pose base·A₁⋯Aₙ·tool. `q` has one entry per joint (rad or m).
@@ -204,15 +204,182 @@ unsafe fn origins_fused(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
 
 #[inline(always)]
 fn origins_body<A: Arith>(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
-    // frame i + 1 is the pose just after joint i moves, times its fixed `post`
-    fk_walk::<A>(robot, q, &mut |_, _, _| {}, &mut |i, r, p| {
-        let t = robot.joints[i].post.translation.vector;
-        out.push([
-            A::madd(r[0][0], t.x, A::madd(r[0][1], t.y, A::madd(r[0][2], t.z, p[0]))),
-            A::madd(r[1][0], t.x, A::madd(r[1][1], t.y, A::madd(r[1][2], t.z, p[1]))),
-            A::madd(r[2][0], t.x, A::madd(r[2][1], t.y, A::madd(r[2][2], t.z, p[2]))),
-        ]);
-    });
+    // frame i + 1 is the pose just after joint i moves, times its fixed `post`: where the walk has it
+    let steps = robot.steps();
+    let out = std::cell::RefCell::new(out);
+    let last = fk_walk::<A>(
+        robot,
+        q,
+        &mut |i, _, p| {
+            if i > 0 && steps[i - 1].origin == Origin::AfterFixed {
+                out.borrow_mut().push(*p);
+            }
+        },
+        &mut |i, r, p| match steps[i].origin {
+            Origin::AtJoint => out.borrow_mut().push(*p),
+            Origin::AfterFixed => {}
+            Origin::Through => {
+                let t = robot.joints[i].post.translation.vector;
+                out.borrow_mut().push([
+                    A::madd(r[0][0], t.x, A::madd(r[0][1], t.y, A::madd(r[0][2], t.z, p[0]))),
+                    A::madd(r[1][0], t.x, A::madd(r[1][1], t.y, A::madd(r[1][2], t.z, p[1]))),
+                    A::madd(r[2][0], t.x, A::madd(r[2][1], t.y, A::madd(r[2][2], t.z, p[2]))),
+                ]);
+            }
+        },
+    );
+    if steps.last().is_some_and(|s| s.origin == Origin::AfterFixed) {
+        let p = last.translation.vector;
+        out.borrow_mut().push([p.x, p.y, p.z]);
+    }
+}
+
+/// [`origins`] of four configurations at once, each value of the walk four lanes wide (lane l is `qs[l]`),
+/// as VAMP batches its FK: one four-lane sin/cos per joint and every product for all four. The lanes get the
+/// same numbers [`origins`] gives each configuration. Each `qs[l]` must have one entry per joint.
+pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
+    let b = robot.base.translation.vector;
+    for o in out.iter_mut() {
+        o.clear();
+        o.push([b.x, b.y, b.z]);
+    }
+    #[cfg(target_arch = "x86_64")]
+    if has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        unsafe { origins4_fused(robot, qs, out) };
+        return;
+    }
+    origins4_body::<Plain>(robot, qs, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "fma,avx2")]
+unsafe fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
+    origins4_body::<Fused>(robot, qs, out);
+}
+
+/// Four lanes of one number.
+type Lanes = [f64; 4];
+
+#[inline(always)]
+fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
+    std::array::from_fn(f)
+}
+
+/// The walk of [`fk_walk`] with every entry of the pose four lanes wide; the origins where [`origins_body`]
+/// takes them.
+#[inline(always)]
+#[allow(clippy::needless_range_loop)] // row k, lane l of every array, side by side
+fn origins4_body<A: Arith>(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
+    let t = robot.first();
+    let m = t.rotation.matrix();
+    let mut r: [[Lanes; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| [m[(k, c)]; 4]));
+    let mut p: [Lanes; 3] = std::array::from_fn(|k| [t.translation.vector[k]; 4]);
+    let push = |out: &mut [Vec<[f64; 3]>; 4], p: &[Lanes; 3]| {
+        for (l, o) in out.iter_mut().enumerate() {
+            o.push([p[0][l], p[1][l], p[2][l]]);
+        }
+    };
+    let steps = robot.steps();
+    for (i, step) in steps.iter().enumerate() {
+        if i > 0 && steps[i - 1].origin == Origin::AfterFixed {
+            push(out, &p);
+        }
+        let x = lanes(|l| qs[l][i] + step.offset);
+        match (step.kind, step.z) {
+            (JointKind::Revolute, true) => {
+                let (s, c) = A::sin_cos4(x);
+                for row in r.iter_mut() {
+                    let (a, b) = (row[0], row[1]);
+                    row[0] = lanes(|l| A::madd(c[l], a[l], s[l] * b[l]));
+                    row[1] = lanes(|l| A::madd(c[l], b[l], -(s[l] * a[l])));
+                }
+            }
+            (JointKind::Prismatic, true) => {
+                for k in 0..3 {
+                    p[k] = lanes(|l| A::madd(r[k][2][l], x[l], p[k][l]));
+                }
+            }
+            (JointKind::Prismatic, false) => {
+                let axis = step.axis;
+                let (ax, ay, az) = (lanes(|l| axis.x * x[l]), lanes(|l| axis.y * x[l]), lanes(|l| axis.z * x[l]));
+                for k in 0..3 {
+                    p[k] = lanes(|l| {
+                        A::madd(r[k][0][l], ax[l], A::madd(r[k][1][l], ay[l], A::madd(r[k][2][l], az[l], p[k][l])))
+                    });
+                }
+            }
+            (JointKind::Revolute, false) => {
+                // about another axis: lane by lane through the scalar motion
+                for l in 0..4 {
+                    let mut rl: [[f64; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| r[k][c][l]));
+                    let mut pl = [p[0][l], p[1][l], p[2][l]];
+                    move_rows::<A>(&mut rl, &mut pl, step.kind, step.z, &step.axis, x[l], (0.0, 1.0));
+                    for k in 0..3 {
+                        for c in 0..3 {
+                            r[k][c][l] = rl[k][c];
+                        }
+                    }
+                }
+            }
+        }
+        match step.origin {
+            Origin::AtJoint => push(out, &p),
+            Origin::AfterFixed => {}
+            Origin::Through => {
+                let t = robot.joints[i].post.translation.vector;
+                let o: [Lanes; 3] = std::array::from_fn(|k| {
+                    lanes(|l| A::madd(r[k][0][l], t.x, A::madd(r[k][1][l], t.y, A::madd(r[k][2][l], t.z, p[k][l]))))
+                });
+                push(out, &o);
+            }
+        }
+        match &step.after {
+            Fixed::Dh { ca, sa, a, d } => {
+                for k in 0..3 {
+                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
+                    p[k] = lanes(|l| p[k][l] + A::madd(*a, x0[l], d * z0[l]));
+                    r[k][1] = lanes(|l| A::madd(*ca, y0[l], sa * z0[l]));
+                    r[k][2] = lanes(|l| A::madd(*ca, z0[l], -(sa * y0[l])));
+                }
+            }
+            Fixed::Shift { a, d } => {
+                for k in 0..3 {
+                    p[k] = lanes(|l| p[k][l] + A::madd(*a, r[k][0][l], d * r[k][2][l]));
+                }
+            }
+            Fixed::Quarter { sa, a, d } => {
+                for k in 0..3 {
+                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
+                    p[k] = lanes(|l| p[k][l] + A::madd(*a, x0[l], d * z0[l]));
+                    r[k][1] = lanes(|l| sa * z0[l]);
+                    r[k][2] = lanes(|l| -(sa * y0[l]));
+                }
+            }
+            Fixed::General(f) => {
+                let fm = f.rotation.matrix();
+                let fp = f.translation.vector;
+                let old = r;
+                for k in 0..3 {
+                    p[k] = lanes(|l| {
+                        p[k][l] + A::madd(old[k][0][l], fp.x, A::madd(old[k][1][l], fp.y, old[k][2][l] * fp.z))
+                    });
+                    for c in 0..3 {
+                        r[k][c] = lanes(|l| {
+                            A::madd(
+                                old[k][0][l],
+                                fm[(0, c)],
+                                A::madd(old[k][1][l], fm[(1, c)], old[k][2][l] * fm[(2, c)]),
+                            )
+                        });
+                    }
+                }
+            }
+        }
+    }
+    if steps.last().is_some_and(|s| s.origin == Origin::AfterFixed) {
+        push(out, &p);
+    }
 }
 
 /// Frame k (0..=n) in the world frame: ⁰Tₖ = base·A₁⋯Aₖ.
@@ -244,6 +411,38 @@ mod tests {
             for (k, f) in frames.iter().enumerate() {
                 let p = f.translation.vector;
                 assert!((p - nalgebra::Vector3::from(o[k])).abs().max() < 1e-12, "origin {k} of {n}");
+            }
+        });
+    }
+
+    /// The four-lane walk (fused and plain) puts each lane's origins where the composed frames of that
+    /// configuration have them, and gives the numbers the one-configuration walk gives.
+    #[test]
+    fn four_configurations_walk_as_one_does() {
+        crate::model::testing::on_random_chains(23, |robot, q, qd, qdd| {
+            let n = robot.n();
+            let fourth: Vec<f64> = q.iter().map(|x| 2.5 - 0.7 * x).collect();
+            let qs = [q, qd, qdd, fourth.as_slice()];
+            let mut four: [Vec<[f64; 3]>; 4] = Default::default();
+            origins4(robot, qs, &mut four);
+            let mut plain: [Vec<[f64; 3]>; 4] = Default::default();
+            for o in plain.iter_mut() {
+                let b = robot.base.translation.vector;
+                o.push([b.x, b.y, b.z]);
+            }
+            origins4_body::<Plain>(robot, qs, &mut plain);
+            for l in 0..4 {
+                let frames = frames(robot, qs[l]).unwrap();
+                let mut one = Vec::new();
+                origins(robot, qs[l], &mut one);
+                assert_eq!(four[l], one, "lane {l} of {n}");
+                assert_eq!(four[l].len(), n + 1);
+                for (k, f) in frames.iter().enumerate() {
+                    let p = f.translation.vector;
+                    for o in [&four[l][k], &plain[l][k]] {
+                        assert!((p - nalgebra::Vector3::from(*o)).abs().max() < 1e-12, "lane {l}, origin {k} of {n}");
+                    }
+                }
             }
         });
     }

@@ -186,6 +186,21 @@ pub(crate) struct Step {
     pub(crate) axis: Unit<Vector3<f64>>,
     pub(crate) offset: f64,
     pub(crate) after: Fixed,
+    /// Where the walk finds the origin of the link frame after this joint (see [`Origin`]).
+    pub(crate) origin: Origin,
+}
+
+/// Where the origin of the link frame after joint i (the pose just after its motion, times Postᵢ) is found
+/// in the FK walk, so that a walk of origins alone (a collision check's) does no arithmetic for it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Origin {
+    /// Postᵢ moves nothing: the joint's origin just after its motion (URDF joints).
+    AtJoint,
+    /// The fixed transform after the joint is Postᵢ alone (Preᵢ₊₁, or the tool, is the identity): the
+    /// position after it (DH rows).
+    AfterFixed,
+    /// Neither: R·tᵢ + p.
+    Through,
 }
 
 impl Robot {
@@ -256,13 +271,21 @@ impl Robot {
         self.steps = (0..n)
             .map(|i| {
                 let j = &self.joints[i];
-                let after = if i + 1 < n { j.post * self.joints[i + 1].pre } else { j.post * self.tool };
+                let next = if i + 1 < n { self.joints[i + 1].pre } else { self.tool };
+                let origin = if j.post.translation.vector == Vector3::zeros() {
+                    Origin::AtJoint
+                } else if next == Iso::identity() {
+                    Origin::AfterFixed
+                } else {
+                    Origin::Through
+                };
                 Step {
                     kind: j.kind,
                     z: (j.axis.into_inner() - Vector3::z()).norm() < 1e-15,
                     axis: j.axis,
                     offset: j.offset,
-                    after: Fixed::of(&after),
+                    after: Fixed::of(&(j.post * next)),
+                    origin,
                 }
             })
             .collect();

@@ -185,15 +185,25 @@ impl<'a> Checker<'a> {
     }
 
     /// The clearances of the first `count` (≤ 4) configurations of `qs` into `self.lanes`, until one collides.
-    /// Each is a check. (The four configurations of a batch could also share SIMD lanes, as
-    /// [`collision::Scene::capsule_clearances4`] does; with the obstacles in the lanes instead, a check that
-    /// finds a collision early stops early, which measured faster on the peer problem.)
+    /// Each is a check. The FK of a batch of link capsules is done for all of it at once, four lanes wide
+    /// ([`collision::Probe::prepare4`]); the distances configuration by configuration, with the obstacles in
+    /// the lanes, so that a collision found early stops the batch.
     fn clearances_batch(&mut self, qs: &[Vec<f64>; 4], count: usize) -> Result<[bool; 4], PlanError> {
         self.checks += count;
         self.budget.spend(count as u64).map_err(PlanError::Stopped)?;
         let mut free = [true; 4];
+        if count > 1 {
+            // the FK of the batch at once, four lanes wide
+            let four = std::array::from_fn(|l| qs[if l < count { l } else { 0 }].as_slice());
+            self.probe.prepare4(four).map_err(PlanError::Collision)?;
+        }
         for l in 0..count {
-            free[l] = self.probe.clearances(&self.scene, &qs[l], &mut self.lanes[l]).map_err(PlanError::Collision)?;
+            free[l] = if count > 1 {
+                self.probe.clearances_of(&self.scene, l, &qs[l], &mut self.lanes[l])
+            } else {
+                self.probe.clearances(&self.scene, &qs[l], &mut self.lanes[l])
+            }
+            .map_err(PlanError::Collision)?;
             let mut lane = std::mem::take(&mut self.lanes[l]);
             free[l] = self.apart(&qs[l], free[l], &mut lane)?;
             self.lanes[l] = lane;
