@@ -54,6 +54,14 @@ impl F4 {
         F4(_mm256_mul_pd(self.0, b.0))
     }
 
+    /// (sin, cos) of each lane, as [`crate::spatial::trig::sin_cos_joints4`] gives them.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn sin_cos(self) -> (F4, F4) {
+        let (s, c) = crate::spatial::trig::sin_cos_m256(self.0);
+        (F4(s), F4(c))
+    }
+
     /// −self (the sign bits flipped: exact, and one cycle).
     #[target_feature(enable = "avx2,fma")]
     #[inline]

@@ -252,10 +252,136 @@ pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
     origins4_body::<Plain>(robot, qs, out);
 }
 
+/// [`origins4_body`] in 256-bit registers: the same operations in the same order, so the same numbers, but
+/// written with explicit vectors so that the pose stays in whole registers (the compiler's own vectors of the
+/// lane arrays split them and stall on partial loads).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2")]
-unsafe fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
-    origins4_body::<Fused>(robot, qs, out);
+fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
+    use crate::simd::F4;
+    let t = robot.first();
+    let m = t.rotation.matrix();
+    let mut r: [[F4; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| F4::splat(m[(k, c)])));
+    let mut p: [F4; 3] = std::array::from_fn(|k| F4::splat(t.translation.vector[k]));
+    #[target_feature(enable = "fma,avx2")]
+    fn push(out: &mut [Vec<[f64; 3]>; 4], p: &[F4; 3]) {
+        let mut a = [[0.0; 4]; 3];
+        for (v, lanes) in p.iter().zip(&mut a) {
+            v.store(lanes);
+        }
+        for (l, o) in out.iter_mut().enumerate() {
+            o.push([a[0][l], a[1][l], a[2][l]]);
+        }
+    }
+    let steps = robot.steps();
+    for (i, step) in steps.iter().enumerate() {
+        if i > 0 && steps[i - 1].origin == Origin::AfterFixed {
+            push(out, &p);
+        }
+        let x = F4::new(qs[0][i], qs[1][i], qs[2][i], qs[3][i]).add(F4::splat(step.offset));
+        match (step.kind, step.z) {
+            (JointKind::Revolute, true) => {
+                let (s, c) = x.sin_cos();
+                for row in r.iter_mut() {
+                    let (a, b) = (row[0], row[1]);
+                    row[0] = c.madd(a, s.mul(b));
+                    row[1] = c.madd(b, s.mul(a).neg());
+                }
+            }
+            (JointKind::Prismatic, true) => {
+                for k in 0..3 {
+                    p[k] = r[k][2].madd(x, p[k]);
+                }
+            }
+            (JointKind::Prismatic, false) => {
+                let axis = step.axis;
+                let (ax, ay, az) = (x.mul(F4::splat(axis.x)), x.mul(F4::splat(axis.y)), x.mul(F4::splat(axis.z)));
+                for k in 0..3 {
+                    p[k] = r[k][0].madd(ax, r[k][1].madd(ay, r[k][2].madd(az, p[k])));
+                }
+            }
+            (JointKind::Revolute, false) => {
+                // about another axis: lane by lane through the scalar motion
+                let mut rl = [[[0.0; 4]; 3]; 3];
+                let mut pl = [[0.0; 4]; 3];
+                let mut xl = [0.0; 4];
+                x.store(&mut xl);
+                for k in 0..3 {
+                    p[k].store(&mut pl[k]);
+                    for c in 0..3 {
+                        r[k][c].store(&mut rl[k][c]);
+                    }
+                }
+                for l in 0..4 {
+                    let mut rr: [[f64; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| rl[k][c][l]));
+                    let mut pp = [pl[0][l], pl[1][l], pl[2][l]];
+                    move_rows::<Fused>(&mut rr, &mut pp, step.kind, step.z, &step.axis, xl[l], (0.0, 1.0));
+                    for k in 0..3 {
+                        for c in 0..3 {
+                            rl[k][c][l] = rr[k][c];
+                        }
+                    }
+                }
+                for k in 0..3 {
+                    for c in 0..3 {
+                        r[k][c] = F4::load(&rl[k][c]);
+                    }
+                }
+            }
+        }
+        match step.origin {
+            Origin::AtJoint => push(out, &p),
+            Origin::AfterFixed => {}
+            Origin::Through => {
+                let t = robot.joints[i].post.translation.vector;
+                let (tx, ty, tz) = (F4::splat(t.x), F4::splat(t.y), F4::splat(t.z));
+                let o: [F4; 3] = std::array::from_fn(|k| r[k][0].madd(tx, r[k][1].madd(ty, r[k][2].madd(tz, p[k]))));
+                push(out, &o);
+            }
+        }
+        match &step.after {
+            Fixed::Dh { ca, sa, a, d } => {
+                let (ca, sa, a, d) = (F4::splat(*ca), F4::splat(*sa), F4::splat(*a), F4::splat(*d));
+                for k in 0..3 {
+                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
+                    p[k] = p[k].add(a.madd(x0, d.mul(z0)));
+                    r[k][1] = ca.madd(y0, sa.mul(z0));
+                    r[k][2] = ca.madd(z0, sa.mul(y0).neg());
+                }
+            }
+            Fixed::Shift { a, d } => {
+                let (a, d) = (F4::splat(*a), F4::splat(*d));
+                for k in 0..3 {
+                    p[k] = p[k].add(a.madd(r[k][0], d.mul(r[k][2])));
+                }
+            }
+            Fixed::Quarter { sa, a, d } => {
+                let (sa, a, d) = (F4::splat(*sa), F4::splat(*a), F4::splat(*d));
+                for k in 0..3 {
+                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
+                    p[k] = p[k].add(a.madd(x0, d.mul(z0)));
+                    r[k][1] = sa.mul(z0);
+                    r[k][2] = sa.mul(y0).neg();
+                }
+            }
+            Fixed::General(f) => {
+                let fm = f.rotation.matrix();
+                let fp = f.translation.vector;
+                let old = r;
+                let s = F4::splat;
+                for k in 0..3 {
+                    p[k] = p[k].add(old[k][0].madd(s(fp.x), old[k][1].madd(s(fp.y), old[k][2].mul(s(fp.z)))));
+                    for c in 0..3 {
+                        r[k][c] =
+                            old[k][0].madd(s(fm[(0, c)]), old[k][1].madd(s(fm[(1, c)]), old[k][2].mul(s(fm[(2, c)]))));
+                    }
+                }
+            }
+        }
+    }
+    if steps.last().is_some_and(|s| s.origin == Origin::AfterFixed) {
+        push(out, &p);
+    }
 }
 
 /// Four lanes of one number.

@@ -190,6 +190,22 @@ pub(crate) fn sin_cos_joints4(q: &[f64], offsets: &[f64; 4]) -> ([f64; 4], [f64;
 #[inline]
 fn sin_cos_lanes(xv: std::arch::x86_64::__m256d) -> ([f64; 4], [f64; 4]) {
     use std::arch::x86_64::*;
+    let (s_out, c_out) = sin_cos_m256(xv);
+    let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
+    // SAFETY: `s` and `c` have room for four f64; the stores have no alignment requirement
+    unsafe {
+        _mm256_storeu_pd(s.as_mut_ptr(), s_out);
+        _mm256_storeu_pd(c.as_mut_ptr(), c_out);
+    }
+    (s, c)
+}
+
+/// (sin, cos) of the four lanes of `xv`, as vectors (see [`sin_cos_lanes`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+pub(crate) fn sin_cos_m256(xv: std::arch::x86_64::__m256d) -> (std::arch::x86_64::__m256d, std::arch::x86_64::__m256d) {
+    use std::arch::x86_64::*;
     let splat = |v: f64| _mm256_set1_pd(v);
     let (add, sub, mul) = (_mm256_add_pd, _mm256_sub_pd, _mm256_mul_pd);
     let fma = |a, b, c| _mm256_fmadd_pd(a, b, c);
@@ -225,26 +241,26 @@ fn sin_cos_lanes(xv: std::arch::x86_64::__m256d) -> ([f64; 4], [f64; 4]) {
         _mm256_castsi256_pd(_mm256_and_si256(_mm256_slli_epi64::<62>(_mm256_add_epi64(quadrant, one)), sign));
     let s_out = _mm256_xor_pd(_mm256_blendv_pd(sin, cos, swap), sin_sign);
     let c_out = _mm256_xor_pd(_mm256_blendv_pd(cos, sin, swap), cos_sign);
-    let (mut s, mut c) = ([0.0; 4], [0.0; 4]);
-    // SAFETY: `s` and `c` have room for four f64; the stores have no alignment requirement
-    unsafe {
-        _mm256_storeu_pd(s.as_mut_ptr(), s_out);
-        _mm256_storeu_pd(c.as_mut_ptr(), c_out);
-    }
     // NaN or too large for the two-part reduction: the standard library, as the scalar code does
     let big = _mm256_cmp_pd::<_CMP_NLT_UQ>(_mm256_andnot_pd(_mm256_set1_pd(-0.0), xv), splat(1048576.0 * FRAC_PI_2));
     if _mm256_movemask_pd(big) != 0 {
-        let mut x = [0.0; 4];
-        // SAFETY: `x` has room for four f64
-        unsafe { _mm256_storeu_pd(x.as_mut_ptr(), xv) };
+        let (mut x, mut s, mut c) = ([0.0; 4], [0.0; 4], [0.0; 4]);
+        // SAFETY: the arrays have room for four f64; the loads and stores have no alignment requirement
+        unsafe {
+            _mm256_storeu_pd(x.as_mut_ptr(), xv);
+            _mm256_storeu_pd(s.as_mut_ptr(), s_out);
+            _mm256_storeu_pd(c.as_mut_ptr(), c_out);
+        }
         for lane in 0..4 {
             let ax = x[lane].abs();
             if ax.is_nan() || ax >= 1048576.0 * FRAC_PI_2 {
                 (s[lane], c[lane]) = x[lane].sin_cos();
             }
         }
+        // SAFETY: as above
+        return unsafe { (_mm256_loadu_pd(s.as_ptr()), _mm256_loadu_pd(c.as_ptr())) };
     }
-    (s, c)
+    (s_out, c_out)
 }
 
 #[cfg(test)]
