@@ -15,6 +15,9 @@ use parry3d_f64::shape::{Ball, Capsule, ConvexPolyhedron, Cuboid, Cylinder, Shap
 use crate::kinematics::fk;
 use crate::model::link::Shape as LinkShape;
 use crate::model::{Iso, Robot};
+#[cfg(target_arch = "x86_64")]
+use crate::spatial::trig::Fused;
+use crate::spatial::trig::{Arith, Plain};
 
 /// An obstacle's solid, in its own frame (cylinders and capsules along their z axis).
 #[derive(Clone, Debug, PartialEq)]
@@ -240,14 +243,29 @@ pub fn nearest(robot: &Robot, radius: f64, world: &World, q: &[f64]) -> Result<O
 /// data (selects for the clamps, degenerate segments included), so that loops over SIMD lanes of it
 /// vectorize.
 #[inline(always)]
-fn segment_gap(r: [f64; 3], d1: [f64; 3], (a, inv_a): (f64, f64), d2: [f64; 3], (e, inv_e): (f64, f64)) -> f64 {
+fn segment_gap<A: Arith>(
+    r: [f64; 3],
+    d1: [f64; 3],
+    (a, inv_a): (f64, f64),
+    d2: [f64; 3],
+    (e, inv_e): (f64, f64),
+) -> f64 {
+    // (functions, not closures: a closure is not compiled with its caller's target features, so its
+    // `mul_add` would be a library call)
+    #[inline(always)]
+    fn dot<A: Arith>(u: [f64; 3], v: [f64; 3]) -> f64 {
+        A::madd(u[0], v[0], A::madd(u[1], v[1], u[2] * v[2]))
+    }
+    #[inline(always)]
+    fn along<A: Arith>(r: f64, d1: f64, s: f64, d2: f64, t: f64) -> f64 {
+        A::madd(-d2, t, A::madd(d1, s, r))
+    }
     let eps = 1e-18;
-    let dot = |u: [f64; 3], v: [f64; 3]| u[0] * v[0] + u[1] * v[1] + u[2] * v[2];
-    let (b, c, f) = (dot(d1, d2), dot(d1, r), dot(d2, r));
+    let (b, c, f) = (dot::<A>(d1, d2), dot::<A>(d1, r), dot::<A>(d2, r));
     let point = e <= eps;
-    let denom = a * e - b * b;
-    let s0 = if denom > eps * a * e { ((b * f - c * e) / denom).clamp(0.0, 1.0) } else { 0.0 };
-    let t0 = (b * s0 + f) * inv_e;
+    let denom = A::madd(a, e, -(b * b));
+    let s0 = if denom > eps * a * e { (A::madd(b, f, -(c * e)) / denom).clamp(0.0, 1.0) } else { 0.0 };
+    let t0 = A::madd(b, s0, f) * inv_e;
     let s_lo = (-c * inv_a).clamp(0.0, 1.0);
     let s_hi = ((b - c) * inv_a).clamp(0.0, 1.0);
     let s = if point || t0 < 0.0 {
@@ -258,8 +276,12 @@ fn segment_gap(r: [f64; 3], d1: [f64; 3], (a, inv_a): (f64, f64), d2: [f64; 3], 
         s0
     };
     let t = if point { 0.0 } else { t0.clamp(0.0, 1.0) };
-    let w = [r[0] + d1[0] * s - d2[0] * t, r[1] + d1[1] * s - d2[1] * t, r[2] + d1[2] * s - d2[2] * t];
-    dot(w, w).sqrt()
+    let w = [
+        along::<A>(r[0], d1[0], s, d2[0], t),
+        along::<A>(r[1], d1[1], s, d2[1], t),
+        along::<A>(r[2], d1[2], s, d2[2], t),
+    ];
+    dot::<A>(w, w).sqrt()
 }
 
 /// Four sphere or capsule obstacles, coordinate by coordinate.
@@ -762,20 +784,20 @@ impl Scene {
             // SAFETY: the CPU has FMA and AVX2 (checked just above)
             return unsafe { self.links_packed_fused(origins, radius, out) };
         }
-        self.links_packed_body(origins, radius, out);
+        self.links_packed_body::<Plain>(origins, radius, out);
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "fma,avx2")]
     unsafe fn links_packed_fused(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
-        self.links_packed_body(origins, radius, out);
+        self.links_packed_body::<Fused>(origins, radius, out);
     }
 
     /// Two links at a time, so that the two chains of dependent operations (a division, then a square root,
     /// then the minimum over the lanes) overlap; one link alone is latency-bound.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
-    fn links_packed_body(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
+    fn links_packed_body<A: Arith>(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
         let links = origins.len().saturating_sub(1);
         let segment = |k: usize| {
             let (a, b) = (origins[k], origins[k + 1]);
@@ -792,7 +814,7 @@ impl Scene {
                     let d2 = [pack.d[0][l], pack.d[1][l], pack.d[2][l]];
                     let gap = |(p1, d1, a): ([f64; 3], [f64; 3], (f64, f64))| {
                         let r = [p1[0] - pack.p[0][l], p1[1] - pack.p[1][l], p1[2] - pack.p[2][l]];
-                        segment_gap(r, d1, a, d2, e) - r2
+                        segment_gap::<A>(r, d1, a, d2, e) - r2
                     };
                     best1[l] = least(best1[l], gap(first));
                     best2[l] = least(best2[l], gap(second));
@@ -861,10 +883,10 @@ impl Scene {
             // SAFETY: the CPU has FMA and AVX2 (checked just above)
             unsafe { self.lanes_fused(radius, origins, out, &mut free) };
         } else {
-            self.lanes(radius, origins, out, &mut free);
+            self.lanes::<Plain>(radius, origins, out, &mut free);
         }
         #[cfg(not(target_arch = "x86_64"))]
-        self.lanes(radius, origins, out, &mut free);
+        self.lanes::<Plain>(radius, origins, out, &mut free);
         if !self.others.is_empty() {
             for l in 0..lanes {
                 if !free[l] {
@@ -892,14 +914,20 @@ impl Scene {
         out: &mut [Vec<f64>; 4],
         free: &mut [bool; 4],
     ) {
-        self.lanes(radius, origins, out, free);
+        self.lanes::<Fused>(radius, origins, out, free);
     }
 
     /// The four-lane kernel: for each link, its distance to every sphere and capsule obstacle in all four
     /// configurations, branch-free (Ericson's segment–segment closest points with selects for the clamps).
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
-    fn lanes(&self, radius: f64, origins: &[Vec<[f64; 3]>; 4], out: &mut [Vec<f64>; 4], free: &mut [bool; 4]) {
+    fn lanes<A: Arith>(
+        &self,
+        radius: f64,
+        origins: &[Vec<[f64; 3]>; 4],
+        out: &mut [Vec<f64>; 4],
+        free: &mut [bool; 4],
+    ) {
         type L = [f64; 4];
         let links = origins[0].len().saturating_sub(1);
         for k in 0..links {
@@ -921,7 +949,7 @@ impl Scene {
                 for l in 0..4 {
                     let r = [p1[0][l] - p2.x, p1[1][l] - p2.y, p1[2][l] - p2.z];
                     let d1l = [d1[0][l], d1[1][l], d1[2][l]];
-                    dist[l] = segment_gap(r, d1l, a[l], [d2.x, d2.y, d2.z], e) - radius - r2;
+                    dist[l] = segment_gap::<A>(r, d1l, a[l], [d2.x, d2.y, d2.z], e) - radius - r2;
                 }
                 for l in 0..4 {
                     best[l] = best[l].min(dist[l]);
@@ -945,19 +973,19 @@ impl Scene {
             // SAFETY: the CPU has FMA and AVX2 (checked just above)
             return unsafe { self.packed_fused(p1, d1, radius) };
         }
-        self.packed_body(p1, d1, radius)
+        self.packed_body::<Plain>(p1, d1, radius)
     }
 
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "fma,avx2")]
     unsafe fn packed_fused(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
-        self.packed_body(p1, d1, radius)
+        self.packed_body::<Fused>(p1, d1, radius)
     }
 
     /// Ericson's segment–segment closest points, branch-free (selects for the clamps), per lane.
     #[inline(always)]
     #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
-    fn packed_body(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
+    fn packed_body<A: Arith>(&self, p1: &Vector3<f64>, d1: &Vector3<f64>, radius: f64) -> f64 {
         let a = with_inverse(d1.norm_squared());
         let mut best = [f64::INFINITY; 4];
         for pack in &self.packs {
@@ -965,7 +993,7 @@ impl Scene {
                 let (e, r2) = ((pack.e[l], pack.inv_e[l]), pack.r[l]);
                 let d2 = [pack.d[0][l], pack.d[1][l], pack.d[2][l]];
                 let r = [p1.x - pack.p[0][l], p1.y - pack.p[1][l], p1.z - pack.p[2][l]];
-                let d = segment_gap(r, [d1.x, d1.y, d1.z], a, d2, e) - radius - r2;
+                let d = segment_gap::<A>(r, [d1.x, d1.y, d1.z], a, d2, e) - radius - r2;
                 best[l] = best[l].min(d);
             }
         }

@@ -264,6 +264,7 @@ fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) 
     let mut r: [[F4; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| F4::splat(m[(k, c)])));
     let mut p: [F4; 3] = std::array::from_fn(|k| F4::splat(t.translation.vector[k]));
     #[target_feature(enable = "fma,avx2")]
+    #[inline]
     fn push(out: &mut [Vec<[f64; 3]>; 4], p: &[F4; 3]) {
         let mut a = [[0.0; 4]; 3];
         for (v, lanes) in p.iter().zip(&mut a) {
