@@ -317,10 +317,9 @@ fn with_inverse(x: f64) -> (f64, f64) {
 /// segment–segment distance of link capsules against them.
 pub struct Scene {
     obstacles: Vec<(Box<dyn Shape>, Pose)>,
-    /// (a, b, radius) of each sphere and capsule obstacle, in world coordinates.
-    segments: Vec<(Vector3<f64>, Vector3<f64>, f64)>,
-    /// `segments` four at a time, coordinate by coordinate (start, direction, radius), padded with points
-    /// far away: the lanes of [`Scene::capsule_clearances`].
+    /// The sphere and capsule obstacles as segments (a, b, radius in world coordinates), four at a time,
+    /// coordinate by coordinate (start, direction, radius), padded with points far away: the lanes of
+    /// [`Scene::capsule_clearances`].
     packs: Vec<Pack>,
     /// The other obstacles (boxes, cylinders, hulls), for parry.
     others: Vec<usize>,
@@ -624,7 +623,6 @@ impl Scene {
                 .map(PointPack::new)
                 .collect(),
             hulls: others.iter().copied().filter(|&k| matches!(world.obstacles[k].solid, Solid::Hull { .. })).collect(),
-            segments,
             packs,
             others,
         }
@@ -858,11 +856,12 @@ impl Scene {
         best
     }
 
-    /// [`Scene::capsule_clearances`] of up to four configurations at once, the link–obstacle distances of
-    /// the four computed side by side in the lanes of 256-bit registers (AVX2 where the CPU has it), as
-    /// VAMP batches its checks. Configuration l's clearances go to `out[l]`; `free[l]` says whether it is
-    /// free (its clearances are then complete). Boxes and cylinders go through parry, one configuration at
-    /// a time.
+    /// [`Scene::capsule_clearances`] of up to four configurations at once, as VAMP batches its checks: the FK
+    /// of the four in the lanes of 256-bit registers ([`fk::origins4`]), then each configuration's
+    /// link–obstacle distances with the obstacles in the lanes (with only a few obstacles, the lanes filled
+    /// by configurations would hold as many distance computations as these, and a batch could not stop at a
+    /// colliding link). Configuration l's clearances go to `out[l]`; `free[l]` says whether it is free (its
+    /// clearances are then complete). Each `qs[l]` must have one entry per joint.
     pub fn capsule_clearances4(
         &self,
         robot: &Robot,
@@ -874,94 +873,14 @@ impl Scene {
         let lanes = qs.len().min(4);
         // the unused lanes repeat the first configuration
         fk::origins4(robot, std::array::from_fn(|l| qs[if l < lanes { l } else { 0 }]), origins);
-        for o in out.iter_mut() {
-            o.clear();
-        }
         let mut free = [true; 4];
-        #[cfg(target_arch = "x86_64")]
-        if crate::spatial::trig::has_fma() {
-            // SAFETY: the CPU has FMA and AVX2 (checked just above)
-            unsafe { self.lanes_fused(radius, origins, out, &mut free) };
-        } else {
-            self.lanes::<Plain>(radius, origins, out, &mut free);
-        }
-        #[cfg(not(target_arch = "x86_64"))]
-        self.lanes::<Plain>(radius, origins, out, &mut free);
-        if !self.others.is_empty() {
-            for l in 0..lanes {
-                if !free[l] {
-                    continue;
-                }
-                for (k, pair) in origins[l].windows(2).enumerate() {
-                    let (a, b) = (Vector3::from(pair[0]), Vector3::from(pair[1]));
-                    out[l][k] = out[l][k].min(self.others_distance(&a, &b, radius));
-                    if out[l][k] <= 0.0 {
-                        free[l] = false;
-                        break;
-                    }
-                }
+        for l in 0..4 {
+            out[l].clear();
+            if l < lanes {
+                free[l] = self.capsule_clearances_from(&origins[l], radius, &mut out[l]);
             }
         }
         free
-    }
-
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "fma,avx2")]
-    unsafe fn lanes_fused(
-        &self,
-        radius: f64,
-        origins: &[Vec<[f64; 3]>; 4],
-        out: &mut [Vec<f64>; 4],
-        free: &mut [bool; 4],
-    ) {
-        self.lanes::<Fused>(radius, origins, out, free);
-    }
-
-    /// The four-lane kernel: for each link, its distance to every sphere and capsule obstacle in all four
-    /// configurations, branch-free (Ericson's segment–segment closest points with selects for the clamps).
-    #[inline(always)]
-    #[allow(clippy::needless_range_loop)] // lane l of every array, side by side
-    fn lanes<A: Arith>(
-        &self,
-        radius: f64,
-        origins: &[Vec<[f64; 3]>; 4],
-        out: &mut [Vec<f64>; 4],
-        free: &mut [bool; 4],
-    ) {
-        type L = [f64; 4];
-        let links = origins[0].len().saturating_sub(1);
-        for k in 0..links {
-            let mut p1 = [[0.0; 4]; 3];
-            let mut d1 = [[0.0; 4]; 3];
-            for l in 0..4 {
-                for c in 0..3 {
-                    p1[c][l] = origins[l][k][c];
-                    d1[c][l] = origins[l][k + 1][c] - origins[l][k][c];
-                }
-            }
-            let a: [(f64, f64); 4] =
-                std::array::from_fn(|l| with_inverse(d1[0][l] * d1[0][l] + d1[1][l] * d1[1][l] + d1[2][l] * d1[2][l]));
-            let mut best: L = [f64::INFINITY; 4];
-            for (p2, q2, r2) in &self.segments {
-                let d2 = q2 - p2;
-                let e = with_inverse(d2.dot(&d2));
-                let mut dist: L = [0.0; 4];
-                for l in 0..4 {
-                    let r = [p1[0][l] - p2.x, p1[1][l] - p2.y, p1[2][l] - p2.z];
-                    let d1l = [d1[0][l], d1[1][l], d1[2][l]];
-                    dist[l] = segment_gap::<A>(r, d1l, a[l], [d2.x, d2.y, d2.z], e) - radius - r2;
-                }
-                for l in 0..4 {
-                    best[l] = best[l].min(dist[l]);
-                }
-            }
-            for l in 0..4 {
-                if best[l] <= 0.0 {
-                    free[l] = false;
-                }
-                out[l].push(best[l]);
-            }
-        }
     }
 
     /// The distance of the capsule from p1 along d1 (radius `radius`) to the nearest sphere or capsule
