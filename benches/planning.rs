@@ -5,7 +5,7 @@
 //! - `plan 2d`: a point in [0, 1]² among three discs and two boxes, from (0.05, 0.05) to (0.95, 0.95);
 //! - `plan 6d`: a planar arm of six 0.25 m links among four discs, from all zeros to q1 = 3 rad;
 //! - `checks 6d`: the clearance of the arm at one configuration, by robo's kernel (obstacles in SIMD lanes),
-//!   by its four-configuration batch (configurations in the lanes, as VAMP batches), and by parry called one
+//!   by its four-configuration batch (the FK of the four in SIMD lanes, as VAMP batches), and by parry called one
 //!   link–obstacle pair at a time.
 //!
 //! Each plan iteration uses the next seed, so the figures are over seeds. The median collision checks per
