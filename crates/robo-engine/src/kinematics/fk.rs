@@ -238,23 +238,26 @@ fn origins_body<A: Arith>(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
 /// as VAMP batches its FK: one four-lane sin/cos per joint and every product for all four. The lanes get the
 /// same numbers [`origins`] gives each configuration. Each `qs[l]` must have one entry per joint.
 pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
-    let b = robot.base.translation.vector;
-    for o in out.iter_mut() {
-        o.clear();
-        o.push([b.x, b.y, b.z]);
-    }
     #[cfg(target_arch = "x86_64")]
     if has_fma() {
+        let b = robot.base.translation.vector;
+        for o in out.iter_mut() {
+            o.clear();
+            o.push([b.x, b.y, b.z]);
+        }
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
         unsafe { origins4_fused(robot, qs, out) };
         return;
     }
-    origins4_body::<Plain>(robot, qs, out);
+    // without AVX2, one configuration after the other
+    for (q, o) in qs.iter().zip(out.iter_mut()) {
+        origins(robot, q, o);
+    }
 }
 
-/// [`origins4_body`] in 256-bit registers: the same operations in the same order, so the same numbers, but
-/// written with explicit vectors so that the pose stays in whole registers (the compiler's own vectors of the
-/// lane arrays split them and stall on partial loads).
+/// The walk of [`fk_walk`] with every entry of the pose four lanes wide in 256-bit registers, and the
+/// origins where [`origins_body`] takes them: the same operations in the same order, so the same numbers.
+/// (Explicit vectors: the compiler's own vectors of lane arrays split them and stall on partial loads.)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2")]
 fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
@@ -385,130 +388,6 @@ fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) 
     }
 }
 
-/// Four lanes of one number.
-type Lanes = [f64; 4];
-
-#[inline(always)]
-fn lanes(f: impl FnMut(usize) -> f64) -> Lanes {
-    std::array::from_fn(f)
-}
-
-/// The walk of [`fk_walk`] with every entry of the pose four lanes wide; the origins where [`origins_body`]
-/// takes them.
-#[inline(always)]
-#[allow(clippy::needless_range_loop)] // row k, lane l of every array, side by side
-fn origins4_body<A: Arith>(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
-    let t = robot.first();
-    let m = t.rotation.matrix();
-    let mut r: [[Lanes; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| [m[(k, c)]; 4]));
-    let mut p: [Lanes; 3] = std::array::from_fn(|k| [t.translation.vector[k]; 4]);
-    let push = |out: &mut [Vec<[f64; 3]>; 4], p: &[Lanes; 3]| {
-        for (l, o) in out.iter_mut().enumerate() {
-            o.push([p[0][l], p[1][l], p[2][l]]);
-        }
-    };
-    let steps = robot.steps();
-    for (i, step) in steps.iter().enumerate() {
-        if i > 0 && steps[i - 1].origin == Origin::AfterFixed {
-            push(out, &p);
-        }
-        let x = lanes(|l| qs[l][i] + step.offset);
-        match (step.kind, step.z) {
-            (JointKind::Revolute, true) => {
-                let (s, c) = A::sin_cos4(x);
-                for row in r.iter_mut() {
-                    let (a, b) = (row[0], row[1]);
-                    row[0] = lanes(|l| A::madd(c[l], a[l], s[l] * b[l]));
-                    row[1] = lanes(|l| A::madd(c[l], b[l], -(s[l] * a[l])));
-                }
-            }
-            (JointKind::Prismatic, true) => {
-                for k in 0..3 {
-                    p[k] = lanes(|l| A::madd(r[k][2][l], x[l], p[k][l]));
-                }
-            }
-            (JointKind::Prismatic, false) => {
-                let axis = step.axis;
-                let (ax, ay, az) = (lanes(|l| axis.x * x[l]), lanes(|l| axis.y * x[l]), lanes(|l| axis.z * x[l]));
-                for k in 0..3 {
-                    p[k] = lanes(|l| {
-                        A::madd(r[k][0][l], ax[l], A::madd(r[k][1][l], ay[l], A::madd(r[k][2][l], az[l], p[k][l])))
-                    });
-                }
-            }
-            (JointKind::Revolute, false) => {
-                // about another axis: lane by lane through the scalar motion
-                for l in 0..4 {
-                    let mut rl: [[f64; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| r[k][c][l]));
-                    let mut pl = [p[0][l], p[1][l], p[2][l]];
-                    move_rows::<A>(&mut rl, &mut pl, step.kind, step.z, &step.axis, x[l], (0.0, 1.0));
-                    for k in 0..3 {
-                        for c in 0..3 {
-                            r[k][c][l] = rl[k][c];
-                        }
-                    }
-                }
-            }
-        }
-        match step.origin {
-            Origin::AtJoint => push(out, &p),
-            Origin::AfterFixed => {}
-            Origin::Through => {
-                let t = robot.joints[i].post.translation.vector;
-                let o: [Lanes; 3] = std::array::from_fn(|k| {
-                    lanes(|l| A::madd(r[k][0][l], t.x, A::madd(r[k][1][l], t.y, A::madd(r[k][2][l], t.z, p[k][l]))))
-                });
-                push(out, &o);
-            }
-        }
-        match &step.after {
-            Fixed::Dh { ca, sa, a, d } => {
-                for k in 0..3 {
-                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
-                    p[k] = lanes(|l| p[k][l] + A::madd(*a, x0[l], d * z0[l]));
-                    r[k][1] = lanes(|l| A::madd(*ca, y0[l], sa * z0[l]));
-                    r[k][2] = lanes(|l| A::madd(*ca, z0[l], -(sa * y0[l])));
-                }
-            }
-            Fixed::Shift { a, d } => {
-                for k in 0..3 {
-                    p[k] = lanes(|l| p[k][l] + A::madd(*a, r[k][0][l], d * r[k][2][l]));
-                }
-            }
-            Fixed::Quarter { sa, a, d } => {
-                for k in 0..3 {
-                    let (x0, y0, z0) = (r[k][0], r[k][1], r[k][2]);
-                    p[k] = lanes(|l| p[k][l] + A::madd(*a, x0[l], d * z0[l]));
-                    r[k][1] = lanes(|l| sa * z0[l]);
-                    r[k][2] = lanes(|l| -(sa * y0[l]));
-                }
-            }
-            Fixed::General(f) => {
-                let fm = f.rotation.matrix();
-                let fp = f.translation.vector;
-                let old = r;
-                for k in 0..3 {
-                    p[k] = lanes(|l| {
-                        p[k][l] + A::madd(old[k][0][l], fp.x, A::madd(old[k][1][l], fp.y, old[k][2][l] * fp.z))
-                    });
-                    for c in 0..3 {
-                        r[k][c] = lanes(|l| {
-                            A::madd(
-                                old[k][0][l],
-                                fm[(0, c)],
-                                A::madd(old[k][1][l], fm[(1, c)], old[k][2][l] * fm[(2, c)]),
-                            )
-                        });
-                    }
-                }
-            }
-        }
-    }
-    if steps.last().is_some_and(|s| s.origin == Origin::AfterFixed) {
-        push(out, &p);
-    }
-}
-
 /// Frame k (0..=n) in the world frame: ⁰Tₖ = base·A₁⋯Aₖ.
 pub fn frame(robot: &Robot, q: &[f64], k: usize) -> Result<Iso, RobotError> {
     if k > robot.n() {
@@ -542,8 +421,8 @@ mod tests {
         });
     }
 
-    /// The four-lane walk (fused and plain) puts each lane's origins where the composed frames of that
-    /// configuration have them, and gives the numbers the one-configuration walk gives.
+    /// The four-lane walk puts each lane's origins where the composed frames of that configuration have
+    /// them, and gives the numbers the one-configuration walk gives.
     #[test]
     fn four_configurations_walk_as_one_does() {
         crate::model::testing::on_random_chains(23, |robot, q, qd, qdd| {
@@ -552,12 +431,6 @@ mod tests {
             let qs = [q, qd, qdd, fourth.as_slice()];
             let mut four: [Vec<[f64; 3]>; 4] = Default::default();
             origins4(robot, qs, &mut four);
-            let mut plain: [Vec<[f64; 3]>; 4] = Default::default();
-            for o in plain.iter_mut() {
-                let b = robot.base.translation.vector;
-                o.push([b.x, b.y, b.z]);
-            }
-            origins4_body::<Plain>(robot, qs, &mut plain);
             for l in 0..4 {
                 let frames = frames(robot, qs[l]).unwrap();
                 let mut one = Vec::new();
@@ -566,9 +439,8 @@ mod tests {
                 assert_eq!(four[l].len(), n + 1);
                 for (k, f) in frames.iter().enumerate() {
                     let p = f.translation.vector;
-                    for o in [&four[l][k], &plain[l][k]] {
-                        assert!((p - nalgebra::Vector3::from(*o)).abs().max() < 1e-12, "lane {l}, origin {k} of {n}");
-                    }
+                    let o = nalgebra::Vector3::from(four[l][k]);
+                    assert!((p - o).abs().max() < 1e-12, "lane {l}, origin {k} of {n}");
                 }
             }
         });

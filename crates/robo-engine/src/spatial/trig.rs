@@ -36,10 +36,6 @@ pub(crate) trait Arith {
     /// (sin, cos) of q[k] + offsets[k] for the up to four joint values in `q`, as [`sin_cos_with`] with this
     /// arithmetic gives them (see [`sin_cos_joints4`]).
     fn sin_cos_joints(q: &[f64], offsets: &[f64; 4]) -> ([f64; 4], [f64; 4]);
-
-    /// (sin, cos) of four values, as [`Arith::sin_cos_joints`] gives them; by value, so that values already
-    /// in a register are not stored and loaded back (a stalled store forward).
-    fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]);
 }
 
 /// a·b + c with two roundings: every x86-64.
@@ -57,10 +53,6 @@ impl Arith for Plain {
             (s[k], c[k]) = sin_cos_with::<Plain>(x + offsets[k]);
         }
         (s, c)
-    }
-    #[inline(always)]
-    fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        Plain::sin_cos_joints(&x, &[0.0; 4])
     }
 }
 
@@ -81,14 +73,6 @@ impl Arith for Fused {
         return unsafe { sin_cos_joints4(q, offsets) };
         #[cfg(not(target_arch = "x86_64"))]
         Plain::sin_cos_joints(q, offsets)
-    }
-    #[inline(always)]
-    fn sin_cos4(x: [f64; 4]) -> ([f64; 4], [f64; 4]) {
-        #[cfg(target_arch = "x86_64")]
-        // SAFETY: `Fused` is only used where the CPU has FMA and AVX2 (its contract)
-        return unsafe { sin_cos_lanes(std::arch::x86_64::_mm256_set_pd(x[3], x[2], x[1], x[0])) };
-        #[cfg(not(target_arch = "x86_64"))]
-        Plain::sin_cos4(x)
     }
 }
 
