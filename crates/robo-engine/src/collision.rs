@@ -1015,6 +1015,33 @@ fn voxels_near(shape: &dyn Shape, at: &Pose, size: f64, margin: f64, out: &mut V
     }
 }
 
+/// [`voxels_near`] of the capsule of `radius` from a to b, by the closed-form distance of each voxel centre
+/// from the segment (a dynamic roadmap sweeps millions of voxels through this).
+fn capsule_voxels(a: &[f64; 3], b: &[f64; 3], radius: f64, size: f64, margin: f64, out: &mut Vec<Voxel>) {
+    let reach = margin + 0.5 * size * 3f64.sqrt();
+    let within = (reach + radius) * (reach + radius);
+    let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
+    let dd = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    let inverse = if dd > 0.0 { 1.0 / dd } else { 0.0 };
+    let lo = |k: usize| ((a[k].min(b[k]) - radius - reach) / size).floor() as i32;
+    let hi = |k: usize| ((a[k].max(b[k]) + radius + reach) / size).floor() as i32;
+    let centre = |i: i32| (i as f64 + 0.5) * size;
+    for i in lo(0)..=hi(0) {
+        let x = centre(i) - a[0];
+        for j in lo(1)..=hi(1) {
+            let y = centre(j) - a[1];
+            for k in lo(2)..=hi(2) {
+                let z = centre(k) - a[2];
+                let t = ((x * d[0] + y * d[1] + z * d[2]) * inverse).clamp(0.0, 1.0);
+                let (u, v, w) = (x - t * d[0], y - t * d[1], z - t * d[2]);
+                if u * u + v * v + w * w <= within {
+                    out.push([i, j, k]);
+                }
+            }
+        }
+    }
+}
+
 /// The voxels the robot's bodies at q come within `margin` of (see [`voxels_near`]), appended to `out`.
 pub fn robot_voxels(
     robot: &Robot,
@@ -1024,6 +1051,17 @@ pub fn robot_voxels(
     margin: f64,
     out: &mut Vec<Voxel>,
 ) -> Result<(), CollisionError> {
+    if Scene::capsules(robot) {
+        if q.len() != robot.n() {
+            return Err(CollisionError::Size { expected: robot.n() });
+        }
+        let mut origins = Vec::with_capacity(robot.n() + 1);
+        fk::origins(robot, q, &mut origins);
+        for pair in origins.windows(2) {
+            capsule_voxels(&pair[0], &pair[1], radius, size, margin, out);
+        }
+        return Ok(());
+    }
     for (_, shape, at) in robot_shapes(robot, radius, q)? {
         voxels_near(shape.as_ref(), &at, size, margin, out);
     }
@@ -1278,6 +1316,31 @@ mod tests {
             }
         });
         assert!(free_seen > 20 && hit_seen > 20, "{free_seen} free, {hit_seen} in collision");
+    }
+
+    /// A link capsule's voxels in closed form are the ones parry's distance gives, on random chains.
+    #[test]
+    fn link_capsule_voxels_are_parrys() {
+        let (size, margin) = (0.05, 0.025);
+        let (mut checked, mut differ) = (0, 0);
+        crate::model::testing::on_random_chains(13, |robot, q, _, _| {
+            for radius in [0.0, 0.04] {
+                let mut fast = Vec::new();
+                robot_voxels(robot, radius, q, size, margin, &mut fast).unwrap();
+                let mut slow = Vec::new();
+                for (_, shape, at) in robot_shapes(robot, radius, q).unwrap() {
+                    voxels_near(shape.as_ref(), &at, size, margin, &mut slow);
+                }
+                fast.sort_unstable();
+                slow.sort_unstable();
+                checked += slow.len();
+                let (fs, ss): (std::collections::BTreeSet<_>, std::collections::BTreeSet<_>) =
+                    (fast.iter().collect(), slow.iter().collect());
+                differ += fs.symmetric_difference(&ss).count();
+            }
+        });
+        assert!(checked > 10_000, "{checked} voxels");
+        assert!(differ == 0, "{differ} of {checked} voxels differ");
     }
 
     #[test]
