@@ -36,13 +36,14 @@ pub(super) struct Checker<'a> {
     /// The pairs of bodies kept apart from each other (self-collision), after the bodies in each
     /// clearance vector.
     pairs: Vec<(usize, usize)>,
-    /// Buffers of the four-lane check.
+    /// The clearances of the states of a batch (up to four, checked together).
     lanes: [Vec<f64>; 4],
     qs: [Vec<f64>; 4],
     /// Buffers of the edge check, kept between edges.
     delta: Vec<f64>,
     ends: Vec<f64>,
-    /// (a queue: taken from `head` on, appended at the end; cleared per edge)
+    /// The pieces still to prove (a queue: taken from a head index on, appended at the end; cleared per
+    /// edge).
     pieces: Vec<(f64, usize, f64, usize)>,
     /// The clearances of the end of the last edge `reach` proved.
     found: Vec<f64>,

@@ -4,7 +4,8 @@ use super::nn::Index;
 use super::{distance, Checker, Clearances, Graph, Options, Path, PlanError, Problem, Sampler, Setup};
 use rand::RngExt;
 
-/// A tree of free configurations with a kd-tree over them, stored flat (a node costs no allocation).
+/// A tree of free configurations with a nearest-neighbour index over them, stored flat (a node costs no
+/// allocation).
 pub(super) struct Tree {
     /// The nodes (kept by the index).
     index: Index,
