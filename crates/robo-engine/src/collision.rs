@@ -406,10 +406,9 @@ impl<'a> Probe<'a> {
     /// The probe of a robot, its link capsules of `radius` when it has no collision shapes.
     pub fn new(robot: &'a Robot, radius: f64) -> Probe<'a> {
         let links = robot.links();
-        let mut shapes = links.iter().flat_map(|l| &l.collision);
-        let form = if shapes.clone().next().is_none() {
+        let form = if Scene::capsules(robot) {
             Form::Capsules
-        } else if shapes.all(|c| matches!(c.shape, LinkShape::Sphere { .. })) {
+        } else if links.iter().flat_map(|l| &l.collision).all(|c| matches!(c.shape, LinkShape::Sphere { .. })) {
             let mut spheres = Vec::new();
             let bodies: Vec<(usize, std::ops::Range<usize>)> = bodies(robot)
                 .into_iter()

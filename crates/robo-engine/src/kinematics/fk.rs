@@ -236,10 +236,11 @@ fn origins_body<A: Arith>(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
 
 /// [`origins`] of four configurations at once, each value of the walk four lanes wide (lane l is `qs[l]`),
 /// as VAMP batches its FK: one four-lane sin/cos per joint and every product for all four. The lanes get the
-/// same numbers [`origins`] gives each configuration. Each `qs[l]` must have one entry per joint.
+/// same numbers [`origins`] gives each configuration. Each `qs[l]` should have one entry per joint (a
+/// shorter one walks as far as [`origins`] does).
 pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
     #[cfg(target_arch = "x86_64")]
-    if has_fma() {
+    if has_fma() && qs.iter().all(|q| q.len() >= robot.n()) {
         let b = robot.base.translation.vector;
         for o in out.iter_mut() {
             o.clear();
@@ -249,7 +250,7 @@ pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
         unsafe { origins4_fused(robot, qs, out) };
         return;
     }
-    // without AVX2, one configuration after the other
+    // without AVX2 (or with a short configuration), one configuration after the other
     for (q, o) in qs.iter().zip(out.iter_mut()) {
         origins(robot, q, o);
     }
@@ -431,6 +432,12 @@ mod tests {
             let qs = [q, qd, qdd, fourth.as_slice()];
             let mut four: [Vec<[f64; 3]>; 4] = Default::default();
             origins4(robot, qs, &mut four);
+            // a short configuration (a caller's mistake) walks as far as the one-configuration walk does
+            let mut short: [Vec<[f64; 3]>; 4] = Default::default();
+            origins4(robot, [q, &q[..n - 1], qdd, q], &mut short);
+            let mut one = Vec::new();
+            origins(robot, &q[..n - 1], &mut one);
+            assert_eq!(short[1], one, "short lane of {n}");
             for l in 0..4 {
                 let frames = frames(robot, qs[l]).unwrap();
                 let mut one = Vec::new();

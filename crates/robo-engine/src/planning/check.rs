@@ -148,11 +148,7 @@ impl<'a> Checker<'a> {
     /// The clearance of the robot from the obstacles at q (0 when touching or penetrating), not counted as
     /// a check.
     pub fn clearance(&mut self, q: &[f64]) -> Result<f64, PlanError> {
-        let mut out = std::mem::take(&mut self.found);
-        let free = self.probe.clearances(&self.scene, q, &mut out).map_err(PlanError::Collision)?;
-        let c = if free { out.iter().fold(f64::INFINITY, |m, d| m.min(*d)) } else { 0.0 };
-        self.found = out;
-        Ok(c)
+        self.probe.clearance(&self.scene, q).map_err(PlanError::Collision)
     }
 
     /// Spends steps of the caller's budget on work that is not a collision check (a projection step).

@@ -285,7 +285,15 @@ impl<'a> Setup<'a> {
 
     /// A uniform sample of the box.
     fn uniform(&mut self) -> Vec<f64> {
-        self.bounds.iter().map(|(lo, hi)| self.rng.random_range(*lo..=*hi)).collect()
+        let mut q = Vec::with_capacity(self.bounds.len());
+        self.uniform_into(&mut q);
+        q
+    }
+
+    /// [`Setup::uniform`] into a buffer.
+    fn uniform_into(&mut self, q: &mut Vec<f64>) {
+        q.clear();
+        q.extend(self.bounds.iter().map(|(lo, hi)| self.rng.random_range(*lo..=*hi)));
     }
 
     /// A sample by the sampler (the dynamic domain filters later, by the tree).
@@ -299,10 +307,7 @@ impl<'a> Setup<'a> {
     fn sample_into(&mut self, q: &mut Vec<f64>) -> Result<(), PlanError> {
         match self.sampler {
             Sampler::Bridge { sigma } => *q = self.bridge(sigma)?,
-            Sampler::Uniform | Sampler::DynamicDomain { .. } => {
-                q.clear();
-                q.extend(self.bounds.iter().map(|(lo, hi)| self.rng.random_range(*lo..=*hi)));
-            }
+            Sampler::Uniform | Sampler::DynamicDomain { .. } => self.uniform_into(q),
         }
         Ok(())
     }
