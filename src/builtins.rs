@@ -322,6 +322,42 @@ pub fn lookup(name: &str) -> Option<&'static Builtin> {
 
 pub use crate::value::{constant, CONSTANTS};
 
+/// A builtin's fast entry: its common positional form, on the arguments borrowed where they are bound (angle
+/// tags still on them). It returns exactly what the builtin's function returns for the same plain arguments,
+/// or `None` where it does not decide (another type, a size to check, a value outside the domain, a
+/// warning to give); the call then takes the general path, which gives every diagnostic. The evaluator uses
+/// it when every argument is a name (see `Interp::call_fast`): no argument is copied and no [`Call`] is built.
+pub type FastFn = fn(&[&Value]) -> Option<Value>;
+
+/// The fast entry of the builtin at `index` in [`all`], if it has one.
+#[inline]
+pub fn fast(index: usize) -> Option<FastFn> {
+    static FAST: OnceLock<Vec<Option<FastFn>>> = OnceLock::new();
+    let table = FAST.get_or_init(|| {
+        let entries: HashMap<&str, FastFn> = math::FAST.iter().chain(kinematics::FAST).copied().collect();
+        all().iter().map(|b| entries.get(b.name).copied()).collect()
+    });
+    table.get(index).copied().flatten()
+}
+
+/// An argument of a fast entry as a number (an angle too).
+fn fast_num(v: &Value) -> Option<f64> {
+    match v {
+        Value::Num(x) | Value::Angle(x) => Some(*x),
+        _ => None,
+    }
+}
+
+/// An argument of a fast entry as a robot with numeric cells and a joint vector of its length.
+fn fast_robot_q<'a>(r: &'a Value, q: &'a Value) -> Option<(&'a crate::value::RobotValue, &'a [f64])> {
+    match (r, q) {
+        (Value::Robot(r), Value::Vector(q) | Value::Angles(q)) if r.symbolic.is_none() && q.len() == r.robot.n() => {
+            Some((r, q.as_slice()))
+        }
+        _ => None,
+    }
+}
+
 /// The builtin a value refers to.
 pub fn get(id: BuiltinId) -> &'static Builtin {
     all()[id.index as usize]

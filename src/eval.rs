@@ -189,6 +189,13 @@ fn next_globals_version() -> u64 {
     GLOBALS_VERSION.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
+/// Where a name is bound: its index in `Interp::locals` or `Interp::globals`.
+#[derive(Clone, Copy)]
+enum Binding {
+    Local(usize),
+    Global(usize),
+}
+
 /// A name's memo (`Memo::at`): the tag in the top two bits, the slot or version below.
 const MEMO_GLOBAL: u64 = 1 << 62;
 const MEMO_NOT_GLOBAL: u64 = 2 << 62;
@@ -241,16 +248,37 @@ impl Interp {
         } else if m == MEMO_NOT_GLOBAL | (self.globals_version & MEMO_VALUE) {
             return None;
         }
-        match self.globals.iter().rposition(|(n, _)| same(n, name)) {
-            Some(i) => {
-                memo.at.set(MEMO_GLOBAL | i as u64);
-                Some(&self.globals[i].1)
-            }
-            None => {
-                memo.at.set(MEMO_NOT_GLOBAL | (self.globals_version & MEMO_VALUE));
-                None
-            }
+        self.find_global(name, memo).map(|i| &self.globals[i].1)
+    }
+
+    /// Where `name` is bound, using and updating `memo` (what [`Interp::lookup_memo`] reads, as a place).
+    #[inline]
+    fn binding(&self, name: &Rc<str>, memo: &Memo) -> Option<Binding> {
+        if let Some(i) = self.locals[self.frame..].iter().rposition(|(n, _)| same(n, name)) {
+            return Some(Binding::Local(self.frame + i));
         }
+        let m = memo.at.get();
+        if m & !MEMO_VALUE == MEMO_GLOBAL {
+            // names in `globals` are unique, so the slot still holding this name is its binding
+            let i = (m & MEMO_VALUE) as usize;
+            if self.globals.get(i).is_some_and(|(n, _)| same(n, name)) {
+                return Some(Binding::Global(i));
+            }
+        } else if m == MEMO_NOT_GLOBAL | (self.globals_version & MEMO_VALUE) {
+            return None;
+        }
+        self.find_global(name, memo).map(Binding::Global)
+    }
+
+    /// The slot of a global `name` by a search, remembered in `memo`.
+    #[inline(never)]
+    fn find_global(&self, name: &Rc<str>, memo: &Memo) -> Option<usize> {
+        let i = self.globals.iter().rposition(|(n, _)| same(n, name));
+        memo.at.set(match i {
+            Some(i) => MEMO_GLOBAL | i as u64,
+            None => MEMO_NOT_GLOBAL | (self.globals_version & MEMO_VALUE),
+        });
+        i
     }
 
     /// The value bound to a top-level name.
@@ -281,24 +309,26 @@ impl Interp {
         }
     }
 
-    fn assign(&mut self, name: &Ident, value: Value) -> Flow<()> {
-        for (n, v) in self.locals[self.frame..].iter_mut().rev() {
-            if same(n, &name.name) {
-                *v = value;
-                return Ok(());
-            }
+    fn assign(&mut self, name: &Ident, memo: &Memo, value: Value) -> Flow<()> {
+        match self.binding(&name.name, memo) {
+            Some(Binding::Local(i)) => self.locals[i].1 = value,
+            Some(Binding::Global(i)) => self.globals[i].1 = value,
+            None => return Err(unbound(name)),
         }
-        for (n, v) in self.globals.iter_mut().rev() {
-            if same(n, &name.name) {
-                *v = value;
-                return Ok(());
-            }
-        }
-        Err(Diag::error("robo::name::unbound", format!("`{}` is not bound", name.name), name.span, "assigned here")
-            .with_help(format!("bind it first with `let {} = …`", name.name))
-            .into())
+        Ok(())
     }
+}
 
+/// Assigning to a name that is not bound.
+#[cold]
+fn unbound(name: &Ident) -> Stop {
+    Stop::from(
+        Diag::error("robo::name::unbound", format!("`{}` is not bound", name.name), name.span, "assigned here")
+            .with_help(format!("bind it first with `let {} = …`", name.name)),
+    )
+}
+
+impl Interp {
     /// Runs the statements of a program at the top level.
     pub fn run(&mut self, program: &Program, host: &mut dyn Host) -> Flow<()> {
         if self.depth == 0 && self.locals.is_empty() {
@@ -326,9 +356,9 @@ impl Interp {
                 let v = self.eval(value, host)?;
                 self.bind(&name.name, v, top);
             }
-            Stmt::Assign { name, value, .. } => {
+            Stmt::Assign { name, value, memo, .. } => {
                 let v = self.eval(value, host)?;
-                self.assign(name, v)?;
+                self.assign(name, memo, v)?;
             }
             Stmt::Fn(def) => self.bind(&def.name.name, Value::Func(def.clone()), top),
             Stmt::World(def) => {
@@ -729,6 +759,11 @@ impl Interp {
     }
 
     /// Evaluates an expression.
+    ///
+    /// Inlined into each caller: literals and names, the leaves of every expression, are read here, and
+    /// the other kinds are one call away (each kind its own function, so that no frame is larger than its
+    /// kind needs).
+    #[inline(always)]
     pub fn eval(&mut self, expr: &Expr, host: &mut dyn Host) -> Flow<Value> {
         match &expr.kind {
             // an angle literal carries the angle tag at run time
@@ -744,6 +779,7 @@ impl Interp {
     }
 
     /// `lhs op rhs`.
+    #[inline(never)]
     fn binary(
         &mut self,
         expr: &Expr,
@@ -766,6 +802,19 @@ impl Interp {
         }
         let a = self.eval(lhs, host)?;
         let b = self.eval(rhs, host)?;
+        // plain numbers, the common case, without the operator table (a result that is not finite goes
+        // through it for its diagnostic)
+        if let (Value::Num(x), Value::Num(y)) = (&a, &b) {
+            let r = match op {
+                BinOp::Add => x + y,
+                BinOp::Sub => x - y,
+                BinOp::Mul => x * y,
+                _ => f64::NAN,
+            };
+            if r.is_finite() {
+                return Ok(Value::Num(r));
+            }
+        }
         if *op == BinOp::Mul {
             self.caps.check_size(ops::product_elements(&a, &b), *op_span)?;
         }
@@ -776,12 +825,16 @@ impl Interp {
     }
 
     /// `target[indices]`.
+    #[inline(never)]
     fn index(&mut self, expr: &Expr, target: &Expr, indices: &[IndexArg], host: &mut dyn Host) -> Flow<Value> {
         let t = match (&target.kind, indices) {
             (ExprKind::Field { target: inner, name }, [IndexArg::At(e)]) => {
                 let t = self.eval(inner, host)?;
-                if let (Value::Pose(p), "p" | "t") = (&t, &*name.name) {
+                if let (Value::Pose(p), [b'p' | b't']) = (&t, name.name.as_bytes()) {
                     let i = self.eval(e, host)?.plain();
+                    if let Value::Num(k @ (1.0 | 2.0 | 3.0)) = i {
+                        return Ok(Value::Num(p.translation.vector[k as usize - 1]));
+                    }
                     return Ok(place::position_entry(p, &i, e.span)?);
                 }
                 let angle = matches!(t, Value::Angles(_));
@@ -888,10 +941,17 @@ impl Interp {
         r
     }
 
+    #[inline(always)]
     fn name(&self, name: &Rc<str>, memo: &Memo, span: Span) -> Flow<Value> {
         if let Some(v) = self.lookup_memo(name, memo) {
-            return Ok(v.clone());
+            return Ok(v.share());
         }
+        self.name_unbound(name, span)
+    }
+
+    /// A name that is no variable: a constant, a builtin as a value, or an error.
+    #[inline(never)]
+    fn name_unbound(&self, name: &Rc<str>, span: Span) -> Flow<Value> {
         if let Some(c) = builtins::constant(name) {
             return Ok(Value::Num(c));
         }
@@ -901,12 +961,18 @@ impl Interp {
         Err(Diag::error("robo::name::unknown", format!("unknown name `{name}`"), span, "not defined").into())
     }
 
+    #[inline(never)]
     fn call(&mut self, callee: &Expr, args: &[Arg], memo: &Memo, span: Span, host: &mut dyn Host) -> Flow<Value> {
         let f = match &callee.kind {
             ExprKind::Name(n) => match self.lookup_memo(n, &callee.memo) {
                 Some(v) => v.clone(),
                 None => match builtin_memo(n, memo) {
-                    Some(b) => return self.call_builtin(b, args, Some(memo), span, host),
+                    Some((b, index)) => {
+                        if let Some(v) = builtins::fast(index).and_then(|f| self.call_fast(b, f, args)) {
+                            return Ok(v);
+                        }
+                        return self.call_builtin(b, args, Some(memo), span, host);
+                    }
                     None => self.name(n, &callee.memo, callee.span)?,
                 },
             },
@@ -1124,6 +1190,37 @@ impl Interp {
         }
     }
 
+    /// Calls builtin `b` through its fast entry `fast` when every argument is a bound name given by position:
+    /// the arguments are borrowed where they are bound, no [`Call`] is built. `None` when that does not
+    /// apply (another kind of argument, or the entry did not decide, or the result is not finite): the
+    /// call then takes the general path, which reads the names again (reading has no effects) and gives
+    /// the diagnostics.
+    #[inline]
+    fn call_fast(&self, b: &'static Builtin, fast: builtins::FastFn, args: &[Arg]) -> Option<Value> {
+        let bound = |a: &Arg| match (&a.name, &a.value.kind) {
+            (None, ExprKind::Name(n)) => self.lookup_memo(n, &a.value.memo),
+            _ => None,
+        };
+        let (v, angle_args) = match args {
+            [a] => {
+                let x = bound(a)?;
+                (fast(&[x])?, x.is_angle())
+            }
+            [a, b] => {
+                let (x, y) = (bound(a)?, bound(b)?);
+                (fast(&[x, y])?, x.is_angle() || y.is_angle())
+            }
+            [a, b, c] => {
+                let (x, y, z) = (bound(a)?, bound(b)?, bound(c)?);
+                (fast(&[x, y, z])?, x.is_angle() || y.is_angle() || z.is_angle())
+            }
+            _ => return None,
+        };
+        let v = v.angle_if(b.returns.angle || (b.returns.keeps_angle && angle_args));
+        v.is_finite().then_some(v)
+    }
+
+    /// Calls builtin `b` with the arguments of a call site (`memo` is the site's memo, when it has one).
     fn call_builtin(
         &mut self,
         b: &'static Builtin,
@@ -1132,13 +1229,19 @@ impl Interp {
         span: Span,
         host: &mut dyn Host,
     ) -> Flow<Value> {
-        let mut values = self.spare_values.pop().unwrap_or_default();
-        let r = self.call_builtin_with(b, args, memo, span, host, &mut values);
-        values.clear();
-        self.spare_values.push(values);
+        let mut params = self.spare_args.pop().unwrap_or_default();
+        let r = self.call_builtin_with(b, args, memo, span, host, &mut params);
+        params.clear();
+        self.spare_args.push(params);
         r
     }
 
+    /// [`Interp::call_builtin`] with an empty buffer for the parameters.
+    ///
+    /// A call site remembers the form its last argument types chose and the parameter slot of each argument
+    /// (the form depends only on the types: arity and keywords are fixed at a call site). When that form
+    /// takes no variadic or keyword parameters, the arguments are evaluated straight into their slots; if
+    /// their types differ from the remembered ones, they go back in order and the form is chosen again.
     fn call_builtin_with(
         &mut self,
         b: &'static Builtin,
@@ -1146,107 +1249,132 @@ impl Interp {
         memo: Option<&Memo>,
         span: Span,
         host: &mut dyn Host,
-        values: &mut Vec<Value>,
+        params: &mut Vec<Option<(Value, Span)>>,
     ) -> Flow<Value> {
         let mut angle_args = false;
-        for a in args {
-            // builtins compute with plain numbers; the result is tagged by the builtin's entry below
-            let v = match &a.value.kind {
-                // a name is the common argument: read it without a round through `eval`
-                ExprKind::Name(n) => self.name(n, &a.value.memo, a.value.span)?,
-                _ => self.eval(&a.value, host)?,
-            };
-            angle_args |= v.is_angle();
-            values.push(v.plain());
+        if let Some((f, packed)) = memo.map(|m| (m.form.get(), m.slots.get())).filter(|(f, _)| f & FORM_PLAIN != 0) {
+            let form = (f >> 48) as usize & 0xff;
+            params.extend((0..b.forms[form].len()).map(|_| None));
+            let mut signature = 1 << 63;
+            for (i, a) in args.iter().enumerate() {
+                let v = self.eval(&a.value, host)?;
+                angle_args |= v.is_angle();
+                let v = v.plain();
+                signature |= (v.ty() as u64) << (6 * i);
+                params[(packed >> (8 * i)) as usize & 0xff] = Some((v, arg_span(a)));
+            }
+            if f & FORM_SIGNATURE == signature {
+                return self.call_form(b, span, host, params, Vec::new(), Vec::new(), angle_args, form);
+            }
+            // other types than last time: the values in argument order, for choosing the form again
+            let mut values = self.spare_values.pop().unwrap_or_default();
+            values.extend(
+                (0..args.len()).filter_map(|i| params[(packed >> (8 * i)) as usize & 0xff].take()).map(|p| p.0),
+            );
+            params.clear();
+            let r = self.choose_form(b, args, memo, span, host, params, &mut values, angle_args);
+            values.clear();
+            self.spare_values.push(values);
+            return r;
         }
+        let mut values = self.spare_values.pop().unwrap_or_default();
+        let r = (|| {
+            for a in args {
+                // builtins compute with plain numbers; the result is tagged by the builtin's entry below
+                let v = self.eval(&a.value, host)?;
+                angle_args |= v.is_angle();
+                values.push(v.plain());
+            }
+            self.choose_form(b, args, memo, span, host, params, &mut values, angle_args)
+        })();
+        values.clear();
+        self.spare_values.push(values);
+        r
+    }
+
+    /// Chooses the form of builtin `b` for the argument `values` (remembered in the call site's `memo`), sorts
+    /// them into its parameters and calls it.
+    #[allow(clippy::too_many_arguments)]
+    fn choose_form(
+        &mut self,
+        b: &'static Builtin,
+        args: &[Arg],
+        memo: Option<&Memo>,
+        span: Span,
+        host: &mut dyn Host,
+        params: &mut Vec<Option<(Value, Span)>>,
+        values: &mut Vec<Value>,
+        angle_args: bool,
+    ) -> Flow<Value> {
         let kw = |i: usize| args[i].name.as_ref().map(|n| &*n.name);
-        let arg_span = |a: &Arg| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span);
-        // the form depends only on the argument types (arity and keywords are fixed at a call site), so a
-        // call site remembers the form its last argument types chose
-        let signature = memo.and_then(|_| type_signature(values));
-        let remembered = memo.zip(signature).and_then(|(m, sig)| {
-            let f = m.form.get();
-            (f & FORM_SIGNATURE == sig).then(|| ((f >> 48) as usize & 0xff, m.slots.get()))
-        });
-        if let Some((form, packed)) = remembered {
-            let mut slots = [0; 8];
-            for (i, s) in slots.iter_mut().enumerate().take(args.len()) {
-                *s = (packed >> (8 * i)) as usize & 0xff;
-            }
-            return self.call_form(b, args, span, host, values, angle_args, form, &slots[..args.len()]);
-        }
-        match args::select_typed(b, args.len(), &kw, &|i| Some(values[i].ty())) {
-            args::Selection::Form(form, slots) => {
-                if let (Some(m), Some(sig), Some(packed), true) = (memo, signature, pack_slots(&slots), form < 256) {
-                    m.form.set(sig | (form as u64) << 48);
-                    m.slots.set(packed);
-                }
-                self.call_form(b, args, span, host, values, angle_args, form, &slots)
-            }
+        let (form, slots) = match args::select_typed(b, args.len(), &kw, &|i| Some(values[i].ty())) {
+            args::Selection::Form(form, slots) => (form, slots),
             args::Selection::Type { form, arg, param } => {
-                Err(args::type_error_diag(b, form, param, values[arg].ty(), arg_span(&args[arg])).into())
+                return Err(args::type_error_diag(b, form, param, values[arg].ty(), arg_span(&args[arg])).into())
             }
             args::Selection::Args(e) => {
                 let spans: Vec<Span> = args.iter().map(arg_span).collect();
                 let kws: Vec<Option<&str>> = (0..args.len()).map(kw).collect();
-                Err(args::arg_error_diag(b, &e, span, &spans, &kws).into())
+                return Err(args::arg_error_diag(b, &e, span, &spans, &kws).into());
+            }
+        };
+        let signature = type_signature(values);
+        let params_of = &b.forms[form];
+        params.resize_with(params_of.len(), || None);
+        let mut rest = Vec::new();
+        let mut named = Vec::new();
+        let mut plain = true;
+        for ((v, a), &slot) in values.drain(..).zip(args).zip(&slots) {
+            if let (true, Some(n)) = (params_of[slot].keywords, &a.name) {
+                named.push((n.name.clone(), v, arg_span(a)));
+                plain = false;
+            } else if params_of[slot].variadic {
+                rest.push((v, arg_span(a)));
+                plain = false;
+            } else {
+                params[slot] = Some((v, arg_span(a)));
             }
         }
+        if let (Some(m), true, Some(sig), Some(packed), true) = (memo, plain, signature, pack_slots(&slots), form < 256)
+        {
+            m.form.set(sig | FORM_PLAIN | (form as u64) << 48);
+            m.slots.set(packed);
+        }
+        self.call_form(b, span, host, params, rest, named, angle_args, form)
     }
 
-    /// Calls builtin `b` in form `form`, argument `i` filling parameter `slots[i]`.
+    /// Calls builtin `b` in form `form` with its parameters filled in.
     #[allow(clippy::too_many_arguments)]
     fn call_form(
         &mut self,
         b: &'static Builtin,
-        args: &[Arg],
         span: Span,
         host: &mut dyn Host,
-        values: &[Value],
+        params: &mut Vec<Option<(Value, Span)>>,
+        rest: Vec<(Value, Span)>,
+        named: Vec<(Rc<str>, Value, Span)>,
         angle_args: bool,
         form: usize,
-        slots: &[usize],
     ) -> Flow<Value> {
-        let arg_span = |a: &Arg| a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span);
-        let n_params = b.forms[form].len();
-        // the inputs stay here (values are shared, so the copies are cheap): when a result overflows, their
-        // magnitudes name the one that made it
-        let mut call_args = self.spare_args.pop().unwrap_or_default();
-        call_args.extend(std::iter::repeat_with(|| None).take(n_params));
-        let mut rest = Vec::new();
-        let mut named = Vec::new();
-        for ((v, a), &slot) in values.iter().zip(args).zip(slots) {
-            if let (true, Some(n)) = (b.forms[form][slot].keywords, &a.name) {
-                named.push((n.name.clone(), v.clone(), arg_span(a)));
-            } else if b.forms[form][slot].variadic {
-                rest.push((v.clone(), arg_span(a)));
-            } else {
-                call_args[slot] = Some((v.clone(), arg_span(a)));
-            }
-        }
         let mut warnings = Vec::new();
         let dir = self.dir_of(span.file, host);
         let caps = self.caps.clone();
-        let result = {
-            let mut apply = |f: &Value, values: Vec<Value>, sp: Span| self.apply(f, values, sp, &mut *host);
-            let mut call = Call {
-                builtin: b,
-                span,
-                form,
-                args: call_args,
-                rest,
-                named,
-                warnings: &mut warnings,
-                dir,
-                caps: caps.clone(),
-                apply: Some(&mut apply),
-            };
-            let r = (b.func)(&mut call);
-            let mut spare = std::mem::take(&mut call.args);
-            spare.clear();
-            self.spare_args.push(spare);
-            r
+        let mut apply = |f: &Value, values: Vec<Value>, sp: Span| self.apply(f, values, sp, &mut *host);
+        let mut call = Call {
+            builtin: b,
+            span,
+            form,
+            args: std::mem::take(params),
+            rest,
+            named,
+            warnings: &mut warnings,
+            dir,
+            caps,
+            apply: Some(&mut apply),
         };
+        let result = (b.func)(&mut call);
+        *params = std::mem::take(&mut call.args);
+        let (rest, named) = (call.rest, call.named);
         for w in warnings {
             host.output().warning(&w);
         }
@@ -1255,36 +1383,47 @@ impl Interp {
         if v.is_finite() {
             return Ok(v);
         }
-        let magnitudes: Vec<(Span, f64, f64)> = values
-            .iter()
-            .zip(args)
-            .map(|(v, a)| {
+        // the inputs are still here: their magnitudes name the one that made the result overflow
+        let inputs = params.iter().flatten().map(|(v, s)| (v, *s));
+        let inputs = inputs.chain(rest.iter().map(|(v, s)| (v, *s))).chain(named.iter().map(|(_, v, s)| (v, *s)));
+        let magnitudes: Vec<(Span, f64, f64)> = inputs
+            .map(|(v, s)| {
                 let (big, small) = magnitudes(v);
-                (arg_span(a), big, small)
+                (s, big, small)
             })
             .collect();
         Err(not_finite_call(b.name, span, &magnitudes).into())
     }
 }
 
+/// The span of a call's argument, its keyword included.
+fn arg_span(a: &Arg) -> Span {
+    a.name.as_ref().map(|n| n.span.to(a.value.span)).unwrap_or(a.value.span)
+}
+
 /// The builtin a call's callee `name` names, remembered in the call's memo (`Memo::at`: its index + 1,
 /// or `u64::MAX` for none).
 #[inline]
-fn builtin_memo(name: &str, memo: &Memo) -> Option<&'static Builtin> {
+fn builtin_memo(name: &str, memo: &Memo) -> Option<(&'static Builtin, usize)> {
     match memo.at.get() {
         0 => {
             let b = builtins::lookup(name);
-            memo.at.set(b.map_or(u64::MAX, |b| builtins::id(b).index as u64 + 1));
-            b
+            let index = b.map(|b| builtins::id(b).index as usize);
+            memo.at.set(index.map_or(u64::MAX, |i| i as u64 + 1));
+            b.zip(index)
         }
         u64::MAX => None,
-        i => Some(builtins::all()[(i - 1) as usize]),
+        i => Some((builtins::all()[(i - 1) as usize], (i - 1) as usize)),
     }
 }
 
-/// A call's memo of its form (`Memo::form`): bit 63 set, the form in bits 48–55, six bits of type per
-/// argument below.
+/// A call's memo of its form (`Memo::form`): bit 63 set, [`FORM_PLAIN`], the form in bits 48–55, six bits of
+/// type per argument below.
 const FORM_SIGNATURE: u64 = (1 << 63) | ((1 << 48) - 1);
+
+/// Set in a call's memo when its form was chosen (and its arguments fill plain parameters, none variadic or
+/// keywords): only then is the memo read.
+const FORM_PLAIN: u64 = 1 << 56;
 
 // six bits hold every type (`Complex` is the last)
 const _: () = assert!((crate::value::Type::Complex as u64) < 64);
@@ -1384,14 +1523,22 @@ fn not_finite_move(callee: Span, t: f64) -> Diag {
     )
 }
 
+#[inline]
 fn finite(v: Value, span: Span) -> Flow<Value> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(Diag::error("robo::math::not_finite", "the result is not a finite number", span, "gives NaN or infinity")
-            .with_help("look for a division by a tiny number or an overflow")
-            .into())
+        Err(not_finite(span))
     }
+}
+
+#[cold]
+#[inline(never)]
+fn not_finite(span: Span) -> Stop {
+    Stop::from(
+        Diag::error("robo::math::not_finite", "the result is not a finite number", span, "gives NaN or infinity")
+            .with_help("look for a division by a tiny number or an overflow"),
+    )
 }
 
 fn op_diag(e: ops::OpError, span: Span) -> Diag {

@@ -318,6 +318,21 @@ impl Value {
         matches!(self, Value::Angle(_) | Value::Angles(_))
     }
 
+    /// A copy of the value (its payload shared), inlined for the kinds a script reads most (numbers, vectors,
+    /// robots, poses); the others through `clone`.
+    #[inline(always)]
+    pub fn share(&self) -> Value {
+        match self {
+            Value::Num(x) => Value::Num(*x),
+            Value::Angle(x) => Value::Angle(*x),
+            Value::Vector(v) => Value::Vector(v.clone()),
+            Value::Angles(v) => Value::Angles(v.clone()),
+            Value::Robot(r) => Value::Robot(r.clone()),
+            Value::Pose(p) => Value::Pose(p.clone()),
+            other => other.clone(),
+        }
+    }
+
     /// The value without its angle tag, lists included: what builtins and operators compute with.
     #[inline]
     pub fn plain(self) -> Value {
@@ -378,14 +393,23 @@ impl Value {
     }
 
     /// Whether every number inside is finite (no NaN or infinity).
+    #[inline]
     pub fn is_finite(&self) -> bool {
         match self {
             Value::Num(x) | Value::Angle(x) => x.is_finite(),
-            Value::Vector(v) | Value::Angles(v) => all_finite(v.iter()),
-            Value::Matrix(m) => all_finite(m.iter()),
-            Value::Rotation(r) => all_finite(r.matrix().iter()),
-            Value::Pose(p) => all_finite(p.rotation.matrix().iter().chain(p.translation.vector.iter())),
-            Value::Quat(q) => all_finite(q.coords.iter()),
+            Value::Vector(v) | Value::Angles(v) => all_finite(v.as_slice()),
+            Value::Pose(p) => all_finite(p.rotation.matrix().as_slice()) && all_finite(p.translation.vector.as_slice()),
+            _ => self.is_finite_other(),
+        }
+    }
+
+    #[inline(never)]
+    fn is_finite_other(&self) -> bool {
+        match self {
+            Value::Num(_) | Value::Angle(_) | Value::Vector(_) | Value::Angles(_) | Value::Pose(_) => self.is_finite(),
+            Value::Matrix(m) => all_finite(m.as_slice()),
+            Value::Rotation(r) => all_finite(r.matrix().as_slice()),
+            Value::Quat(q) => all_finite(q.coords.as_slice()),
             Value::DualQuat(d) => d.real.coords.iter().chain(d.dual.coords.iter()).all(|x| x.is_finite()),
             Value::List(items) => items.iter().all(Value::is_finite),
             Value::Range(r) => r.iter().all(|x| x.is_finite()),
@@ -413,8 +437,19 @@ impl Value {
 }
 
 /// Whether every number is finite, without a branch per number.
-fn all_finite<'a>(xs: impl Iterator<Item = &'a f64>) -> bool {
-    xs.fold(true, |all, x| all & x.is_finite())
+/// Whether every number is finite. x·0 is 0 for a finite x and NaN for the others: four sums of those keep
+/// the loop free of branches, and they cannot overflow.
+#[inline]
+fn all_finite(xs: &[f64]) -> bool {
+    let mut sums = [0.0f64; 4];
+    let mut chunks = xs.chunks_exact(4);
+    for c in &mut chunks {
+        for k in 0..4 {
+            sums[k] += c[k] * 0.0;
+        }
+    }
+    let tail: f64 = chunks.remainder().iter().map(|x| x * 0.0).sum();
+    (sums[0] + sums[1]) + (sums[2] + sums[3]) + tail == 0.0
 }
 
 // Payloads larger than two words are behind an `Rc` (ranges and complex numbers too), so a value is three

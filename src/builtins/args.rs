@@ -359,20 +359,24 @@ impl Call<'_> {
     }
 
     /// Whether argument `i` was given.
+    #[inline]
     pub fn has(&self, i: usize) -> bool {
         self.args.get(i).is_some_and(|a| a.is_some())
     }
 
     /// The raw value of argument `i`.
+    #[inline]
     pub fn value(&self, i: usize) -> Result<&Value, Diag> {
         match self.args.get(i).and_then(|a| a.as_ref()) {
             Some((v, _)) => Ok(v),
-            None => Err(self.error(
-                "robo::call::missing",
-                format!("`{}` needs `{}`", self.builtin.name, self.param(i).name),
-                "",
-            )),
+            None => Err(self.missing(i)),
         }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn missing(&self, i: usize) -> Diag {
+        self.error("robo::call::missing", format!("`{}` needs `{}`", self.builtin.name, self.param(i).name), "")
     }
 
     /// Argument `i` as a number.
@@ -546,7 +550,15 @@ impl Call<'_> {
 
     /// Argument `i` as a robot with numbers in every cell (what numeric algorithms need).
     pub fn robot(&self, i: usize) -> Result<Rc<crate::value::RobotValue>, Diag> {
-        let r = self.robot_any(i)?;
+        self.robot_ref(i).cloned()
+    }
+
+    /// Argument `i` as a robot with numeric cells, borrowed (see [`Call::robot`]).
+    pub fn robot_ref(&self, i: usize) -> Result<&Rc<crate::value::RobotValue>, Diag> {
+        let r = match self.value(i)? {
+            Value::Robot(r) => r,
+            v => return Err(self.type_error(i, v)),
+        };
         if let Some(cells) = &r.symbolic {
             let names: Vec<String> = cells.symbols().iter().map(|n| n.to_string()).collect();
             return Err(self

@@ -22,13 +22,29 @@ fn fk_fn(c: &mut Call) -> Result<Value, Diag> {
     if c.form == 1 {
         return super::symbolic::fk_symbolic(c, 1);
     }
-    let r = c.robot(0)?;
-    let q = c.joints_ref(1, &r)?;
+    let r = c.robot_ref(0)?;
+    let q = c.joints_ref(1, r)?;
     if let Some(k) = frame_arg(c, 2, r.robot.n())? {
         return Ok(pose_value(fk::frame(&r.robot, q, k).map_err(|e| c.error(e_code(), format!("{e:?}"), ""))?));
     }
     Ok(pose_value(fk::fk_unchecked(&r.robot, q)))
 }
+
+fn fk_fast(args: &[&Value]) -> Option<Value> {
+    let [r, q] = args else { return None };
+    let (r, q) = super::fast_robot_q(r, q)?;
+    Some(pose_value(fk::fk_unchecked(&r.robot, q)))
+}
+
+fn jacobian_fast(args: &[&Value]) -> Option<Value> {
+    let [r, q] = args else { return None };
+    let (r, q) = super::fast_robot_q(r, q)?;
+    let j = jacobian::jacobian(&r.robot, q, JacobianFrame::World).ok()?;
+    Some(Value::matrix(DMatrix::from_column_slice(6, r.robot.n(), j.as_slice())))
+}
+
+/// The fast entries of the kinematics builtins (see [`super::FastFn`]).
+pub static FAST: &[(&str, super::FastFn)] = &[("fk", fk_fast), ("jacobian", jacobian_fast)];
 
 /// The `frame:` argument at `i`, a frame number 0..=n (0 is the base), if given.
 pub(super) fn frame_arg(c: &Call, i: usize, n: usize) -> Result<Option<usize>, Diag> {

@@ -74,28 +74,63 @@ fn map(c: &mut Call, f: fn(f64) -> f64, domain: Domain) -> Result<Value, Diag> {
     }
 }
 
+/// [`map`] of one number, as a fast entry (`None` outside the domain: the general path reports it).
+fn map_number(args: &[&Value], f: fn(f64) -> f64, domain: Domain) -> Option<Value> {
+    let [x] = args else { return None };
+    let x = super::fast_num(x)?;
+    domain.is_none_or(|(ok, _)| ok(x)).then(|| Value::Num(f(x)))
+}
+
+/// An elementwise builtin and its fast entry for one number.
 macro_rules! elementwise {
-    ($fname:ident, $f:expr, $domain:expr) => {
+    ($fname:ident, $fast:ident, $f:expr, $domain:expr) => {
         fn $fname(c: &mut Call) -> Result<Value, Diag> {
             map(c, $f, $domain)
+        }
+        fn $fast(args: &[&Value]) -> Option<Value> {
+            map_number(args, $f, $domain)
         }
     };
 }
 
-elementwise!(sin, f64::sin, None);
-elementwise!(cos, f64::cos, None);
-elementwise!(tan, f64::tan, Some((|x: f64| x.cos().abs() > 1e-15, "angles other than ±90°")));
-elementwise!(asin, f64::asin, Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]")));
-elementwise!(acos, f64::acos, Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]")));
-elementwise!(atan, f64::atan, None);
-elementwise!(sqrt, f64::sqrt, Some((|x: f64| x >= 0.0, "values ≥ 0")));
-elementwise!(abs, f64::abs, None);
-elementwise!(exp, f64::exp, Some((|x: f64| x < 709.0, "values below 709 (larger overflow)")));
-elementwise!(log, f64::ln, Some((|x: f64| x > 0.0, "values > 0")));
-elementwise!(floor, f64::floor, None);
-elementwise!(ceil, f64::ceil, None);
-elementwise!(to_deg, f64::to_degrees, None);
-elementwise!(to_rad, f64::to_radians, None);
+elementwise!(sin, sin_fast, f64::sin, None);
+elementwise!(cos, cos_fast, f64::cos, None);
+elementwise!(tan, tan_fast, f64::tan, Some((|x: f64| x.cos().abs() > 1e-15, "angles other than ±90°")));
+elementwise!(asin, asin_fast, f64::asin, Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]")));
+elementwise!(acos, acos_fast, f64::acos, Some((|x: f64| (-1.0..=1.0).contains(&x), "values in [-1, 1]")));
+elementwise!(atan, atan_fast, f64::atan, None);
+elementwise!(sqrt, sqrt_fast, f64::sqrt, Some((|x: f64| x >= 0.0, "values ≥ 0")));
+elementwise!(abs, abs_fast, f64::abs, None);
+elementwise!(exp, exp_fast, f64::exp, Some((|x: f64| x < 709.0, "values below 709 (larger overflow)")));
+elementwise!(log, log_fast, f64::ln, Some((|x: f64| x > 0.0, "values > 0")));
+elementwise!(floor, floor_fast, f64::floor, None);
+elementwise!(ceil, ceil_fast, f64::ceil, None);
+elementwise!(to_deg, to_deg_fast, f64::to_degrees, None);
+elementwise!(to_rad, to_rad_fast, f64::to_radians, None);
+
+fn atan2_fast(args: &[&Value]) -> Option<Value> {
+    let [y, x] = args else { return None };
+    Some(Value::Num(super::fast_num(y)?.atan2(super::fast_num(x)?)))
+}
+
+/// The fast entries of the maths builtins (see [`super::FastFn`]).
+pub static FAST: &[(&str, super::FastFn)] = &[
+    ("sin", sin_fast),
+    ("cos", cos_fast),
+    ("tan", tan_fast),
+    ("asin", asin_fast),
+    ("acos", acos_fast),
+    ("atan", atan_fast),
+    ("sqrt", sqrt_fast),
+    ("abs", abs_fast),
+    ("exp", exp_fast),
+    ("log", log_fast),
+    ("floor", floor_fast),
+    ("ceil", ceil_fast),
+    ("to_deg", to_deg_fast),
+    ("to_rad", to_rad_fast),
+    ("atan2", atan2_fast),
+];
 
 fn round(c: &mut Call) -> Result<Value, Diag> {
     if !c.has(1) {

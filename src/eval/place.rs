@@ -92,6 +92,7 @@ pub enum Index {
     Slice(Value, Value, Span),
 }
 
+#[inline]
 fn position(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag> {
     // the common case first: a whole number in range (without `fract`, a library call on baseline x86-64)
     if let Value::Num(x) = v {
@@ -99,6 +100,13 @@ fn position(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag
             return Ok(*x as usize - 1);
         }
     }
+    position_slow(v, span, len, what)
+}
+
+/// [`position`] for what is not a whole number in range: the error that says why.
+#[cold]
+#[inline(never)]
+fn position_slow(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag> {
     let Value::Num(x) = v else {
         return Err(Diag::error(
             "robo::type::index",
@@ -158,6 +166,7 @@ fn index_span(ix: &Index) -> Span {
 }
 
 /// `pose.p[i]`: the entry, without building the vector.
+#[inline]
 pub fn position_entry(pose: &nalgebra::IsometryMatrix3<f64>, i: &Value, span: Span) -> Result<Value, Diag> {
     Ok(Value::Num(pose.translation.vector[position(i, span, 3, "a vector")?]))
 }

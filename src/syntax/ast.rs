@@ -29,7 +29,7 @@ pub enum Stmt {
     /// `let name = value`
     Let { name: Ident, value: Expr, span: Span },
     /// `name = value` (rebinds an existing name)
-    Assign { name: Ident, value: Expr, span: Span },
+    Assign { name: Ident, value: Expr, span: Span, memo: Memo },
     /// `fn name(params) = body`
     Fn(Rc<FnDef>),
     /// `for var in iter { body }`

@@ -22,7 +22,7 @@ pub fn parse_program(text: &str, file: u32) -> Result<Program, Vec<Diag>> {
         Err(e) => return Err(vec![syntax_error(e, text, file)]),
     };
     let program = pairs.next().expect("the grammar always yields a program");
-    let mut b = Builder { file, errors: Vec::new(), names: HashMap::new() };
+    let mut b = Builder { file, errors: Vec::new() };
     let mut stmts = Vec::new();
     for pair in program.into_inner() {
         if pair.as_rule() != Rule::EOI {
@@ -354,7 +354,6 @@ fn syntax_help(text: &str, pos: usize, file: u32) -> (Option<String>, Option<(Sp
 struct Builder {
     file: u32,
     errors: Vec<Diag>,
-    names: HashMap<String, Rc<str>>,
 }
 
 impl Builder {
@@ -363,13 +362,24 @@ impl Builder {
         Span { file: self.file, start: s.start() as u32, end: s.end() as u32 }
     }
 
+    /// One `Rc` per name on this thread, across files: a name bound in a `use`d file and read in the script
+    /// is then one pointer, and the evaluator's name comparison stops at the pointers.
     fn intern(&mut self, name: &str) -> Rc<str> {
-        if let Some(rc) = self.names.get(name) {
-            return rc.clone();
+        thread_local! {
+            static NAMES: std::cell::RefCell<HashMap<Box<str>, Rc<str>>> = std::cell::RefCell::default();
         }
-        let rc: Rc<str> = Rc::from(name);
-        self.names.insert(name.to_string(), rc.clone());
-        rc
+        NAMES.with_borrow_mut(|names| {
+            if let Some(rc) = names.get(name) {
+                return rc.clone();
+            }
+            // a bound on what a long run (a fuzzer, a REPL) keeps: forgetting only costs comparisons
+            if names.len() >= 1 << 16 {
+                names.clear();
+            }
+            let rc: Rc<str> = Rc::from(name);
+            names.insert(name.into(), rc.clone());
+            rc
+        })
     }
 
     fn ident(&mut self, pair: Pair<Rule>) -> Ident {
@@ -391,7 +401,7 @@ impl Builder {
             Rule::assign_stmt => {
                 let name = self.ident(inner.next().unwrap());
                 let value = self.expr(inner.next().unwrap());
-                Stmt::Assign { name, value, span }
+                Stmt::Assign { name, value, span, memo: Memo::default() }
             }
             Rule::fn_stmt => {
                 inner.next();
