@@ -9,9 +9,12 @@ timing, robo's mass matrix of every model (`robo run`, from the same URDF) is ch
 Pinocchio's figures are the best of three runs of the timing program (robo's are criterion's medians), so a
 slow moment of a shared machine does not flatter robo.
 
-Needs a Python with `pip install pin cmeel-eigen`, g++, and robo's criterion results:
+Last, the interpreter's share: an iteration of the script-level FK loop (bench/fk_100k.robo, timed whole
+process) against the engine's `fk ur5`.
 
-    cargo bench --bench kinematics && cargo bench --bench scaling
+Needs a Python with `pip install pin cmeel-eigen`, g++, a release build of robo, and robo's criterion results:
+
+    cargo build --release && cargo bench --bench kinematics && cargo bench --bench scaling
     PY=/path/to/venv/bin/python python3 bench/pinocchio_peers.py      (PY defaults to this python)
 """
 
@@ -19,9 +22,11 @@ import json
 import math
 import os
 import pathlib
+import statistics
 import subprocess
 import sys
 import tempfile
+import time
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 HERE = ROOT / "bench" / "pinocchio_cpp"
@@ -196,7 +201,37 @@ def main() -> int:
         fd = criterion_ns(f"scaling/{'aba' if n >= 18 else 'fdyn crba'}/{n}")
         cells.append(f"{ns(fd)} / {ns(t['aba'])} ({ratio(t['aba'], fd)})")
         print(f"| {n} | " + " | ".join(cells) + " |")
+    script_loop(work)
     return 0
+
+
+def script_loop(work: pathlib.Path, rounds: int = 15):
+    """The interpreter's share: one `x = x + fk(ur5, q).p[1]` iteration of bench/fk_100k.robo, whole process,
+    against the engine's `fk ur5`. An iteration is the difference between the script and the same script
+    with one iteration, over 99,999; the two run in alternation so that both see the same moments."""
+    robo = ROOT / "target" / "release" / "robo"
+    full = ROOT / "bench" / "fk_100k.robo"
+    text = full.read_text()
+    if not robo.exists() or "1..100000" not in text:
+        print("\n(no target/release/robo, or bench/fk_100k.robo changed: the script loop is not timed)")
+        return
+    one = work / "fk_1.robo"
+    one.write_text(text.replace("1..100000", "1..1"))
+
+    def run(path):
+        t = time.perf_counter()
+        subprocess.run([str(robo), "run", str(path)], check=True, stdout=subprocess.DEVNULL)
+        return time.perf_counter() - t
+
+    pairs = [(run(full), run(one)) for _ in range(rounds)]
+    best = (min(a for a, _ in pairs) - min(b for _, b in pairs)) / 99_999 * 1e9
+    median = statistics.median(a - b for a, b in pairs) / 99_999 * 1e9
+    engine = criterion_ns("fk ur5")
+    print("\nThe script-level FK loop (bench/fk_100k.robo, whole process), ns per iteration\n")
+    print("| | best of %d | median | engine `fk ur5` | iteration / engine (target ≤ 3×) |" % rounds)
+    print("|---|---|---|---|---|")
+    share = f"{best / engine:.2f}× (median {median / engine:.2f}×)" if engine else "–"
+    print(f"| `x = x + fk(ur5, q).p[1]` | {ns(best)} | {ns(median)} | {ns(engine)} | {share} |")
 
 
 if __name__ == "__main__":

@@ -350,6 +350,8 @@ impl Interp {
         result
     }
 
+    /// Runs a statement: bindings, assignments and `if` here (the statements of a loop body), the others in
+    /// [`Interp::exec_other`] (whose frame is large).
     fn exec(&mut self, stmt: &Stmt, host: &mut dyn Host, top: bool) -> Flow<()> {
         match stmt {
             Stmt::Let { name, value, .. } => {
@@ -360,6 +362,22 @@ impl Interp {
                 let v = self.eval(value, host)?;
                 self.assign(name, memo, v)?;
             }
+            Stmt::If { cond, then, otherwise, .. } => {
+                if self.condition(cond, host)? {
+                    self.block(then, host)?;
+                } else if let Some(other) = otherwise {
+                    self.exec(other, host, false)?;
+                }
+            }
+            _ => self.exec_other(stmt, host, top)?,
+        }
+        Ok(())
+    }
+
+    #[inline(never)]
+    fn exec_other(&mut self, stmt: &Stmt, host: &mut dyn Host, top: bool) -> Flow<()> {
+        match stmt {
+            Stmt::Let { .. } | Stmt::Assign { .. } | Stmt::If { .. } => self.exec(stmt, host, top)?,
             Stmt::Fn(def) => self.bind(&def.name.name, Value::Func(def.clone()), top),
             Stmt::World(def) => {
                 let w = crate::world::build(&mut RobotCells { interp: self, host }, def)?;
@@ -377,13 +395,6 @@ impl Interp {
             Stmt::While { cond, body, .. } => self.while_loop(cond, body, host)?,
             Stmt::Break(span) => return Err(Stop::Break(*span)),
             Stmt::Continue(span) => return Err(Stop::Continue(*span)),
-            Stmt::If { cond, then, otherwise, .. } => {
-                if self.condition(cond, host)? {
-                    self.block(then, host)?;
-                } else if let Some(other) = otherwise {
-                    self.exec(other, host, false)?;
-                }
-            }
             Stmt::Block(b) => self.block(b, host)?,
             Stmt::Print { args, .. } => {
                 let mut items = Vec::with_capacity(args.len());
