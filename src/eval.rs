@@ -178,7 +178,7 @@ impl Default for Interp {
 
 #[inline]
 fn same(a: &Rc<str>, b: &Rc<str>) -> bool {
-    // names are interned per file, so equal names are mostly one pointer; short distinct ones differ early
+    // names are interned per thread, so equal names are mostly one pointer; short distinct ones differ early
     Rc::ptr_eq(a, b) || (a.len() == b.len() && a.as_bytes().first() == b.as_bytes().first() && **a == **b)
 }
 
