@@ -979,8 +979,15 @@ impl Interp {
                 Some(v) => v.clone(),
                 None => match builtin_memo(n, memo) {
                     Some((b, index)) => {
-                        if let Some(v) = builtins::fast(index).and_then(|f| self.call_fast(b, f, args)) {
-                            return Ok(v);
+                        if let Some(fast) = builtins::fast(index) {
+                            let positional = args.len() <= 3 && args.iter().all(|a| a.name.is_none());
+                            if args.iter().all(|a| matches!(a.value.kind, ExprKind::Name(_))) {
+                                if let Some(v) = self.call_fast(b, fast, args) {
+                                    return Ok(v);
+                                }
+                            } else if positional {
+                                return self.call_fast_owned(b, fast, args, memo, span, host);
+                            }
                         }
                         return self.call_builtin(b, args, Some(memo), span, host);
                     }
@@ -1229,6 +1236,52 @@ impl Interp {
         };
         let v = v.angle_if(b.returns.angle || (b.returns.keeps_angle && angle_args));
         v.is_finite().then_some(v)
+    }
+
+    /// [`Interp::call_fast`] for arguments that are not all names (`sin(2 * t)`, `fk(r, q + dq)`): they are
+    /// evaluated once, in order, and lent to the fast entry. When it does not decide, the general path
+    /// takes these same values (an argument is never evaluated twice).
+    fn call_fast_owned(
+        &mut self,
+        b: &'static Builtin,
+        fast: builtins::FastFn,
+        args: &[Arg],
+        memo: &Memo,
+        span: Span,
+        host: &mut dyn Host,
+    ) -> Flow<Value> {
+        let mut values = self.spare_values.pop().unwrap_or_default();
+        let r = (|| {
+            let mut angle_args = false;
+            for a in args {
+                let v = self.eval(&a.value, host)?;
+                angle_args |= v.is_angle();
+                values.push(v);
+            }
+            let v = match values.as_slice() {
+                [x] => fast(&[x]),
+                [x, y] => fast(&[x, y]),
+                [x, y, z] => fast(&[x, y, z]),
+                _ => None,
+            };
+            if let Some(v) = v.map(|v| v.angle_if(b.returns.angle || (b.returns.keeps_angle && angle_args))) {
+                if v.is_finite() {
+                    return Ok(v);
+                }
+            }
+            // builtins compute with plain numbers; the result is tagged by the builtin's entry
+            for v in values.iter_mut() {
+                *v = std::mem::replace(v, Value::Bool(false)).plain();
+            }
+            let mut params = self.spare_args.pop().unwrap_or_default();
+            let r = self.choose_form(b, args, Some(memo), span, host, &mut params, &mut values, angle_args);
+            params.clear();
+            self.spare_args.push(params);
+            r
+        })();
+        values.clear();
+        self.spare_values.push(values);
+        r
     }
 
     /// Calls builtin `b` with the arguments of a call site (`memo` is the site's memo, when it has one).

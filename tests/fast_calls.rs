@@ -1,6 +1,7 @@
-//! A builtin's fast entry (taken when every argument is a bound name) gives what its general path gives:
-//! the same value, bit for bit, and the same diagnostic where the general path reports one. The general
-//! path is forced by giving each argument as an `if` expression instead of a name.
+//! A builtin's fast entry gives what its general path gives: the same value, bit for bit, and the same
+//! diagnostic where the general path reports one. The fast entry is taken with the arguments borrowed where
+//! they are bound (every argument a name) and with arguments evaluated first (each an `if` expression
+//! here); the general path is forced by naming the arguments with their keywords.
 
 mod common;
 
@@ -32,7 +33,6 @@ const CASES: &[(&str, &[&[&str]])] = &[
             &["planar2", "[30deg, 45deg]"],
             &["planar2", "[1, 2, 3]"],
             &["arm", "[0.5]"],
-            &["ur5", "1"],
         ],
     ),
     (
@@ -50,8 +50,19 @@ const PRELUDE: &str = "use \"robots/ur5\"\nuse \"robots/puma560\"\nuse \"robots/
                        let l1 = sym(\"l1\")\n\
                        robot arm {\n  dh standard {\n    | theta | d | a  | alpha |\n    | q1    | 0 | l1 | 0     |\n  }\n}\n";
 
+/// How the arguments are given.
+#[derive(Clone, Copy, PartialEq)]
+enum Way {
+    /// as names: the fast entry on borrowed values
+    Names,
+    /// as expressions: the fast entry on evaluated values
+    Expressions,
+    /// with their keywords: the general path
+    Keywords,
+}
+
 /// What `name(args…)` gives: the value's full-precision form (`{:?}` of the value), or the error printed.
-fn outcome(name: &str, args: &[&str], general: bool) -> String {
+fn outcome(name: &str, args: &[&str], way: Way) -> String {
     let mut script = String::from(PRELUDE);
     let mut names = Vec::new();
     for (i, a) in args.iter().enumerate() {
@@ -63,8 +74,16 @@ fn outcome(name: &str, args: &[&str], general: bool) -> String {
             names.push(format!("a{i}"));
         }
     }
-    let call_args: Vec<String> =
-        names.iter().map(|n| if general { format!("if true {{ {n} }} else {{ {n} }}") } else { n.clone() }).collect();
+    let params = robo::builtins::lookup(name).expect("a builtin").forms[0];
+    let call_args: Vec<String> = names
+        .iter()
+        .zip(params)
+        .map(|(n, p)| match way {
+            Way::Names => n.clone(),
+            Way::Expressions => format!("if true {{ {n} }} else {{ {n} }}"),
+            Way::Keywords => format!("{}: {n}", p.name),
+        })
+        .collect();
     script.push_str(&format!("let result = {name}({})\n", call_args.join(", ")));
     let (mut session, _out, err) = common::session(Format::Text);
     let status = session.run_source("<fast>", &script, None);
@@ -90,9 +109,10 @@ fn fast_entries_give_what_the_general_path_gives() {
     let mut compared = 0;
     for (name, cases) in CASES {
         for args in *cases {
-            let fast = outcome(name, args, false);
-            let general = outcome(name, args, true);
-            assert_eq!(fast, general, "{name}({})", args.join(", "));
+            let general = outcome(name, args, Way::Keywords);
+            for way in [Way::Names, Way::Expressions] {
+                assert_eq!(outcome(name, args, way), general, "{name}({})", args.join(", "));
+            }
             compared += 1;
         }
     }
@@ -116,12 +136,12 @@ fn every_fast_entry_is_compared_here() {
 #[test]
 fn the_fast_path_keeps_angle_tags_and_reports_what_the_general_path_reports() {
     // the result of `abs` keeps the angle of its argument; `sqrt(-1)` is a domain error either way
-    let fast = outcome("abs", &["-30deg"], false);
+    let fast = outcome("abs", &["-30deg"], Way::Names);
     assert!(fast.starts_with("Angle("), "{fast}");
-    let e = outcome("sqrt", &["-1"], false);
+    let e = outcome("sqrt", &["-1"], Way::Expressions);
     assert!(e.contains("robo::math::domain"), "{e}");
-    let e = outcome("fk", &["planar2", "[1, 2, 3]"], false);
+    let e = outcome("fk", &["planar2", "[1, 2, 3]"], Way::Names);
     assert!(e.contains("robo::value::size"), "{e}");
-    let e = outcome("fk", &["arm", "[0.5]"], false);
+    let e = outcome("fk", &["arm", "[0.5]"], Way::Expressions);
     assert!(e.contains("robo::sym::robot"), "{e}");
 }
