@@ -322,11 +322,12 @@ pub fn lookup(name: &str) -> Option<&'static Builtin> {
 
 pub use crate::value::{constant, CONSTANTS};
 
-/// A builtin's fast entry: its common positional form, on the arguments borrowed where they are bound (angle
-/// tags still on them). It returns exactly what the builtin's function returns for the same plain arguments,
-/// or `None` where it does not decide (another type, a size to check, a value outside the domain, a
-/// warning to give); the call then takes the general path, which gives every diagnostic. The evaluator uses
-/// it when every argument is a name (see `Interp::call_fast`): no argument is copied and no [`Call`] is built.
+/// A builtin's fast entry: its common positional form, on the argument values (angle tags still on them),
+/// borrowed where they are bound when every argument is a name. It returns exactly what the builtin's
+/// function returns for the same plain arguments, or `None` where it does not decide (another type, a size
+/// to check, a value outside the domain, a warning to give); the call then takes the general path, which
+/// gives every diagnostic. The evaluator tries it for up to three positional arguments (`Interp::call_fast`):
+/// no [`Call`] is built.
 pub type FastFn = fn(&[&Value]) -> Option<Value>;
 
 /// The fast entry of the builtin at `index` in [`all`], if it has one.
