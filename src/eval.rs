@@ -1234,7 +1234,7 @@ impl Interp {
             }
             _ => return None,
         };
-        let v = v.angle_if(b.returns.angle || (b.returns.keeps_angle && angle_args));
+        let v = v.angle_if(angle_result(b, angle_args));
         v.is_finite().then_some(v)
     }
 
@@ -1250,11 +1250,10 @@ impl Interp {
         span: Span,
         host: &mut dyn Host,
     ) -> Flow<Value> {
-        let mut values = self.spare_values.pop().unwrap_or_default();
-        let r = (|| {
+        self.with_values(|this, values| {
             let mut angle_args = false;
             for a in args {
-                let v = self.eval(&a.value, host)?;
+                let v = this.eval(&a.value, host)?;
                 angle_args |= v.is_angle();
                 values.push(v);
             }
@@ -1264,7 +1263,7 @@ impl Interp {
                 [x, y, z] => fast(&[x, y, z]),
                 _ => None,
             };
-            if let Some(v) = v.map(|v| v.angle_if(b.returns.angle || (b.returns.keeps_angle && angle_args))) {
+            if let Some(v) = v.map(|v| v.angle_if(angle_result(b, angle_args))) {
                 if v.is_finite() {
                     return Ok(v);
                 }
@@ -1273,15 +1272,10 @@ impl Interp {
             for v in values.iter_mut() {
                 *v = std::mem::replace(v, Value::Bool(false)).plain();
             }
-            let mut params = self.spare_args.pop().unwrap_or_default();
-            let r = self.choose_form(b, args, Some(memo), span, host, &mut params, &mut values, angle_args);
-            params.clear();
-            self.spare_args.push(params);
-            r
-        })();
-        values.clear();
-        self.spare_values.push(values);
-        r
+            this.with_params(|this, params| {
+                this.choose_form(b, args, Some(memo), span, host, params, values, angle_args)
+            })
+        })
     }
 
     /// Calls builtin `b` with the arguments of a call site (`memo` is the site's memo, when it has one).
@@ -1293,8 +1287,24 @@ impl Interp {
         span: Span,
         host: &mut dyn Host,
     ) -> Flow<Value> {
+        self.with_params(|this, params| this.call_builtin_with(b, args, memo, span, host, params))
+    }
+
+    /// Runs `f` with a reused, empty buffer of values (so that a call allocates none).
+    #[inline]
+    fn with_values<R>(&mut self, f: impl FnOnce(&mut Self, &mut Vec<Value>) -> R) -> R {
+        let mut values = self.spare_values.pop().unwrap_or_default();
+        let r = f(self, &mut values);
+        values.clear();
+        self.spare_values.push(values);
+        r
+    }
+
+    /// Runs `f` with a reused, empty buffer of a builtin's parameters.
+    #[inline]
+    fn with_params<R>(&mut self, f: impl FnOnce(&mut Self, &mut Vec<Option<(Value, Span)>>) -> R) -> R {
         let mut params = self.spare_args.pop().unwrap_or_default();
-        let r = self.call_builtin_with(b, args, memo, span, host, &mut params);
+        let r = f(self, &mut params);
         params.clear();
         self.spare_args.push(params);
         r
@@ -1331,29 +1341,22 @@ impl Interp {
                 return self.call_form(b, span, host, params, Vec::new(), Vec::new(), angle_args, form);
             }
             // other types than last time: the values in argument order, for choosing the form again
-            let mut values = self.spare_values.pop().unwrap_or_default();
-            values.extend(
-                (0..args.len()).filter_map(|i| params[(packed >> (8 * i)) as usize & 0xff].take()).map(|p| p.0),
-            );
-            params.clear();
-            let r = self.choose_form(b, args, memo, span, host, params, &mut values, angle_args);
-            values.clear();
-            self.spare_values.push(values);
-            return r;
+            return self.with_values(|this, values| {
+                let slot = |i: usize| (packed >> (8 * i)) as usize & 0xff;
+                values.extend((0..args.len()).filter_map(|i| params[slot(i)].take()).map(|p| p.0));
+                params.clear();
+                this.choose_form(b, args, memo, span, host, params, values, angle_args)
+            });
         }
-        let mut values = self.spare_values.pop().unwrap_or_default();
-        let r = (|| {
+        self.with_values(|this, values| {
             for a in args {
                 // builtins compute with plain numbers; the result is tagged by the builtin's entry below
-                let v = self.eval(&a.value, host)?;
+                let v = this.eval(&a.value, host)?;
                 angle_args |= v.is_angle();
                 values.push(v.plain());
             }
-            self.choose_form(b, args, memo, span, host, params, &mut values, angle_args)
-        })();
-        values.clear();
-        self.spare_values.push(values);
-        r
+            this.choose_form(b, args, memo, span, host, params, values, angle_args)
+        })
     }
 
     /// Chooses the form of builtin `b` for the argument `values` (remembered in the call site's `memo`), sorts
@@ -1442,7 +1445,7 @@ impl Interp {
         for w in warnings {
             host.output().warning(&w);
         }
-        let angle = b.returns.angle || (b.returns.keeps_angle && angle_args);
+        let angle = angle_result(b, angle_args);
         let v = result?.angle_if(angle);
         if v.is_finite() {
             return Ok(v);
@@ -1458,6 +1461,11 @@ impl Interp {
             .collect();
         Err(not_finite_call(b.name, span, &magnitudes).into())
     }
+}
+
+/// Whether builtin `b`'s result is tagged as an angle (given whether an argument was one).
+fn angle_result(b: &Builtin, angle_args: bool) -> bool {
+    b.returns.angle || (b.returns.keeps_angle && angle_args)
 }
 
 /// The span of a call's argument, its keyword included.
