@@ -853,6 +853,18 @@ impl Interp {
             }
             _ => self.eval(target, host)?,
         };
+        // one entry of a vector, the common case: read directly (anything else as below)
+        if let (Value::Vector(v) | Value::Angles(v), [IndexArg::At(e)]) = (&t, indices) {
+            let angle = matches!(t, Value::Angles(_));
+            let i = self.eval(e, host)?.plain();
+            if let Value::Num(k) = i {
+                if k >= 1.0 && k <= v.len() as f64 && (k as usize) as f64 == k {
+                    return Ok(Value::Num(v[k as usize - 1]).angle_if(angle));
+                }
+            }
+            let r = place::index(&t.plain(), &[place::Index::At(i, e.span)], target.span, expr.span);
+            return Ok(r?.angle_if(angle));
+        }
         let mut idx = self.spare_indices.pop().unwrap_or_default();
         for i in indices {
             idx.push(match i {

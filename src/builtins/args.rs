@@ -431,6 +431,14 @@ impl Call<'_> {
         }
     }
 
+    /// Argument `i` as a vector, borrowed.
+    pub fn vector_ref(&self, i: usize) -> Result<&DVector<f64>, Diag> {
+        match self.value(i)? {
+            Value::Vector(v) => Ok(v),
+            v => Err(self.type_error(i, v)),
+        }
+    }
+
     /// Argument `i` as a vector of three numbers.
     pub fn vec3(&self, i: usize) -> Result<Vector3<f64>, Diag> {
         let v = self.vector(i)?;

@@ -19,8 +19,8 @@ fn with_dynamics(c: &Call) -> Result<std::rc::Rc<RobotValue>, Diag> {
     Ok(r)
 }
 
-fn vec_n(c: &Call, i: usize, r: &RobotValue, what: &str) -> Result<Vec<f64>, Diag> {
-    let v = c.vector(i)?;
+fn vec_n<'c>(c: &'c Call, i: usize, r: &RobotValue, what: &str) -> Result<&'c [f64], Diag> {
+    let v = c.vector_ref(i)?;
     if v.len() != r.robot.n() {
         return Err(c.error_at(
             i,
@@ -29,7 +29,7 @@ fn vec_n(c: &Call, i: usize, r: &RobotValue, what: &str) -> Result<Vec<f64>, Dia
             "wrong length",
         ));
     }
-    Ok(v.iter().copied().collect())
+    Ok(v.as_slice())
 }
 
 fn gravity_opt(c: &Call, i: usize) -> Result<Option<Vector3<f64>>, Diag> {
@@ -65,7 +65,7 @@ fn vector(v: Vec<f64>) -> Value {
 
 fn rne_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = with_dynamics(c)?;
-    let q = c.joints(1, &r)?;
+    let q = c.joints_ref(1, &r)?;
     let qd = vec_n(c, 2, &r, "qd")?;
     let qdd = vec_n(c, 3, &r, "qdd")?;
     let wrench = if c.has(5) {
@@ -78,32 +78,32 @@ fn rne_fn(c: &mut Call) -> Result<Value, Diag> {
         None
     };
     let opts = RneOptions { gravity: gravity_opt(c, 4)?, drives: drives_opt(c, 6)?, wrench };
-    dynamics::rne(&r.robot, &q, &qd, &qdd, &opts).map(vector).map_err(|e| dyn_error(c, e))
+    dynamics::rne(&r.robot, q, qd, qdd, &opts).map(vector).map_err(|e| dyn_error(c, e))
 }
 
 fn mass_matrix_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = with_dynamics(c)?;
-    let q = c.joints(1, &r)?;
-    let m = dynamics::mass_matrix(&r.robot, &q, drives_opt(c, 2)?).map_err(|e| dyn_error(c, e))?;
+    let q = c.joints_ref(1, &r)?;
+    let m = dynamics::mass_matrix(&r.robot, q, drives_opt(c, 2)?).map_err(|e| dyn_error(c, e))?;
     Ok(Value::matrix(m))
 }
 
 fn coriolis_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = with_dynamics(c)?;
-    let q = c.joints(1, &r)?;
+    let q = c.joints_ref(1, &r)?;
     let qd = vec_n(c, 2, &r, "qd")?;
-    Ok(Value::matrix(dynamics::coriolis(&r.robot, &q, &qd).map_err(|e| dyn_error(c, e))?))
+    Ok(Value::matrix(dynamics::coriolis(&r.robot, q, qd).map_err(|e| dyn_error(c, e))?))
 }
 
 fn gravity_load_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = with_dynamics(c)?;
-    let q = c.joints(1, &r)?;
-    dynamics::gravity_load(&r.robot, &q, gravity_opt(c, 2)?).map(vector).map_err(|e| dyn_error(c, e))
+    let q = c.joints_ref(1, &r)?;
+    dynamics::gravity_load(&r.robot, q, gravity_opt(c, 2)?).map(vector).map_err(|e| dyn_error(c, e))
 }
 
 fn fdyn_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = with_dynamics(c)?;
-    let q = c.joints(1, &r)?;
+    let q = c.joints_ref(1, &r)?;
     let qd = vec_n(c, 2, &r, "qd")?;
     let tau = vec_n(c, 3, &r, "tau")?;
     let method = match c.choice(6, &["auto", "crba", "aba"], "auto")? {
@@ -111,17 +111,17 @@ fn fdyn_fn(c: &mut Call) -> Result<Value, Diag> {
         "aba" => dynamics::fdyn::Method::Aba,
         _ => dynamics::fdyn::Method::Auto,
     };
-    dynamics::fdyn::fdyn_with(&r.robot, &q, &qd, &tau, drives_opt(c, 5)?, gravity_opt(c, 4)?, method)
+    dynamics::fdyn::fdyn_with(&r.robot, q, qd, tau, drives_opt(c, 5)?, gravity_opt(c, 4)?, method)
         .map(vector)
         .map_err(|e| dyn_error(c, e))
 }
 
 fn energy_fn(c: &mut Call) -> Result<Value, Diag> {
     let r = with_dynamics(c)?;
-    let q = c.joints(1, &r)?;
+    let q = c.joints_ref(1, &r)?;
     let qd = vec_n(c, 2, &r, "qd")?;
     let (t, u) =
-        dynamics::energy(&r.robot, &q, &qd, drives_opt(c, 4)?, gravity_opt(c, 3)?).map_err(|e| dyn_error(c, e))?;
+        dynamics::energy(&r.robot, q, qd, drives_opt(c, 4)?, gravity_opt(c, 3)?).map_err(|e| dyn_error(c, e))?;
     Ok(vector(vec![t, u]))
 }
 
