@@ -232,30 +232,19 @@ impl Interp {
     /// frame are searched (they are few), a global is found at its remembered slot.
     #[inline(always)]
     fn lookup_memo(&self, name: &Rc<str>, memo: &Memo) -> Option<&Value> {
-        for (n, v) in self.locals[self.frame..].iter().rev() {
-            if same(n, name) {
-                return Some(v);
-            }
+        match self.binding(name, memo)? {
+            Binding::Local(i) => Some(&self.locals[i].1),
+            Binding::Global(i) => Some(&self.globals[i].1),
         }
-        let m = memo.at.get();
-        if m & !MEMO_VALUE == MEMO_GLOBAL {
-            // names in `globals` are unique, so the slot still holding this name is its binding
-            if let Some((n, v)) = self.globals.get((m & MEMO_VALUE) as usize) {
-                if same(n, name) {
-                    return Some(v);
-                }
-            }
-        } else if m == MEMO_NOT_GLOBAL | (self.globals_version & MEMO_VALUE) {
-            return None;
-        }
-        self.find_global(name, memo).map(|i| &self.globals[i].1)
     }
 
-    /// Where `name` is bound, using and updating `memo` (what [`Interp::lookup_memo`] reads, as a place).
-    #[inline]
+    /// Where `name` is bound, using and updating `memo`.
+    #[inline(always)]
     fn binding(&self, name: &Rc<str>, memo: &Memo) -> Option<Binding> {
-        if let Some(i) = self.locals[self.frame..].iter().rposition(|(n, _)| same(n, name)) {
-            return Some(Binding::Local(self.frame + i));
+        for (i, (n, _)) in self.locals.iter().enumerate().skip(self.frame).rev() {
+            if same(n, name) {
+                return Some(Binding::Local(i));
+            }
         }
         let m = memo.at.get();
         if m & !MEMO_VALUE == MEMO_GLOBAL {
@@ -843,9 +832,6 @@ impl Interp {
                 let t = self.eval(inner, host)?;
                 if let (Value::Pose(p), [b'p' | b't']) = (&t, name.name.as_bytes()) {
                     let i = self.eval(e, host)?.plain();
-                    if let Value::Num(k @ (1.0 | 2.0 | 3.0)) = i {
-                        return Ok(Value::Num(p.translation.vector[k as usize - 1]));
-                    }
                     return Ok(place::position_entry(p, &i, e.span)?);
                 }
                 let angle = matches!(t, Value::Angles(_));
@@ -857,10 +843,8 @@ impl Interp {
         if let (Value::Vector(v) | Value::Angles(v), [IndexArg::At(e)]) = (&t, indices) {
             let angle = matches!(t, Value::Angles(_));
             let i = self.eval(e, host)?.plain();
-            if let Value::Num(k) = i {
-                if k >= 1.0 && k <= v.len() as f64 && (k as usize) as f64 == k {
-                    return Ok(Value::Num(v[k as usize - 1]).angle_if(angle));
-                }
+            if let Some(k) = place::entry(&i, v.len()) {
+                return Ok(Value::Num(v[k]).angle_if(angle));
             }
             let r = place::index(&t.plain(), &[place::Index::At(i, e.span)], target.span, expr.span);
             return Ok(r?.angle_if(angle));
@@ -967,7 +951,7 @@ impl Interp {
     #[inline(always)]
     fn name(&self, name: &Rc<str>, memo: &Memo, span: Span) -> Flow<Value> {
         if let Some(v) = self.lookup_memo(name, memo) {
-            return Ok(v.share());
+            return Ok(v.clone());
         }
         self.name_unbound(name, span)
     }
@@ -992,7 +976,7 @@ impl Interp {
                 None => match builtin_memo(n, memo) {
                     Some((b, index)) => {
                         if let Some(fast) = builtins::fast(index) {
-                            let positional = args.len() <= 3 && args.iter().all(|a| a.name.is_none());
+                            let positional = args.len() <= MAX_FAST_ARGS && args.iter().all(|a| a.name.is_none());
                             if args.iter().all(|a| matches!(a.value.kind, ExprKind::Name(_))) {
                                 if let Some(v) = self.call_fast(b, fast, args) {
                                     return Ok(v);
@@ -1227,27 +1211,16 @@ impl Interp {
     /// the diagnostics.
     #[inline]
     fn call_fast(&self, b: &'static Builtin, fast: builtins::FastFn, args: &[Arg]) -> Option<Value> {
-        let bound = |a: &Arg| match (&a.name, &a.value.kind) {
-            (None, ExprKind::Name(n)) => self.lookup_memo(n, &a.value.memo),
-            _ => None,
-        };
-        let (v, angle_args) = match args {
-            [a] => {
-                let x = bound(a)?;
-                (fast(&[x])?, x.is_angle())
-            }
-            [a, b] => {
-                let (x, y) = (bound(a)?, bound(b)?);
-                (fast(&[x, y])?, x.is_angle() || y.is_angle())
-            }
-            [a, b, c] => {
-                let (x, y, z) = (bound(a)?, bound(b)?, bound(c)?);
-                (fast(&[x, y, z])?, x.is_angle() || y.is_angle() || z.is_angle())
-            }
-            _ => return None,
-        };
-        let v = v.angle_if(angle_result(b, angle_args));
-        v.is_finite().then_some(v)
+        if args.len() > MAX_FAST_ARGS {
+            return None;
+        }
+        let unset = Value::Bool(false);
+        let mut values = [&unset; MAX_FAST_ARGS];
+        for (v, a) in values.iter_mut().zip(args) {
+            let (None, ExprKind::Name(n)) = (&a.name, &a.value.kind) else { return None };
+            *v = self.lookup_memo(n, &a.value.memo)?;
+        }
+        fast_result(b, fast, &values[..args.len()])
     }
 
     /// [`Interp::call_fast`] for arguments that are not all names (`sin(2 * t)`, `fk(r, q + dq)`): they are
@@ -1269,14 +1242,11 @@ impl Interp {
                 angle_args |= v.is_angle();
                 values.push(v);
             }
-            let v = match values.as_slice() {
-                [x] => fast(&[x]),
-                [x, y] => fast(&[x, y]),
-                [x, y, z] => fast(&[x, y, z]),
-                _ => None,
-            };
-            if let Some(v) = v.map(|v| v.angle_if(angle_result(b, angle_args))) {
-                if v.is_finite() {
+            if values.len() <= MAX_FAST_ARGS {
+                let unset = Value::Bool(false);
+                let mut refs = [&unset; MAX_FAST_ARGS];
+                refs.iter_mut().zip(values.iter()).for_each(|(r, v)| *r = v);
+                if let Some(v) = fast_result(b, fast, &refs[..values.len()]) {
                     return Ok(v);
                 }
             }
@@ -1473,6 +1443,17 @@ impl Interp {
             .collect();
         Err(not_finite_call(b.name, span, &magnitudes).into())
     }
+}
+
+/// The most arguments a fast entry is tried with.
+const MAX_FAST_ARGS: usize = 3;
+
+/// What builtin `b`'s fast entry gives for `values`, tagged as the builtin's entry says; `None` when it does
+/// not decide or the result is not finite (the general path then reports it).
+#[inline]
+fn fast_result(b: &Builtin, fast: builtins::FastFn, values: &[&Value]) -> Option<Value> {
+    let v = fast(values)?.angle_if(angle_result(b, values.iter().any(|v| v.is_angle())));
+    v.is_finite().then_some(v)
 }
 
 /// Whether builtin `b`'s result is tagged as an angle (given whether an argument was one).

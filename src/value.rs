@@ -318,21 +318,6 @@ impl Value {
         matches!(self, Value::Angle(_) | Value::Angles(_))
     }
 
-    /// A copy of the value (its payload shared), inlined for the kinds a script reads most (numbers, vectors,
-    /// robots, poses); the others through `clone`.
-    #[inline(always)]
-    pub fn share(&self) -> Value {
-        match self {
-            Value::Num(x) => Value::Num(*x),
-            Value::Angle(x) => Value::Angle(*x),
-            Value::Vector(v) => Value::Vector(v.clone()),
-            Value::Angles(v) => Value::Angles(v.clone()),
-            Value::Robot(r) => Value::Robot(r.clone()),
-            Value::Pose(p) => Value::Pose(p.clone()),
-            other => other.clone(),
-        }
-    }
-
     /// The value without its angle tag, lists included: what builtins and operators compute with.
     #[inline]
     pub fn plain(self) -> Value {
@@ -455,3 +440,28 @@ fn all_finite(xs: &[f64]) -> bool {
 // Payloads larger than two words are behind an `Rc` (ranges and complex numbers too), so a value is three
 // words: the evaluator moves values through every call and result.
 const _: () = assert!(std::mem::size_of::<Value>() == 24);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_finite_agrees_with_each_number_checked_alone() {
+        let specials = [f64::INFINITY, f64::NEG_INFINITY, f64::NAN];
+        for len in 0..11 {
+            // large finite numbers: the products with 0 must not overflow into a false "not finite"
+            let base: Vec<f64> = (0..len).map(|k| if k % 2 == 0 { 1e308 } else { -3.5e-300 }).collect();
+            assert!(all_finite(&base), "len {len}");
+            for at in 0..len {
+                for x in specials {
+                    let mut v = base.clone();
+                    v[at] = x;
+                    assert_eq!(all_finite(&v), v.iter().all(|x| x.is_finite()), "len {len}, {x} at {at}");
+                }
+            }
+        }
+        let pose = nalgebra::IsometryMatrix3::translation(1.0, f64::NAN, 0.0);
+        assert!(!Value::Pose(Rc::new(pose)).is_finite());
+        assert!(Value::Pose(Rc::new(nalgebra::IsometryMatrix3::identity())).is_finite());
+    }
+}

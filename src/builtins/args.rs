@@ -425,14 +425,11 @@ impl Call<'_> {
 
     /// Argument `i` as a vector.
     pub fn vector(&self, i: usize) -> Result<Rc<DVector<f64>>, Diag> {
-        match self.value(i)? {
-            Value::Vector(v) => Ok(v.clone()),
-            v => Err(self.type_error(i, v)),
-        }
+        self.vector_ref(i).cloned()
     }
 
     /// Argument `i` as a vector, borrowed.
-    pub fn vector_ref(&self, i: usize) -> Result<&DVector<f64>, Diag> {
+    pub fn vector_ref(&self, i: usize) -> Result<&Rc<DVector<f64>>, Diag> {
         match self.value(i)? {
             Value::Vector(v) => Ok(v),
             v => Err(self.type_error(i, v)),

@@ -94,13 +94,20 @@ pub enum Index {
 
 #[inline]
 fn position(v: &Value, span: Span, len: usize, what: &str) -> Result<usize, Diag> {
-    // the common case first: a whole number in range (without `fract`, a library call on baseline x86-64)
-    if let Value::Num(x) = v {
-        if *x >= 1.0 && *x <= len as f64 && (*x as usize) as f64 == *x {
-            return Ok(*x as usize - 1);
-        }
+    match entry(v, len) {
+        Some(i) => Ok(i),
+        None => position_slow(v, span, len, what),
     }
-    position_slow(v, span, len, what)
+}
+
+/// The 0-based position of index `v` among `len` entries when it is a whole number in 1..=len (tested
+/// without `fract`, a library call on baseline x86-64); `None` for what [`position`] reports.
+#[inline]
+pub fn entry(v: &Value, len: usize) -> Option<usize> {
+    match v {
+        Value::Num(x) if *x >= 1.0 && *x <= len as f64 && (*x as usize) as f64 == *x => Some(*x as usize - 1),
+        _ => None,
+    }
 }
 
 /// [`position`] for what is not a whole number in range: the error that says why.
