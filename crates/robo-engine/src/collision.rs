@@ -777,6 +777,11 @@ impl Scene {
             return;
         }
         #[cfg(target_arch = "x86_64")]
+        if crate::spatial::trig::has_avx512() {
+            // SAFETY: the CPU has FMA, AVX2 and AVX-512 F/VL/DQ (checked just above)
+            return unsafe { self.links_packed_avx512(origins, radius, out) };
+        }
+        #[cfg(target_arch = "x86_64")]
         if crate::spatial::trig::has_fma() {
             // SAFETY: the CPU has FMA and AVX2 (checked just above)
             return unsafe { self.links_packed_fused(origins, radius, out) };
@@ -787,6 +792,14 @@ impl Scene {
     #[cfg(target_arch = "x86_64")]
     #[target_feature(enable = "fma,avx2")]
     unsafe fn links_packed_fused(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
+        self.links_packed_body::<Fused>(origins, radius, out);
+    }
+
+    /// [`Scene::links_packed_fused`] with AVX-512's 32 registers (the same four-lane operations, so the same
+    /// numbers bit for bit; the two links' chains no longer spill, about 8 % of a 6-D plan).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "fma,avx2,avx512f,avx512vl,avx512dq")]
+    unsafe fn links_packed_avx512(&self, origins: &[[f64; 3]], radius: f64, out: &mut Vec<f64>) {
         self.links_packed_body::<Fused>(origins, radius, out);
     }
 
@@ -1196,6 +1209,83 @@ mod tests {
             let (s1, s2) = (Capsule::new(vector(&p1), vector(&q1), 0.0), Capsule::new(vector(&p2), vector(&q2), 0.0));
             let theirs = query::distance(&Pose::IDENTITY, &s1, &Pose::IDENTITY, &s2).unwrap().distance;
             assert!((ours - theirs).abs() < 1e-9, "case {k}: {ours} vs {theirs}");
+        }
+    }
+
+    /// Every compiled form of the link-capsule kernel this CPU runs gives the clearances parry gives, and the
+    /// fused forms the same numbers bit for bit.
+    #[test]
+    fn every_form_of_the_capsule_kernel_gives_the_same_clearances() {
+        use rand::{RngExt, SeedableRng};
+        let mut rng = rand::rngs::ChaCha8Rng::seed_from_u64(5);
+        let mut v = |s: f64| Vector3::new(rng.random_range(-s..s), rng.random_range(-s..s), rng.random_range(-s..s));
+        // six obstacles (two packs, the second padded): spheres and capsules in every direction
+        let obstacles: Vec<(Vector3<f64>, Vector3<f64>, f64)> = (0..6)
+            .map(|k| {
+                let p = v(1.0);
+                let q = if k % 3 == 0 { p } else { p + v(0.5) };
+                (p, q, 0.05 + 0.05 * k as f64)
+            })
+            .collect();
+        let world = World {
+            obstacles: obstacles
+                .iter()
+                .map(|&(p, q, r)| {
+                    let (mid, d) = ((p + q) / 2.0, q - p);
+                    let solid = if d.norm() == 0.0 {
+                        Solid::Sphere { radius: r }
+                    } else {
+                        Solid::Capsule { radius: r, height: d.norm() }
+                    };
+                    // a capsule stands along its local z
+                    let turn = nalgebra::UnitQuaternion::rotation_between(&Vector3::z(), &d)
+                        .unwrap_or_else(nalgebra::UnitQuaternion::identity);
+                    Obstacle { solid, pose: Iso::from_parts(mid.into(), turn.into()) }
+                })
+                .collect(),
+        };
+        let scene = Scene::new(&world);
+        for case in 0..200 {
+            let origins: Vec<[f64; 3]> = (0..2 + case % 7).map(|_| v(1.2).into()).collect();
+            let radius = 0.02 * (case % 3) as f64;
+            let mut plain = Vec::new();
+            scene.links_packed_body::<Plain>(&origins, radius, &mut plain);
+            // parry's segment distances less the radii, link by link (up to the first pair with one in
+            // collision; parry's capsule–capsule distance is GJK's, good to about 1e-6 only)
+            for (k, d) in plain.iter().enumerate() {
+                let link = Capsule::new(vector(&origins[k].into()), vector(&origins[k + 1].into()), 0.0);
+                let best = obstacles
+                    .iter()
+                    .map(|(p, q, r)| {
+                        let axis = Capsule::new(vector(p), vector(q), 0.0);
+                        query::distance(&Pose::IDENTITY, &link, &Pose::IDENTITY, &axis).unwrap().distance - r - radius
+                    })
+                    .fold(f64::INFINITY, f64::min);
+                assert!((d - best).abs() < 1e-9, "case {case}, link {k}: {d} vs parry's {best}");
+            }
+            #[cfg(target_arch = "x86_64")]
+            {
+                let mut forms = Vec::new();
+                if crate::spatial::trig::has_fma() {
+                    let mut out = Vec::new();
+                    // SAFETY: the CPU has FMA and AVX2 (checked just above)
+                    unsafe { scene.links_packed_fused(&origins, radius, &mut out) };
+                    forms.push(out);
+                }
+                if crate::spatial::trig::has_avx512() {
+                    let mut out = Vec::new();
+                    // SAFETY: the CPU has AVX-512 (checked just above)
+                    unsafe { scene.links_packed_avx512(&origins, radius, &mut out) };
+                    forms.push(out);
+                }
+                for out in &forms {
+                    assert_eq!(out.len(), plain.len(), "case {case}");
+                    for (x, y) in out.iter().zip(&plain) {
+                        assert!((x - y).abs() < 1e-12, "case {case}: {x} vs {y}");
+                    }
+                    assert_eq!(format!("{out:?}"), format!("{:?}", forms[0]), "case {case}: fused forms differ");
+                }
+            }
         }
     }
 

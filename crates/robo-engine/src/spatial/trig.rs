@@ -89,6 +89,24 @@ pub fn has_fma() -> bool {
     }
 }
 
+/// Whether this CPU also has AVX-512 (F, VL and DQ). The four-lane kernels compiled for it are the same
+/// code, with 32 vector registers instead of 16: the capsule kernel then keeps its two chains of work in
+/// registers instead of spilling them.
+#[inline]
+pub fn has_avx512() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        has_fma()
+            && std::arch::is_x86_feature_detected!("avx512f")
+            && std::arch::is_x86_feature_detected!("avx512vl")
+            && std::arch::is_x86_feature_detected!("avx512dq")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
+
 /// sin on [−π/4, π/4] of x + y (y the tail of the reduction).
 #[inline(always)]
 fn kernel_sin<A: Arith>(x: f64, y: f64) -> f64 {
