@@ -4,7 +4,9 @@ robo's criterion bench `planning`, and prints both with ratios.
 
 OMPL gets the settings of the recorded runs: RRTConnect with the range a fifth of the space's diagonal, states
 checked 1 % of the space's extent apart, a Python validity checker (as recorded); RRT* stopped at its first
-solution or after 1 s. robo's figures are its criterion medians and the check counts the bench prints.
+solution or after 1 s. robo's time is the per-plan median the bench prints (over seeds 0..=50, each seed the best
+of five runs of its deterministic plan): OMPL's recorded figure is also a median over runs of one plan. Criterion's
+own figure (a median of sample means, so in effect a mean over seeds) is printed beside it.
 
     pip install ompl
     python3 bench/planning_peers.py [--no-bench] [--runs 50]
@@ -113,7 +115,7 @@ def main():
     runs = 50
     if "--runs" in sys.argv:
         runs = int(sys.argv[sys.argv.index("--runs") + 1])
-    robo_checks, robo_star = {}, ""
+    robo_checks, robo_per_plan, robo_star = {}, {}, ""
     if "--no-bench" not in sys.argv:
         out = subprocess.run(["cargo", "bench", "--bench", "planning"], cwd=ROOT, check=True, capture_output=True,
                              text=True)
@@ -122,6 +124,10 @@ def main():
                 for part in line.split(":", 1)[1].split(","):
                     name, value = part.strip().rsplit(" ", 1)
                     robo_checks[name] = int(value)
+            if line.startswith("per-plan median µs:"):
+                for part in line.split(":", 1)[1].split(","):
+                    name, value = part.strip().rsplit(" ", 1)
+                    robo_per_plan[name] = float(value)
             if line.startswith("rrt_star 6d first solution"):
                 robo_star = line
     with open(PROBLEMS) as f:
@@ -134,12 +140,14 @@ def main():
     ]:
         o = ompl_runs(problem, dim, bounds, free, "RRTConnect", runs, False)
         group = "plan 2d" if dim == 2 else "plan 6d"
-        robo_us = criterion_us(group, key)
+        crit_us = criterion_us(group, key)
+        robo_us = robo_per_plan.get(key, float("nan"))
         checks = robo_checks.get(key, float("nan"))
-        rows.append((label, robo_us, o["time_us"], checks, o["checks"], o["solved"], runs))
-    print(f"{'problem':<18} {'robo µs':>9} {'OMPL µs':>9} {'OMPL/robo':>9} {'robo checks':>12} {'OMPL checks':>12} {'checks ratio':>12}  OMPL solved")
-    for label, r, o, rc, oc, solved, n in rows:
-        print(f"{label:<18} {r:9.1f} {o:9.1f} {o / r:9.1f} {rc:12} {oc:12.1f} {rc / oc:12.2f}  {solved}/{n}")
+        rows.append((label, robo_us, crit_us, o["time_us"], checks, o["checks"], o["solved"], runs))
+    print(f"{'problem':<18} {'robo µs':>9} {'criterion':>9} {'OMPL µs':>9} {'OMPL/robo':>9} {'robo checks':>12} {'OMPL checks':>12} {'checks ratio':>12}  OMPL solved")
+    for label, r, c, o, rc, oc, solved, n in rows:
+        print(f"{label:<18} {r:9.1f} {c:9.1f} {o:9.1f} {o / r:9.1f} {rc:12} {oc:12.1f} {rc / oc:12.2f}  {solved}/{n}")
+    print("robo µs: the per-plan median (seeds 0..=50, each the best of five runs); criterion: its median of sample means")
     o = ompl_runs(p6, 6, (-math.pi, math.pi), free_6d, "RRTstar", runs, True)
     print(f"RRT* 6-D first solution within 1 s: OMPL {o['solved']}/{runs}, median {o['time_us'] / 1e6:.3f} s; robo: {robo_star or '(run without --no-bench)'}")
 

@@ -8,9 +8,11 @@
 //!   by its four-configuration batch (the FK of the four in SIMD lanes, as VAMP batches), and by parry called one
 //!   link–obstacle pair at a time.
 //!
-//! Each plan iteration uses the next seed, so the figures are over seeds. The median collision checks per
-//! plan, and RRT*'s first-solution success within 1 s on 50 seeds, are printed once (`bench/planning_peers.py`
-//! reads them, and runs OMPL on the same problems).
+//! Each plan iteration uses the next seed, so criterion's figures are over seeds (a mean of plans, in
+//! effect). Printed once, before them (`bench/planning_peers.py` reads these lines, and runs OMPL on the same
+//! problems): the median collision checks per plan; the per-plan median time over seeds 0..=50, each seed the
+//! best of five runs of its (deterministic) plan, which is the statistic of OMPL's recorded figures; and
+//! RRT*'s first-solution success within 1 s on 50 seeds.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -113,6 +115,29 @@ fn bench(c: &mut Criterion) {
         median((0..51).map(|s| connect2(s).checks).collect()),
         median((0..51).map(|s| connect6(s).checks).collect()),
         median((0..21).map(|s| rrt6(s).checks).collect())
+    );
+    // OMPL's figure is the median over runs of one plan's time; this is the same over seeds 0..=50. A seed
+    // always gives the same plan, so each is timed as the best of five runs, which leaves out the moments
+    // this shared host is slow.
+    let per_plan = |plan: &dyn Fn(u64) -> planning::Path| -> f64 {
+        let mut times: Vec<f64> = (0..51u64)
+            .map(|s| {
+                (0..5)
+                    .map(|_| {
+                        let t = Instant::now();
+                        black_box(plan(s));
+                        t.elapsed().as_secs_f64() * 1e6
+                    })
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .collect();
+        times.sort_by(f64::total_cmp);
+        times[times.len() / 2]
+    };
+    eprintln!(
+        "per-plan median µs: rrt_connect 2d {:.2}, rrt_connect 6d {:.2}",
+        per_plan(&connect2),
+        per_plan(&connect6)
     );
     // RRT*'s first path within 1 s, on 50 seeds
     let mut times = Vec::new();

@@ -280,10 +280,11 @@ impl<'a> Checker<'a> {
                     0.5 * (s0 + s1)
                 }
             };
-            for (q, &(s0, _, s1, _)) in qs.iter_mut().zip(&batch[..count]) {
-                let s = split(s0, s1);
-                for (k, x) in q.iter_mut().enumerate() {
-                    *x = a[k] + s * delta[k];
+            let mut at = [0.0; 4];
+            for ((q, &(s0, _, s1, _)), s) in qs.iter_mut().zip(&batch[..count]).zip(&mut at) {
+                *s = split(s0, s1);
+                for (x, (a, d)) in q.iter_mut().zip(a.iter().zip(&delta)) {
+                    *x = a + *s * d;
                 }
             }
             let found = self.clearances_batch(&qs, count)?;
@@ -291,10 +292,9 @@ impl<'a> Checker<'a> {
                 free = false;
                 break;
             }
-            for (l, &(s0, i0, s1, i1)) in batch[..count].iter().enumerate() {
+            for (l, (&(s0, i0, s1, i1), &s)) in batch[..count].iter().zip(&at).enumerate() {
                 ends.extend_from_slice(&self.lanes[l]);
                 let i = ends.len() / m - 1;
-                let s = split(s0, s1);
                 pieces.push((s0, i0, s, i));
                 pieces.push((s, i, s1, i1));
             }
