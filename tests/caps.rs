@@ -2,19 +2,18 @@
 //! execution budget (time, steps) and Ctrl-C in the REPL. Each runs the real binary.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
+
+mod common;
 
 fn robo(args: &[&str], dir: &Path) -> Output {
     Command::new(env!("CARGO_BIN_EXE_robo")).args(args).current_dir(dir).output().unwrap()
 }
 
-fn fresh(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("robo-caps-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn fresh(name: &str) -> common::Scratch {
+    common::empty_dir(&format!("caps-{name}"))
 }
 
 fn stderr(o: &Output) -> String {

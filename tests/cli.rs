@@ -4,14 +4,14 @@
 use std::io::Write;
 use std::process::{Command, Stdio};
 
+mod common;
+
 fn robo(args: &[&str], dir: &std::path::Path) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_robo")).args(args).current_dir(dir).output().unwrap()
 }
 
-fn temp_dir(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("robo-cli-{}-{name}", std::process::id()));
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn temp_dir(name: &str) -> common::Scratch {
+    common::empty_dir(&format!("cli-{name}"))
 }
 
 fn write(dir: &std::path::Path, name: &str, text: &str) {

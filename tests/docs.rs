@@ -28,7 +28,7 @@ fn robo_blocks(markdown: &str) -> Vec<(usize, String)> {
 
 /// Runs each block as a script saved alone in an empty folder: what a reader who copies it gets. Returns
 /// the folders (kept for the caller to look into).
-fn run_blocks(file: &str) -> Vec<std::path::PathBuf> {
+fn run_blocks(file: &str) -> Vec<common::Scratch> {
     let text = std::fs::read_to_string(common::root().join(file)).unwrap();
     let blocks = robo_blocks(&text);
     assert!(!blocks.is_empty(), "{file} has robo blocks");
@@ -107,7 +107,7 @@ fn every_example_file_runs() {
                 .arg("run")
                 .arg(p)
                 .arg("--out")
-                .arg(&out_dir)
+                .arg(out_dir.as_os_str())
                 .current_dir(&out_dir)
                 .output()
                 .unwrap();

@@ -171,7 +171,7 @@ exercise "Sheet 4" {
 }
 "#;
 
-fn sheet_dir(name: &str) -> PathBuf {
+fn sheet_dir(name: &str) -> common::Scratch {
     let dir = common::empty_dir(name);
     std::fs::write(dir.join("solution.robo"), SHEET).unwrap();
     dir

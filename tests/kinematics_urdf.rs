@@ -66,7 +66,7 @@ fn inertials_and_collisions_are_kept() {
 
 #[test]
 fn package_paths_resolve_without_ros() {
-    let dir = std::env::temp_dir().join(format!("robo-pkg-{}", std::process::id()));
+    let dir = common::empty_dir("pkg");
     std::fs::create_dir_all(dir.join("my_robot/meshes")).unwrap();
     std::fs::write(dir.join("my_robot/meshes/link.stl"), "solid x\nendsolid x\n").unwrap();
     std::fs::create_dir_all(dir.join("my_robot/urdf")).unwrap();

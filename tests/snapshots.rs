@@ -13,8 +13,7 @@ fn render(path: &Path) -> String {
     let rel = path.strip_prefix(common::root()).unwrap_or(path);
     let name = rel.display().to_string().replace('\\', "/");
     // what a case writes (plots, CSV) goes to a scratch folder, never into tests/cases/
-    let out = std::env::temp_dir().join(format!("robo-snapshots-{}", std::process::id()));
-    std::fs::create_dir_all(&out).unwrap();
+    let out = common::empty_dir("snapshot");
     let run = common::run_text_out(&name, &text, Some(path), Format::Text, &out);
     let expect_ok = rel.components().any(|c| c.as_os_str() == "ok");
     let code = run.status.exit_code();

@@ -363,7 +363,7 @@ fn circ_runs_on_the_circle_through_its_three_points() {
 
 #[test]
 fn plots_show_the_profiles_and_the_tool_path_of_robot_moves() {
-    let dir = std::env::temp_dir().join(format!("robo-traj-plots-{}", std::process::id()));
+    let dir = common::empty_dir("traj-plots");
     std::fs::create_dir_all(&dir).unwrap();
     let (a, b) = (dir.join("free.svg"), dir.join("lin.svg"));
     common::run_ok(&format!(
@@ -397,7 +397,6 @@ fn plots_show_the_profiles_and_the_tool_path_of_robot_moves() {
     // a spatial path: the top and the side view
     assert!(lin.contains("tool path, top view") && lin.contains("tool path, side view"));
     assert_eq!(lin.matches("<polyline").count(), 6 * 3 + 2, "one line per joint and panel, one per view");
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
@@ -420,7 +419,7 @@ fn angular_limits_pace_a_pure_reorientation() {
 
 #[test]
 fn the_arm_plot_draws_each_frame_once() {
-    let dir = std::env::temp_dir().join(format!("robo-arm-plot-{}", std::process::id()));
+    let dir = common::empty_dir("arm-plot");
     std::fs::create_dir_all(&dir).unwrap();
     let (plain, tooled) = (dir.join("plain.svg"), dir.join("tool.svg"));
     common::run_ok(&format!(
@@ -435,12 +434,11 @@ fn the_arm_plot_draws_each_frame_once() {
     assert_eq!(x_axes(&plain), 3);
     // a tool offset is a frame of its own
     assert_eq!(x_axes(&tooled), 4);
-    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
 fn arm_plots_draw_the_velocity_or_force_ellipse_and_its_projections() {
-    let dir = std::env::temp_dir().join(format!("robo-ellipse-plot-{}", std::process::id()));
+    let dir = common::empty_dir("ellipse-plot");
     std::fs::create_dir_all(&dir).unwrap();
     let file = |n: &str| dir.join(n).display().to_string();
     let out = common::run_ok(&format!(
@@ -482,5 +480,4 @@ fn arm_plots_draw_the_velocity_or_force_ellipse_and_its_projections() {
     let puma = std::fs::read_to_string(dir.join("p.svg")).unwrap();
     assert_eq!(puma.matches("velocity ellipsoid, projected").count(), 2, "one projection per view");
     assert!(!std::fs::read_to_string(dir.join("n.svg")).unwrap().contains("<ellipse"));
-    std::fs::remove_dir_all(&dir).ok();
 }

@@ -30,12 +30,27 @@ impl Buf {
     }
 }
 
-/// A fresh, empty folder under the system's temporary folder, unique to this test process and `name`.
-pub fn empty_dir(name: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("robo-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+/// A fresh, empty folder under the system's temporary folder, named after `name`; it and what a test
+/// wrote into it are removed when this is dropped, also when the test fails, so test runs leave nothing
+/// behind. It reads as the folder's path.
+pub struct Scratch(tempfile::TempDir);
+
+impl std::ops::Deref for Scratch {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+impl AsRef<Path> for Scratch {
+    fn as_ref(&self) -> &Path {
+        self.0.path()
+    }
+}
+
+/// A [`Scratch`] folder named `robo-test-{name}-…`.
+pub fn empty_dir(name: &str) -> Scratch {
+    Scratch(tempfile::Builder::new().prefix(&format!("robo-test-{name}-")).tempdir().expect("a scratch folder"))
 }
 
 /// What one run printed and how it ended.
