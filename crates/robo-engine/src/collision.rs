@@ -378,7 +378,7 @@ pub struct Probe<'a> {
     origins: Vec<[f64; 3]>,
     frames: Vec<Iso>,
     /// The origins of the four configurations of [`Probe::prepare4`].
-    origins4: [Vec<[f64; 3]>; 4],
+    origins4: Vec<fk::Lanes>,
 }
 
 enum Form {
@@ -464,7 +464,7 @@ impl<'a> Probe<'a> {
             form,
             origins: origins(),
             frames: Vec::new(),
-            origins4: std::array::from_fn(|_| origins()),
+            origins4: Vec::with_capacity(robot.n() + 2),
         }
     }
 
@@ -513,14 +513,14 @@ impl<'a> Probe<'a> {
     }
 
     /// Prepares [`Probe::clearances_of`] for the configurations `qs`: the frame origins of link capsules,
-    /// four configurations at once ([`fk::origins4`]); nothing for other bodies.
+    /// four configurations at once, as lanes ([`fk::origins4_lanes`]); nothing for other bodies.
     pub fn prepare4(&mut self, qs: [&[f64]; 4]) -> Result<(), CollisionError> {
         let n = self.robot.n();
         if qs.iter().any(|q| q.len() != n) {
             return Err(CollisionError::Size { expected: n });
         }
         if matches!(self.form, Form::Capsules) {
-            fk::origins4(self.robot, qs, &mut self.origins4);
+            fk::origins4_lanes(self.robot, qs, &mut self.origins4);
         }
         Ok(())
     }
@@ -534,7 +534,11 @@ impl<'a> Probe<'a> {
         out: &mut Vec<f64>,
     ) -> Result<bool, CollisionError> {
         match self.form {
-            Form::Capsules => Ok(scene.capsule_clearances_from(&self.origins4[lane], self.radius, out)),
+            Form::Capsules => {
+                self.origins.clear();
+                self.origins.extend(self.origins4.iter().map(|p| [p[0][lane], p[1][lane], p[2][lane]]));
+                Ok(scene.capsule_clearances_from(&self.origins, self.radius, out))
+            }
             _ => self.clearances(scene, q, out),
         }
     }

@@ -234,6 +234,9 @@ fn origins_body<A: Arith>(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
     }
 }
 
+/// One frame origin of four configurations: its x, y and z, each in four lanes (lane l is configuration l).
+pub type Lanes = [[f64; 4]; 3];
+
 /// [`origins`] of four configurations at once, each value of the walk four lanes wide (lane l is `qs[l]`),
 /// as VAMP batches its FK: one four-lane sin/cos per joint and every product for all four. The lanes get the
 /// same numbers [`origins`] gives each configuration. Each `qs[l]` should have one entry per joint (a
@@ -241,13 +244,13 @@ fn origins_body<A: Arith>(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
 pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
     #[cfg(target_arch = "x86_64")]
     if has_fma() && qs.iter().all(|q| q.len() >= robot.n()) {
-        let b = robot.base.translation.vector;
-        for o in out.iter_mut() {
-            o.clear();
-            o.push([b.x, b.y, b.z]);
-        }
+        let mut lanes = Vec::with_capacity(robot.n() + 2);
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        unsafe { origins4_fused(robot, qs, out) };
+        unsafe { origins4_fused(robot, qs, &mut lanes) };
+        for (l, o) in out.iter_mut().enumerate() {
+            o.clear();
+            o.extend(lanes.iter().map(|p| [p[0][l], p[1][l], p[2][l]]));
+        }
         return;
     }
     // without AVX2 (or with a short configuration), one configuration after the other
@@ -256,27 +259,51 @@ pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
     }
 }
 
+/// [`origins4`] as lanes: origin k of configuration l at `out[k][·][l]`, the layout the four-lane walk makes
+/// (so nothing is transposed for configurations a caller never reads). Each `qs[l]` must have one entry per
+/// joint.
+pub fn origins4_lanes(robot: &Robot, qs: [&[f64]; 4], out: &mut Vec<Lanes>) {
+    debug_assert!(qs.iter().all(|q| q.len() == robot.n()));
+    out.clear();
+    #[cfg(target_arch = "x86_64")]
+    if has_fma() {
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        unsafe { origins4_fused(robot, qs, out) };
+        return;
+    }
+    let mut one = Vec::new();
+    for (l, q) in qs.iter().enumerate() {
+        origins(robot, q, &mut one);
+        out.resize(one.len(), [[0.0; 4]; 3]);
+        for (lanes, p) in out.iter_mut().zip(&one) {
+            for c in 0..3 {
+                lanes[c][l] = p[c];
+            }
+        }
+    }
+}
+
 /// The walk of [`fk_walk`] with every entry of the pose four lanes wide in 256-bit registers, and the
 /// origins where [`origins_body`] takes them: the same operations in the same order, so the same numbers.
 /// (Explicit vectors: the compiler's own vectors of lane arrays split them and stall on partial loads.)
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2")]
-fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
+fn origins4_fused(robot: &Robot, qs: [&[f64]; 4], out: &mut Vec<Lanes>) {
     use crate::simd::F4;
+    let b = robot.base.translation.vector;
+    out.push([[b.x; 4], [b.y; 4], [b.z; 4]]);
     let t = robot.first();
     let m = t.rotation.matrix();
     let mut r: [[F4; 3]; 3] = std::array::from_fn(|k| std::array::from_fn(|c| F4::splat(m[(k, c)])));
     let mut p: [F4; 3] = std::array::from_fn(|k| F4::splat(t.translation.vector[k]));
     #[target_feature(enable = "fma,avx2")]
     #[inline]
-    fn push(out: &mut [Vec<[f64; 3]>; 4], p: &[F4; 3]) {
+    fn push(out: &mut Vec<Lanes>, p: &[F4; 3]) {
         let mut a = [[0.0; 4]; 3];
         for (v, lanes) in p.iter().zip(&mut a) {
             v.store(lanes);
         }
-        for (l, o) in out.iter_mut().enumerate() {
-            o.push([a[0][l], a[1][l], a[2][l]]);
-        }
+        out.push(a);
     }
     let steps = robot.steps();
     for (i, step) in steps.iter().enumerate() {
@@ -438,11 +465,16 @@ mod tests {
             let mut one = Vec::new();
             origins(robot, &q[..n - 1], &mut one);
             assert_eq!(short[1], one, "short lane of {n}");
+            let mut lanes = Vec::new();
+            origins4_lanes(robot, qs, &mut lanes);
+            assert_eq!(lanes.len(), n + 1);
             for l in 0..4 {
                 let frames = frames(robot, qs[l]).unwrap();
                 let mut one = Vec::new();
                 origins(robot, qs[l], &mut one);
                 assert_eq!(four[l], one, "lane {l} of {n}");
+                let lane: Vec<[f64; 3]> = lanes.iter().map(|p| [p[0][l], p[1][l], p[2][l]]).collect();
+                assert_eq!(lane, one, "lanes: lane {l} of {n}");
                 assert_eq!(four[l].len(), n + 1);
                 for (k, f) in frames.iter().enumerate() {
                     let p = f.translation.vector;
