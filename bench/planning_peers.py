@@ -146,8 +146,11 @@ def main():
         rows.append((label, robo_us, crit_us, o["time_us"], checks, o["checks"], o["solved"], runs))
     print(f"{'problem':<18} {'robo µs':>9} {'criterion':>9} {'OMPL µs':>9} {'OMPL/robo':>9} {'robo checks':>12} {'OMPL checks':>12} {'checks ratio':>12}  OMPL solved")
     for label, r, c, o, rc, oc, solved, n in rows:
-        print(f"{label:<18} {r:9.1f} {c:9.1f} {o:9.1f} {o / r:9.1f} {rc:12} {oc:12.1f} {rc / oc:12.2f}  {solved}/{n}")
-    print("robo µs: the per-plan median (seeds 0..=50, each the best of five runs); criterion: its median of sample means")
+        # without the bench's run (--no-bench) there is no per-plan median: the ratio is then criterion's
+        ratio = o / (c if math.isnan(r) else r)
+        print(f"{label:<18} {r:9.1f} {c:9.1f} {o:9.1f} {ratio:9.1f} {rc:12} {oc:12.1f} {rc / oc:12.2f}  {solved}/{n}")
+    print("robo µs: the per-plan median (seeds 0..=50, each the best of five runs; nan with --no-bench, and the ratio"
+          " is then criterion's); criterion: its median of sample means")
     o = ompl_runs(p6, 6, (-math.pi, math.pi), free_6d, "RRTstar", runs, True)
     print(f"RRT* 6-D first solution within 1 s: OMPL {o['solved']}/{runs}, median {o['time_us'] / 1e6:.3f} s; robo: {robo_star or '(run without --no-bench)'}")
 

@@ -271,6 +271,12 @@ pub fn origins4_lanes(robot: &Robot, qs: [&[f64]; 4], out: &mut Vec<Lanes>) {
         unsafe { origins4_fused(robot, qs, out) };
         return;
     }
+    origins4_lanes_by_one(robot, qs, out);
+}
+
+/// [`origins4_lanes`] one configuration after the other (without AVX2).
+fn origins4_lanes_by_one(robot: &Robot, qs: [&[f64]; 4], out: &mut Vec<Lanes>) {
+    out.clear();
     let mut one = Vec::new();
     for (l, q) in qs.iter().enumerate() {
         origins(robot, q, &mut one);
@@ -465,9 +471,10 @@ mod tests {
             let mut one = Vec::new();
             origins(robot, &q[..n - 1], &mut one);
             assert_eq!(short[1], one, "short lane of {n}");
-            let mut lanes = Vec::new();
+            let (mut lanes, mut by_one) = (Vec::new(), Vec::new());
             origins4_lanes(robot, qs, &mut lanes);
             assert_eq!(lanes.len(), n + 1);
+            origins4_lanes_by_one(robot, qs, &mut by_one);
             for l in 0..4 {
                 let frames = frames(robot, qs[l]).unwrap();
                 let mut one = Vec::new();
@@ -475,6 +482,8 @@ mod tests {
                 assert_eq!(four[l], one, "lane {l} of {n}");
                 let lane: Vec<[f64; 3]> = lanes.iter().map(|p| [p[0][l], p[1][l], p[2][l]]).collect();
                 assert_eq!(lane, one, "lanes: lane {l} of {n}");
+                let lane: Vec<[f64; 3]> = by_one.iter().map(|p| [p[0][l], p[1][l], p[2][l]]).collect();
+                assert_eq!(lane, one, "lanes one by one: lane {l} of {n}");
                 assert_eq!(four[l].len(), n + 1);
                 for (k, f) in frames.iter().enumerate() {
                     let p = f.translation.vector;
