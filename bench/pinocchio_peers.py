@@ -179,7 +179,8 @@ def main() -> int:
         ("FK", "fk ur5", pin_ur5["fk"]),
         ("FK + Jacobian", "fk+jacobian ur5", pin_ur5["fk_jacobian"]),
         ("RNEA", "rnea ur5", pin_ur5["rnea"]),
-        ("CRBA / mass matrix", "crba ur5", pin_ur5["crba"]),
+        ("CRBA / mass matrix (Pinocchio: crba, the upper triangle)", "crba ur5", pin_ur5["crba"]),
+        ("mass matrix M whole (Pinocchio: crba + the lower triangle)", "crba ur5", pin_ur5["mass_matrix"]),
         ("forward dynamics (robo CRBA + LDLᵀ, Pinocchio ABA)", "fdyn ur5", pin_ur5["aba"]),
         ("ABA (both)", "aba ur5", pin_ur5["aba"]),
     ]

@@ -4,7 +4,8 @@
 //
 // Model file: a line "n", then per joint "axis parent r00 … r22 px py pz mass cx cy cz Ixx Ixy Ixz Iyy Iyz Izz",
 // axis one of RX RY RZ PX PY PZ; then "tool parent r00 … r22 px py pz".
-// Output: one JSON object of medians in ns per call over 64 random states (seeded).
+// Output: one JSON object of medians in ns per call over 64 random states (seeded). "crba" is pin::crba alone
+// (the upper triangle of M); "mass_matrix" adds the copy to the lower triangle, for M whole.
 #include <pinocchio/multibody.hpp>
 #include <pinocchio/spatial.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
@@ -104,8 +105,16 @@ int main(int argc, char** argv) {
       [&](int k) { pin::computeFrameJacobian(model, data, q[k], frame, pin::LOCAL_WORLD_ALIGNED, jac); }, calls);
   const double rnea = median_ns([&](int k) { pin::rnea(model, data, q[k], v[k], a[k]); }, calls);
   const double crba = median_ns([&](int k) { pin::crba(model, data, q[k]); }, calls);
+  // crba fills the upper triangle only; M whole, as robo's mass matrix is, by the copy crba.hpp documents
+  const double mass = median_ns(
+      [&](int k) {
+        pin::crba(model, data, q[k]);
+        data.M.triangularView<Eigen::StrictlyLower>() = data.M.transpose().triangularView<Eigen::StrictlyLower>();
+      },
+      calls);
   const double aba = median_ns([&](int k) { pin::aba(model, data, q[k], v[k], tau[k]); }, calls);
-  std::printf("{\"n\": %d, \"fk\": %.1f, \"fk_jacobian\": %.1f, \"rnea\": %.1f, \"crba\": %.1f, \"aba\": %.1f}\n", n, fk, fkj,
-              rnea, crba, aba);
+  std::printf("{\"n\": %d, \"fk\": %.1f, \"fk_jacobian\": %.1f, \"rnea\": %.1f, \"crba\": %.1f, \"mass_matrix\": %.1f, "
+              "\"aba\": %.1f}\n",
+              n, fk, fkj, rnea, crba, mass, aba);
   return 0;
 }
