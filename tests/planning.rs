@@ -276,8 +276,15 @@ fn cspace_cells_agree_with_an_independent_check() {
             .collect(),
     };
     let problem = Problem { robot: &robot, radius: 0.0, world: &world, self_collision: false };
-    let grid = planning::cspace(&problem, 3f64.to_radians(), &Default::default()).unwrap();
-    assert_eq!(grid.cells, [120, 120]);
+    // 3°: rows of 120 cells, four to a SIMD batch; 8°: rows of 45, the last batch of a row one cell
+    for (degrees, cells) in [(3.0, 120), (8.0, 45)] {
+        let grid = planning::cspace(&problem, f64::to_radians(degrees), &Default::default()).unwrap();
+        assert_eq!(grid.cells, [cells, cells]);
+        cspace_agrees(&grid, &discs);
+    }
+}
+
+fn cspace_agrees(grid: &planning::CSpace, discs: &[(f64, f64, f64)]) {
     let mut disagree = 0;
     for j in 0..grid.cells[1] {
         for i in 0..grid.cells[0] {

@@ -42,16 +42,21 @@ pub fn cspace(problem: &Problem, resolution: f64, budget: &Budget) -> Result<CSp
     let mut grid = CSpace { bounds: [*b1, *b2], cells, free: Vec::with_capacity(cells[0] * cells[1]) };
     let mut probe = collision::Probe::new(problem.robot, problem.radius);
     let capsules = probe.capsules();
-    let (mut out, mut origins) = (Default::default(), Default::default());
+    let mut out = Vec::new();
+    let mut row: Vec<[f64; 2]> = Vec::with_capacity(cells[0]);
     for j in 0..cells[1] {
         budget.spend(cells[0] as u64).map_err(PlanError::Stopped)?;
         if capsules {
-            // four cells at a time, side by side in SIMD lanes
-            let row: Vec<[f64; 2]> = (0..cells[0]).map(|i| [grid.centre(0, i), grid.centre(1, j)]).collect();
+            // four cells at a time, their FK side by side in SIMD lanes (a short last group repeats its last
+            // cell), then each cell's distances
+            row.clear();
+            row.extend((0..cells[0]).map(|i| [grid.centre(0, i), grid.centre(1, j)]));
             for four in row.chunks(4) {
-                let qs: Vec<&[f64]> = four.iter().map(|q| q.as_slice()).collect();
-                let free = scene.capsule_clearances4(problem.robot, problem.radius, &qs, &mut out, &mut origins);
-                grid.free.extend_from_slice(&free[..four.len()]);
+                let qs: [&[f64]; 4] = std::array::from_fn(|l| four[l.min(four.len() - 1)].as_slice());
+                probe.prepare4(qs).map_err(PlanError::Collision)?;
+                for (l, q) in four.iter().enumerate() {
+                    grid.free.push(probe.clearances_of(&scene, l, q, &mut out).map_err(PlanError::Collision)?);
+                }
             }
             continue;
         }
