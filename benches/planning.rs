@@ -208,12 +208,17 @@ fn bench(c: &mut Criterion) {
             black_box(scene.capsule_clearances(&arm, 0.0, &qs[k], &mut out, &mut origins).unwrap())
         })
     });
-    let (mut out4, mut origins4) = (Default::default(), Default::default());
+    // as the planners batch them: the FK of four in SIMD lanes, then each one's distances
+    let mut probe = robo_engine::collision::Probe::new(&arm, 0.0);
     g.bench_function("robo, four configurations", |b| {
         b.iter(|| {
             k = (k + 4) % (qs.len() - 3);
-            let four: [&[f64]; 4] = std::array::from_fn(|l| qs[k + l].as_slice());
-            black_box(scene.capsule_clearances4(&arm, 0.0, &four, &mut out4, &mut origins4))
+            probe.prepare4(std::array::from_fn(|l| qs[k + l].as_slice())).unwrap();
+            let mut free = [false; 4];
+            for (l, f) in free.iter_mut().enumerate() {
+                *f = probe.clearances_of(&scene, l, &qs[k + l], &mut out).unwrap();
+            }
+            black_box(free)
         })
     });
     // parry: the link capsules at q against every obstacle, one pair at a time

@@ -513,7 +513,10 @@ impl<'a> Probe<'a> {
     }
 
     /// Prepares [`Probe::clearances_of`] for the configurations `qs`: the frame origins of link capsules,
-    /// four configurations at once, as lanes ([`fk::origins4_lanes`]); nothing for other bodies.
+    /// four configurations at once, as lanes ([`fk::origins4_lanes`]); nothing for other bodies. Only the FK
+    /// is batched, as VAMP batches it: the distances stay one configuration at a time with the obstacles in
+    /// the lanes (with only a few obstacles, lanes filled by configurations would hold as many distance
+    /// computations, and a batch could not stop at a colliding link).
     pub fn prepare4(&mut self, qs: [&[f64]; 4]) -> Result<(), CollisionError> {
         let n = self.robot.n();
         if qs.iter().any(|q| q.len() != n) {
@@ -870,33 +873,6 @@ impl Scene {
             }
         }
         best
-    }
-
-    /// [`Scene::capsule_clearances`] of up to four configurations at once, as VAMP batches its checks: the FK
-    /// of the four in the lanes of 256-bit registers ([`fk::origins4`]), then each configuration's
-    /// link–obstacle distances with the obstacles in the lanes (with only a few obstacles, the lanes filled
-    /// by configurations would hold as many distance computations as these, and a batch could not stop at a
-    /// colliding link). Configuration l's clearances go to `out[l]`; `free[l]` says whether it is free (its
-    /// clearances are then complete). Each `qs[l]` must have one entry per joint.
-    pub fn capsule_clearances4(
-        &self,
-        robot: &Robot,
-        radius: f64,
-        qs: &[&[f64]],
-        out: &mut [Vec<f64>; 4],
-        origins: &mut [Vec<[f64; 3]>; 4],
-    ) -> [bool; 4] {
-        let lanes = qs.len().min(4);
-        // the unused lanes repeat the first configuration
-        fk::origins4(robot, std::array::from_fn(|l| qs[if l < lanes { l } else { 0 }]), origins);
-        let mut free = [true; 4];
-        for l in 0..4 {
-            out[l].clear();
-            if l < lanes {
-                free[l] = self.capsule_clearances_from(&origins[l], radius, &mut out[l]);
-            }
-        }
-        free
     }
 
     /// The distance of the capsule from p1 along d1 (radius `radius`) to the nearest sphere or capsule
@@ -1312,16 +1288,17 @@ mod tests {
         };
         let scene = Scene::new(&world);
         let qs: Vec<[f64; 2]> = (0..200).map(|k| [k as f64 * 0.031 - 3.0, (k as f64 * 0.057).sin() * 2.5]).collect();
-        let (mut out4, mut origins4) = (Default::default(), Default::default());
+        // four configurations at once through the probe, as the planners batch them
+        let (mut probe, mut lane) = (Probe::new(&robot, 0.05), Vec::new());
         for four in qs.chunks(4) {
-            let refs: Vec<&[f64]> = four.iter().map(|q| q.as_slice()).collect();
-            let free4 = scene.capsule_clearances4(&robot, 0.05, &refs, &mut out4, &mut origins4);
+            probe.prepare4(std::array::from_fn(|l| four[l].as_slice())).unwrap();
             for (l, q) in four.iter().enumerate() {
+                let free = probe.clearances_of(&scene, l, q, &mut lane).unwrap();
                 let exact = nearest(&robot, 0.05, &world, q).unwrap().unwrap().distance.max(0.0);
                 let fast = scene.clearance(&robot, 0.05, q).unwrap();
                 // parry's GJK (behind `nearest`) is accurate to about 1e-9 m
                 assert!((exact - fast).abs() < 1e-7, "q = {q:?}: {exact} vs {fast}");
-                assert_eq!(free4[l], exact > 0.0, "q = {q:?}");
+                assert_eq!(free, exact > 0.0, "q = {q:?}");
                 // per body: each link's own distance, by parry on that link alone
                 let mut bodies = Vec::new();
                 if scene.clearances(&robot, 0.05, q, &mut bodies).unwrap() {
@@ -1338,7 +1315,7 @@ mod tests {
                             })
                             .fold(f64::INFINITY, f64::min);
                         assert!((own - bodies[b]).abs() < 1e-7, "q = {q:?}, link {b}: {own} vs {}", bodies[b]);
-                        assert!((own - out4[l][b]).abs() < 1e-7, "four lanes, q = {q:?}, link {b}");
+                        assert!((own - lane[b]).abs() < 1e-7, "four lanes, q = {q:?}, link {b}");
                     }
                 }
             }

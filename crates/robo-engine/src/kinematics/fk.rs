@@ -238,30 +238,10 @@ fn origins_body<A: Arith>(robot: &Robot, q: &[f64], out: &mut Vec<[f64; 3]>) {
 pub type Lanes = [[f64; 4]; 3];
 
 /// [`origins`] of four configurations at once, each value of the walk four lanes wide (lane l is `qs[l]`),
-/// as VAMP batches its FK: one four-lane sin/cos per joint and every product for all four. The lanes get the
-/// same numbers [`origins`] gives each configuration. Each `qs[l]` should have one entry per joint (a
-/// shorter one walks as far as [`origins`] does).
-pub fn origins4(robot: &Robot, qs: [&[f64]; 4], out: &mut [Vec<[f64; 3]>; 4]) {
-    #[cfg(target_arch = "x86_64")]
-    if has_fma() && qs.iter().all(|q| q.len() >= robot.n()) {
-        let mut lanes = Vec::with_capacity(robot.n() + 2);
-        // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        unsafe { origins4_fused(robot, qs, &mut lanes) };
-        for (l, o) in out.iter_mut().enumerate() {
-            o.clear();
-            o.extend(lanes.iter().map(|p| [p[0][l], p[1][l], p[2][l]]));
-        }
-        return;
-    }
-    // without AVX2 (or with a short configuration), one configuration after the other
-    for (q, o) in qs.iter().zip(out.iter_mut()) {
-        origins(robot, q, o);
-    }
-}
-
-/// [`origins4`] as lanes: origin k of configuration l at `out[k][·][l]`, the layout the four-lane walk makes
-/// (so nothing is transposed for configurations a caller never reads). Each `qs[l]` must have one entry per
-/// joint.
+/// as VAMP batches its FK: one four-lane sin/cos per joint and every product for all four, with the numbers
+/// [`origins`] gives each configuration. Origin k of configuration l is at `out[k][·][l]`, the layout the
+/// walk makes, so nothing is transposed for a configuration the caller never reads. Each `qs[l]` must have
+/// one entry per joint.
 pub fn origins4_lanes(robot: &Robot, qs: [&[f64]; 4], out: &mut Vec<Lanes>) {
     debug_assert!(qs.iter().all(|q| q.len() == robot.n()));
     out.clear();
@@ -463,14 +443,6 @@ mod tests {
             let n = robot.n();
             let fourth: Vec<f64> = q.iter().map(|x| 2.5 - 0.7 * x).collect();
             let qs = [q, qd, qdd, fourth.as_slice()];
-            let mut four: [Vec<[f64; 3]>; 4] = Default::default();
-            origins4(robot, qs, &mut four);
-            // a short configuration (a caller's mistake) walks as far as the one-configuration walk does
-            let mut short: [Vec<[f64; 3]>; 4] = Default::default();
-            origins4(robot, [q, &q[..n - 1], qdd, q], &mut short);
-            let mut one = Vec::new();
-            origins(robot, &q[..n - 1], &mut one);
-            assert_eq!(short[1], one, "short lane of {n}");
             let (mut lanes, mut by_one) = (Vec::new(), Vec::new());
             origins4_lanes(robot, qs, &mut lanes);
             assert_eq!(lanes.len(), n + 1);
@@ -479,15 +451,13 @@ mod tests {
                 let frames = frames(robot, qs[l]).unwrap();
                 let mut one = Vec::new();
                 origins(robot, qs[l], &mut one);
-                assert_eq!(four[l], one, "lane {l} of {n}");
                 let lane: Vec<[f64; 3]> = lanes.iter().map(|p| [p[0][l], p[1][l], p[2][l]]).collect();
                 assert_eq!(lane, one, "lanes: lane {l} of {n}");
                 let lane: Vec<[f64; 3]> = by_one.iter().map(|p| [p[0][l], p[1][l], p[2][l]]).collect();
                 assert_eq!(lane, one, "lanes one by one: lane {l} of {n}");
-                assert_eq!(four[l].len(), n + 1);
                 for (k, f) in frames.iter().enumerate() {
                     let p = f.translation.vector;
-                    let o = nalgebra::Vector3::from(four[l][k]);
+                    let o = nalgebra::Vector3::new(lanes[k][0][l], lanes[k][1][l], lanes[k][2][l]);
                     assert!((p - o).abs().max() < 1e-12, "lane {l}, origin {k} of {n}");
                 }
             }
