@@ -69,10 +69,16 @@ pub(crate) mod testing {
         let links = (0..=n)
             .map(|_| {
                 let a = Matrix3::from_fn(|_, _| rng.random::<f64>() - 0.5);
+                // a third diagonal, as URDF inertias about principal axes are (the kernels' cheaper path)
+                let inertia = if rng.random::<f64>() < 0.33 {
+                    Matrix3::from_diagonal(&Vector3::new(rng.random(), rng.random(), rng.random()).add_scalar(0.01))
+                } else {
+                    a * a.transpose() + Matrix3::identity() * 0.01
+                };
                 let inertial = Inertial {
                     mass: 0.5 + rng.random::<f64>(),
                     com: Vector3::new(rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5, rng.random::<f64>() - 0.5),
-                    inertia: a * a.transpose() + Matrix3::identity() * 0.01,
+                    inertia,
                 };
                 Link { inertial: Some(inertial), ..Link::default() }
             })

@@ -217,9 +217,9 @@ mod wide {
         let chain = robot.zbodies();
         let n = chain.len();
         let (st, q) = (&mut st[..n], &q[..n]);
+        let offsets = robot.offsets4();
         for start in (0..n).step_by(4) {
-            let (s, c) =
-                crate::spatial::trig::sin_cos_joints4(&q[start..n.min(start + 4)], &robot.offsets4()[start / 4]);
+            let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..n.min(start + 4)], &offsets[start / 4]);
             for (k, body) in st[start..].iter_mut().take(4).enumerate() {
                 (body.sin, body.cos) = (s[k], c[k]);
             }
@@ -257,25 +257,33 @@ mod wide {
             c2.store(&mut body.rot[2]);
             let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
             com.store(&mut body.com);
-            // C·I (columns), then (C·I)·Cᵀ column by column with C's entries from memory
-            let ci = if z.diagonal {
-                [c0.mul(b(&z.inertia[0][0])), c1.mul(b(&z.inertia[1][1])), c2.mul(b(&z.inertia[2][2]))]
-            } else {
-                let k =
-                    |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
-                [k(0), k(1), k(2)]
-            };
             // parallel axis: m(|c|²·1 − c cᵀ); |c|² lands in every lane of cc + cc.yzx + cc.yzx.yzx
             let cc = com.mul(com);
             let cc_yzx = cc.yzx();
             let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(F4::splat(z.mass));
             let mcom = com.mul(F4::splat(z.mass));
             let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
-            for (j, unit) in unit.iter().enumerate() {
-                let rotated =
-                    ci[2].madd(b(&body.rot[2][j]), ci[1].madd(b(&body.rot[1][j]), ci[0].mul(b(&body.rot[0][j]))));
-                let column = mc2.madd(*unit, mcom.nmadd(b(&body.com[j]), rotated));
-                column.store(&mut body.inertia_o[j]);
+            if z.diagonal {
+                // C·diag(d)·Cᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ + (d₂ − d₁)·c₂c₂ᵀ, as C Cᵀ = 1: two outer products
+                let split = &z.diagonal_split;
+                let (a0, a2) = (c0.mul(b(&split[0])), c2.mul(b(&split[2])));
+                let diagonal = mc2.add(b(&split[1]));
+                for (j, unit) in unit.iter().enumerate() {
+                    let rotated = a2.madd(b(&body.rot[2][j]), a0.mul(b(&body.rot[0][j])));
+                    let column = diagonal.madd(*unit, mcom.nmadd(b(&body.com[j]), rotated));
+                    column.store(&mut body.inertia_o[j]);
+                }
+            } else {
+                // C·I (columns), then (C·I)·Cᵀ column by column with C's entries from memory
+                let k =
+                    |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
+                let ci = [k(0), k(1), k(2)];
+                for (j, unit) in unit.iter().enumerate() {
+                    let rotated =
+                        ci[2].madd(b(&body.rot[2][j]), ci[1].madd(b(&body.rot[1][j]), ci[0].mul(b(&body.rot[0][j]))));
+                    let column = mc2.madd(*unit, mcom.nmadd(b(&body.com[j]), rotated));
+                    column.store(&mut body.inertia_o[j]);
+                }
             }
             w.store(&mut body.w);
             v.store(&mut body.v);
@@ -320,12 +328,7 @@ mod wide {
             }
             extra.back::<Fused>(i, three(&body.w), three(&body.v), robot, drives);
         }
-        // the upper triangle
-        for i in 0..n {
-            for j in 0..i {
-                m[j * n + i] = m[i * n + j];
-            }
-        }
+        super::super::small::mirror(m, n);
     }
 }
 

@@ -61,6 +61,39 @@ pub(crate) fn v3(v: &nalgebra::Vector3<f64>) -> V3 {
     [v.x, v.y, v.z]
 }
 
+/// The lower triangle of a column-major n×n matrix from its upper one: unrolled up to 8×8, where the
+/// bounds are known at compile time.
+#[inline(always)]
+pub(crate) fn mirror(m: &mut [f64], n: usize) {
+    #[inline(always)]
+    fn fixed<const N: usize>(m: &mut [f64]) {
+        let (m, _) = m.as_chunks_mut::<N>();
+        for r in 1..N.min(m.len()) {
+            // column c < r, row r ← column r, row c
+            let (before, rest) = m.split_at_mut(r);
+            for (c, column) in before.iter_mut().enumerate() {
+                column[r] = rest[0][c];
+            }
+        }
+    }
+    match n {
+        2 => fixed::<2>(m),
+        3 => fixed::<3>(m),
+        4 => fixed::<4>(m),
+        5 => fixed::<5>(m),
+        6 => fixed::<6>(m),
+        7 => fixed::<7>(m),
+        8 => fixed::<8>(m),
+        _ => {
+            for r in 1..n {
+                for c in 0..r {
+                    m[c * n + r] = m[r * n + c];
+                }
+            }
+        }
+    }
+}
+
 /// Runs `f` on a scratch slice of `n` values from a per-thread buffer: no allocation after the first call and,
 /// unlike a fresh stack array, no zeroing per call (a 16-joint array of kernel state is kilobytes, and clearing
 /// it cost the mass matrix half its time). The kernels write every entry before they read it. A nested use of

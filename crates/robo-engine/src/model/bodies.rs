@@ -42,6 +42,9 @@ pub(crate) struct ZBody {
     pub(crate) inertia: [[f64; 4]; 3],
     /// That inertia is diagonal (a cheaper rotation to the world frame).
     pub(crate) diagonal: bool,
+    /// Its diagonal (d₀, d₁, d₂) as (d₀ − d₁, d₁, d₂ − d₁): C·diag(d)·Cᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ +
+    /// (d₂ − d₁)·c₂c₂ᵀ for a rotation C with columns c.
+    pub(crate) diagonal_split: [f64; 3],
     /// B in its cheapest form.
     pub(crate) turn: Turn,
 }
@@ -113,6 +116,7 @@ pub(crate) fn z_bodies(
             mass: body.mass,
             com: four(a.inverse() * body.com),
             inertia: [0, 1, 2].map(|k| four(inertia.column(k).into_owned())),
+            diagonal_split: [inertia[(0, 0)] - inertia[(1, 1)], inertia[(1, 1)], inertia[(2, 2)] - inertia[(1, 1)]],
             diagonal: inertia[(0, 1)] == 0.0 && inertia[(0, 2)] == 0.0 && inertia[(1, 2)] == 0.0,
             turn: Turn::of(m),
         });
