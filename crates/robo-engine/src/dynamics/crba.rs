@@ -191,9 +191,6 @@ mod wide {
         h: [f64; 4],
         inertia_o: [[f64; 4]; 3],
         mass: f64,
-        /// the body's world rotation (columns) and centre of mass
-        rot: [[f64; 4]; 3],
-        com: [f64; 4],
         sin: f64,
         cos: f64,
     }
@@ -252,11 +249,14 @@ mod wide {
                 (w, v) = (c2, p.cross(c2));
             }
             let body = &mut st[i];
-            c0.store(&mut body.rot[0]);
-            c1.store(&mut body.rot[1]);
-            c2.store(&mut body.rot[2]);
+            // the rotation's columns and the centre of mass, for lanes taken one at a time (locals: the
+            // compiler takes those lanes from the registers and drops the stores)
+            let (mut rot, mut com_lanes) = ([[0.0; 4]; 3], [0.0; 4]);
+            c0.store(&mut rot[0]);
+            c1.store(&mut rot[1]);
+            c2.store(&mut rot[2]);
             let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
-            com.store(&mut body.com);
+            com.store(&mut com_lanes);
             // parallel axis: m(|c|²·1 − c cᵀ); |c|² lands in every lane of cc + cc.yzx + cc.yzx.yzx
             let cc = com.mul(com);
             let cc_yzx = cc.yzx();
@@ -269,8 +269,8 @@ mod wide {
                 let (a0, a2) = (c0.mul(b(&split[0])), c2.mul(b(&split[2])));
                 let diagonal = mc2.add(b(&split[1]));
                 for (j, unit) in unit.iter().enumerate() {
-                    let rotated = a2.madd(b(&body.rot[2][j]), a0.mul(b(&body.rot[0][j])));
-                    let column = diagonal.madd(*unit, mcom.nmadd(b(&body.com[j]), rotated));
+                    let rotated = a2.madd(b(&rot[2][j]), a0.mul(b(&rot[0][j])));
+                    let column = diagonal.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated));
                     column.store(&mut body.inertia_o[j]);
                 }
             } else {
@@ -279,9 +279,8 @@ mod wide {
                     |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
                 let ci = [k(0), k(1), k(2)];
                 for (j, unit) in unit.iter().enumerate() {
-                    let rotated =
-                        ci[2].madd(b(&body.rot[2][j]), ci[1].madd(b(&body.rot[1][j]), ci[0].mul(b(&body.rot[0][j]))));
-                    let column = mc2.madd(*unit, mcom.nmadd(b(&body.com[j]), rotated));
+                    let rotated = ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
+                    let column = mc2.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated));
                     column.store(&mut body.inertia_o[j]);
                 }
             }
