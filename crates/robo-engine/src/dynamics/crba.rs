@@ -226,6 +226,7 @@ mod wide {
         let (mut c0, mut c1, mut c2) =
             (F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0));
         let mut p = F4::default();
+        let mut pending = [[F4::default(); 4]; 2];
         for (i, z) in chain.iter().enumerate() {
             p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
             // the columns of C·B
@@ -288,10 +289,19 @@ mod wide {
             v.store(&mut body.v);
             mcom.store(&mut body.h);
             body.mass = z.mass;
-            let block = &mut twists[i / 4];
-            for k in 0..3 {
-                block[k][i % 4] = body.w[k];
-                block[3 + k][i % 4] = body.v[k];
+            // the twists by component, four joints to a block: a 4×4 transpose in registers once a block
+            // is complete, stored whole (a wide load of fresh narrow stores waits for them all: 9 % of
+            // the time); lanes past the chain's end hold earlier joints' twists, and no entry of M reads them
+            pending[0][i % 4] = w;
+            pending[1][i % 4] = v;
+            if i % 4 == 3 || i + 1 == n {
+                let block = &mut twists[i / 4];
+                for (half, twist) in pending.iter().enumerate() {
+                    let lanes = F4::transpose3(twist[0], twist[1], twist[2], twist[3]);
+                    for (k, lane) in lanes.iter().enumerate() {
+                        lane.store(&mut block[3 * half + k]);
+                    }
+                }
             }
             let io = &body.inertia_o;
             let sym: Sym = [io[0][0], io[1][1], io[2][2], io[1][0], io[2][0], io[2][1]];
