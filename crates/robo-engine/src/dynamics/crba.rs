@@ -264,26 +264,23 @@ mod wide {
             let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(F4::splat(z.mass));
             let mcom = com.mul(F4::splat(z.mass));
             let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
-            if z.diagonal {
+            // C·I·Cᵀ by columns, then the parallel axis added to each
+            let (diagonal, rotated): (F4, [F4; 3]) = if z.diagonal {
                 // C·diag(d)·Cᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ + (d₂ − d₁)·c₂c₂ᵀ, as C Cᵀ = 1: two outer products
                 let split = &z.diagonal_split;
                 let (a0, a2) = (c0.mul(b(&split[0])), c2.mul(b(&split[2])));
-                let diagonal = mc2.add(b(&split[1]));
-                for (j, unit) in unit.iter().enumerate() {
-                    let rotated = a2.madd(b(&rot[2][j]), a0.mul(b(&rot[0][j])));
-                    let column = diagonal.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated));
-                    column.store(&mut body.inertia_o[j]);
-                }
+                (mc2.add(b(&split[1])), std::array::from_fn(|j| a2.madd(b(&rot[2][j]), a0.mul(b(&rot[0][j])))))
             } else {
-                // C·I (columns), then (C·I)·Cᵀ column by column with C's entries from memory
+                // C·I (columns), then (C·I)·Cᵀ
                 let k =
                     |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
                 let ci = [k(0), k(1), k(2)];
-                for (j, unit) in unit.iter().enumerate() {
-                    let rotated = ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
-                    let column = mc2.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated));
-                    column.store(&mut body.inertia_o[j]);
-                }
+                let column = |j: usize| ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
+                (mc2, std::array::from_fn(column))
+            };
+            for (j, unit) in unit.iter().enumerate() {
+                let column = diagonal.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated[j]));
+                column.store(&mut body.inertia_o[j]);
             }
             w.store(&mut body.w);
             v.store(&mut body.v);
