@@ -146,14 +146,16 @@ impl F4 {
         unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) }
     }
 
-    /// The first `count` lanes (at most four, and at most `out.len()`) into `out`; the rest of `out` is left.
+    /// The first `out.len()` lanes (at most four) into `out`, under a mask from a table (for the tail of a
+    /// row of blocks, where the count is known only at run time).
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    pub(crate) fn store_first(self, out: &mut [f64], count: usize) {
-        let count = count.min(4).min(out.len());
-        let mask = _mm256_cmpgt_epi64(_mm256_set1_epi64x(count as i64), _mm256_set_epi64x(3, 2, 1, 0));
-        // SAFETY: only the first `count` lanes are written, and `out` has at least `count` values
-        unsafe { _mm256_maskstore_pd(out.as_mut_ptr(), mask, self.0) }
+    pub(crate) fn store_prefix(self, out: &mut [f64]) {
+        const MASKS: [[i64; 4]; 5] = [[0; 4], [-1, 0, 0, 0], [-1, -1, 0, 0], [-1, -1, -1, 0], [-1; 4]];
+        let mask = &MASKS[out.len().min(4)];
+        // SAFETY: the mask has a lane set only for the first min(len, 4) values of `out`; the loads and
+        // stores have no alignment requirement
+        unsafe { _mm256_maskstore_pd(out.as_mut_ptr(), _mm256_loadu_si256(mask.as_ptr().cast()), self.0) }
     }
 
     /// The x, y and z lanes of a, b, c and d, each as one vector (a, b, c, d): the transpose of the 4×4

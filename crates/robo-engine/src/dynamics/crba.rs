@@ -136,37 +136,12 @@ struct Joint {
 }
 
 fn crba_world<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], extra: &mut E) {
-    let n = robot.n();
     #[cfg(target_arch = "x86_64")]
     if crate::spatial::trig::has_fma() {
-        // one per-thread borrow for both buffers: each borrow costs a few nanoseconds, a sixth of a UR5's M
-        let mut run = |st: &mut Vec<wide::Body>, twists: &mut Vec<[[f64; 4]; 6]>| {
-            if st.len() < n {
-                st.resize(n, wide::Body::default());
-            }
-            if twists.len() < n.div_ceil(4) {
-                twists.resize(n.div_ceil(4), [[0.0; 4]; 6]);
-            }
-            // SAFETY: the CPU has FMA and AVX2 (checked just above)
-            unsafe { wide::crba(robot, &q[..n], drives, &mut m[..n * n], st, twists, extra) }
-        };
-        return WIDE.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut buffers) => {
-                let (st, twists) = &mut *buffers;
-                run(st, twists)
-            }
-            Err(_) => run(&mut Vec::new(), &mut Vec::new()),
-        });
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        return unsafe { wide::crba(robot, q, drives, m, extra) };
     }
-    with_scratch(&SCRATCH, n, |js| crba_body::<Plain, E>(robot, q, drives, m, js, extra))
-}
-
-#[cfg(target_arch = "x86_64")]
-thread_local! {
-    /// The wide kernel's bodies and blocks of four joint twists.
-    #[allow(clippy::type_complexity)]
-    static WIDE: std::cell::RefCell<(Vec<wide::Body>, Vec<[[f64; 4]; 6]>)> =
-        const { std::cell::RefCell::new((Vec::new(), Vec::new())) };
+    with_scratch(&SCRATCH, robot.n(), |js| crba_body::<Plain, E>(robot, q, drives, m, js, extra))
 }
 
 /// The same algorithm four lanes wide, on the [`ZBody`](crate::dynamics::ZBody) records. Lanes that
@@ -175,14 +150,16 @@ thread_local! {
 /// component by component.
 #[cfg(target_arch = "x86_64")]
 mod wide {
+    use std::cell::RefCell;
+
     use super::{Extra, Sym, V3};
     use crate::model::bodies::Turn;
     use crate::model::Robot;
     use crate::simd::F4;
     use crate::spatial::trig::Fused;
 
-    /// What the backward pass needs of one body, and the lanes the forward pass broadcasts.
-    #[derive(Clone, Copy, Default)]
+    /// What the backward pass needs of one body.
+    #[derive(Clone, Copy)]
     pub(super) struct Body {
         /// the joint's unit twist at the world origin (ω, v_O)
         w: [f64; 4],
@@ -190,119 +167,172 @@ mod wide {
         /// m·c and the inertia about the world origin (columns), in the world frame
         h: [f64; 4],
         inertia_o: [[f64; 4]; 3],
-        mass: f64,
-        sin: f64,
-        cos: f64,
+    }
+
+    impl Body {
+        const ZERO: Body = Body { w: [0.0; 4], v: [0.0; 4], h: [0.0; 4], inertia_o: [[0.0; 4]; 3] };
+    }
+
+    /// The unit twists of four joints by component: ωx of the four, ωy, ωz, vx, vy, vz.
+    type Block = [[f64; 4]; 6];
+
+    /// Chains up to this many joints take their scratch from a fixed per-thread buffer.
+    const SMALL: usize = 16;
+
+    struct Small {
+        bodies: [Body; SMALL],
+        blocks: [Block; SMALL / 4],
+    }
+
+    thread_local! {
+        /// No destructor, so reaching it costs an address (a buffer that needs one costs a registration
+        /// check and two calls each time: a twelfth of a UR5's M).
+        static SMALL_SCRATCH: RefCell<Small> =
+            const { RefCell::new(Small { bodies: [Body::ZERO; SMALL], blocks: [[[0.0; 4]; 6]; SMALL / 4] }) };
+        #[allow(clippy::type_complexity)]
+        static LARGE_SCRATCH: RefCell<(Vec<Body>, Vec<Block>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+    }
+
+    /// M(q) into `m` (column-major n×n), and what `extra` computes on the same pass.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn crba<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], extra: &mut E) {
+        let n = robot.n();
+        let (q, m) = (&q[..n], &mut m[..n * n]);
+        let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 6]; n.div_ceil(4)]);
+        if n <= SMALL {
+            SMALL_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+                Ok(mut small) => {
+                    let small = &mut *small;
+                    kernel(robot, q, drives, m, &mut small.bodies[..n], &mut small.blocks, extra)
+                }
+                Err(_) => {
+                    let (mut bodies, mut blocks) = fresh();
+                    kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                }
+            })
+        } else {
+            LARGE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+                Ok(mut large) => {
+                    let (bodies, blocks) = &mut *large;
+                    if bodies.len() < n {
+                        (*bodies, *blocks) = fresh();
+                    }
+                    kernel(robot, q, drives, m, &mut bodies[..n], blocks, extra)
+                }
+                Err(_) => {
+                    let (mut bodies, mut blocks) = fresh();
+                    kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                }
+            })
+        }
     }
 
     fn three(v: &[f64; 4]) -> V3 {
         [v[0], v[1], v[2]]
     }
 
-    /// M(q) into `m` (column-major n×n), `st` and `twists` scratch (n bodies, and ⌈n/4⌉ blocks of four
-    /// joint twists by component: ωx of joints 4b..4b+3, ωy, ωz, vx, vy, vz).
+    /// The kernel on scratch for the n bodies and ⌈n/4⌉ blocks of twists.
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn crba<E: Extra>(
+    #[inline]
+    fn kernel<E: Extra>(
         robot: &Robot,
         q: &[f64],
         drives: bool,
         m: &mut [f64],
         st: &mut [Body],
-        twists: &mut [[[f64; 4]; 6]],
+        twists: &mut [Block],
         extra: &mut E,
     ) {
         let chain = robot.zbodies();
         let n = chain.len();
-        let (st, q) = (&mut st[..n], &q[..n]);
         let offsets = robot.offsets4();
-        for start in (0..n).step_by(4) {
-            let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..n.min(start + 4)], &offsets[start / 4]);
-            for (k, body) in st[start..].iter_mut().take(4).enumerate() {
-                (body.sin, body.cos) = (s[k], c[k]);
-            }
-        }
-        // forward: the world pose of each joint and body, the joint's twist and the body's world inertia
+        // forward, four joints at a time: the world pose of each joint and body, the joint's twist and the
+        // body's world inertia
         let b = F4::bcast;
         let (mut c0, mut c1, mut c2) =
             (F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0));
         let mut p = F4::default();
         let mut pending = [[F4::default(); 4]; 2];
-        for (i, z) in chain.iter().enumerate() {
-            p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
-            // the columns of C·B
-            let (n0, n1, n2) = match z.turn {
-                Turn::Identity => (c0, c1, c2),
-                Turn::QuarterPlus => (c0, c2, c1.neg()),
-                Turn::QuarterMinus => (c0, c2.neg(), c1),
-                Turn::General => {
-                    let col = |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
-                    (col(0), col(1), col(2))
-                }
-            };
-            let (w, v);
-            if z.prismatic {
-                p = n2.madd(F4::splat(q[i] + z.offset), p);
-                (c0, c1, c2) = (n0, n1, n2);
-                (w, v) = (F4::default(), c2);
-            } else {
-                let (sn, cs) = (b(&st[i].sin), b(&st[i].cos));
-                (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
-                (w, v) = (c2, p.cross(c2));
-            }
-            let body = &mut st[i];
-            // the rotation's columns and the centre of mass, for lanes taken one at a time (locals: the
-            // compiler takes those lanes from the registers and drops the stores)
-            let (mut rot, mut com_lanes) = ([[0.0; 4]; 3], [0.0; 4]);
-            c0.store(&mut rot[0]);
-            c1.store(&mut rot[1]);
-            c2.store(&mut rot[2]);
-            let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
-            com.store(&mut com_lanes);
-            // parallel axis: m(|c|²·1 − c cᵀ); |c|² lands in every lane of cc + cc.yzx + cc.yzx.yzx
-            let cc = com.mul(com);
-            let cc_yzx = cc.yzx();
-            let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(F4::splat(z.mass));
-            let mcom = com.mul(F4::splat(z.mass));
-            let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
-            // C·I·Cᵀ by columns, then the parallel axis added to each
-            let (diagonal, rotated): (F4, [F4; 3]) = if z.diagonal {
-                // C·diag(d)·Cᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ + (d₂ − d₁)·c₂c₂ᵀ, as C Cᵀ = 1: two outer products
-                let split = &z.diagonal_split;
-                let (a0, a2) = (c0.mul(b(&split[0])), c2.mul(b(&split[2])));
-                (mc2.add(b(&split[1])), std::array::from_fn(|j| a2.madd(b(&rot[2][j]), a0.mul(b(&rot[0][j])))))
-            } else {
-                // C·I (columns), then (C·I)·Cᵀ
-                let k =
-                    |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
-                let ci = [k(0), k(1), k(2)];
-                let column = |j: usize| ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
-                (mc2, std::array::from_fn(column))
-            };
-            for (j, unit) in unit.iter().enumerate() {
-                let column = diagonal.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated[j]));
-                column.store(&mut body.inertia_o[j]);
-            }
-            w.store(&mut body.w);
-            v.store(&mut body.v);
-            mcom.store(&mut body.h);
-            body.mass = z.mass;
-            // the twists by component, four joints to a block: a 4×4 transpose in registers once a block
-            // is complete, stored whole (a wide load of fresh narrow stores waits for them all: 9 % of
-            // the time); lanes past the chain's end hold earlier joints' twists, and no entry of M reads them
-            pending[0][i % 4] = w;
-            pending[1][i % 4] = v;
-            if i % 4 == 3 || i + 1 == n {
-                let block = &mut twists[i / 4];
-                for (half, twist) in pending.iter().enumerate() {
-                    let lanes = F4::transpose3(twist[0], twist[1], twist[2], twist[3]);
-                    for (k, lane) in lanes.iter().enumerate() {
-                        lane.store(&mut block[3 * half + k]);
+        let blocks = st.chunks_mut(4).zip(chain.chunks(4)).zip(twists.iter_mut()).zip(offsets);
+        for (block, (((bodies, zs), twist_block), offsets)) in blocks.enumerate() {
+            let start = 4 * block;
+            // the joints' angles do not depend on each other: sin and cos of four at once
+            let (sin, cos) = crate::spatial::trig::sin_cos_joints4(&q[start..], offsets);
+            for (k, (body, z)) in bodies.iter_mut().zip(zs).enumerate() {
+                p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
+                // the columns of C·B
+                let (n0, n1, n2) = match z.turn {
+                    Turn::Identity => (c0, c1, c2),
+                    Turn::QuarterPlus => (c0, c2, c1.neg()),
+                    Turn::QuarterMinus => (c0, c2.neg(), c1),
+                    Turn::General => {
+                        let col =
+                            |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
+                        (col(0), col(1), col(2))
                     }
+                };
+                let (w, v);
+                if z.prismatic {
+                    p = n2.madd(F4::splat(q[start + k] + z.offset), p);
+                    (c0, c1, c2) = (n0, n1, n2);
+                    (w, v) = (F4::default(), c2);
+                } else {
+                    let (sn, cs) = (b(&sin[k]), b(&cos[k]));
+                    (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
+                    (w, v) = (c2, p.cross(c2));
+                }
+                // the rotation's columns and the centre of mass, for lanes taken one at a time (locals: the
+                // compiler takes those lanes from the registers and drops the stores)
+                let (mut rot, mut com_lanes) = ([[0.0; 4]; 3], [0.0; 4]);
+                c0.store(&mut rot[0]);
+                c1.store(&mut rot[1]);
+                c2.store(&mut rot[2]);
+                let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
+                com.store(&mut com_lanes);
+                // parallel axis: m(|c|²·1 − c cᵀ); |c|² lands in every lane of cc + cc.yzx + cc.yzx.yzx
+                let cc = com.mul(com);
+                let cc_yzx = cc.yzx();
+                let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(F4::splat(z.mass));
+                let mcom = com.mul(F4::splat(z.mass));
+                let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
+                // C·I·Cᵀ by columns, then the parallel axis added to each
+                let (diagonal, rotated): (F4, [F4; 3]) = if z.diagonal {
+                    // C·diag(d)·Cᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ + (d₂ − d₁)·c₂c₂ᵀ, as C Cᵀ = 1: two outer products
+                    let split = &z.diagonal_split;
+                    let (a0, a2) = (c0.mul(b(&split[0])), c2.mul(b(&split[2])));
+                    (mc2.add(b(&split[1])), std::array::from_fn(|j| a2.madd(b(&rot[2][j]), a0.mul(b(&rot[0][j])))))
+                } else {
+                    // C·I (columns), then (C·I)·Cᵀ
+                    let k = |k: usize| {
+                        c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))))
+                    };
+                    let ci = [k(0), k(1), k(2)];
+                    let column =
+                        |j: usize| ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
+                    (mc2, std::array::from_fn(column))
+                };
+                for (j, unit) in unit.iter().enumerate() {
+                    let column = diagonal.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated[j]));
+                    column.store(&mut body.inertia_o[j]);
+                }
+                w.store(&mut body.w);
+                v.store(&mut body.v);
+                mcom.store(&mut body.h);
+                pending[0][k] = w;
+                pending[1][k] = v;
+                let io = &body.inertia_o;
+                let sym: Sym = [io[0][0], io[1][1], io[2][2], io[1][0], io[2][0], io[2][1]];
+                extra.body::<Fused>(start + k, three(&body.w), three(&body.v), &sym, three(&body.h), z.mass);
+            }
+            // the block's twists by component: a 4×4 transpose in registers, stored whole (a wide load of
+            // fresh narrow stores waits for them all: 9 % of the time); lanes past the chain's end hold
+            // earlier joints' twists, and no entry of M reads them
+            for (half, twist) in pending.iter().enumerate() {
+                let lanes = F4::transpose3(twist[0], twist[1], twist[2], twist[3]);
+                for (k, lane) in lanes.iter().enumerate() {
+                    lane.store(&mut twist_block[3 * half + k]);
                 }
             }
-            let io = &body.inertia_o;
-            let sym: Sym = [io[0][0], io[1][1], io[2][2], io[1][0], io[2][0], io[2][1]];
-            extra.body::<Fused>(i, three(&body.w), three(&body.v), &sym, three(&body.h), z.mass);
         }
         // backward: composites as sums; column i's momentum against every joint j ≤ i, four at a time
         let (mut cm, mut ch) = (0.0, F4::default());
@@ -310,7 +340,7 @@ mod wide {
         let mut lp = [[0.0; 4]; 2];
         for i in (0..n).rev() {
             let body = &st[i];
-            cm += body.mass;
+            cm += chain[i].mass;
             ch = ch.add(F4::load(&body.h));
             for (k, c) in cio.iter_mut().enumerate() {
                 *c = c.add(F4::load(&body.inertia_o[k]));
@@ -320,14 +350,22 @@ mod wide {
             let l = cio[2].madd(b(&body.w[2]), cio[1].madd(b(&body.w[1]), cio[0].mul(b(&body.w[0])))).add(ch.cross(v));
             l.store(&mut lp[0]);
             pm.store(&mut lp[1]);
-            for (jb, block) in twists[..=i / 4].iter().enumerate() {
-                let j0 = 4 * jb;
+            let entry = |block: &Block| {
                 let t = |k: usize| F4::load(&block[k]);
                 // two chains of three (the angular and the linear part) rather than one of six
                 let angular = t(2).madd(b(&lp[0][2]), t(1).madd(b(&lp[0][1]), t(0).mul(b(&lp[0][0]))));
                 let linear = t(5).madd(b(&lp[1][2]), t(4).madd(b(&lp[1][1]), t(3).mul(b(&lp[1][0]))));
-                let value = angular.add(linear);
-                value.store_first(&mut m[i * n + j0..], i + 1 - j0);
+                angular.add(linear)
+            };
+            // M_ji for j ≤ i: whole blocks of four, then the rest under a mask
+            let mut column = m[i * n..=i * n + i].chunks_exact_mut(4);
+            let mut blocks = twists.iter();
+            for (out, block) in column.by_ref().zip(blocks.by_ref()) {
+                entry(block).store(out.try_into().expect("a chunk of four"));
+            }
+            let rest = column.into_remainder();
+            if let (false, Some(block)) = (rest.is_empty(), blocks.next()) {
+                entry(block).store_prefix(rest);
             }
             if drives {
                 m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();

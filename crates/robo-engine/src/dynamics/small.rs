@@ -67,12 +67,14 @@ pub(crate) fn v3(v: &nalgebra::Vector3<f64>) -> V3 {
 pub(crate) fn mirror(m: &mut [f64], n: usize) {
     #[inline(always)]
     fn fixed<const N: usize>(m: &mut [f64]) {
-        let (m, _) = m.as_chunks_mut::<N>();
-        for r in 1..N.min(m.len()) {
-            // column c < r, row r ← column r, row c
-            let (before, rest) = m.split_at_mut(r);
-            for (c, column) in before.iter_mut().enumerate() {
-                column[r] = rest[0][c];
+        // as an N×N array, every index below is known in range
+        let Some(m) = m.as_chunks_mut::<N>().0.first_chunk_mut::<N>() else { return };
+        // a transpose reads and writes the same array by both indices
+        #[allow(clippy::needless_range_loop)]
+        for r in 1..N {
+            for c in 0..r {
+                // column c, row r ← column r, row c
+                m[c][r] = m[r][c];
             }
         }
     }
