@@ -146,6 +146,41 @@ impl F4 {
         unsafe { _mm256_storeu_pd(out.as_mut_ptr(), self.0) }
     }
 
+    /// The lanes (x, x, y, w): with [`F4::pick12`], the pairs (0, 1), (0, 2), (1, 2) of a symmetric matrix.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn pick01(self) -> F4 {
+        F4(_mm256_permute4x64_pd::<0b11_01_00_00>(self.0))
+    }
+
+    /// The lanes (y, z, z, w).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn pick12(self) -> F4 {
+        F4(_mm256_permute4x64_pd::<0b11_10_10_01>(self.0))
+    }
+
+    /// The lanes (y, x, x, w).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn pick100(self) -> F4 {
+        F4(_mm256_permute4x64_pd::<0b11_00_00_01>(self.0))
+    }
+
+    /// The lanes (z, z, y, w).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn pick221(self) -> F4 {
+        F4(_mm256_permute4x64_pd::<0b11_01_10_10>(self.0))
+    }
+
+    /// The lanes of `other` where MASK has a bit set, of self elsewhere.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn blend<const MASK: i32>(self, other: F4) -> F4 {
+        F4(_mm256_blend_pd::<MASK>(self.0, other.0))
+    }
+
     /// The first `out.len()` lanes (at most four) into `out`, under a mask from a table (for the tail of a
     /// row of blocks, where the count is known only at run time).
     #[target_feature(enable = "avx2,fma")]

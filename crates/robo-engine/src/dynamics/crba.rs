@@ -164,13 +164,15 @@ mod wide {
         /// the joint's unit twist at the world origin (ω, v_O)
         w: [f64; 4],
         v: [f64; 4],
-        /// m·c and the inertia about the world origin (columns), in the world frame
+        /// m·c and the inertia about the world origin in the world frame: its diagonal (xx, yy, zz) and
+        /// off-diagonal (xy, xz, yz) entries
         h: [f64; 4],
-        inertia_o: [[f64; 4]; 3],
+        diagonal: [f64; 4],
+        off: [f64; 4],
     }
 
     impl Body {
-        const ZERO: Body = Body { w: [0.0; 4], v: [0.0; 4], h: [0.0; 4], inertia_o: [[0.0; 4]; 3] };
+        const ZERO: Body = Body { w: [0.0; 4], v: [0.0; 4], h: [0.0; 4], diagonal: [0.0; 4], off: [0.0; 4] };
     }
 
     /// The unit twists of four joints by component: ωx of the four, ωy, ωz, vx, vy, vz.
@@ -198,16 +200,29 @@ mod wide {
     pub(super) fn crba<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], extra: &mut E) {
         let n = robot.n();
         let (q, m) = (&q[..n], &mut m[..n * n]);
+        // up to eight joints, a kernel compiled for the chain's length: every loop count known (−6 % of the
+        // instructions on a UR5)
+        let mut run = |st: &mut [Body], twists: &mut [Block], extra: &mut E| match n {
+            1 => kernel::<E, 1>(robot, q, drives, m, st, twists, extra),
+            2 => kernel::<E, 2>(robot, q, drives, m, st, twists, extra),
+            3 => kernel::<E, 3>(robot, q, drives, m, st, twists, extra),
+            4 => kernel::<E, 4>(robot, q, drives, m, st, twists, extra),
+            5 => kernel::<E, 5>(robot, q, drives, m, st, twists, extra),
+            6 => kernel::<E, 6>(robot, q, drives, m, st, twists, extra),
+            7 => kernel::<E, 7>(robot, q, drives, m, st, twists, extra),
+            8 => kernel::<E, 8>(robot, q, drives, m, st, twists, extra),
+            _ => kernel::<E, 0>(robot, q, drives, m, st, twists, extra),
+        };
         let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 6]; n.div_ceil(4)]);
         if n <= SMALL {
             SMALL_SCRATCH.with(|cell| match cell.try_borrow_mut() {
                 Ok(mut small) => {
                     let small = &mut *small;
-                    kernel(robot, q, drives, m, &mut small.bodies[..n], &mut small.blocks, extra)
+                    run(&mut small.bodies[..n], &mut small.blocks, extra)
                 }
                 Err(_) => {
                     let (mut bodies, mut blocks) = fresh();
-                    kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                    run(&mut bodies, &mut blocks, extra)
                 }
             })
         } else {
@@ -217,11 +232,11 @@ mod wide {
                     if bodies.len() < n {
                         (*bodies, *blocks) = fresh();
                     }
-                    kernel(robot, q, drives, m, &mut bodies[..n], blocks, extra)
+                    run(&mut bodies[..n], blocks, extra)
                 }
                 Err(_) => {
                     let (mut bodies, mut blocks) = fresh();
-                    kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                    run(&mut bodies, &mut blocks, extra)
                 }
             })
         }
@@ -234,7 +249,7 @@ mod wide {
     /// The kernel on scratch for the n bodies and ⌈n/4⌉ blocks of twists.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn kernel<E: Extra>(
+    fn kernel<E: Extra, const N: usize>(
         robot: &Robot,
         q: &[f64],
         drives: bool,
@@ -243,9 +258,11 @@ mod wide {
         twists: &mut [Block],
         extra: &mut E,
     ) {
-        let chain = robot.zbodies();
-        let n = chain.len();
-        let offsets = robot.offsets4();
+        // N > 0: the chain's length at compile time, so that every loop below has a known count
+        let n = if N == 0 { robot.n() } else { N };
+        let blocks = n.div_ceil(4);
+        let (chain, offsets) = (&robot.zbodies()[..n], &robot.offsets4()[..blocks]);
+        let (q, m, st, twists) = (&q[..n], &mut m[..n * n], &mut st[..n], &mut twists[..blocks]);
         // forward, four joints at a time: the world pose of each joint and body, the joint's twist and the
         // body's world inertia
         let b = F4::bcast;
@@ -281,47 +298,42 @@ mod wide {
                     (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
                     (w, v) = (c2, p.cross(c2));
                 }
-                // the rotation's columns and the centre of mass, for lanes taken one at a time (locals: the
-                // compiler takes those lanes from the registers and drops the stores)
-                let (mut rot, mut com_lanes) = ([[0.0; 4]; 3], [0.0; 4]);
-                c0.store(&mut rot[0]);
-                c1.store(&mut rot[1]);
-                c2.store(&mut rot[2]);
                 let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
-                com.store(&mut com_lanes);
-                // parallel axis: m(|c|²·1 − c cᵀ); |c|² lands in every lane of cc + cc.yzx + cc.yzx.yzx
-                let cc = com.mul(com);
-                let cc_yzx = cc.yzx();
-                let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(F4::splat(z.mass));
-                let mcom = com.mul(F4::splat(z.mass));
-                let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
-                // C·I·Cᵀ by columns, then the parallel axis added to each
-                let (diagonal, rotated): (F4, [F4; 3]) = if z.diagonal {
-                    // C·diag(d)·Cᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ + (d₂ − d₁)·c₂c₂ᵀ, as C Cᵀ = 1: two outer products
+                let mcom = com.mul(b(&z.mass));
+                // the inertia about the world origin, R·I·Rᵀ + m(|c|²·1 − c cᵀ), as its diagonal (xx, yy, zz)
+                // and its off-diagonal (xy, xz, yz): x∘y pairs lanes, (x₀y₁, x₀y₂, x₁y₂) = x.pick01()∘y.pick12()
+                let (diagonal, off) = if z.diagonal {
+                    // R·diag(d)·Rᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ + (d₂ − d₁)·c₂c₂ᵀ, as R Rᵀ = 1: two outer products
                     let split = &z.diagonal_split;
                     let (a0, a2) = (c0.mul(b(&split[0])), c2.mul(b(&split[2])));
-                    (mc2.add(b(&split[1])), std::array::from_fn(|j| a2.madd(b(&rot[2][j]), a0.mul(b(&rot[0][j])))))
+                    let diagonal = a2.madd(c2, a0.madd(c0, b(&split[1])));
+                    (diagonal, a2.pick01().madd(c2.pick12(), a0.pick01().mul(c0.pick12())))
                 } else {
-                    // C·I (columns), then (C·I)·Cᵀ
-                    let k = |k: usize| {
-                        c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))))
-                    };
-                    let ci = [k(0), k(1), k(2)];
+                    // R·I by columns, then the columns of (R·I)·Rᵀ, whose lanes are read off
+                    let (mut rot, mut ci) = ([[0.0; 4]; 3], [F4::default(); 3]);
+                    c0.store(&mut rot[0]);
+                    c1.store(&mut rot[1]);
+                    c2.store(&mut rot[2]);
+                    for (k, out) in ci.iter_mut().enumerate() {
+                        *out = c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
+                    }
                     let column =
                         |j: usize| ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
-                    (mc2, std::array::from_fn(column))
+                    let (x, y, z) = (column(0), column(1), column(2));
+                    (x.blend::<0b0010>(y).blend::<0b0100>(z), x.pick12().blend::<0b0100>(y))
                 };
-                for (j, unit) in unit.iter().enumerate() {
-                    let column = diagonal.madd(*unit, mcom.nmadd(b(&com_lanes[j]), rotated[j]));
-                    column.store(&mut body.inertia_o[j]);
-                }
+                // parallel axis: m(|c|² − c_r²) = m(c_s² + c_t²) on the diagonal, −m c_r c_s off it
+                let cc = com.mul(com);
+                let diagonal = b(&z.mass).madd(cc.pick100().add(cc.pick221()), diagonal);
+                mcom.pick01().nmadd(com.pick12(), off).store(&mut body.off);
+                diagonal.store(&mut body.diagonal);
                 w.store(&mut body.w);
                 v.store(&mut body.v);
                 mcom.store(&mut body.h);
                 pending[0][k] = w;
                 pending[1][k] = v;
-                let io = &body.inertia_o;
-                let sym: Sym = [io[0][0], io[1][1], io[2][2], io[1][0], io[2][0], io[2][1]];
+                let (d, o) = (&body.diagonal, &body.off);
+                let sym: Sym = [d[0], d[1], d[2], o[0], o[1], o[2]];
                 extra.body::<Fused>(start + k, three(&body.w), three(&body.v), &sym, three(&body.h), z.mass);
             }
             // the block's twists by component: a 4×4 transpose in registers, stored whole (a wide load of
@@ -336,18 +348,18 @@ mod wide {
         }
         // backward: composites as sums; column i's momentum against every joint j ≤ i, four at a time
         let (mut cm, mut ch) = (0.0, F4::default());
-        let mut cio = [F4::default(); 3];
+        let (mut cd, mut co) = (F4::default(), F4::default());
         let mut lp = [[0.0; 4]; 2];
         for i in (0..n).rev() {
             let body = &st[i];
             cm += chain[i].mass;
             ch = ch.add(F4::load(&body.h));
-            for (k, c) in cio.iter_mut().enumerate() {
-                *c = c.add(F4::load(&body.inertia_o[k]));
-            }
+            (cd, co) = (cd.add(F4::load(&body.diagonal)), co.add(F4::load(&body.off)));
             let (w, v) = (F4::load(&body.w), F4::load(&body.v));
             let pm = v.mul(F4::splat(cm)).add(w.cross(ch));
-            let l = cio[2].madd(b(&body.w[2]), cio[1].madd(b(&body.w[1]), cio[0].mul(b(&body.w[0])))).add(ch.cross(v));
+            // I·ω = d∘ω + (o₀, o₀, o₁)∘(ω₁, ω₀, ω₀) + (o₁, o₂, o₂)∘(ω₂, ω₂, ω₁)
+            let iw = co.pick12().madd(w.pick221(), co.pick01().madd(w.pick100(), cd.mul(w)));
+            let l = iw.add(ch.cross(v));
             l.store(&mut lp[0]);
             pm.store(&mut lp[1]);
             let entry = |block: &Block| {
