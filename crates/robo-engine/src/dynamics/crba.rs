@@ -175,8 +175,9 @@ mod wide {
         const ZERO: Body = Body { w: [0.0; 4], v: [0.0; 4], h: [0.0; 4], diagonal: [0.0; 4], off: [0.0; 4] };
     }
 
-    /// The unit twists of four joints by component: ωx of the four, ωy, ωz, vx, vy, vz.
-    type Block = [[f64; 4]; 6];
+    /// Four joints by component: their unit twists (ωx of the four, ωy, ωz, vx, vy, vz), then the sines and
+    /// cosines of their angles.
+    type Block = [[f64; 4]; 8];
 
     /// Chains up to this many joints take their scratch from a fixed per-thread buffer.
     const SMALL: usize = 16;
@@ -190,7 +191,7 @@ mod wide {
         /// No destructor, so reaching it costs an address (a buffer that needs one costs a registration
         /// check and two calls each time: a twelfth of a UR5's M).
         static SMALL_SCRATCH: RefCell<Small> =
-            const { RefCell::new(Small { bodies: [Body::ZERO; SMALL], blocks: [[[0.0; 4]; 6]; SMALL / 4] }) };
+            const { RefCell::new(Small { bodies: [Body::ZERO; SMALL], blocks: [[[0.0; 4]; 8]; SMALL / 4] }) };
         #[allow(clippy::type_complexity)]
         static LARGE_SCRATCH: RefCell<(Vec<Body>, Vec<Block>)> = const { RefCell::new((Vec::new(), Vec::new())) };
     }
@@ -213,7 +214,7 @@ mod wide {
             8 => kernel::<E, 8>(robot, q, drives, m, st, twists, extra),
             _ => kernel::<E, 0>(robot, q, drives, m, st, twists, extra),
         };
-        let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 6]; n.div_ceil(4)]);
+        let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 8]; n.div_ceil(4)]);
         if n <= SMALL {
             SMALL_SCRATCH.with(|cell| match cell.try_borrow_mut() {
                 Ok(mut small) => {
@@ -270,11 +271,15 @@ mod wide {
             (F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0));
         let mut p = F4::default();
         let mut pending = [[F4::default(); 4]; 2];
-        let blocks = st.chunks_mut(4).zip(chain.chunks(4)).zip(twists.iter_mut()).zip(offsets);
-        for (block, (((bodies, zs), twist_block), offsets)) in blocks.enumerate() {
+        // the joints' angles do not depend on each other: sin and cos of four at once, ahead of the chain (inside
+        // it, the chain's state would wait in memory while they are computed)
+        for (block, (twist_block, offsets)) in twists.iter_mut().zip(offsets).enumerate() {
+            (twist_block[6], twist_block[7]) = crate::spatial::trig::sin_cos_joints4(&q[4 * block..], offsets);
+        }
+        let blocks = st.chunks_mut(4).zip(chain.chunks(4)).zip(twists.iter_mut());
+        for (block, ((bodies, zs), twist_block)) in blocks.enumerate() {
             let start = 4 * block;
-            // the joints' angles do not depend on each other: sin and cos of four at once
-            let (sin, cos) = crate::spatial::trig::sin_cos_joints4(&q[start..], offsets);
+            let (sin, cos) = (twist_block[6], twist_block[7]);
             for (k, (body, z)) in bodies.iter_mut().zip(zs).enumerate() {
                 p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
                 // the columns of C·B
