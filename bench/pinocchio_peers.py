@@ -181,7 +181,7 @@ def main() -> int:
         ("RNEA", "rnea ur5", pin_ur5["rnea"]),
         ("CRBA / mass matrix (Pinocchio: crba, the upper triangle)", "crba ur5", pin_ur5["crba"]),
         ("mass matrix M whole (Pinocchio: crba + the lower triangle)", "crba ur5", pin_ur5["mass_matrix"]),
-        ("forward dynamics (robo CRBA + LDLᵀ, Pinocchio ABA)", "fdyn ur5", pin_ur5["aba"]),
+        ("forward dynamics (robo fdyn, its default: ABA from 6 joints; Pinocchio ABA)", "fdyn ur5", pin_ur5["aba"]),
         ("ABA (both)", "aba ur5", pin_ur5["aba"]),
     ]
     print("\nUR5 (stdlib/robots/ur5.urdf), medians in ns per call\n")
@@ -199,7 +199,8 @@ def main() -> int:
         for what, key in [("fk", "fk"), ("jacobian", "fk_jacobian"), ("rnea", "rnea"), ("crba", "crba"), ("aba", "aba")]:
             ours = criterion_ns(f"scaling/{what}/{n}")
             cells.append(f"{ns(ours)} / {ns(t[key])} ({ratio(t[key], ours)})")
-        fd = criterion_ns(f"scaling/{'aba' if n >= 18 else 'fdyn crba'}/{n}")
+        # robo's default method (fdyn.rs, ABA_FROM): ABA from 6 joints
+        fd = criterion_ns(f"scaling/{'aba' if n >= 6 else 'fdyn crba'}/{n}")
         cells.append(f"{ns(fd)} / {ns(t['aba'])} ({ratio(t['aba'], fd)})")
         print(f"| {n} | " + " | ".join(cells) + " |")
     script_loop(work)

@@ -192,7 +192,7 @@ pub static BUILTINS: &[Builtin] = &[
             p("tau", PTy::Vector, "joint torques (N·m or N)"),
             GRAVITY,
             DRIVES,
-            opt("method", PTy::Str, "\"crba\" (the mass matrix and an LDLᵀ solve, O(n³)), \"aba\" (the articulated-body algorithm, O(n)) or \"auto\" (default: crba below 18 joints, aba from 18, where it is faster)"),
+            opt("method", PTy::Str, "\"crba\" (the mass matrix and an LDLᵀ solve, O(n³)), \"aba\" (the articulated-body algorithm, O(n)) or \"auto\" (default: crba below 6 joints, aba from 6, where it is faster)"),
         ]],
         returns: ret(Type::Vector),
         summary: "Forward dynamics: the joint accelerations q̈ = M(q)⁻¹(τ − C(q, q̇)q̇ − g(q) − friction), by the composite rigid body mass matrix and an LDLᵀ solve, or by the articulated-body algorithm (Featherstone) for long chains; both agree to round-off.",

@@ -81,6 +81,33 @@ pub fn aba_into(
     gravity: Option<Vector3<f64>>,
     qdd: &mut [f64],
 ) -> Result<(), DynamicsError> {
+    #[cfg(target_arch = "x86_64")]
+    if crate::spatial::trig::has_fma() {
+        let n = robot.n();
+        let g = gravity.unwrap_or(robot.gravity);
+        let motion = wide::Motion { q: &q[..n], qd: &qd[..n], tau: &tau[..n], gravity: [g.x, g.y, g.z], drives };
+        // SAFETY: the CPU has FMA and AVX2 (checked just above)
+        return super::small::with_scratch(&WIDE, n, |st| unsafe { wide::aba(robot, &motion, &mut qdd[..n], st) });
+    }
+    aba_matrices(robot, q, qd, tau, drives, gravity, qdd)
+}
+
+#[cfg(target_arch = "x86_64")]
+thread_local! {
+    static WIDE: std::cell::RefCell<Vec<wide::Record>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+/// The same algorithm on nalgebra's 6-vectors and 6×6 matrices: the kernel for CPUs without AVX2 and FMA,
+/// and the reference the four-lane kernel is tested against.
+fn aba_matrices(
+    robot: &Robot,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    drives: bool,
+    gravity: Option<Vector3<f64>>,
+    qdd: &mut [f64],
+) -> Result<(), DynamicsError> {
     let n = robot.n();
     let chain = robot.zbodies();
     let g = gravity.unwrap_or(robot.gravity);
@@ -158,6 +185,214 @@ pub fn aba_into(
     })
 }
 
+/// The same algorithm with each 3-vector in the lanes of a four-lane vector (AVX2 and FMA): a spatial vector
+/// is two of them (angular, linear), a spatial matrix six columns of two.
+#[cfg(target_arch = "x86_64")]
+mod wide {
+    use super::super::DynamicsError;
+    use crate::model::bodies::Turn;
+    use crate::model::Robot;
+    use crate::simd::F4;
+
+    /// The joints' positions, velocities and torques, gravity, and whether the drives count.
+    pub(super) struct Motion<'a> {
+        pub(super) q: &'a [f64],
+        pub(super) qd: &'a [f64],
+        pub(super) tau: &'a [f64],
+        pub(super) gravity: [f64; 3],
+        pub(super) drives: bool,
+    }
+
+    /// A spatial vector: angular (or moment) and linear (or force) part, lane 3 zero.
+    type Six = [[f64; 4]; 2];
+
+    /// One body's records between the passes (see [`super::Record`]).
+    #[derive(Clone, Copy, Default)]
+    pub(super) struct Record {
+        s: Six,
+        c: Six,
+        /// the articulated inertia by columns (the six unit motions' momenta)
+        ia: [Six; 6],
+        pa: Six,
+        u: Six,
+        d: f64,
+        tu: f64,
+        sin: f64,
+        cos: f64,
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn load(x: &Six) -> [F4; 2] {
+        [F4::load(&x[0]), F4::load(&x[1])]
+    }
+
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn store(x: [F4; 2], out: &mut Six) {
+        x[0].store(&mut out[0]);
+        x[1].store(&mut out[1]);
+    }
+
+    /// The sum of the lanes of a·b + c·d (lane 3 zero).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn dot6(a: &Six, b: &Six) -> f64 {
+        let mut t = [0.0; 4];
+        F4::load(&a[1]).madd(F4::load(&b[1]), F4::load(&a[0]).mul(F4::load(&b[0]))).store(&mut t);
+        (t[0] + t[1]) + t[2]
+    }
+
+    /// M·x for a spatial matrix by columns, the lanes of x broadcast from memory.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn times(m: &[Six; 6], x: &Six) -> [F4; 2] {
+        let b = F4::bcast;
+        let mut out = [F4::default(); 2];
+        for (half, out) in out.iter_mut().enumerate() {
+            let col = |k: usize| F4::load(&m[k][half]);
+            let angular = col(2).madd(b(&x[0][2]), col(1).madd(b(&x[0][1]), col(0).mul(b(&x[0][0]))));
+            *out = col(5).madd(b(&x[1][2]), col(4).madd(b(&x[1][1]), col(3).madd(b(&x[1][0]), angular)));
+        }
+        out
+    }
+
+    /// q̈ into `qdd`; `st` is scratch for the n bodies.
+    #[target_feature(enable = "avx2,fma")]
+    pub(super) fn aba(robot: &Robot, motion: &Motion, qdd: &mut [f64], st: &mut [Record]) -> Result<(), DynamicsError> {
+        let Motion { q, qd, tau, gravity: g, drives } = *motion;
+        let chain = robot.zbodies();
+        let n = chain.len();
+        let (st, qdd) = (&mut st[..n], &mut qdd[..n]);
+        for (block, offsets) in robot.offsets4().iter().enumerate() {
+            let start = 4 * block;
+            let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..], offsets);
+            for (k, rec) in st[start..].iter_mut().take(4).enumerate() {
+                (rec.sin, rec.cos) = (s[k], c[k]);
+            }
+        }
+        let b = F4::bcast;
+        let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
+        // outwards: the body frames in the world, velocities, rigid inertias about the origin, bias forces
+        let (mut c0, mut c1, mut c2) = (unit[0], unit[1], unit[2]);
+        let mut p = F4::default();
+        let (mut vw, mut vv) = (F4::default(), F4::default());
+        for (i, z) in chain.iter().enumerate() {
+            p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
+            let (n0, n1, n2) = match z.turn {
+                Turn::Identity => (c0, c1, c2),
+                Turn::QuarterPlus => (c0, c2, c1.neg()),
+                Turn::QuarterMinus => (c0, c2.neg(), c1),
+                Turn::General => {
+                    let col = |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
+                    (col(0), col(1), col(2))
+                }
+            };
+            let (sw, sv);
+            if z.prismatic {
+                p = n2.madd(F4::splat(q[i] + z.offset), p);
+                (c0, c1, c2) = (n0, n1, n2);
+                (sw, sv) = (F4::default(), c2);
+            } else {
+                let (sn, cs) = (b(&st[i].sin), b(&st[i].cos));
+                (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
+                (sw, sv) = (c2, p.cross(c2));
+            }
+            let rate = b(&qd[i]);
+            let (jw, jv) = (sw.mul(rate), sv.mul(rate));
+            // c = v × S q̇ (with the parent's v or this body's: S q̇ × S q̇ = 0)
+            let (cw, cv) = (vw.cross(jw), vw.cross(jv).add(vv.cross(jw)));
+            (vw, vv) = (vw.add(jw), vv.add(jv));
+            // the rigid inertia about the origin: I_O = R·I·Rᵀ + m(|c|²·1 − c cᵀ), h = m·c
+            let mut rot = [[0.0; 4]; 3];
+            c0.store(&mut rot[0]);
+            c1.store(&mut rot[1]);
+            c2.store(&mut rot[2]);
+            let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
+            let mut com_lanes = [0.0; 4];
+            com.store(&mut com_lanes);
+            let mass = b(&z.mass);
+            let h = com.mul(mass);
+            let cc = com.mul(com);
+            let cc_yzx = cc.yzx();
+            let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(mass);
+            let k = |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
+            let ci = [k(0), k(1), k(2)];
+            let rec = &mut st[i];
+            for (j, unit) in unit.iter().enumerate() {
+                let rotated = ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
+                let io = mc2.madd(*unit, h.nmadd(b(&com_lanes[j]), rotated));
+                // the unit rotation about axis j: (I_O e_j, e_j × h); the unit translation: (h × e_j, m e_j)
+                let eh = unit.cross(h);
+                store([io, eh], &mut rec.ia[j]);
+                store([eh.neg(), unit.mul(mass)], &mut rec.ia[3 + j]);
+            }
+            // p = v ×* (I v), with I v = (I_O ω + h × v, m v + ω × h) and (ω, v) ×* (n, f) = (ω × n + v × f, ω × f)
+            let mut v_lanes = [[0.0; 4]; 2];
+            store([vw, vv], &mut v_lanes);
+            let [n_v, f_v] = times(&rec.ia, &v_lanes);
+            store([vw.cross(n_v).add(vv.cross(f_v)), vw.cross(f_v)], &mut rec.pa);
+            store([sw, sv], &mut rec.s);
+            store([cw, cv], &mut rec.c);
+        }
+        // inwards: articulated inertias and bias forces, handed to the parent as they are
+        let links = robot.links();
+        for i in (0..n).rev() {
+            let (before, rest) = st.split_at_mut(i);
+            let rec = &mut rest[0];
+            let u = times(&rec.ia, &rec.s);
+            store(u, &mut rec.u);
+            let mut d = dot6(&rec.s, &rec.u);
+            let mut tu = tau[i] - dot6(&rec.s, &rec.pa);
+            if drives {
+                let drive = &links[i + 1].drive;
+                d += drive.torque(0.0, 1.0) - drive.torque(0.0, 0.0);
+                tu -= drive.torque(qd[i], 0.0);
+            }
+            let diagonal = (0..6).map(|k| rec.ia[k][k / 3][k % 3].abs()).fold(0.0, f64::max);
+            if d.abs() <= f64::EPSILON * (1.0 + diagonal) {
+                return Err(DynamicsError::Singular);
+            }
+            (rec.d, rec.tu) = (d, tu);
+            if let Some(parent) = before.last_mut() {
+                // Iᴬ − U Uᵀ/D, column by column, then pᴬ + Iᴬ′ c + U u/D
+                let inv = F4::splat(1.0 / d);
+                let mut ud = [[0.0; 4]; 2];
+                store([u[0].mul(inv), u[1].mul(inv)], &mut ud);
+                let mut ia = [[[0.0; 4]; 2]; 6];
+                for (k, col) in ia.iter_mut().enumerate() {
+                    let scale = b(&ud[k / 3][k % 3]);
+                    let own = load(&rec.ia[k]);
+                    store([u[0].nmadd(scale, own[0]), u[1].nmadd(scale, own[1])], col);
+                }
+                let ic = times(&ia, &rec.c);
+                let share = F4::splat(tu / d);
+                let pa = load(&rec.pa);
+                for half in 0..2 {
+                    let added = u[half].madd(share, pa[half].add(ic[half]));
+                    F4::load(&parent.pa[half]).add(added).store(&mut parent.pa[half]);
+                    for (k, col) in ia.iter().enumerate() {
+                        F4::load(&parent.ia[k][half]).add(F4::load(&col[half])).store(&mut parent.ia[k][half]);
+                    }
+                }
+            }
+        }
+        // outwards: accelerations, from the world accelerating upwards against gravity
+        let mut a = [F4::default(), F4::new(-g[0], -g[1], -g[2], 0.0)];
+        for (rec, qdd) in st.iter().zip(qdd.iter_mut()) {
+            let c = load(&rec.c);
+            a = [a[0].add(c[0]), a[1].add(c[1])];
+            let mut lanes = [[0.0; 4]; 2];
+            store(a, &mut lanes);
+            *qdd = (rec.tu - dot6(&rec.u, &lanes)) / rec.d;
+            let s = load(&rec.s);
+            let x = F4::splat(*qdd);
+            a = [s[0].madd(x, a[0]), s[1].madd(x, a[1])];
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -175,6 +410,36 @@ mod tests {
                 // 1e-12 up to nine joints; beyond, round-off grows with the conditioning of M
                 assert!(err < 1e-12 * (robot.n() as f64 / 9.0).max(1.0), "n = {}: {err:e}", robot.n());
             }
+        });
+    }
+
+    /// The four-lane kernel equals the nalgebra one (which CPUs without AVX2 run) on random chains.
+    #[test]
+    fn the_wide_kernel_equals_the_matrix_one() {
+        on_random_chains(47, |robot, q, qd, tau| {
+            for drives in [false, true] {
+                let n = robot.n();
+                let (mut wide, mut matrices) = (vec![0.0; n], vec![0.0; n]);
+                aba_into(robot, q, qd, tau, drives, None, &mut wide).unwrap();
+                aba_matrices(robot, q, qd, tau, drives, None, &mut matrices).unwrap();
+                assert!(close(&wide, &matrices), "n = {n}: {wide:?} vs {matrices:?}");
+            }
+        });
+    }
+
+    /// A massless last body leaves its joint nothing to accelerate: an error from both kernels, never a NaN.
+    #[test]
+    fn a_massless_tip_body_is_singular() {
+        on_random_chains(53, |robot, q, qd, tau| {
+            let n = robot.n();
+            let mut links = robot.links().to_vec();
+            links[n] = crate::model::link::Link::default();
+            let massless = robot.clone().with_links(links);
+            let mut out = vec![0.0; n];
+            let wide = aba_into(&massless, q, qd, tau, false, None, &mut out);
+            assert!(matches!(wide, Err(DynamicsError::Singular)), "n = {n}: {wide:?}");
+            let matrices = aba_matrices(&massless, q, qd, tau, false, None, &mut out);
+            assert!(matches!(matrices, Err(DynamicsError::Singular)), "n = {n}: {matrices:?}");
         });
     }
 

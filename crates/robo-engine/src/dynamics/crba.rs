@@ -491,7 +491,8 @@ mod tests {
     use crate::model::testing::{close, on_random_chains};
 
     /// The four-lane mass matrix and bias equal the three-lane ones (which CPUs without AVX2 run), on chains
-    /// of every length up to 9, both joint kinds and any axis.
+    /// of every length up to 9 (each length up to 8 has its own compiled kernel) and of 12, 17 and 24 (the
+    /// per-thread buffer up to 16 joints, the growing one beyond), both joint kinds and any axis.
     #[test]
     #[cfg(target_arch = "x86_64")]
     fn the_wide_kernel_equals_the_scalar_one() {

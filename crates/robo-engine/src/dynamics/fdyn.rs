@@ -32,8 +32,10 @@ pub enum Method {
 }
 
 /// The chain length from which [`Method::Auto`] takes the articulated-body algorithm: where it overtakes
-/// CRBA + LDLᵀ in `cargo bench --bench scaling` on this machine.
-pub const ABA_FROM: usize = 18;
+/// CRBA + LDLᵀ on the scaling bench's chains (callgrind: ABA runs fewer instructions from 2 joints on, 3002
+/// against 4008 at 6; paired whole-process runs: level at 2–4 joints within this host's noise, ABA ahead
+/// from 6).
+pub const ABA_FROM: usize = 6;
 
 impl Method {
     /// Whether a chain of n joints takes the articulated-body algorithm.
