@@ -11,6 +11,8 @@ pub mod coriolis;
 pub mod crba;
 pub mod energy;
 pub mod fdyn;
+#[cfg(target_arch = "x86_64")]
+mod frame;
 pub mod rne;
 mod small;
 

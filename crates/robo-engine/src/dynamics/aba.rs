@@ -190,7 +190,7 @@ fn aba_matrices(
 #[cfg(target_arch = "x86_64")]
 mod wide {
     use super::super::DynamicsError;
-    use crate::model::bodies::Turn;
+    use crate::dynamics::frame::Frame;
     use crate::model::Robot;
     use crate::simd::F4;
 
@@ -274,30 +274,11 @@ mod wide {
         let b = F4::bcast;
         let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
         // outwards: the body frames in the world, velocities, rigid inertias about the origin, bias forces
-        let (mut c0, mut c1, mut c2) = (unit[0], unit[1], unit[2]);
-        let mut p = F4::default();
+        let mut frame = Frame::world();
         let (mut vw, mut vv) = (F4::default(), F4::default());
         for (i, z) in chain.iter().enumerate() {
-            p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
-            let (n0, n1, n2) = match z.turn {
-                Turn::Identity => (c0, c1, c2),
-                Turn::QuarterPlus => (c0, c2, c1.neg()),
-                Turn::QuarterMinus => (c0, c2.neg(), c1),
-                Turn::General => {
-                    let col = |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
-                    (col(0), col(1), col(2))
-                }
-            };
-            let (sw, sv);
-            if z.prismatic {
-                p = n2.madd(F4::splat(q[i] + z.offset), p);
-                (c0, c1, c2) = (n0, n1, n2);
-                (sw, sv) = (F4::default(), c2);
-            } else {
-                let (sn, cs) = (b(&st[i].sin), b(&st[i].cos));
-                (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
-                (sw, sv) = (c2, p.cross(c2));
-            }
+            let (sw, sv) = frame.advance(z, &st[i].sin, &st[i].cos, &q[i]);
+            let ([c0, c1, c2], p) = (frame.c, frame.p);
             let rate = b(&qd[i]);
             let (jw, jv) = (sw.mul(rate), sv.mul(rate));
             // c = v × S q̇ (with the parent's v or this body's: S q̇ × S q̇ = 0)

@@ -153,7 +153,7 @@ mod wide {
     use std::cell::RefCell;
 
     use super::{Extra, Sym, V3};
-    use crate::model::bodies::Turn;
+    use crate::dynamics::frame::Frame;
     use crate::model::Robot;
     use crate::simd::F4;
     use crate::spatial::trig::Fused;
@@ -267,9 +267,7 @@ mod wide {
         // forward, four joints at a time: the world pose of each joint and body, the joint's twist and the
         // body's world inertia
         let b = F4::bcast;
-        let (mut c0, mut c1, mut c2) =
-            (F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0));
-        let mut p = F4::default();
+        let mut frame = Frame::world();
         let mut pending = [[F4::default(); 4]; 2];
         // the joints' angles do not depend on each other: sin and cos of four at once, ahead of the chain (inside
         // it, the chain's state would wait in memory while they are computed)
@@ -281,28 +279,8 @@ mod wide {
             let start = 4 * block;
             let (sin, cos) = (twist_block[6], twist_block[7]);
             for (k, (body, z)) in bodies.iter_mut().zip(zs).enumerate() {
-                p = c2.madd(b(&z.pos[2]), c1.madd(b(&z.pos[1]), c0.madd(b(&z.pos[0]), p)));
-                // the columns of C·B
-                let (n0, n1, n2) = match z.turn {
-                    Turn::Identity => (c0, c1, c2),
-                    Turn::QuarterPlus => (c0, c2, c1.neg()),
-                    Turn::QuarterMinus => (c0, c2.neg(), c1),
-                    Turn::General => {
-                        let col =
-                            |k: usize| c2.madd(b(&z.rows[2][k]), c1.madd(b(&z.rows[1][k]), c0.mul(b(&z.rows[0][k]))));
-                        (col(0), col(1), col(2))
-                    }
-                };
-                let (w, v);
-                if z.prismatic {
-                    p = n2.madd(F4::splat(q[start + k] + z.offset), p);
-                    (c0, c1, c2) = (n0, n1, n2);
-                    (w, v) = (F4::default(), c2);
-                } else {
-                    let (sn, cs) = (b(&sin[k]), b(&cos[k]));
-                    (c0, c1, c2) = (n1.madd(sn, n0.mul(cs)), n1.msub(cs, n0.mul(sn)), n2);
-                    (w, v) = (c2, p.cross(c2));
-                }
+                let (w, v) = frame.advance(z, &sin[k], &cos[k], &q[start + k]);
+                let ([c0, c1, c2], p) = (frame.c, frame.p);
                 let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
                 let mcom = com.mul(b(&z.mass));
                 // the inertia about the world origin, R·I·Rᵀ + m(|c|²·1 − c cᵀ), as its diagonal (xx, yy, zz)
