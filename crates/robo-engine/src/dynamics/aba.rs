@@ -190,7 +190,7 @@ fn aba_matrices(
 #[cfg(target_arch = "x86_64")]
 mod wide {
     use super::super::DynamicsError;
-    use crate::dynamics::frame::Frame;
+    use crate::dynamics::frame::{Frame, WorldInertia};
     use crate::model::Robot;
     use crate::simd::F4;
 
@@ -234,7 +234,7 @@ mod wide {
         x[1].store(&mut out[1]);
     }
 
-    /// The sum of the lanes of a·b + c·d (lane 3 zero).
+    /// The dot product of two spatial vectors (lane 3 zero).
     #[target_feature(enable = "avx2,fma")]
     #[inline]
     fn dot6(a: &Six, b: &Six) -> f64 {
@@ -278,34 +278,20 @@ mod wide {
         let (mut vw, mut vv) = (F4::default(), F4::default());
         for (i, z) in chain.iter().enumerate() {
             let (sw, sv) = frame.advance(z, &st[i].sin, &st[i].cos, &q[i]);
-            let ([c0, c1, c2], p) = (frame.c, frame.p);
             let rate = b(&qd[i]);
             let (jw, jv) = (sw.mul(rate), sv.mul(rate));
             // c = v × S q̇ (with the parent's v or this body's: S q̇ × S q̇ = 0)
             let (cw, cv) = (vw.cross(jw), vw.cross(jv).add(vv.cross(jw)));
             (vw, vv) = (vw.add(jw), vv.add(jv));
-            // the rigid inertia about the origin: I_O = R·I·Rᵀ + m(|c|²·1 − c cᵀ), h = m·c
-            let mut rot = [[0.0; 4]; 3];
-            c0.store(&mut rot[0]);
-            c1.store(&mut rot[1]);
-            c2.store(&mut rot[2]);
-            let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
-            let mut com_lanes = [0.0; 4];
-            com.store(&mut com_lanes);
+            // the rigid inertia about the origin, I_O = R·I·Rᵀ + m(|c|²·1 − c cᵀ) and h = m·c, by columns: the
+            // unit rotation about axis j gives (I_O e_j, e_j × h), the unit translation (h × e_j, m e_j)
+            let WorldInertia { diagonal: d, off: o, h } = frame.inertia(z);
+            let io = [o.pick01().blend::<0b0001>(d), o.blend::<0b0010>(d), o.pick12().blend::<0b0100>(d)];
             let mass = b(&z.mass);
-            let h = com.mul(mass);
-            let cc = com.mul(com);
-            let cc_yzx = cc.yzx();
-            let mc2 = cc.add(cc_yzx).add(cc_yzx.yzx()).mul(mass);
-            let k = |k: usize| c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
-            let ci = [k(0), k(1), k(2)];
             let rec = &mut st[i];
             for (j, unit) in unit.iter().enumerate() {
-                let rotated = ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
-                let io = mc2.madd(*unit, h.nmadd(b(&com_lanes[j]), rotated));
-                // the unit rotation about axis j: (I_O e_j, e_j × h); the unit translation: (h × e_j, m e_j)
                 let eh = unit.cross(h);
-                store([io, eh], &mut rec.ia[j]);
+                store([io[j], eh], &mut rec.ia[j]);
                 store([eh.neg(), unit.mul(mass)], &mut rec.ia[3 + j]);
             }
             // p = v ×* (I v), with I v = (I_O ω + h × v, m v + ω × h) and (ω, v) ×* (n, f) = (ω × n + v × f, ω × f)

@@ -280,39 +280,12 @@ mod wide {
             let (sin, cos) = (twist_block[6], twist_block[7]);
             for (k, (body, z)) in bodies.iter_mut().zip(zs).enumerate() {
                 let (w, v) = frame.advance(z, &sin[k], &cos[k], &q[start + k]);
-                let ([c0, c1, c2], p) = (frame.c, frame.p);
-                let com = c2.madd(b(&z.com[2]), c1.madd(b(&z.com[1]), c0.madd(b(&z.com[0]), p)));
-                let mcom = com.mul(b(&z.mass));
-                // the inertia about the world origin, R·I·Rᵀ + m(|c|²·1 − c cᵀ), as its diagonal (xx, yy, zz)
-                // and its off-diagonal (xy, xz, yz): x∘y pairs lanes, (x₀y₁, x₀y₂, x₁y₂) = x.pick01()∘y.pick12()
-                let (diagonal, off) = if z.diagonal {
-                    // R·diag(d)·Rᵀ = d₁·1 + (d₀ − d₁)·c₀c₀ᵀ + (d₂ − d₁)·c₂c₂ᵀ, as R Rᵀ = 1: two outer products
-                    let split = &z.diagonal_split;
-                    let (a0, a2) = (c0.mul(b(&split[0])), c2.mul(b(&split[2])));
-                    let diagonal = a2.madd(c2, a0.madd(c0, b(&split[1])));
-                    (diagonal, a2.pick01().madd(c2.pick12(), a0.pick01().mul(c0.pick12())))
-                } else {
-                    // R·I by columns, then the columns of (R·I)·Rᵀ, whose lanes are read off
-                    let (mut rot, mut ci) = ([[0.0; 4]; 3], [F4::default(); 3]);
-                    c0.store(&mut rot[0]);
-                    c1.store(&mut rot[1]);
-                    c2.store(&mut rot[2]);
-                    for (k, out) in ci.iter_mut().enumerate() {
-                        *out = c2.madd(b(&z.inertia[k][2]), c1.madd(b(&z.inertia[k][1]), c0.mul(b(&z.inertia[k][0]))));
-                    }
-                    let column =
-                        |j: usize| ci[2].madd(b(&rot[2][j]), ci[1].madd(b(&rot[1][j]), ci[0].mul(b(&rot[0][j]))));
-                    let (x, y, z) = (column(0), column(1), column(2));
-                    (x.blend::<0b0010>(y).blend::<0b0100>(z), x.pick12().blend::<0b0100>(y))
-                };
-                // parallel axis: m(|c|² − c_r²) = m(c_s² + c_t²) on the diagonal, −m c_r c_s off it
-                let cc = com.mul(com);
-                let diagonal = b(&z.mass).madd(cc.pick100().add(cc.pick221()), diagonal);
-                mcom.pick01().nmadd(com.pick12(), off).store(&mut body.off);
-                diagonal.store(&mut body.diagonal);
+                let inertia = frame.inertia(z);
+                inertia.diagonal.store(&mut body.diagonal);
+                inertia.off.store(&mut body.off);
                 w.store(&mut body.w);
                 v.store(&mut body.v);
-                mcom.store(&mut body.h);
+                inertia.h.store(&mut body.h);
                 pending[0][k] = w;
                 pending[1][k] = v;
                 let (d, o) = (&body.diagonal, &body.off);
