@@ -6,8 +6,9 @@ Models: the UR5 of stdlib/robots/ur5.urdf, and DH chains of 6, 12, 24, 48 and 96
 with the same numbers as `cargo bench --bench scaling` uses. Python Pinocchio reads each URDF; the model goes
 to bench/pinocchio_cpp/timing.cpp as plain numbers, so the program links none of the wheel's libraries. Before
 timing, robo's mass matrix of every model (`robo run`, from the same URDF) is checked against Pinocchio's.
-Pinocchio's figures are the best of three runs of the timing program (robo's are criterion's medians), so a
-slow moment of a shared machine does not flatter robo.
+The comparison is paired: benches/paired.rs times robo by timing.cpp's method (a median of 11 rounds over 64
+random states) on the same URDF, the two programs run in alternation, and each side keeps its best of five
+runs, so that a slow moment of a shared machine flatters neither. robo's criterion medians are printed beside.
 
 Last, the interpreter's share: an iteration of the script-level FK loop (bench/fk_100k.robo, timed whole
 process) against the engine's `fk ur5`.
@@ -15,6 +16,7 @@ process) against the engine's `fk ur5`.
 Needs a Python with `pip install pin cmeel-eigen`, g++, a release build of robo, and robo's criterion results:
 
     cargo build --release && cargo bench --bench kinematics && cargo bench --bench scaling
+                                  (the criterion columns; the paired runs need only the release build)
     PY=/path/to/venv/bin/python python3 bench/pinocchio_peers.py      (PY defaults to this python)
 """
 
@@ -32,7 +34,7 @@ ROOT = pathlib.Path(__file__).resolve().parent.parent
 HERE = ROOT / "bench" / "pinocchio_cpp"
 SIZES = [6, 12, 24, 48, 96]
 PY = os.environ.get("PY", sys.executable)
-REPEATS = 3
+REPEATS = 5
 # Pinocchio 4's headers need these (the wheel's own build sets them)
 DEFINES = [
     "-DBOOST_MPL_LIMIT_LIST_SIZE=30",
@@ -130,6 +132,17 @@ def build(work: pathlib.Path) -> pathlib.Path:
     return exe
 
 
+def paired_program() -> pathlib.Path:
+    """robo's side of the paired runs: benches/paired.rs, built by cargo, run directly."""
+    out = subprocess.run(["cargo", "bench", "--bench", "paired", "--no-run", "--message-format=json"], cwd=ROOT,
+                         capture_output=True, text=True, check=True).stdout
+    for line in out.splitlines():
+        msg = json.loads(line)
+        if msg.get("reason") == "compiler-artifact" and msg["target"]["name"] == "paired" and msg.get("executable"):
+            return pathlib.Path(msg["executable"])
+    raise SystemExit("cargo built no executable for benches/paired.rs")
+
+
 def ratio(peer, ours):
     return f"{peer / ours:.2f}×" if peer and ours else "–"
 
@@ -149,7 +162,8 @@ def main() -> int:
         p = work / f"chain{n}.urdf"
         p.write_text(chain_urdf(n))
         models.append((f"chain{n}", p))
-    results = {}
+    paired = paired_program()
+    results, paired_results = {}, {}
     for name, urdf in models:
         local = work / urdf.name
         if local != urdf:
@@ -166,13 +180,19 @@ def main() -> int:
         if err > 1e-9 * max(1.0, scale):
             print(f"{name}: robo's mass matrix differs from Pinocchio's by {err:.3g}: the models disagree", file=sys.stderr)
             return 1
-        # this machine's speed drifts by up to 1.5× over minutes (a shared host): Pinocchio's best of three runs
-        # (each a median of 11 rounds) keeps a slow moment from flattering robo
-        runs = [json.loads(subprocess.run([str(exe), str(model_file)], capture_output=True, text=True, check=True).stdout)
-                for _ in range(REPEATS)]
-        timing = {key: min(r[key] for r in runs) for key in runs[0]}
+        # this machine's speed drifts by 2× and more over seconds (a shared host): the two timing programs run
+        # in alternation, the same method in each (a median of 11 rounds), and each side keeps its best run
+        theirs_runs, ours_runs = [], []
+        for _ in range(REPEATS):
+            theirs_runs.append(json.loads(subprocess.run([str(exe), str(model_file)], capture_output=True, text=True,
+                                                         check=True).stdout))
+            ours_runs.append(json.loads(subprocess.run([str(paired), str(local)], capture_output=True, text=True,
+                                                       check=True).stdout))
+        timing = {key: min(r[key] for r in theirs_runs) for key in theirs_runs[0]}
         results[name] = timing
-        print(f"{name}: models agree (mass matrices within {err:.1g}); Pinocchio C++ {timing}", file=sys.stderr)
+        paired_results[name] = {key: min(r[key] for r in ours_runs) for key in ours_runs[0]}
+        print(f"{name}: models agree (mass matrices within {err:.1g}); Pinocchio C++ {timing}; robo {paired_results[name]}",
+              file=sys.stderr)
 
     pin_ur5 = results["ur5"]
     rows = [
@@ -184,13 +204,27 @@ def main() -> int:
         ("forward dynamics (robo fdyn, its default: ABA from 6 joints; Pinocchio ABA)", "fdyn ur5", pin_ur5["aba"]),
         ("ABA (both)", "aba ur5", pin_ur5["aba"]),
     ]
-    print("\nUR5 (stdlib/robots/ur5.urdf), medians in ns per call\n")
-    print("| | robo | Pinocchio C++ | Pinocchio/robo |")
-    print("|---|---|---|---|")
+    ours_ur5 = paired_results["ur5"]
+    keys = {"fk ur5": "fk", "fk+jacobian ur5": "fk_jacobian", "rnea ur5": "rnea", "crba ur5": "crba",
+            "fdyn ur5": "fdyn", "aba ur5": "aba"}
+    print(f"\nUR5 (stdlib/robots/ur5.urdf), ns per call. Paired: both timing programs in alternation, the same "
+          f"method (median of 11 rounds), best of {REPEATS} runs each. Criterion: robo's medians from target/criterion.\n")
+    print("| | robo paired | Pinocchio C++ | Pinocchio/robo | robo criterion | Pinocchio/robo criterion |")
+    print("|---|---|---|---|---|---|")
     for label, bench_id, theirs in rows:
         ours = criterion_ns(bench_id)
-        print(f"| {label} | {ns(ours)} | {ns(theirs)} | {ratio(theirs, ours)} |")
-    print("\nDH chains (benches/scaling.rs), Pinocchio/robo\n")
+        mine = ours_ur5[keys[bench_id]]
+        print(f"| {label} | {ns(mine)} | {ns(theirs)} | {ratio(theirs, mine)} | {ns(ours)} | {ratio(theirs, ours)} |")
+    print(f"\nDH chains, paired as above, robo / Pinocchio C++ (Pinocchio/robo)\n")
+    print("| n | FK | FK + Jacobian | RNEA | CRBA | ABA | robo fdyn (auto) vs Pinocchio ABA |")
+    print("|---|---|---|---|---|---|---|")
+    for n in SIZES:
+        t, o = results[f"chain{n}"], paired_results[f"chain{n}"]
+        cells = [f"{ns(o[key])} / {ns(t[key])} ({ratio(t[key], o[key])})"
+                 for key in ["fk", "fk_jacobian", "rnea", "crba", "aba"]]
+        cells.append(f"{ns(o['fdyn'])} / {ns(t['aba'])} ({ratio(t['aba'], o['fdyn'])})")
+        print(f"| {n} | " + " | ".join(cells) + " |")
+    print("\nDH chains, robo's criterion medians (benches/scaling.rs) against the paired Pinocchio figures\n")
     print("| n | FK | FK + Jacobian | RNEA | CRBA | ABA | robo fdyn (auto) vs Pinocchio ABA |")
     print("|---|---|---|---|---|---|---|")
     for n in SIZES:

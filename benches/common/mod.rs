@@ -17,6 +17,7 @@ pub fn robot_from(script: &str, name: &str) -> Robot {
 }
 
 /// A stdlib robot by name.
+#[allow(dead_code)] // the paired bench loads its robot from a URDF path
 pub fn robot(name: &str) -> Robot {
     robot_from(&format!("use \"robots/{name}\"\n"), name)
 }
