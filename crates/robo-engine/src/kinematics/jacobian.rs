@@ -44,41 +44,41 @@ unsafe fn fk_jacobian_fused(robot: &Robot, q: &[f64], frame: JacobianFrame, jac:
 
 #[inline(always)]
 fn fk_jacobian_body<A: Arith>(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
-    // first pass: the pose, and each joint's axis (into the ω rows) and origin (into the v rows, for now)
+    let n = robot.n();
+    // column-major 6×n: column i is cols[i]
+    let (cols, rest) = jac.as_mut_slice().as_chunks_mut::<6>();
+    debug_assert!(rest.is_empty());
+    let (cols, steps) = (&mut cols[..n], &robot.steps()[..n]);
+    // first pass: the pose, and each joint's origin (into the v rows, for now) and axis (into the ω rows)
     let pose = fk_body::<A>(robot, q, &mut |i, r, p| {
-        let step = &robot.steps()[i];
+        let step = &steps[i];
         let z = if step.z {
             [r[0][2], r[1][2], r[2][2]]
         } else {
             let a = step.axis.into_inner();
             [0, 1, 2].map(|k| A::madd(r[k][0], a.x, A::madd(r[k][1], a.y, r[k][2] * a.z)))
         };
-        let mut col = jac.column_mut(i);
-        col[0] = p[0];
-        col[1] = p[1];
-        col[2] = p[2];
-        col[3] = z[0];
-        col[4] = z[1];
-        col[5] = z[2];
+        cols[i] = [p[0], p[1], p[2], z[0], z[1], z[2]];
     });
+    // second pass: v = z × (p_e − p) for a revolute joint, v = z and ω = 0 for a prismatic one
     let pe = pose.translation.vector;
-    for (i, j) in robot.joints.iter().enumerate() {
-        let mut col = jac.column_mut(i);
-        let z = Vector3::new(col[3], col[4], col[5]);
-        let (v, w) = match j.kind {
-            JointKind::Revolute => (z.cross(&(pe - Vector3::new(col[0], col[1], col[2]))), z),
-            JointKind::Prismatic => (z, Vector3::zeros()),
+    for (col, step) in cols.iter_mut().zip(steps) {
+        let [px, py, pz, zx, zy, zz] = *col;
+        *col = match step.kind {
+            JointKind::Revolute => {
+                let (dx, dy, dz) = (pe.x - px, pe.y - py, pe.z - pz);
+                [A::madd(zy, dz, -(zz * dy)), A::madd(zz, dx, -(zx * dz)), A::madd(zx, dy, -(zy * dx)), zx, zy, zz]
+            }
+            JointKind::Prismatic => [zx, zy, zz, 0.0, 0.0, 0.0],
         };
-        let (v, w) = match frame {
-            JacobianFrame::World => (v, w),
-            JacobianFrame::Tool => (pose.rotation.inverse() * v, pose.rotation.inverse() * w),
-        };
-        col[0] = v.x;
-        col[1] = v.y;
-        col[2] = v.z;
-        col[3] = w.x;
-        col[4] = w.y;
-        col[5] = w.z;
+    }
+    if frame == JacobianFrame::Tool {
+        let back = pose.rotation.inverse();
+        for col in cols.iter_mut() {
+            let v = back * Vector3::new(col[0], col[1], col[2]);
+            let w = back * Vector3::new(col[3], col[4], col[5]);
+            *col = [v.x, v.y, v.z, w.x, w.y, w.z];
+        }
     }
     pose
 }
