@@ -193,11 +193,10 @@ impl F4 {
         unsafe { _mm256_maskstore_pd(out.as_mut_ptr(), _mm256_loadu_si256(mask.as_ptr().cast()), self.0) }
     }
 
-    /// The x, y and z lanes of a, b, c and d, each as one vector (a, b, c, d): the transpose of the 4×4
-    /// matrix of their rows, without its last row.
+    /// The transpose of the 4×4 matrix whose rows are a, b, c and d: lane k of each, as one vector per k.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    pub(crate) fn transpose3(a: F4, b: F4, c: F4, d: F4) -> [F4; 3] {
+    pub(crate) fn transpose4(a: F4, b: F4, c: F4, d: F4) -> [F4; 4] {
         // (a0, b0, a2, b2), (a1, b1, a3, b3), (c0, d0, c2, d2), (c1, d1, c3, d3)
         let (ab_even, ab_odd) = (_mm256_unpacklo_pd(a.0, b.0), _mm256_unpackhi_pd(a.0, b.0));
         let (cd_even, cd_odd) = (_mm256_unpacklo_pd(c.0, d.0), _mm256_unpackhi_pd(c.0, d.0));
@@ -205,7 +204,17 @@ impl F4 {
             F4(_mm256_permute2f128_pd::<0x20>(ab_even, cd_even)),
             F4(_mm256_permute2f128_pd::<0x20>(ab_odd, cd_odd)),
             F4(_mm256_permute2f128_pd::<0x31>(ab_even, cd_even)),
+            F4(_mm256_permute2f128_pd::<0x31>(ab_odd, cd_odd)),
         ]
+    }
+
+    /// The x, y and z lanes of a, b, c and d, each as one vector (a, b, c, d): [`F4::transpose4`] without its
+    /// last row.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn transpose3(a: F4, b: F4, c: F4, d: F4) -> [F4; 3] {
+        let [x, y, z, _] = F4::transpose4(a, b, c, d);
+        [x, y, z]
     }
 
     /// The z lane.

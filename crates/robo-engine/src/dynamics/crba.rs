@@ -340,7 +340,40 @@ mod wide {
             }
             extra.back::<Fused>(i, three(&body.w), three(&body.v), robot, drives);
         }
-        super::super::small::mirror(m, n);
+        if N == 0 {
+            mirror(m, n);
+        } else {
+            super::super::small::mirror(m, n);
+        }
+    }
+
+    /// The lower triangle of a column-major n×n matrix from its upper one, for chains longer than eight
+    /// joints: 4×4 blocks off the diagonal by a transpose in registers (four wide loads and four wide stores
+    /// for sixteen entries, where one at a time costs a load, a store and a bound each, and a third of a
+    /// 96-joint M), the diagonal blocks and the rows past the last whole block one entry at a time.
+    #[target_feature(enable = "avx2,fma")]
+    fn mirror(m: &mut [f64], n: usize) {
+        let m = &mut m[..n * n];
+        let whole = n / 4 * 4;
+        for cb in (4..whole).step_by(4) {
+            // columns cb … cb + 3 (their first cb rows, by blocks of four) are read; columns 0 … cb − 1 written
+            let (left, right) = m.split_at_mut(cb * n);
+            let column = |k: usize| right[k * n..k * n + cb].as_chunks::<4>().0;
+            let sources = column(0).iter().zip(column(1)).zip(column(2)).zip(column(3));
+            for ((((a, b), c), d), group) in sources.zip(left.chunks_exact_mut(4 * n)) {
+                // column cb + k, rows rb … rb + 3, becomes row cb + k, columns rb … rb + 3
+                let t = F4::transpose4(F4::load(a), F4::load(b), F4::load(c), F4::load(d));
+                for (row, out) in t.iter().zip(group.chunks_exact_mut(n)) {
+                    row.store((&mut out[cb..cb + 4]).try_into().expect("four entries"));
+                }
+            }
+        }
+        for r in 1..n {
+            let first = if r < whole { r / 4 * 4 } else { 0 };
+            for c in first..r {
+                m[c * n + r] = m[r * n + c];
+            }
+        }
     }
 }
 
