@@ -215,7 +215,7 @@ def main() -> int:
         ours = criterion_ns(bench_id)
         mine = ours_ur5[keys[bench_id]]
         print(f"| {label} | {ns(mine)} | {ns(theirs)} | {ratio(theirs, mine)} | {ns(ours)} | {ratio(theirs, ours)} |")
-    print(f"\nDH chains, paired as above, robo / Pinocchio C++ (Pinocchio/robo)\n")
+    print("\nDH chains, paired as above, robo / Pinocchio C++ (Pinocchio/robo)\n")
     print("| n | FK | FK + Jacobian | RNEA | CRBA | ABA | robo fdyn (auto) vs Pinocchio ABA |")
     print("|---|---|---|---|---|---|---|")
     for n in SIZES:
