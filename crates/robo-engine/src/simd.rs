@@ -181,6 +181,18 @@ impl F4 {
         F4(_mm256_blend_pd::<MASK>(self.0, other.0))
     }
 
+    /// The x, y and z lanes into `out` (a two-lane store and a one-lane store: nothing written past it).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn store3(self, out: &mut [f64; 3]) {
+        // SAFETY: `out` has room for three f64, the two stores write two and one of them; neither has an
+        // alignment requirement
+        unsafe {
+            _mm_storeu_pd(out.as_mut_ptr(), _mm256_castpd256_pd128(self.0));
+            _mm_store_sd(out.as_mut_ptr().add(2), _mm256_extractf128_pd::<1>(self.0));
+        }
+    }
+
     /// The first `out.len()` lanes (at most four) into `out`, under a mask from a table (for the tail of a
     /// row of blocks, where the count is known only at run time).
     #[target_feature(enable = "avx2,fma")]

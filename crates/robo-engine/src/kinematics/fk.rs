@@ -21,10 +21,12 @@ pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
     fk_body::<Plain>(robot, q, &mut |_, _, _| {})
 }
 
+/// Four lanes wide: the frame's columns as vectors, one instruction per column and operation (where the
+/// rows as scalars take three), on the records the dynamics kernels walk.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2")]
 unsafe fn fk_fused(robot: &Robot, q: &[f64]) -> Iso {
-    fk_body::<Fused>(robot, q, &mut |_, _, _| {})
+    super::frame::tool_pose(robot, q, |_, _, _| {})
 }
 
 /// The FK loop, with the pose in twelve local scalars so that it stays in registers across the joints.

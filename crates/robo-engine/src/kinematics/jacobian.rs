@@ -36,10 +36,43 @@ pub fn fk_jacobian_into(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mu
     fk_jacobian_body::<Plain>(robot, q, frame, jac)
 }
 
+/// Four lanes wide, on the walk of [`super::frame`]: joint i's unit twist at the world origin (ω, v_O) is
+/// stored as it comes, and column i is that twist moved to the tool's origin, [v_O + ω × pₑ; ω] (for a
+/// revolute joint ω × (pₑ − oᵢ) + 0, for a prismatic one the axis and 0: both kinds in one formula).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "fma,avx2")]
 unsafe fn fk_jacobian_fused(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
-    fk_jacobian_body::<Fused>(robot, q, frame, jac)
+    let n = robot.n();
+    let (cols, rest) = jac.as_mut_slice().as_chunks_mut::<3>();
+    debug_assert!(rest.is_empty());
+    let cols = &mut cols[..2 * n];
+    let pose = super::frame::tool_pose(robot, q, |i, w, v| {
+        v.store3(&mut cols[2 * i]);
+        w.store3(&mut cols[2 * i + 1]);
+    });
+    let pe = pose.translation.vector;
+    for col in cols.as_chunks_mut::<2>().0 {
+        let ([vx, vy, vz], [wx, wy, wz]) = (col[0], col[1]);
+        col[0] = [
+            Fused::madd(wy, pe.z, Fused::madd(-wz, pe.y, vx)),
+            Fused::madd(wz, pe.x, Fused::madd(-wx, pe.z, vy)),
+            Fused::madd(wx, pe.y, Fused::madd(-wy, pe.x, vz)),
+        ];
+    }
+    if frame == JacobianFrame::Tool {
+        to_tool_frame(&pose, jac.as_mut_slice().as_chunks_mut::<6>().0);
+    }
+    pose
+}
+
+/// The columns' rows [v; ω] from the world frame into the tool frame.
+fn to_tool_frame(pose: &Iso, cols: &mut [[f64; 6]]) {
+    let back = pose.rotation.inverse();
+    for col in cols.iter_mut() {
+        let v = back * Vector3::new(col[0], col[1], col[2]);
+        let w = back * Vector3::new(col[3], col[4], col[5]);
+        *col = [v.x, v.y, v.z, w.x, w.y, w.z];
+    }
 }
 
 #[inline(always)]
@@ -73,12 +106,7 @@ fn fk_jacobian_body<A: Arith>(robot: &Robot, q: &[f64], frame: JacobianFrame, ja
         };
     }
     if frame == JacobianFrame::Tool {
-        let back = pose.rotation.inverse();
-        for col in cols.iter_mut() {
-            let v = back * Vector3::new(col[0], col[1], col[2]);
-            let w = back * Vector3::new(col[3], col[4], col[5]);
-            *col = [v.x, v.y, v.z, w.x, w.y, w.z];
-        }
+        to_tool_frame(&pose, cols);
     }
     pose
 }
@@ -86,4 +114,28 @@ fn fk_jacobian_body<A: Arith>(robot: &Robot, q: &[f64], frame: JacobianFrame, ja
 /// The 6×n geometric Jacobian.
 pub fn jacobian(robot: &Robot, q: &[f64], frame: JacobianFrame) -> Result<Matrix6xX<f64>, RobotError> {
     fk_jacobian(robot, q, frame).map(|(_, j)| j)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The four-lane Jacobian (twists at the world origin moved to the tool) against the scalar one (each
+    /// column z × (pₑ − o) from the rows of the pose), in both frames, on random chains with revolute and
+    /// prismatic joints about tilted axes, DH tables, and base and tool transforms.
+    #[test]
+    fn the_wide_jacobian_equals_the_scalar_one() {
+        crate::model::testing::on_random_chains(29, |robot, q, _, _| {
+            let n = robot.n();
+            for frame in [JacobianFrame::World, JacobianFrame::Tool] {
+                let (mut wide, mut scalar) = (Matrix6xX::zeros(n), Matrix6xX::zeros(n));
+                let pose = fk_jacobian_into(robot, q, frame, &mut wide);
+                let plain_pose = fk_jacobian_body::<Plain>(robot, q, frame, &mut scalar);
+                let d = (pose.to_homogeneous() - plain_pose.to_homogeneous()).abs().max();
+                assert!(d < 1e-12, "pose, n = {n}: {d:e}");
+                let d = (&wide - &scalar).abs().max();
+                assert!(d < 1e-12, "{frame:?} Jacobian, n = {n}: {d:e}\n{wide}\n{scalar}");
+            }
+        });
+    }
 }

@@ -3,7 +3,7 @@
 //!
 //! **Invariant:** a `Robot` is immutable once built; algorithms are free functions taking `&Robot`.
 
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Translation3, Unit, Vector3};
 
 pub use super::Iso;
 
@@ -90,6 +90,9 @@ pub struct Robot {
     /// The joints and bodies as the Newton–Euler kernels read them, and the last joint's axis alignment.
     zbodies: Vec<super::bodies::ZBody>,
     tip_align: nalgebra::Rotation3<f64>,
+    /// Body n′ of `zbodies` → the tool (the last alignment undone, Postₙ, the tool; base·tool without
+    /// joints), where the four-lane walk ends.
+    tip: Fixed,
     /// The joint offsets in blocks of four (the last padded with 0), for sin/cos four joints at a time.
     offsets4: Vec<[f64; 4]>,
 }
@@ -227,6 +230,7 @@ impl Robot {
             bodies: Vec::new(),
             zbodies: Vec::new(),
             tip_align: nalgebra::Rotation3::identity(),
+            tip: Fixed::General(Iso::identity()),
             offsets4: Vec::new(),
         };
         r.precompute();
@@ -251,6 +255,10 @@ impl Robot {
             })
             .collect();
         (self.zbodies, self.tip_align) = super::bodies::z_bodies(&self.before, &self.joints, &self.bodies);
+        self.tip = Fixed::of(&match self.joints.last() {
+            Some(last) => Iso::from_parts(Translation3::identity(), self.tip_align.inverse()) * last.post * self.tool,
+            None => self.base * self.tool,
+        });
         self.offsets4 = self
             .joints
             .chunks(4)
@@ -326,6 +334,11 @@ impl Robot {
     /// The rotation from body frame n to body frame n′ of [`Robot::zbodies`].
     pub(crate) fn tip_align(&self) -> &nalgebra::Rotation3<f64> {
         &self.tip_align
+    }
+
+    /// Body n′ of [`Robot::zbodies`] → the tool (base·tool without joints).
+    pub(crate) fn tip(&self) -> &Fixed {
+        &self.tip
     }
 
     /// Whether any link has mass properties.
