@@ -264,21 +264,11 @@ mod wide {
         let chain = robot.zbodies();
         let n = chain.len();
         let (st, qdd) = (&mut st[..n], &mut qdd[..n]);
-        if n <= 8 && crate::spatial::trig::has_avx512() {
-            // all the chain's sines and cosines in one eight-lane call
-            // SAFETY: the CPU has AVX-512 F, DQ and VL (checked just above)
-            unsafe {
-                crate::spatial::trig::sin_cos_each8(q, robot.offsets4().as_flattened(), |k, s, c| {
-                    (st[k].sin, st[k].cos) = (s, c)
-                })
-            };
-        } else {
-            for (block, offsets) in robot.offsets4().iter().enumerate() {
-                let start = 4 * block;
-                let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..], offsets);
-                for (k, rec) in st[start..].iter_mut().take(4).enumerate() {
-                    (rec.sin, rec.cos) = (s[k], c[k]);
-                }
+        for (block, offsets) in robot.offsets4().iter().enumerate() {
+            let start = 4 * block;
+            let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..], offsets);
+            for (k, rec) in st[start..].iter_mut().take(4).enumerate() {
+                (rec.sin, rec.cos) = (s[k], c[k]);
             }
         }
         let b = F4::bcast;

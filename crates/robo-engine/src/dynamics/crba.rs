@@ -271,13 +271,8 @@ mod wide {
         let mut pending = [[F4::default(); 4]; 2];
         // the joints' angles do not depend on each other: sin and cos of four at once, ahead of the chain (inside
         // it, the chain's state would wait in memory while they are computed)
-        if n <= 8 && crate::spatial::trig::has_avx512() {
-            // SAFETY: the CPU has AVX-512 F, DQ and VL (checked just above)
-            unsafe { sin_cos_blocks8(q, robot.offsets4().as_flattened(), twists) };
-        } else {
-            for (block, (twist_block, offsets)) in twists.iter_mut().zip(offsets).enumerate() {
-                (twist_block[6], twist_block[7]) = crate::spatial::trig::sin_cos_joints4(&q[4 * block..], offsets);
-            }
+        for (block, (twist_block, offsets)) in twists.iter_mut().zip(offsets).enumerate() {
+            (twist_block[6], twist_block[7]) = crate::spatial::trig::sin_cos_joints4(&q[4 * block..], offsets);
         }
         let blocks = st.chunks_mut(4).zip(chain.chunks(4)).zip(twists.iter_mut());
         for (block, ((bodies, zs), twist_block)) in blocks.enumerate() {
@@ -349,16 +344,6 @@ mod wide {
             mirror(m, n);
         } else {
             super::super::small::mirror(m, n);
-        }
-    }
-
-    /// The sines and cosines of up to eight joints into their blocks, in one eight-lane call (AVX-512) where
-    /// four lanes take two: a call of its own, since the kernel is compiled for AVX2 alone.
-    #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-    fn sin_cos_blocks8(q: &[f64], offsets: &[f64], twists: &mut [Block]) {
-        let (sin, cos) = crate::spatial::trig::sin_cos_joints8(q, offsets);
-        for ((block, sin), cos) in twists.iter_mut().zip(sin.as_chunks::<4>().0).zip(cos.as_chunks::<4>().0) {
-            (block[6], block[7]) = (*sin, *cos);
         }
     }
 

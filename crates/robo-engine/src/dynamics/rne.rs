@@ -181,20 +181,10 @@ mod wide {
         let Motion { q, qd, qdd, gravity: g, tip } = *motion;
         let n = chain.len();
         let (st, tau, q, qd, qdd) = (&mut st[..n], &mut tau[..n], &q[..n], &qd[..n], &qdd[..n]);
-        if n <= 8 && crate::spatial::trig::has_avx512() {
-            // all the chain's sines and cosines in one eight-lane call
-            // SAFETY: the CPU has AVX-512 F, DQ and VL (checked just above)
-            unsafe {
-                crate::spatial::trig::sin_cos_each8(q, offsets4.as_flattened(), |k, s, c| {
-                    (st[k].sin, st[k].cos) = (s, c)
-                })
-            };
-        } else {
-            for start in (0..n).step_by(4) {
-                let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..n.min(start + 4)], &offsets4[start / 4]);
-                for (k, state) in st[start..].iter_mut().take(4).enumerate() {
-                    (state.sin, state.cos) = (s[k], c[k]);
-                }
+        for start in (0..n).step_by(4) {
+            let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..n.min(start + 4)], &offsets4[start / 4]);
+            for (k, state) in st[start..].iter_mut().take(4).enumerate() {
+                (state.sin, state.cos) = (s[k], c[k]);
             }
         }
         let (mut w, mut wd, mut vd) = (F4::default(), F4::default(), F4::new(-g[0], -g[1], -g[2], 0.0));

@@ -15,10 +15,6 @@ pub fn fk(robot: &Robot, q: &[f64]) -> Result<Iso, RobotError> {
 pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
     #[cfg(target_arch = "x86_64")]
     if has_fma() {
-        if robot.n() <= 8 && crate::spatial::trig::has_avx512() {
-            // SAFETY: the CPU has AVX-512 F, DQ and VL, FMA and AVX2 (checked just above)
-            return unsafe { fk_fused8(robot, q) };
-        }
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
         return unsafe { fk_fused(robot, q) };
     }
@@ -31,12 +27,6 @@ pub fn fk_unchecked(robot: &Robot, q: &[f64]) -> Iso {
 #[target_feature(enable = "fma,avx2")]
 unsafe fn fk_fused(robot: &Robot, q: &[f64]) -> Iso {
     super::frame::tool_pose(robot, q, |_, _, _| {})
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-unsafe fn fk_fused8(robot: &Robot, q: &[f64]) -> Iso {
-    super::frame::tool_pose8(robot, q, |_, _, _| {})
 }
 
 /// The FK loop, with the pose in twelve local scalars so that it stays in registers across the joints.
@@ -484,24 +474,6 @@ mod tests {
                     assert!((p - o).abs().max() < 1e-12, "lane {l}, origin {k} of {n}");
                 }
             }
-        });
-    }
-
-    /// FK with all the sines and cosines in one eight-lane call (AVX-512) gives, bit for bit, what the
-    /// four-lane walk gives, on chains of up to eight joints.
-    #[test]
-    #[cfg(target_arch = "x86_64")]
-    fn eight_lanes_walk_as_four_do() {
-        if !crate::spatial::trig::has_avx512() {
-            return;
-        }
-        crate::model::testing::on_random_chains(31, |robot, q, _, _| {
-            if robot.n() > 8 {
-                return;
-            }
-            // SAFETY: has_avx512() checked the CPU (AVX-512 F, DQ, VL, with FMA and AVX2)
-            let (four, eight) = unsafe { (fk_fused(robot, q), fk_fused8(robot, q)) };
-            assert_eq!(four.to_homogeneous(), eight.to_homogeneous(), "n = {}", robot.n());
         });
     }
 }

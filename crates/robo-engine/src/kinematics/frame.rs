@@ -112,36 +112,12 @@ pub(crate) fn walk(robot: &Robot, q: &[f64], frame: &mut Frame, mut joint: impl 
     }
 }
 
-/// [`walk`] for a chain of up to eight joints on a CPU with AVX-512: the sines and cosines of all the joints
-/// in one eight-lane call, ahead of the walk.
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-#[inline]
-pub(crate) fn walk8(robot: &Robot, q: &[f64], frame: &mut Frame, mut joint: impl FnMut(usize, F4, F4)) {
-    let n = robot.n().min(8);
-    let (zs, q) = (&robot.zbodies()[..n], &q[..n]);
-    let (sin, cos) = crate::spatial::trig::sin_cos_joints8(q, robot.offsets4().as_flattened());
-    for (i, (z, x)) in zs.iter().zip(q).enumerate() {
-        let (w, v) = frame.advance(z, &sin[i], &cos[i], x);
-        joint(i, w, v);
-    }
-}
-
 /// The tool pose: the walk, then the fixed part from body n′ to the tool.
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 pub(crate) fn tool_pose(robot: &Robot, q: &[f64], joint: impl FnMut(usize, F4, F4)) -> Iso {
     let mut frame = Frame::world();
     walk(robot, q, &mut frame, joint);
-    frame.then(robot.tip());
-    frame.to_iso()
-}
-
-/// [`tool_pose`] on [`walk8`].
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-#[inline]
-pub(crate) fn tool_pose8(robot: &Robot, q: &[f64], joint: impl FnMut(usize, F4, F4)) -> Iso {
-    let mut frame = Frame::world();
-    walk8(robot, q, &mut frame, joint);
     frame.then(robot.tip());
     frame.to_iso()
 }

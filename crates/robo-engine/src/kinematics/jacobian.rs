@@ -30,10 +30,6 @@ pub fn fk_jacobian(robot: &Robot, q: &[f64], frame: JacobianFrame) -> Result<(Is
 pub fn fk_jacobian_into(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
     #[cfg(target_arch = "x86_64")]
     if has_fma() {
-        if robot.n() <= 8 && crate::spatial::trig::has_avx512() {
-            // SAFETY: the CPU has AVX-512 F, DQ and VL, FMA and AVX2 (checked just above)
-            return unsafe { fk_jacobian_fused8(robot, q, frame, jac) };
-        }
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
         return unsafe { fk_jacobian_fused(robot, q, frame, jac) };
     }
@@ -47,43 +43,24 @@ pub fn fk_jacobian_into(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mu
 #[target_feature(enable = "fma,avx2")]
 unsafe fn fk_jacobian_fused(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
     let n = robot.n();
-    let cols = &mut jac.as_mut_slice().as_chunks_mut::<3>().0[..2 * n];
+    let (cols, rest) = jac.as_mut_slice().as_chunks_mut::<3>();
+    debug_assert!(rest.is_empty());
+    let cols = &mut cols[..2 * n];
     let pose = super::frame::tool_pose(robot, q, |i, w, v| {
         v.store3(&mut cols[2 * i]);
         w.store3(&mut cols[2 * i + 1]);
     });
-    to_tool_origin(pose, frame, jac)
-}
-
-/// [`fk_jacobian_fused`] on the walk with all the sines and cosines in one call (up to eight joints).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-unsafe fn fk_jacobian_fused8(robot: &Robot, q: &[f64], frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
-    let n = robot.n();
-    let cols = &mut jac.as_mut_slice().as_chunks_mut::<3>().0[..2 * n];
-    let pose = super::frame::tool_pose8(robot, q, |i, w, v| {
-        v.store3(&mut cols[2 * i]);
-        w.store3(&mut cols[2 * i + 1]);
-    });
-    to_tool_origin(pose, frame, jac)
-}
-
-/// The columns of twists at the world origin, [v_O; ω], moved to the tool's origin pₑ: [v_O + ω × pₑ; ω];
-/// then into the tool frame if asked.
-#[inline(always)]
-fn to_tool_origin(pose: Iso, frame: JacobianFrame, jac: &mut Matrix6xX<f64>) -> Iso {
     let pe = pose.translation.vector;
-    let cols = jac.as_mut_slice().as_chunks_mut::<6>().0;
-    for col in cols.iter_mut() {
-        let [vx, vy, vz, wx, wy, wz] = *col;
-        col[..3].copy_from_slice(&[
+    for col in cols.as_chunks_mut::<2>().0 {
+        let ([vx, vy, vz], [wx, wy, wz]) = (col[0], col[1]);
+        col[0] = [
             Fused::madd(wy, pe.z, Fused::madd(-wz, pe.y, vx)),
             Fused::madd(wz, pe.x, Fused::madd(-wx, pe.z, vy)),
             Fused::madd(wx, pe.y, Fused::madd(-wy, pe.x, vz)),
-        ]);
+        ];
     }
     if frame == JacobianFrame::Tool {
-        to_tool_frame(&pose, cols);
+        to_tool_frame(&pose, jac.as_mut_slice().as_chunks_mut::<6>().0);
     }
     pose
 }
@@ -158,30 +135,6 @@ mod tests {
                 assert!(d < 1e-12, "pose, n = {n}: {d:e}");
                 let d = (&wide - &scalar).abs().max();
                 assert!(d < 1e-12, "{frame:?} Jacobian, n = {n}: {d:e}\n{wide}\n{scalar}");
-            }
-        });
-    }
-
-    /// The Jacobian on the eight-lane sin/cos (AVX-512) equals, bit for bit, the one on the four-lane walk.
-    #[test]
-    #[cfg(target_arch = "x86_64")]
-    fn eight_lanes_equal_four() {
-        if !crate::spatial::trig::has_avx512() {
-            return;
-        }
-        crate::model::testing::on_random_chains(37, |robot, q, _, _| {
-            let n = robot.n();
-            if n > 8 {
-                return;
-            }
-            for frame in [JacobianFrame::World, JacobianFrame::Tool] {
-                let (mut four, mut eight) = (Matrix6xX::zeros(n), Matrix6xX::zeros(n));
-                // SAFETY: has_avx512() checked the CPU (AVX-512 F, DQ, VL, with FMA and AVX2)
-                let poses = unsafe {
-                    (fk_jacobian_fused(robot, q, frame, &mut four), fk_jacobian_fused8(robot, q, frame, &mut eight))
-                };
-                assert_eq!(poses.0.to_homogeneous(), poses.1.to_homogeneous());
-                assert_eq!(four, eight, "{frame:?}, n = {n}");
             }
         });
     }

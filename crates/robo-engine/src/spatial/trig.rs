@@ -265,85 +265,6 @@ pub(crate) fn sin_cos_m256(xv: std::arch::x86_64::__m256d) -> (std::arch::x86_64
     (s_out, c_out)
 }
 
-/// (sin, cos) of q[k] + offsets[k] for the up to eight joint values in `q`, eight lanes wide (AVX-512): lane by
-/// lane what [`sin_cos_joints4`] gives (the same operations, rounded the same), for a chain of up to eight
-/// joints in one call where four lanes take two; the lanes past `q.len()` are those of 0. `offsets` must hold
-/// at least `q.len().min(8)` values.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-#[inline]
-pub(crate) fn sin_cos_joints8(q: &[f64], offsets: &[f64]) -> ([f64; 8], [f64; 8]) {
-    use std::arch::x86_64::*;
-    let n = q.len().min(8);
-    assert!(offsets.len() >= n, "an offset per joint");
-    let mask: __mmask8 = ((1u16 << n) - 1) as u8;
-    // SAFETY: the masked loads read only the first n values of `q` and of `offsets`, which both have them
-    let x = unsafe {
-        _mm512_add_pd(_mm512_maskz_loadu_pd(mask, q.as_ptr()), _mm512_maskz_loadu_pd(mask, offsets.as_ptr()))
-    };
-    let splat = |v: f64| _mm512_set1_pd(v);
-    let (add, sub, mul) = (_mm512_add_pd, _mm512_sub_pd, _mm512_mul_pd);
-    let fma = |a, b, c| _mm512_fmadd_pd(a, b, c);
-    const ROUND: f64 = 6755399441055744.0;
-    let t = add(mul(x, splat(INV_PIO2)), splat(ROUND));
-    let k = sub(t, splat(ROUND));
-    let r = sub(x, mul(k, splat(PIO2_1)));
-    let w = mul(k, splat(PIO2_1T));
-    let y0 = sub(r, w);
-    let y1 = sub(sub(r, y0), w);
-    let z = mul(y0, y0);
-    let zz = mul(z, z);
-    let rs = add(fma(z, fma(z, splat(S4), splat(S3)), splat(S2)), mul(mul(z, zz), fma(z, splat(S6), splat(S5))));
-    let v = mul(z, y0);
-    let inner = sub(mul(z, sub(mul(splat(0.5), y1), mul(v, rs))), y1);
-    let sin = sub(y0, sub(inner, mul(v, splat(S1))));
-    let rc = add(
-        mul(z, fma(z, fma(z, splat(C3), splat(C2)), splat(C1))),
-        mul(mul(zz, zz), fma(z, fma(z, splat(C6), splat(C5)), splat(C4))),
-    );
-    let hz = mul(splat(0.5), z);
-    let wc = sub(splat(1.0), hz);
-    let cos = add(wc, add(sub(sub(splat(1.0), wc), hz), sub(mul(z, rc), mul(y0, y1))));
-    let quadrant = _mm512_and_si512(_mm512_castpd_si512(t), _mm512_set1_epi64(3));
-    let one = _mm512_set1_epi64(1);
-    let swap = _mm512_cmpeq_epi64_mask(_mm512_and_si512(quadrant, one), one);
-    let sign = _mm512_set1_epi64(i64::MIN);
-    let sin_sign = _mm512_castsi512_pd(_mm512_and_si512(_mm512_slli_epi64::<62>(quadrant), sign));
-    let cos_sign =
-        _mm512_castsi512_pd(_mm512_and_si512(_mm512_slli_epi64::<62>(_mm512_add_epi64(quadrant, one)), sign));
-    let s_out = _mm512_xor_pd(_mm512_mask_blend_pd(swap, sin, cos), sin_sign);
-    let c_out = _mm512_xor_pd(_mm512_mask_blend_pd(swap, cos, sin), cos_sign);
-    let (mut xs, mut s, mut c) = ([0.0; 8], [0.0; 8], [0.0; 8]);
-    // SAFETY: the arrays have room for eight f64; the stores have no alignment requirement
-    unsafe {
-        _mm512_storeu_pd(s.as_mut_ptr(), s_out);
-        _mm512_storeu_pd(c.as_mut_ptr(), c_out);
-    }
-    // NaN or too large for the two-part reduction: the standard library, as the scalar code does
-    let big = _mm512_cmp_pd_mask::<_CMP_NLT_UQ>(_mm512_abs_pd(x), splat(1048576.0 * FRAC_PI_2));
-    if big != 0 {
-        // SAFETY: as above
-        unsafe { _mm512_storeu_pd(xs.as_mut_ptr(), x) };
-        for lane in 0..8 {
-            if big & (1 << lane) != 0 {
-                (s[lane], c[lane]) = xs[lane].sin_cos();
-            }
-        }
-    }
-    (s, c)
-}
-
-/// [`sin_cos_joints8`], each joint's (k, sin, cos) handed to `out`: for the kernels that keep them in
-/// per-joint records, which are compiled for AVX2 alone and so call this as a function of its own.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-pub(crate) fn sin_cos_each8(q: &[f64], offsets: &[f64], mut out: impl FnMut(usize, f64, f64)) {
-    let (s, c) = sin_cos_joints8(q, offsets);
-    for k in 0..q.len().min(8) {
-        out(k, s[k], c[k]);
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -404,41 +325,6 @@ mod tests {
             let (s0, c0) = x.sin_cos();
             assert!((s - s0).abs() <= 4.0 * f64::EPSILON || (s.is_nan() && s0.is_nan()), "{x}");
             assert!((c - c0).abs() <= 4.0 * f64::EPSILON || (c.is_nan() && c0.is_nan()), "{x}");
-        }
-    }
-
-    /// The eight-lane sin/cos gives, lane for lane and bit for bit, what the four-lane one gives: every length
-    /// of up to eight joints, specials (±0, NaN, ∞, beyond the reduction) too.
-    #[test]
-    #[cfg(target_arch = "x86_64")]
-    fn eight_lanes_equal_four() {
-        if !has_avx512() {
-            return;
-        }
-        #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx2,fma")]
-        fn check(q: &[f64], offsets: &[f64; 8]) {
-            let (s, c) = sin_cos_joints8(q, offsets);
-            for half in 0..2 {
-                let part = q.get(4 * half..).unwrap_or(&[]);
-                let (s4, c4) = sin_cos_joints4(part, offsets[4 * half..].first_chunk::<4>().expect("four"));
-                for lane in 0..part.len().min(4) {
-                    let (a, b) = (s[4 * half + lane], s4[lane]);
-                    assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "sin {q:?} lane {lane}");
-                    let (a, b) = (c[4 * half + lane], c4[lane]);
-                    assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "cos {q:?} lane {lane}");
-                }
-            }
-        }
-        let offsets = [0.25, -0.5, 1.0, 0.0, 0.125, -2.0, 3.0, 0.5];
-        let specials = [0.0, -0.0, FRAC_PI_2 / 2.0, -FRAC_PI_2 / 2.0, 1e7, -1e7, f64::NAN, f64::INFINITY];
-        // SAFETY: has_avx512() checked the CPU
-        unsafe { check(&specials, &offsets) };
-        let mut x = -200.0;
-        for k in 0..100_000 {
-            let lanes = [x, x * 0.37, -x * 1.91, x + 0.5, 0.7 - x, x * 2.3, -x, x * 0.11];
-            // SAFETY: has_avx512() checked the CPU
-            unsafe { check(&lanes[..k % 9], &offsets) };
-            x += 0.004;
         }
     }
 }
