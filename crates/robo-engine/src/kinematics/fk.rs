@@ -476,4 +476,27 @@ mod tests {
             }
         });
     }
+
+    /// A chain without joints (a fixed tool on a base): FK, on every path, and the Jacobian's pose are base·tool.
+    #[test]
+    fn no_joints_give_base_times_tool() {
+        let axis = nalgebra::Unit::new_normalize(nalgebra::Vector3::new(0.3, -0.2, 1.0));
+        let base = Iso::from_parts(
+            nalgebra::Translation3::new(0.1, -0.4, 0.7),
+            nalgebra::Rotation3::from_axis_angle(&axis, 0.8),
+        );
+        let tool = Iso::from_parts(
+            nalgebra::Translation3::new(0.0, 0.2, 0.3),
+            nalgebra::Rotation3::from_axis_angle(&axis, -1.9),
+        );
+        let robot = Robot::new("fixed", Vec::new(), base, tool).unwrap();
+        let expected = (base * tool).to_homogeneous();
+        let (pose, jac) =
+            crate::kinematics::jacobian::fk_jacobian(&robot, &[], crate::kinematics::jacobian::JacobianFrame::World)
+                .unwrap();
+        for walked in [fk(&robot, &[]).unwrap(), fk_body::<Plain>(&robot, &[], &mut |_, _, _| {}), pose] {
+            assert!((walked.to_homogeneous() - expected).abs().max() < 1e-15);
+        }
+        assert_eq!(jac.ncols(), 0);
+    }
 }
