@@ -229,6 +229,46 @@ impl F4 {
         [x, y, z]
     }
 
+    /// The x, y and z lanes of a stored vector, each in every lane of its own vector: three loads, where
+    /// shuffling them out of a register would take the shuffle port three times. Written as assembly because
+    /// LLVM forwards a store to such loads and turns them back into shuffles.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn lanes3(a: &[f64; 4]) -> [F4; 3] {
+        let (x, y, z): (__m256d, __m256d, __m256d);
+        // SAFETY: reads the first three of the four f64 `a` points to; writes only the output registers
+        unsafe {
+            std::arch::asm!(
+                "vbroadcastsd {x}, qword ptr [{p}]",
+                "vbroadcastsd {y}, qword ptr [{p} + 8]",
+                "vbroadcastsd {z}, qword ptr [{p} + 16]",
+                x = lateout(ymm_reg) x,
+                y = lateout(ymm_reg) y,
+                z = lateout(ymm_reg) z,
+                p = in(reg) a.as_ptr(),
+                options(pure, readonly, nostack, preserves_flags)
+            );
+        }
+        [F4(x), F4(y), F4(z)]
+    }
+
+    /// The four lanes.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn to_array(self) -> [f64; 4] {
+        let mut out = [0.0; 4];
+        self.store(&mut out);
+        out
+    }
+
+    /// The x, y and z lanes.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn to3(self) -> [f64; 3] {
+        let [x, y, z, _] = self.to_array();
+        [x, y, z]
+    }
+
     /// The z lane.
     #[target_feature(enable = "avx2,fma")]
     #[inline]

@@ -152,8 +152,9 @@ fn crba_world<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], e
 mod wide {
     use std::cell::RefCell;
 
-    use super::{Extra, Sym, V3};
+    use super::{Extra, Sym};
     use crate::dynamics::frame::Frame;
+    use crate::model::bodies::ZBody;
     use crate::model::Robot;
     use crate::simd::F4;
     use crate::spatial::trig::Fused;
@@ -201,56 +202,223 @@ mod wide {
     pub(super) fn crba<E: Extra>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], extra: &mut E) {
         let n = robot.n();
         let (q, m) = (&q[..n], &mut m[..n * n]);
-        // up to eight joints, a kernel compiled for the chain's length: every loop count known (−6 % of the
-        // instructions on a UR5)
-        let mut run = |st: &mut [Body], twists: &mut [Block], extra: &mut E| match n {
-            1 => kernel::<E, 1>(robot, q, drives, m, st, twists, extra),
-            2 => kernel::<E, 2>(robot, q, drives, m, st, twists, extra),
-            3 => kernel::<E, 3>(robot, q, drives, m, st, twists, extra),
-            4 => kernel::<E, 4>(robot, q, drives, m, st, twists, extra),
-            5 => kernel::<E, 5>(robot, q, drives, m, st, twists, extra),
-            6 => kernel::<E, 6>(robot, q, drives, m, st, twists, extra),
-            7 => kernel::<E, 7>(robot, q, drives, m, st, twists, extra),
-            8 => kernel::<E, 8>(robot, q, drives, m, st, twists, extra),
-            _ => kernel::<E, 0>(robot, q, drives, m, st, twists, extra),
-        };
-        let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 8]; n.div_ceil(4)]);
-        if n <= SMALL {
-            SMALL_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-                Ok(mut small) => {
-                    let small = &mut *small;
-                    run(&mut small.bodies[..n], &mut small.blocks, extra)
+        // up to eight joints, the kernel written out for the chain's length
+        match n {
+            0 => {}
+            1 => written_out::<E, 1>(robot, q, drives, m, extra),
+            2 => written_out::<E, 2>(robot, q, drives, m, extra),
+            3 => written_out::<E, 3>(robot, q, drives, m, extra),
+            4 => written_out::<E, 4>(robot, q, drives, m, extra),
+            5 => written_out::<E, 5>(robot, q, drives, m, extra),
+            6 => written_out::<E, 6>(robot, q, drives, m, extra),
+            7 => written_out::<E, 7>(robot, q, drives, m, extra),
+            8 => written_out::<E, 8>(robot, q, drives, m, extra),
+            _ => {
+                let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 8]; n.div_ceil(4)]);
+                if n <= SMALL {
+                    SMALL_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+                        Ok(mut small) => {
+                            let small = &mut *small;
+                            kernel(robot, q, drives, m, &mut small.bodies[..n], &mut small.blocks, extra)
+                        }
+                        Err(_) => {
+                            let (mut bodies, mut blocks) = fresh();
+                            kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                        }
+                    })
+                } else {
+                    LARGE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+                        Ok(mut large) => {
+                            let (bodies, blocks) = &mut *large;
+                            if bodies.len() < n {
+                                (*bodies, *blocks) = fresh();
+                            }
+                            kernel(robot, q, drives, m, &mut bodies[..n], blocks, extra)
+                        }
+                        Err(_) => {
+                            let (mut bodies, mut blocks) = fresh();
+                            kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                        }
+                    })
                 }
-                Err(_) => {
-                    let (mut bodies, mut blocks) = fresh();
-                    run(&mut bodies, &mut blocks, extra)
-                }
-            })
-        } else {
-            LARGE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-                Ok(mut large) => {
-                    let (bodies, blocks) = &mut *large;
-                    if bodies.len() < n {
-                        (*bodies, *blocks) = fresh();
-                    }
-                    run(&mut bodies[..n], blocks, extra)
-                }
-                Err(_) => {
-                    let (mut bodies, mut blocks) = fresh();
-                    run(&mut bodies, &mut blocks, extra)
-                }
-            })
+            }
         }
     }
 
-    fn three(v: &[f64; 4]) -> V3 {
-        [v[0], v[1], v[2]]
+    /// `$body` once for each constant `$k` of the list that is below `$n`, in the list's order.
+    macro_rules! written_out {
+        ($n:expr, $k:ident in [$($i:literal)*] $body:block) => {
+            $(
+                if $i < $n {
+                    let $k: usize = $i;
+                    $body
+                }
+            )*
+        };
+    }
+
+    /// What the backward pass needs of one body, in registers or on the stack: the joint's unit twist at the
+    /// world origin (ω, v_O) and the body's inertia about the world origin ([`Body`] as vectors).
+    #[derive(Clone, Copy, Default)]
+    struct Body4 {
+        w: F4,
+        v: F4,
+        h: F4,
+        diagonal: F4,
+        off: F4,
+    }
+
+    impl Body4 {
+        /// Moves `frame` on to joint `z` at its angle (`sin`, `cos`) or slide `q`, and gives the body it moves.
+        #[target_feature(enable = "avx2,fma")]
+        #[inline]
+        fn out(frame: &mut Frame, z: &ZBody, sin: &f64, cos: &f64, q: &f64) -> Body4 {
+            let (w, v) = frame.advance(z, sin, cos, q);
+            let inertia = frame.inertia(z);
+            Body4 { w, v, h: inertia.h, diagonal: inertia.diagonal, off: inertia.off }
+        }
+
+        /// Hands body i to what the pass computes besides M.
+        #[target_feature(enable = "avx2,fma")]
+        #[inline]
+        fn tell<E: Extra>(&self, i: usize, mass: f64, extra: &mut E) {
+            let (d, o) = (self.diagonal.to_array(), self.off.to_array());
+            let sym: Sym = [d[0], d[1], d[2], o[0], o[1], o[2]];
+            extra.body::<Fused>(i, self.w.to3(), self.v.to3(), &sym, self.h.to3(), mass);
+        }
+
+        #[target_feature(enable = "avx2,fma")]
+        #[inline]
+        fn store(&self, body: &mut Body) {
+            self.w.store(&mut body.w);
+            self.v.store(&mut body.v);
+            self.h.store(&mut body.h);
+            self.diagonal.store(&mut body.diagonal);
+            self.off.store(&mut body.off);
+        }
+
+        #[target_feature(enable = "avx2,fma")]
+        #[inline]
+        fn load(body: &Body) -> Body4 {
+            let l = F4::load;
+            Body4 { w: l(&body.w), v: l(&body.v), h: l(&body.h), diagonal: l(&body.diagonal), off: l(&body.off) }
+        }
+    }
+
+    /// The twists of four joints (ω and v_O of each) by component into the first six rows of `block`: a 4×4
+    /// transpose in registers, stored whole (a wide load of fresh narrow stores waits for them all: 9 % of
+    /// the time).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn by_component(twists: &[[F4; 4]; 2], block: &mut [[f64; 4]]) {
+        for (half, twist) in twists.iter().enumerate() {
+            let lanes = F4::transpose3(twist[0], twist[1], twist[2], twist[3]);
+            for (k, lane) in lanes.iter().enumerate() {
+                lane.store(&mut block[3 * half + k]);
+            }
+        }
+    }
+
+    /// The composite body of joints i … n − 1 about the world origin: mass (in every lane), m·c, and the
+    /// inertia's diagonal and off-diagonal entries.
+    #[derive(Clone, Copy, Default)]
+    struct Composite {
+        m: F4,
+        h: F4,
+        diagonal: F4,
+        off: F4,
+    }
+
+    impl Composite {
+        /// Adds body i (of mass `mass`, summed from a broadcast load: a scalar sum would need a shuffle to
+        /// broadcast each time) and gives the composite's momentum under joint i's unit twist (ω, v): l about
+        /// the origin and p, each as its three lanes broadcast.
+        #[target_feature(enable = "avx2,fma")]
+        #[inline]
+        fn add(&mut self, body: &Body4, mass: &f64, lp: &mut [[f64; 4]; 2]) -> [[F4; 3]; 2] {
+            self.m = self.m.add(F4::bcast(mass));
+            self.h = self.h.add(body.h);
+            (self.diagonal, self.off) = (self.diagonal.add(body.diagonal), self.off.add(body.off));
+            let (w, v, o) = (body.w, body.v, self.off);
+            let p = v.mul(self.m).add(w.cross(self.h));
+            // I·ω = d∘ω + (o₀, o₀, o₁)∘(ω₁, ω₀, ω₀) + (o₁, o₂, o₂)∘(ω₂, ω₂, ω₁)
+            let iw = o.pick12().madd(w.pick221(), o.pick01().madd(w.pick100(), self.diagonal.mul(w)));
+            let l = iw.add(self.h.cross(v));
+            l.store(&mut lp[0]);
+            p.store(&mut lp[1]);
+            [F4::lanes3(&lp[0]), F4::lanes3(&lp[1])]
+        }
+    }
+
+    /// M_ji for the four joints j of `block` (their twists by component) and the momentum of [`Composite::add`]:
+    /// the momentum's power on each twist, in two chains of three (the angular and the linear part) rather
+    /// than one of six.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn entries(block: &[[f64; 4]], [[l0, l1, l2], [p0, p1, p2]]: &[[F4; 3]; 2]) -> F4 {
+        let t = |k: usize| F4::load(&block[k]);
+        let angular = t(2).madd(*l2, t(1).madd(*l1, t(0).mul(*l0)));
+        let linear = t(5).madd(*p2, t(4).madd(*p1, t(3).mul(*p0)));
+        angular.add(linear)
+    }
+
+    /// The kernel for a chain of N ≤ 8 joints, written out joint by joint: every index is a constant, so there
+    /// are no loop counters, bounds checks, column lengths or scratch to borrow (on a UR5 these were a
+    /// fifth of the instructions). The same arithmetic as [`kernel`].
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn written_out<E: Extra, const N: usize>(robot: &Robot, q: &[f64], drives: bool, m: &mut [f64], extra: &mut E) {
+        let (chain, offsets) = (&robot.zbodies()[..N], &robot.offsets4()[..N.div_ceil(4)]);
+        let (q, m) = (&q[..N], &mut m[..N * N]);
+        // the joints' angles do not depend on each other: sin and cos of four at once, ahead of the chain
+        let mut trig = [([0.0; 4], [0.0; 4]); 2];
+        trig[0] = crate::spatial::trig::sin_cos_joints4(q, &offsets[0]);
+        if N > 4 {
+            trig[1] = crate::spatial::trig::sin_cos_joints4(&q[4..], &offsets[1]);
+        }
+        // forward: each joint's world frame and twist, each body's world inertia; the twists of four joints
+        // by component (lanes past the chain's end hold earlier joints' twists, which no entry reads)
+        let mut bodies = [Body4::default(); N];
+        let mut twists = [[[0.0; 4]; 6]; 2];
+        let mut pending = [[F4::default(); 4]; 2];
+        let mut frame = Frame::world();
+        written_out!(N, k in [0 1 2 3 4 5 6 7] {
+            let (z, (sin, cos)) = (&chain[k], &trig[k / 4]);
+            let body = Body4::out(&mut frame, z, &sin[k % 4], &cos[k % 4], &q[k]);
+            body.tell(k, z.mass, extra);
+            (pending[0][k % 4], pending[1][k % 4]) = (body.w, body.v);
+            bodies[k] = body;
+            if k % 4 == 3 || k == N - 1 {
+                by_component(&pending, &mut twists[k / 4]);
+            }
+        });
+        // backward: composites as sums; column i's momentum against every joint j ≤ i, four at a time
+        let (mut composite, mut lp) = (Composite::default(), [[0.0; 4]; 2]);
+        written_out!(N, i in [7 6 5 4 3 2 1 0] {
+            let body = &bodies[i];
+            let momentum = composite.add(body, &chain[i].mass, &mut lp);
+            // M_ji for j ≤ i: whole blocks of four, then the rest under a mask
+            let (whole, rest) = m[i * N..=i * N + i].as_chunks_mut::<4>();
+            for (out, block) in whole.iter_mut().zip(&twists) {
+                entries(block, &momentum).store(out);
+            }
+            if !rest.is_empty() {
+                entries(&twists[i / 4], &momentum).store_prefix(rest);
+            }
+            extra.back::<Fused>(i, body.w.to3(), body.v.to3(), robot, drives);
+        });
+        if drives {
+            for i in 0..N {
+                m[i * N + i] += robot.links()[i + 1].drive.reflected_inertia();
+            }
+        }
+        super::super::small::mirror(m, N);
     }
 
     /// The kernel on scratch for the n bodies and ⌈n/4⌉ blocks of twists.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
-    fn kernel<E: Extra, const N: usize>(
+    fn kernel<E: Extra>(
         robot: &Robot,
         q: &[f64],
         drives: bool,
@@ -259,14 +427,12 @@ mod wide {
         twists: &mut [Block],
         extra: &mut E,
     ) {
-        // N > 0: the chain's length at compile time, so that every loop below has a known count
-        let n = if N == 0 { robot.n() } else { N };
+        let n = robot.n();
         let blocks = n.div_ceil(4);
         let (chain, offsets) = (&robot.zbodies()[..n], &robot.offsets4()[..blocks]);
         let (q, m, st, twists) = (&q[..n], &mut m[..n * n], &mut st[..n], &mut twists[..blocks]);
         // forward, four joints at a time: the world pose of each joint and body, the joint's twist and the
         // body's world inertia
-        let b = F4::bcast;
         let mut frame = Frame::world();
         let mut pending = [[F4::default(); 4]; 2];
         // the joints' angles do not depend on each other: sin and cos of four at once, ahead of the chain (inside
@@ -278,73 +444,36 @@ mod wide {
         for (block, ((bodies, zs), twist_block)) in blocks.enumerate() {
             let start = 4 * block;
             let (sin, cos) = (twist_block[6], twist_block[7]);
-            for (k, (body, z)) in bodies.iter_mut().zip(zs).enumerate() {
-                let (w, v) = frame.advance(z, &sin[k], &cos[k], &q[start + k]);
-                let inertia = frame.inertia(z);
-                inertia.diagonal.store(&mut body.diagonal);
-                inertia.off.store(&mut body.off);
-                w.store(&mut body.w);
-                v.store(&mut body.v);
-                inertia.h.store(&mut body.h);
-                pending[0][k] = w;
-                pending[1][k] = v;
-                let (d, o) = (&body.diagonal, &body.off);
-                let sym: Sym = [d[0], d[1], d[2], o[0], o[1], o[2]];
-                extra.body::<Fused>(start + k, three(&body.w), three(&body.v), &sym, three(&body.h), z.mass);
+            for (k, (stored, z)) in bodies.iter_mut().zip(zs).enumerate() {
+                let body = Body4::out(&mut frame, z, &sin[k], &cos[k], &q[start + k]);
+                body.store(stored);
+                body.tell(start + k, z.mass, extra);
+                (pending[0][k], pending[1][k]) = (body.w, body.v);
             }
-            // the block's twists by component: a 4×4 transpose in registers, stored whole (a wide load of
-            // fresh narrow stores waits for them all: 9 % of the time); lanes past the chain's end hold
-            // earlier joints' twists, and no entry of M reads them
-            for (half, twist) in pending.iter().enumerate() {
-                let lanes = F4::transpose3(twist[0], twist[1], twist[2], twist[3]);
-                for (k, lane) in lanes.iter().enumerate() {
-                    lane.store(&mut twist_block[3 * half + k]);
-                }
-            }
+            // lanes past the chain's end hold earlier joints' twists, and no entry of M reads them
+            by_component(&pending, twist_block);
         }
         // backward: composites as sums; column i's momentum against every joint j ≤ i, four at a time
-        let (mut cm, mut ch) = (0.0, F4::default());
-        let (mut cd, mut co) = (F4::default(), F4::default());
-        let mut lp = [[0.0; 4]; 2];
+        let (mut composite, mut lp) = (Composite::default(), [[0.0; 4]; 2]);
         for i in (0..n).rev() {
-            let body = &st[i];
-            cm += chain[i].mass;
-            ch = ch.add(F4::load(&body.h));
-            (cd, co) = (cd.add(F4::load(&body.diagonal)), co.add(F4::load(&body.off)));
-            let (w, v) = (F4::load(&body.w), F4::load(&body.v));
-            let pm = v.mul(F4::splat(cm)).add(w.cross(ch));
-            // I·ω = d∘ω + (o₀, o₀, o₁)∘(ω₁, ω₀, ω₀) + (o₁, o₂, o₂)∘(ω₂, ω₂, ω₁)
-            let iw = co.pick12().madd(w.pick221(), co.pick01().madd(w.pick100(), cd.mul(w)));
-            let l = iw.add(ch.cross(v));
-            l.store(&mut lp[0]);
-            pm.store(&mut lp[1]);
-            let entry = |block: &Block| {
-                let t = |k: usize| F4::load(&block[k]);
-                // two chains of three (the angular and the linear part) rather than one of six
-                let angular = t(2).madd(b(&lp[0][2]), t(1).madd(b(&lp[0][1]), t(0).mul(b(&lp[0][0]))));
-                let linear = t(5).madd(b(&lp[1][2]), t(4).madd(b(&lp[1][1]), t(3).mul(b(&lp[1][0]))));
-                angular.add(linear)
-            };
+            let body = Body4::load(&st[i]);
+            let momentum = composite.add(&body, &chain[i].mass, &mut lp);
             // M_ji for j ≤ i: whole blocks of four, then the rest under a mask
             let mut column = m[i * n..=i * n + i].chunks_exact_mut(4);
             let mut blocks = twists.iter();
             for (out, block) in column.by_ref().zip(blocks.by_ref()) {
-                entry(block).store(out.try_into().expect("a chunk of four"));
+                entries(block, &momentum).store(out.try_into().expect("a chunk of four"));
             }
             let rest = column.into_remainder();
             if let (false, Some(block)) = (rest.is_empty(), blocks.next()) {
-                entry(block).store_prefix(rest);
+                entries(block, &momentum).store_prefix(rest);
             }
             if drives {
                 m[i * n + i] += robot.links()[i + 1].drive.reflected_inertia();
             }
-            extra.back::<Fused>(i, three(&body.w), three(&body.v), robot, drives);
+            extra.back::<Fused>(i, body.w.to3(), body.v.to3(), robot, drives);
         }
-        if N == 0 {
-            mirror(m, n);
-        } else {
-            super::super::small::mirror(m, n);
-        }
+        mirror(m, n);
     }
 
     /// The lower triangle of a column-major n×n matrix from its upper one, for chains longer than eight
