@@ -5,6 +5,21 @@
 
 use std::arch::x86_64::*;
 
+/// `$body` once for each constant `$k` of the list that is below `$n`, in the list's order: how the kernels
+/// for chains of up to eight joints are written out joint by joint, every index a constant (no loop counters,
+/// bounds checks or lengths to compute).
+macro_rules! written_out {
+    ($n:expr, $k:ident in [$($i:literal)*] $body:block) => {
+        $(
+            if $i < $n {
+                let $k: usize = $i;
+                $body
+            }
+        )*
+    };
+}
+pub(crate) use written_out;
+
 /// A 3-vector (or a row or column of a 3×3 matrix) in the lanes x, y, z; the fourth lane is 0.
 #[derive(Clone, Copy)]
 pub(crate) struct F4(__m256d);

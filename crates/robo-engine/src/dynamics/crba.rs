@@ -156,7 +156,7 @@ mod wide {
     use crate::dynamics::frame::Frame;
     use crate::model::bodies::ZBody;
     use crate::model::Robot;
-    use crate::simd::F4;
+    use crate::simd::{written_out, F4};
     use crate::spatial::trig::Fused;
 
     /// What the backward pass needs of one body.
@@ -243,18 +243,6 @@ mod wide {
                 }
             }
         }
-    }
-
-    /// `$body` once for each constant `$k` of the list that is below `$n`, in the list's order.
-    macro_rules! written_out {
-        ($n:expr, $k:ident in [$($i:literal)*] $body:block) => {
-            $(
-                if $i < $n {
-                    let $k: usize = $i;
-                    $body
-                }
-            )*
-        };
     }
 
     /// What the backward pass needs of one body, in registers or on the stack: the joint's unit twist at the

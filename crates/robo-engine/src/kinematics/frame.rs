@@ -4,7 +4,7 @@
 
 use crate::model::bodies::{Turn, ZBody};
 use crate::model::chain::{Fixed, Iso, Robot};
-use crate::simd::F4;
+use crate::simd::{written_out, F4};
 
 /// A joint frame in the world: its rotation's columns and its origin, each a 3-vector in four lanes.
 #[derive(Clone, Copy)]
@@ -99,17 +99,47 @@ impl Frame {
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 pub(crate) fn walk(robot: &Robot, q: &[f64], frame: &mut Frame, mut joint: impl FnMut(usize, F4, F4)) {
-    let n = robot.n();
-    let (zs, q) = (&robot.zbodies()[..n], &q[..n]);
-    let offsets = &robot.offsets4()[..n.div_ceil(4)];
-    // sin and cos of four joints at a time, ahead of the four steps, which they do not depend on
-    for (block, ((zs, q), offsets)) in zs.chunks(4).zip(q.chunks(4)).zip(offsets).enumerate() {
-        let (sin, cos) = crate::spatial::trig::sin_cos_joints4(q, offsets);
-        for (k, (z, x)) in zs.iter().zip(q).enumerate() {
-            let (w, v) = frame.advance(z, &sin[k], &cos[k], x);
-            joint(4 * block + k, w, v);
+    match robot.n() {
+        0 => {}
+        1 => walk_written_out::<1>(robot, q, frame, joint),
+        2 => walk_written_out::<2>(robot, q, frame, joint),
+        3 => walk_written_out::<3>(robot, q, frame, joint),
+        4 => walk_written_out::<4>(robot, q, frame, joint),
+        5 => walk_written_out::<5>(robot, q, frame, joint),
+        6 => walk_written_out::<6>(robot, q, frame, joint),
+        7 => walk_written_out::<7>(robot, q, frame, joint),
+        8 => walk_written_out::<8>(robot, q, frame, joint),
+        n => {
+            let (zs, q) = (&robot.zbodies()[..n], &q[..n]);
+            let offsets = &robot.offsets4()[..n.div_ceil(4)];
+            // sin and cos of four joints at a time, ahead of the four steps, which they do not depend on
+            for (block, ((zs, q), offsets)) in zs.chunks(4).zip(q.chunks(4)).zip(offsets).enumerate() {
+                let (sin, cos) = crate::spatial::trig::sin_cos_joints4(q, offsets);
+                for (k, (z, x)) in zs.iter().zip(q).enumerate() {
+                    let (w, v) = frame.advance(z, &sin[k], &cos[k], x);
+                    joint(4 * block + k, w, v);
+                }
+            }
         }
     }
+}
+
+/// [`walk`] for a chain of N ≤ 8 joints, written out joint by joint.
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+fn walk_written_out<const N: usize>(robot: &Robot, q: &[f64], frame: &mut Frame, mut joint: impl FnMut(usize, F4, F4)) {
+    let (zs, q, offsets) = (&robot.zbodies()[..N], &q[..N], &robot.offsets4()[..N.div_ceil(4)]);
+    // sin and cos of all the joints ahead of the steps, which they do not depend on
+    let mut trig = [([0.0; 4], [0.0; 4]); 2];
+    trig[0] = crate::spatial::trig::sin_cos_joints4(q, &offsets[0]);
+    if N > 4 {
+        trig[1] = crate::spatial::trig::sin_cos_joints4(&q[4..], &offsets[1]);
+    }
+    written_out!(N, k in [0 1 2 3 4 5 6 7] {
+        let (sin, cos) = &trig[k / 4];
+        let (w, v) = frame.advance(&zs[k], &sin[k % 4], &cos[k % 4], &q[k]);
+        joint(k, w, v);
+    });
 }
 
 /// The tool pose: the walk, then the fixed part from body n′ to the tool.
