@@ -9,14 +9,14 @@ use std::arch::x86_64::*;
 /// for chains of up to eight joints are written out joint by joint, every index a constant (no loop counters,
 /// bounds checks or lengths to compute).
 macro_rules! written_out {
-    ($n:expr, $k:ident in [$($i:literal)*] $body:block) => {
+    ($n:expr, $k:ident in [$($i:literal)*] $body:block) => {{
         $(
             if $i < $n {
                 let $k: usize = $i;
                 $body
             }
         )*
-    };
+    }};
 }
 pub(crate) use written_out;
 
@@ -189,6 +189,30 @@ impl F4 {
         F4(_mm256_permute4x64_pd::<0b11_01_10_10>(self.0))
     }
 
+    /// e_j × self for the unit vectors e₀, e₁, e₂: (0, −z, y), (z, 0, −x), (−y, x, 0), the columns of
+    /// −[self]×. One permute (lane 3, which is 0, fills the zero) and one sign flip each, where a general
+    /// cross product takes three permutes.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn units_cross(self) -> [F4; 3] {
+        let flip = |lane: usize| {
+            let mut sign = [0.0; 4];
+            sign[lane] = -0.0;
+            F4::load(&sign)
+        };
+        let x = F4(_mm256_permute4x64_pd::<0b11_01_10_11>(self.0));
+        let y = F4(_mm256_permute4x64_pd::<0b11_00_11_10>(self.0));
+        let z = F4(_mm256_permute4x64_pd::<0b11_11_00_01>(self.0));
+        [x.xor(flip(1)), y.xor(flip(2)), z.xor(flip(0))]
+    }
+
+    /// The bits of self exclusive-or those of `b` (with a mask of −0.0 lanes: those lanes' signs flipped).
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    pub(crate) fn xor(self, b: F4) -> F4 {
+        F4(_mm256_xor_pd(self.0, b.0))
+    }
+
     /// The lanes of `other` where MASK has a bit set, of self elsewhere.
     #[target_feature(enable = "avx2,fma")]
     #[inline]
@@ -297,4 +321,37 @@ impl F4 {
 #[inline]
 pub(crate) fn load3(m: &[[f64; 4]; 3]) -> [F4; 3] {
     [F4::load(&m[0]), F4::load(&m[1]), F4::load(&m[2])]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::F4;
+
+    #[test]
+    fn written_out_runs_the_constants_below_n_in_order() {
+        let mut seen = Vec::new();
+        written_out!(3, k in [7 6 5 4 3 2 1 0] {
+            seen.push(k);
+        });
+        assert_eq!(seen, [2, 1, 0]);
+    }
+
+    /// The one-permute products e_j × h equal the general cross product, and the broadcast lanes the
+    /// stored ones.
+    #[test]
+    fn units_cross_and_lanes3() {
+        if !crate::spatial::trig::has_fma() {
+            return;
+        }
+        // SAFETY: the CPU has AVX2 and FMA (checked above)
+        unsafe {
+            let h = [0.3, -1.7, 2.9, 0.0];
+            let units = [[1.0, 0.0, 0.0, 0.0], [0.0, 1.0, 0.0, 0.0], [0.0, 0.0, 1.0, 0.0]];
+            for (unit, fast) in units.iter().zip(F4::load(&h).units_cross()) {
+                assert_eq!(fast.to_array(), F4::load(unit).cross(F4::load(&h)).to_array());
+            }
+            let lanes = F4::lanes3(&h).map(|lane| lane.to_array());
+            assert_eq!(lanes, [[0.3; 4], [-1.7; 4], [2.9; 4]]);
+        }
+    }
 }

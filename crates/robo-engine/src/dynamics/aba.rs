@@ -87,7 +87,7 @@ pub fn aba_into(
         let g = gravity.unwrap_or(robot.gravity);
         let motion = wide::Motion { q: &q[..n], qd: &qd[..n], tau: &tau[..n], gravity: [g.x, g.y, g.z], drives };
         // SAFETY: the CPU has FMA and AVX2 (checked just above)
-        return super::small::with_scratch(&WIDE, n, |st| unsafe { wide::aba(robot, &motion, &mut qdd[..n], st) });
+        return unsafe { wide::aba(robot, &motion, &mut qdd[..n]) };
     }
     aba_matrices(robot, q, qd, tau, drives, gravity, qdd)
 }
@@ -160,7 +160,8 @@ fn aba_matrices(
                 d += drive.torque(0.0, 1.0) - drive.torque(0.0, 0.0);
                 tu -= drive.torque(qd[i], 0.0);
             }
-            if d.abs() <= f64::EPSILON * (1.0 + rec.ia.diagonal().amax()) {
+            // the trace of Iᴬ (positive semi-definite) as its scale
+            if d.abs() <= f64::EPSILON * (1.0 + rec.ia.trace().abs()) {
                 return Err(DynamicsError::Singular);
             }
             st[i].u = u;
@@ -192,7 +193,7 @@ mod wide {
     use super::super::DynamicsError;
     use crate::dynamics::frame::{Frame, WorldInertia};
     use crate::model::Robot;
-    use crate::simd::F4;
+    use crate::simd::{written_out, F4};
 
     /// The joints' positions, velocities and torques, gravity, and whether the drives count.
     pub(super) struct Motion<'a> {
@@ -257,26 +258,99 @@ mod wide {
         out
     }
 
-    /// q̈ into `qdd`; `st` is scratch for the n bodies.
+    /// Chains up to this many joints take their records from a fixed per-thread buffer and run a kernel
+    /// written out joint by joint.
+    const SMALL: usize = 8;
+
+    impl Record {
+        const ZERO: Record = Record {
+            s: [[0.0; 4]; 2],
+            c: [[0.0; 4]; 2],
+            ia: [[[0.0; 4]; 2]; 6],
+            pa: [[0.0; 4]; 2],
+            u: [[0.0; 4]; 2],
+            d: 0.0,
+            tu: 0.0,
+            sin: 0.0,
+            cos: 0.0,
+        };
+    }
+
+    thread_local! {
+        /// No destructor, so reaching it costs an address (a buffer that needs one costs a registration
+        /// check and two calls each time).
+        static SMALL_RECORDS: std::cell::RefCell<[Record; SMALL]> =
+            const { std::cell::RefCell::new([Record::ZERO; SMALL]) };
+    }
+
+    /// q̈ into `qdd`.
     #[target_feature(enable = "avx2,fma")]
-    pub(super) fn aba(robot: &Robot, motion: &Motion, qdd: &mut [f64], st: &mut [Record]) -> Result<(), DynamicsError> {
+    pub(super) fn aba(robot: &Robot, motion: &Motion, qdd: &mut [f64]) -> Result<(), DynamicsError> {
+        let n = robot.n();
+        let run = |st: &mut [Record], qdd: &mut [f64]| match n {
+            1 => kernel::<1>(robot, motion, qdd, st),
+            2 => kernel::<2>(robot, motion, qdd, st),
+            3 => kernel::<3>(robot, motion, qdd, st),
+            4 => kernel::<4>(robot, motion, qdd, st),
+            5 => kernel::<5>(robot, motion, qdd, st),
+            6 => kernel::<6>(robot, motion, qdd, st),
+            7 => kernel::<7>(robot, motion, qdd, st),
+            8 => kernel::<8>(robot, motion, qdd, st),
+            _ => kernel::<0>(robot, motion, qdd, st),
+        };
+        if n > SMALL {
+            return crate::dynamics::small::with_scratch(&super::WIDE, n, |st| run(st, qdd));
+        }
+        SMALL_RECORDS.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut st) => run(&mut st[..], qdd),
+            Err(_) => run(&mut [Record::ZERO; SMALL], qdd),
+        })
+    }
+
+    /// The kernel on records for the n bodies: for N > 0 a chain of N joints, written out joint by joint
+    /// (every index a constant: no loop counters or bounds checks), for N = 0 any chain, in loops.
+    #[target_feature(enable = "avx2,fma")]
+    #[inline]
+    fn kernel<const N: usize>(
+        robot: &Robot,
+        motion: &Motion,
+        qdd: &mut [f64],
+        st: &mut [Record],
+    ) -> Result<(), DynamicsError> {
         let Motion { q, qd, tau, gravity: g, drives } = *motion;
-        let chain = robot.zbodies();
-        let n = chain.len();
-        let (st, qdd) = (&mut st[..n], &mut qdd[..n]);
-        for (block, offsets) in robot.offsets4().iter().enumerate() {
+        let n = if N == 0 { robot.n() } else { N };
+        let chain = &robot.zbodies()[..n];
+        let (st, qdd, q, qd, tau) = (&mut st[..n], &mut qdd[..n], &q[..n], &qd[..n], &tau[..n]);
+        for (block, offsets) in robot.offsets4()[..n.div_ceil(4)].iter().enumerate() {
             let start = 4 * block;
             let (s, c) = crate::spatial::trig::sin_cos_joints4(&q[start..], offsets);
             for (k, rec) in st[start..].iter_mut().take(4).enumerate() {
                 (rec.sin, rec.cos) = (s[k], c[k]);
             }
         }
+        // each pass's step for body i, run in a loop (N = 0) or written out
+        macro_rules! each {
+            ($i:ident in $order:tt $step:block) => {
+                if N == 0 {
+                    each!(@loop $i, $order, $step)
+                } else {
+                    written_out!(N, $i in $order $step)
+                }
+            };
+            (@loop $i:ident, [0 1 2 3 4 5 6 7], $step:block) => {
+                for $i in 0..n $step
+            };
+            (@loop $i:ident, [7 6 5 4 3 2 1 0], $step:block) => {
+                for $i in (0..n).rev() $step
+            };
+        }
         let b = F4::bcast;
         let unit = [F4::new(1.0, 0.0, 0.0, 0.0), F4::new(0.0, 1.0, 0.0, 0.0), F4::new(0.0, 0.0, 1.0, 0.0)];
         // outwards: the body frames in the world, velocities, rigid inertias about the origin, bias forces
         let mut frame = Frame::world();
         let (mut vw, mut vv) = (F4::default(), F4::default());
-        for (i, z) in chain.iter().enumerate() {
+        each!(i in [0 1 2 3 4 5 6 7] {
+            let z = &chain[i];
             let (sw, sv) = frame.advance(z, &st[i].sin, &st[i].cos, &q[i]);
             let rate = b(&qd[i]);
             let (jw, jv) = (sw.mul(rate), sv.mul(rate));
@@ -289,8 +363,7 @@ mod wide {
             let io = [o.pick01().blend::<0b0001>(d), o.blend::<0b0010>(d), o.pick12().blend::<0b0100>(d)];
             let mass = b(&z.mass);
             let rec = &mut st[i];
-            for (j, unit) in unit.iter().enumerate() {
-                let eh = unit.cross(h);
+            for (j, (unit, eh)) in unit.iter().zip(h.units_cross()).enumerate() {
                 store([io[j], eh], &mut rec.ia[j]);
                 store([eh.neg(), unit.mul(mass)], &mut rec.ia[3 + j]);
             }
@@ -301,10 +374,10 @@ mod wide {
             store([vw.cross(n_v).add(vv.cross(f_v)), vw.cross(f_v)], &mut rec.pa);
             store([sw, sv], &mut rec.s);
             store([cw, cv], &mut rec.c);
-        }
+        });
         // inwards: articulated inertias and bias forces, handed to the parent as they are
         let links = robot.links();
-        for i in (0..n).rev() {
+        each!(i in [7 6 5 4 3 2 1 0] {
             let (before, rest) = st.split_at_mut(i);
             let rec = &mut rest[0];
             let u = times(&rec.ia, &rec.s);
@@ -316,8 +389,10 @@ mod wide {
                 d += drive.torque(0.0, 1.0) - drive.torque(0.0, 0.0);
                 tu -= drive.torque(qd[i], 0.0);
             }
-            let diagonal = (0..6).map(|k| rec.ia[k][k / 3][k % 3].abs()).fold(0.0, f64::max);
-            if d.abs() <= f64::EPSILON * (1.0 + diagonal) {
+            // the trace of Iᴬ (positive semi-definite) as its scale
+            let ia = &rec.ia;
+            let trace = (ia[0][0][0] + ia[1][0][1] + ia[2][0][2]) + (ia[3][1][0] + ia[4][1][1] + ia[5][1][2]);
+            if d.abs() <= f64::EPSILON * (1.0 + trace.abs()) {
                 return Err(DynamicsError::Singular);
             }
             (rec.d, rec.tu) = (d, tu);
@@ -343,19 +418,22 @@ mod wide {
                     }
                 }
             }
-        }
+        });
         // outwards: accelerations, from the world accelerating upwards against gravity
         let mut a = [F4::default(), F4::new(-g[0], -g[1], -g[2], 0.0)];
-        for (rec, qdd) in st.iter().zip(qdd.iter_mut()) {
+        each!(i in [0 1 2 3 4 5 6 7] {
+            if i > 0 {
+                // the parent's acceleration: its parent's, plus its joint's
+                let (s, x) = (load(&st[i - 1].s), F4::splat(qdd[i - 1]));
+                a = [s[0].madd(x, a[0]), s[1].madd(x, a[1])];
+            }
+            let rec = &st[i];
             let c = load(&rec.c);
             a = [a[0].add(c[0]), a[1].add(c[1])];
             let mut lanes = [[0.0; 4]; 2];
             store(a, &mut lanes);
-            *qdd = (rec.tu - dot6(&rec.u, &lanes)) / rec.d;
-            let s = load(&rec.s);
-            let x = F4::splat(*qdd);
-            a = [s[0].madd(x, a[0]), s[1].madd(x, a[1])];
-        }
+            qdd[i] = (rec.tu - dot6(&rec.u, &lanes)) / rec.d;
+        });
         Ok(())
     }
 }
