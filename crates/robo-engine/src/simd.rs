@@ -20,6 +20,49 @@ macro_rules! written_out {
 }
 pub(crate) use written_out;
 
+/// `$run` with `$N` the constant chain length `$n` for chains of 1 to 8 joints (the kernels written out for
+/// each length), `$any` for every other length.
+macro_rules! by_length {
+    ($n:expr, $N:ident => $run:expr, _ => $any:expr) => {
+        match $n {
+            1 => {
+                const $N: usize = 1;
+                $run
+            }
+            2 => {
+                const $N: usize = 2;
+                $run
+            }
+            3 => {
+                const $N: usize = 3;
+                $run
+            }
+            4 => {
+                const $N: usize = 4;
+                $run
+            }
+            5 => {
+                const $N: usize = 5;
+                $run
+            }
+            6 => {
+                const $N: usize = 6;
+                $run
+            }
+            7 => {
+                const $N: usize = 7;
+                $run
+            }
+            8 => {
+                const $N: usize = 8;
+                $run
+            }
+            _ => $any,
+        }
+    };
+}
+pub(crate) use by_length;
+
 /// A 3-vector (or a row or column of a 3×3 matrix) in the lanes x, y, z; the fourth lane is 0.
 #[derive(Clone, Copy)]
 pub(crate) struct F4(__m256d);
@@ -334,6 +377,14 @@ mod tests {
             seen.push(k);
         });
         assert_eq!(seen, [2, 1, 0]);
+    }
+
+    #[test]
+    fn by_length_gives_the_length_as_a_constant_from_one_to_eight() {
+        for n in 0..11usize {
+            let got = by_length!(n, N => Some(N), _ => None);
+            assert_eq!(got, (1..=8).contains(&n).then_some(n), "n = {n}");
+        }
     }
 
     /// The one-permute products e_j × h equal the general cross product, and the broadcast lanes the

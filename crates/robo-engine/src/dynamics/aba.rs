@@ -193,7 +193,7 @@ mod wide {
     use super::super::DynamicsError;
     use crate::dynamics::frame::{Frame, WorldInertia};
     use crate::model::Robot;
-    use crate::simd::{written_out, F4};
+    use crate::simd::{by_length, written_out, F4};
 
     /// The joints' positions, velocities and torques, gravity, and whether the drives count.
     pub(super) struct Motion<'a> {
@@ -287,17 +287,7 @@ mod wide {
     #[target_feature(enable = "avx2,fma")]
     pub(super) fn aba(robot: &Robot, motion: &Motion, qdd: &mut [f64]) -> Result<(), DynamicsError> {
         let n = robot.n();
-        let run = |st: &mut [Record], qdd: &mut [f64]| match n {
-            1 => kernel::<1>(robot, motion, qdd, st),
-            2 => kernel::<2>(robot, motion, qdd, st),
-            3 => kernel::<3>(robot, motion, qdd, st),
-            4 => kernel::<4>(robot, motion, qdd, st),
-            5 => kernel::<5>(robot, motion, qdd, st),
-            6 => kernel::<6>(robot, motion, qdd, st),
-            7 => kernel::<7>(robot, motion, qdd, st),
-            8 => kernel::<8>(robot, motion, qdd, st),
-            _ => kernel::<0>(robot, motion, qdd, st),
-        };
+        let run = |st: &mut [Record], qdd: &mut [f64]| by_length!(n, N => kernel::<N>(robot, motion, qdd, st), _ => kernel::<0>(robot, motion, qdd, st));
         if n > SMALL {
             return crate::dynamics::small::with_scratch(&super::WIDE, n, |st| run(st, qdd));
         }

@@ -156,7 +156,7 @@ mod wide {
     use crate::dynamics::frame::Frame;
     use crate::model::bodies::ZBody;
     use crate::model::Robot;
-    use crate::simd::{written_out, F4};
+    use crate::simd::{by_length, written_out, F4};
     use crate::spatial::trig::Fused;
 
     /// What the backward pass needs of one body.
@@ -203,46 +203,35 @@ mod wide {
         let n = robot.n();
         let (q, m) = (&q[..n], &mut m[..n * n]);
         // up to eight joints, the kernel written out for the chain's length
-        match n {
-            0 => {}
-            1 => written_out::<E, 1>(robot, q, drives, m, extra),
-            2 => written_out::<E, 2>(robot, q, drives, m, extra),
-            3 => written_out::<E, 3>(robot, q, drives, m, extra),
-            4 => written_out::<E, 4>(robot, q, drives, m, extra),
-            5 => written_out::<E, 5>(robot, q, drives, m, extra),
-            6 => written_out::<E, 6>(robot, q, drives, m, extra),
-            7 => written_out::<E, 7>(robot, q, drives, m, extra),
-            8 => written_out::<E, 8>(robot, q, drives, m, extra),
-            _ => {
-                let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 8]; n.div_ceil(4)]);
-                if n <= SMALL {
-                    SMALL_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-                        Ok(mut small) => {
-                            let small = &mut *small;
-                            kernel(robot, q, drives, m, &mut small.bodies[..n], &mut small.blocks, extra)
+        by_length!(n, N => written_out::<E, N>(robot, q, drives, m, extra), _ => {
+            let fresh = || (vec![Body::ZERO; n], vec![[[0.0; 4]; 8]; n.div_ceil(4)]);
+            if n <= SMALL {
+                SMALL_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+                    Ok(mut small) => {
+                        let small = &mut *small;
+                        kernel(robot, q, drives, m, &mut small.bodies[..n], &mut small.blocks, extra)
+                    }
+                    Err(_) => {
+                        let (mut bodies, mut blocks) = fresh();
+                        kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                    }
+                })
+            } else {
+                LARGE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
+                    Ok(mut large) => {
+                        let (bodies, blocks) = &mut *large;
+                        if bodies.len() < n {
+                            (*bodies, *blocks) = fresh();
                         }
-                        Err(_) => {
-                            let (mut bodies, mut blocks) = fresh();
-                            kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
-                        }
-                    })
-                } else {
-                    LARGE_SCRATCH.with(|cell| match cell.try_borrow_mut() {
-                        Ok(mut large) => {
-                            let (bodies, blocks) = &mut *large;
-                            if bodies.len() < n {
-                                (*bodies, *blocks) = fresh();
-                            }
-                            kernel(robot, q, drives, m, &mut bodies[..n], blocks, extra)
-                        }
-                        Err(_) => {
-                            let (mut bodies, mut blocks) = fresh();
-                            kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
-                        }
-                    })
-                }
+                        kernel(robot, q, drives, m, &mut bodies[..n], blocks, extra)
+                    }
+                    Err(_) => {
+                        let (mut bodies, mut blocks) = fresh();
+                        kernel(robot, q, drives, m, &mut bodies, &mut blocks, extra)
+                    }
+                })
             }
-        }
+        })
     }
 
     /// What the backward pass needs of one body, in registers or on the stack: the joint's unit twist at the

@@ -4,7 +4,7 @@
 
 use crate::model::bodies::{Turn, ZBody};
 use crate::model::chain::{Fixed, Iso, Robot};
-use crate::simd::{written_out, F4};
+use crate::simd::{by_length, written_out, F4};
 
 /// A joint frame in the world: its rotation's columns and its origin, each a 3-vector in four lanes.
 #[derive(Clone, Copy)]
@@ -99,29 +99,19 @@ impl Frame {
 #[target_feature(enable = "avx2,fma")]
 #[inline]
 pub(crate) fn walk(robot: &Robot, q: &[f64], frame: &mut Frame, mut joint: impl FnMut(usize, F4, F4)) {
-    match robot.n() {
-        0 => {}
-        1 => walk_written_out::<1>(robot, q, frame, joint),
-        2 => walk_written_out::<2>(robot, q, frame, joint),
-        3 => walk_written_out::<3>(robot, q, frame, joint),
-        4 => walk_written_out::<4>(robot, q, frame, joint),
-        5 => walk_written_out::<5>(robot, q, frame, joint),
-        6 => walk_written_out::<6>(robot, q, frame, joint),
-        7 => walk_written_out::<7>(robot, q, frame, joint),
-        8 => walk_written_out::<8>(robot, q, frame, joint),
-        n => {
-            let (zs, q) = (&robot.zbodies()[..n], &q[..n]);
-            let offsets = &robot.offsets4()[..n.div_ceil(4)];
-            // sin and cos of four joints at a time, ahead of the four steps, which they do not depend on
-            for (block, ((zs, q), offsets)) in zs.chunks(4).zip(q.chunks(4)).zip(offsets).enumerate() {
-                let (sin, cos) = crate::spatial::trig::sin_cos_joints4(q, offsets);
-                for (k, (z, x)) in zs.iter().zip(q).enumerate() {
-                    let (w, v) = frame.advance(z, &sin[k], &cos[k], x);
-                    joint(4 * block + k, w, v);
-                }
+    by_length!(robot.n(), N => walk_written_out::<N>(robot, q, frame, joint), _ => {
+        let n = robot.n();
+        let (zs, q) = (&robot.zbodies()[..n], &q[..n]);
+        let offsets = &robot.offsets4()[..n.div_ceil(4)];
+        // sin and cos of four joints at a time, ahead of the four steps, which they do not depend on
+        for (block, ((zs, q), offsets)) in zs.chunks(4).zip(q.chunks(4)).zip(offsets).enumerate() {
+            let (sin, cos) = crate::spatial::trig::sin_cos_joints4(q, offsets);
+            for (k, (z, x)) in zs.iter().zip(q).enumerate() {
+                let (w, v) = frame.advance(z, &sin[k], &cos[k], x);
+                joint(4 * block + k, w, v);
             }
         }
-    }
+    })
 }
 
 /// [`walk`] for a chain of N ≤ 8 joints, written out joint by joint.
