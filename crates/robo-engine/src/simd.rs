@@ -347,8 +347,9 @@ impl F4 {
     #[target_feature(enable = "avx2,fma")]
     #[inline]
     pub(crate) fn to3(self) -> [f64; 3] {
-        let [x, y, z, _] = self.to_array();
-        [x, y, z]
+        let mut out = [0.0; 3];
+        self.store3(&mut out);
+        out
     }
 
     /// The z lane.

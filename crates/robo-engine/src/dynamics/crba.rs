@@ -180,7 +180,8 @@ mod wide {
     /// cosines of their angles.
     type Block = [[f64; 4]; 8];
 
-    /// Chains up to this many joints take their scratch from a fixed per-thread buffer.
+    /// Chains longer than eight joints (which run the written-out kernel) and up to this many take their
+    /// scratch from a fixed per-thread buffer.
     const SMALL: usize = 16;
 
     struct Small {
